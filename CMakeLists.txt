@@ -1,0 +1,119 @@
+cmake_minimum_required(VERSION 3.22)
+project(vkmorph VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers, arrows pointing down only (see docs in README.md):
+#   app (vkmorph executable) -> morph_render -> morph_vk -> Vulkan
+#                            -> morph_io -> morph_core (GLM only)
+# so core and io tests build and pass on a machine without Vulkan.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(VKMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VKMORPH_WERROR "Treat compiler warnings as errors" OFF)
+
+set(VKMORPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(VKMORPH_WERROR)
+    list(APPEND VKMORPH_WARNINGS -Werror)
+endif()
+
+find_package(glm REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+# ---------------------------------------------------------------------------------------------
+# Shaders: compiled to SPIR-V at build time and embedded as uint32_t arrays, so the binary never
+# looks up shader files at run time.
+set(VKMORPH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${VKMORPH_GENERATED_DIR}/shaders)
+file(GLOB VKMORPH_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/shared/*)
+set(VKMORPH_SHADERS morph.vert mesh.vert mesh.frag morph.comp)
+set(VKMORPH_SHADER_HEADERS)
+set(VKMORPH_SHADER_SPVS)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    set(VKMORPH_SHADER_DEBUG "")
+else()
+    set(VKMORPH_SHADER_DEBUG "-g")
+endif()
+foreach(shader ${VKMORPH_SHADERS})
+    string(REPLACE "." "_" symbol ${shader})
+    set(header ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.h)
+    set(spv ${VKMORPH_GENERATED_DIR}/shaders/${shader}.spv)
+    add_custom_command(
+        OUTPUT ${header} ${spv}
+        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${VKMORPH_SHADER_DEBUG}
+                -I${CMAKE_SOURCE_DIR}/shaders/shared --vn ${symbol}_spv
+                -o ${header} ${CMAKE_SOURCE_DIR}/shaders/${shader}
+        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1
+                -I${CMAKE_SOURCE_DIR}/shaders/shared -o ${spv} ${CMAKE_SOURCE_DIR}/shaders/${shader}
+        DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${shader} ${VKMORPH_SHADER_INCLUDES}
+        COMMENT "Compiling shader ${shader}"
+        VERBATIM)
+    list(APPEND VKMORPH_SHADER_HEADERS ${header})
+    list(APPEND VKMORPH_SHADER_SPVS ${spv})
+endforeach()
+add_custom_target(vkmorph_shaders DEPENDS ${VKMORPH_SHADER_HEADERS})
+
+# ---------------------------------------------------------------------------------------------
+function(vkmorph_library name)
+    add_library(${name} STATIC ${ARGN})
+    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+    target_compile_options(${name} PRIVATE ${VKMORPH_WARNINGS})
+endfunction()
+
+vkmorph_library(morph_core
+    src/core/mesh.cpp
+    src/core/morph.cpp
+    src/core/timing.cpp
+    src/core/camera.cpp)
+target_link_libraries(morph_core PUBLIC glm::glm)
+
+vkmorph_library(morph_io
+    src/io/obj_loader.cpp
+    src/io/obj_writer.cpp
+    src/io/image_io.cpp
+    src/io/atomic_file.cpp)
+target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB)
+
+vkmorph_library(morph_vk
+    src/vk/check.cpp
+    src/vk/context.cpp
+    src/vk/buffer.cpp
+    src/vk/image.cpp
+    src/vk/pipeline.cpp
+    src/vk/commands.cpp)
+target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
+
+vkmorph_library(morph_render
+    src/render/morph_target_buffers.cpp
+    src/render/morph_renderer.cpp)
+add_dependencies(morph_render vkmorph_shaders)
+target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR} ${CMAKE_SOURCE_DIR}/shaders)
+target_link_libraries(morph_render PUBLIC morph_vk morph_core)
+
+vkmorph_library(morph_app
+    src/app/cli.cpp
+    src/app/animation_plan.cpp)
+target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
+
+add_executable(vkmorph src/app/main.cpp)
+target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})
+target_link_libraries(vkmorph PRIVATE morph_app)
+
+# The asset generator: its committed output lives in assets/ (see tools/make_assets.cpp).
+add_executable(vkmorph_make_assets tools/make_assets.cpp)
+target_compile_options(vkmorph_make_assets PRIVATE ${VKMORPH_WARNINGS})
+target_link_libraries(vkmorph_make_assets PRIVATE morph_io)
+
+if(VKMORPH_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,78 @@
+#include "core/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace morph {
+
+void computeVertexNormals(Mesh& mesh) {
+    std::vector<glm::vec3> sums(mesh.positions.size(), glm::vec3(0.0f));
+    for (size_t t = 0; t + 2 < mesh.triangleIndices.size(); t += 3) {
+        const uint32_t a = mesh.triangleIndices[t];
+        const uint32_t b = mesh.triangleIndices[t + 1];
+        const uint32_t c = mesh.triangleIndices[t + 2];
+        const glm::vec3 faceNormal = glm::cross(mesh.positions[b] - mesh.positions[a],
+                                                mesh.positions[c] - mesh.positions[a]);
+        sums[a] += faceNormal;
+        sums[b] += faceNormal;
+        sums[c] += faceNormal;
+    }
+    mesh.normals.resize(mesh.positions.size());
+    for (size_t i = 0; i < sums.size(); ++i) {
+        const float lengthSquared = glm::dot(sums[i], sums[i]);
+        mesh.normals[i] = lengthSquared > 0.0f && std::isfinite(lengthSquared)
+                              ? sums[i] / std::sqrt(lengthSquared)
+                              : glm::vec3(0.0f, 0.0f, 1.0f);
+    }
+}
+
+bool triangulateFaces(Mesh& mesh) {
+    size_t cornerCount = 0;
+    size_t triangleCount = 0;
+    for (uint32_t size : mesh.faceSizes) {
+        if (size < 3) {
+            return false;
+        }
+        cornerCount += size;
+        triangleCount += size - 2;
+    }
+    if (cornerCount != mesh.faceIndices.size()) {
+        return false;
+    }
+    mesh.triangleIndices.clear();
+    mesh.triangleIndices.reserve(triangleCount * 3);
+    size_t first = 0;
+    for (uint32_t size : mesh.faceSizes) {
+        for (uint32_t corner = 1; corner + 1 < size; ++corner) {
+            mesh.triangleIndices.push_back(mesh.faceIndices[first]);
+            mesh.triangleIndices.push_back(mesh.faceIndices[first + corner]);
+            mesh.triangleIndices.push_back(mesh.faceIndices[first + corner + 1]);
+        }
+        first += size;
+    }
+    return true;
+}
+
+void Bounds::add(const glm::vec3& p) {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+}
+
+float Bounds::radius() const { return empty() ? 0.0f : 0.5f * glm::length(max - min); }
+
+Bounds morphBounds(const MorphMesh& mesh) {
+    Bounds bounds;
+    for (const Vertex& v : mesh.neutral) {
+        bounds.add(v.position);
+    }
+    for (const MorphTarget& target : mesh.targets) {
+        for (size_t i = 0; i < target.deltas.size(); ++i) {
+            bounds.add(mesh.neutral[i].position + target.deltas[i].position);
+        }
+    }
+    return bounds;
+}
+
+}  // namespace morph

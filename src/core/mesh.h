@@ -1,0 +1,83 @@
+// Geometry types shared by every layer. Vulkan-free: the GPU layouts that mirror these structs
+// are pinned by static_asserts here and by shaders/shared/layout.h on the shader side.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace morph {
+
+// One vertex as the GPU sees it in the neutral vertex buffer and in the compute output buffer:
+// six tightly packed floats. vec3 (not vec4) keeps the neutral buffer at 24 bytes per vertex.
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+};
+static_assert(sizeof(Vertex) == 6 * sizeof(float), "Vertex must match the packed GPU layout");
+
+// A difference vector d_i = p_target,i - p_neutral,i, and the same for the normal.
+struct VertexDelta {
+    glm::vec3 position;
+    glm::vec3 normal;
+};
+static_assert(sizeof(VertexDelta) == 6 * sizeof(float), "VertexDelta must match the GPU layout");
+
+// One pose of a model as read from a file: per-vertex attributes and polygon faces. Vertex i is
+// the i-th `v` of the file, because exporters of morph poses keep the vertex order across poses.
+struct Mesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // one per position (read from the file, or computed)
+    std::vector<uint32_t> faceSizes;    // corner count of each polygon, in file order
+    std::vector<uint32_t> faceIndices;  // zero-based vertex index of each corner, concatenated
+    std::vector<uint32_t> triangleIndices;  // faces triangulated as fans, three per triangle
+
+    size_t vertexCount() const { return positions.size(); }
+};
+
+// Area-weighted vertex normals (the cross product of two edges is twice the triangle's area, so
+// summing unnormalized face normals weights each face by its area). Vertices touched by no
+// triangle, or only by degenerate ones, get +Z so every normal stays unit length.
+void computeVertexNormals(Mesh& mesh);
+
+// Fills triangleIndices from faceSizes/faceIndices with fan triangulation, exact for the convex
+// polygons that modelling tools export. Returns false if faceSizes and faceIndices disagree.
+bool triangulateFaces(Mesh& mesh);
+
+struct MorphTarget {
+    std::string name;
+    std::vector<VertexDelta> deltas;  // one per vertex of the neutral mesh
+};
+
+// A neutral mesh plus K targets, each a list of difference vectors. This is the whole input of
+// every morph path: the CPU reference, the vertex-shader path and the compute path.
+struct MorphMesh {
+    std::vector<Vertex> neutral;
+    std::vector<uint32_t> triangleIndices;
+    std::vector<uint32_t> faceSizes;    // the neutral's original polygons, kept for export
+    std::vector<uint32_t> faceIndices;
+    std::vector<MorphTarget> targets;
+
+    uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
+    uint32_t targetCount() const { return static_cast<uint32_t>(targets.size()); }
+};
+
+// Axis-aligned bounds of a set of points; empty() until something is added.
+struct Bounds {
+    glm::vec3 min{1e30f};
+    glm::vec3 max{-1e30f};
+
+    bool empty() const { return min.x > max.x; }
+    void add(const glm::vec3& p);
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    float radius() const;  // half the diagonal
+};
+
+// Bounds covering the neutral mesh and every target at full weight, so a camera framed on them
+// holds the model still on screen for any weights in [0, 1].
+Bounds morphBounds(const MorphMesh& mesh);
+
+}  // namespace morph

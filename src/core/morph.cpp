@@ -1,0 +1,138 @@
+#include "core/morph.h"
+
+#include <cassert>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace morph {
+
+std::optional<MorphMesh> buildMorphMesh(const Mesh& neutral, std::span<const Mesh> targets,
+                                        std::span<const std::string> names, std::string* error) {
+    assert(names.size() == targets.size() + 1);
+    auto fail = [&](std::string message) -> std::optional<MorphMesh> {
+        if (error) {
+            *error = std::move(message);
+        }
+        return std::nullopt;
+    };
+    const size_t vertexCount = neutral.vertexCount();
+    if (vertexCount == 0) {
+        return fail(names[0] + ": the neutral mesh has no vertices");
+    }
+    if (neutral.normals.size() != vertexCount) {
+        return fail(names[0] + ": expected one normal per vertex");
+    }
+    if (static_cast<uint64_t>(vertexCount) * std::max<size_t>(targets.size(), 1) >
+        kMaxMorphVertexTargets) {
+        return fail(names[0] + ": " + std::to_string(vertexCount) + " vertices x " +
+                    std::to_string(targets.size()) + " targets exceeds the limit of " +
+                    std::to_string(kMaxMorphVertexTargets) + " vertex deltas");
+    }
+    for (size_t k = 0; k < targets.size(); ++k) {
+        const Mesh& target = targets[k];
+        const std::string& name = names[k + 1];
+        if (target.vertexCount() != vertexCount) {
+            return fail(name + " has " + std::to_string(target.vertexCount()) +
+                        " vertices but the neutral " + names[0] + " has " +
+                        std::to_string(vertexCount) + "; morph targets need the same vertices");
+        }
+        if (target.normals.size() != vertexCount) {
+            return fail(name + ": expected one normal per vertex");
+        }
+        if (target.faceSizes.size() != neutral.faceSizes.size()) {
+            return fail(name + " has " + std::to_string(target.faceSizes.size()) +
+                        " faces but the neutral " + names[0] + " has " +
+                        std::to_string(neutral.faceSizes.size()) +
+                        "; morph targets need the same topology");
+        }
+        if (target.faceSizes != neutral.faceSizes || target.faceIndices != neutral.faceIndices) {
+            size_t face = 0;
+            size_t corner = 0;
+            while (face < neutral.faceSizes.size()) {
+                const uint32_t size = neutral.faceSizes[face];
+                if (target.faceSizes[face] != size ||
+                    !std::equal(neutral.faceIndices.begin() + corner,
+                                neutral.faceIndices.begin() + corner + size,
+                                target.faceIndices.begin() + corner)) {
+                    break;
+                }
+                corner += size;
+                ++face;
+            }
+            return fail(name + ": face " + std::to_string(face + 1) +
+                        " uses different vertices than in the neutral " + names[0] + " (both have " +
+                        std::to_string(vertexCount) + " vertices and " +
+                        std::to_string(neutral.faceSizes.size()) +
+                        " faces); morph targets need the same topology");
+        }
+    }
+
+    MorphMesh mesh;
+    mesh.neutral.resize(vertexCount);
+    for (size_t i = 0; i < vertexCount; ++i) {
+        mesh.neutral[i] = {neutral.positions[i], neutral.normals[i]};
+    }
+    mesh.triangleIndices = neutral.triangleIndices;
+    mesh.faceSizes = neutral.faceSizes;
+    mesh.faceIndices = neutral.faceIndices;
+    mesh.targets.resize(targets.size());
+    for (size_t k = 0; k < targets.size(); ++k) {
+        MorphTarget& target = mesh.targets[k];
+        target.name = names[k + 1];
+        target.deltas.resize(vertexCount);
+        for (size_t i = 0; i < vertexCount; ++i) {
+            target.deltas[i] = {targets[k].positions[i] - neutral.positions[i],
+                                targets[k].normals[i] - neutral.normals[i]};
+        }
+    }
+    return mesh;
+}
+
+namespace {
+
+glm::vec3 renormalized(const glm::vec3& blended, const glm::vec3& neutral) {
+    const float lengthSquared = glm::dot(blended, blended);
+    return lengthSquared > kMinNormalLengthSquared ? blended / std::sqrt(lengthSquared) : neutral;
+}
+
+}  // namespace
+
+Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* weights,
+                   size_t weightCount) {
+    assert(weightCount <= mesh.targets.size());
+    Vertex v = mesh.neutral[vertexIndex];
+    for (size_t k = 0; k < weightCount; ++k) {
+        const VertexDelta& d = mesh.targets[k].deltas[vertexIndex];
+        v.position += weights[k] * d.position;
+        v.normal += weights[k] * d.normal;
+    }
+    v.normal = renormalized(v.normal, mesh.neutral[vertexIndex].normal);
+    return v;
+}
+
+void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                       Vertex* out) {
+    assert(weightCount <= mesh.targets.size());
+    const size_t vertexCount = mesh.neutral.size();
+    std::copy(mesh.neutral.begin(), mesh.neutral.end(), out);
+    // Target-major order streams each delta array once, which is what makes the CPU path
+    // bandwidth-bound rather than latency-bound; per vertex the additions happen in the same
+    // order as in blendVertex and the shaders. A zero weight adds exactly nothing, so skip it.
+    for (size_t k = 0; k < weightCount; ++k) {
+        const float w = weights[k];
+        if (w == 0.0f) {
+            continue;
+        }
+        const VertexDelta* deltas = mesh.targets[k].deltas.data();
+        for (size_t i = 0; i < vertexCount; ++i) {
+            out[i].position += w * deltas[i].position;
+            out[i].normal += w * deltas[i].normal;
+        }
+    }
+    for (size_t i = 0; i < vertexCount; ++i) {
+        out[i].normal = renormalized(out[i].normal, mesh.neutral[i].normal);
+    }
+}
+
+}  // namespace morph

@@ -1,0 +1,39 @@
+// The CPU reference morph. This is the definition every GPU path is tested against:
+//     p_out = p1 + sum_k w_k * d_k          (positions)
+//     n_out = normalize(n1 + sum_k w_k * dn_k)   (normals)
+// summed in target order, as the shaders do, so the paths agree to float rounding.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+
+#include "core/mesh.h"
+
+namespace morph {
+
+// Largest mesh vertexCount * targetCount the loaders accept; checked before any allocation.
+inline constexpr uint64_t kMaxMorphVertexTargets = uint64_t{1} << 26;
+
+// Builds difference vectors d_i = p_target,i - p_neutral,i. Every target must have the neutral's
+// vertex count and the same faces; `names` label the meshes in error messages (names[0] is the
+// neutral, names[k+1] target k) and name the targets. On failure returns nullopt and sets *error.
+std::optional<MorphMesh> buildMorphMesh(const Mesh& neutral, std::span<const Mesh> targets,
+                                        std::span<const std::string> names, std::string* error);
+
+// The blended normal's length below which the neutral normal is kept instead: two opposite
+// normals blended half-way cancel, and normalizing zero would produce NaN. The shaders use the
+// same threshold (shaders/shared/layout.h, MORPH_MIN_NORMAL_LENGTH_SQ).
+inline constexpr float kMinNormalLengthSquared = 1e-12f;
+
+// Writes the morphed vertices of `mesh` into out[0 .. vertexCount). weights[k] is the weight of
+// target k; weightCount must not exceed targetCount (missing weights count as zero). Pure and
+// allocation-free, so it doubles as the per-frame CPU path and as the reference in tests.
+void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                       Vertex* out);
+
+// One vertex of the blend: the same arithmetic, exposed for tests of single vertices.
+Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* weights,
+                   size_t weightCount);
+
+}  // namespace morph

@@ -1,0 +1,40 @@
+// Turning time into blend weights, after the lecture's "Calculating f":
+//     i   = floor(t / t_interval)      the number of past intervals
+//     t_c = t - t_interval * i         the time inside the current interval
+//     f   = t_c / t_interval           the fraction in [0, 1)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace morph {
+
+struct IntervalFraction {
+    int64_t interval;  // i
+    double fraction;   // f in [0, 1)
+};
+
+// The lecture's three steps for a time t >= 0 and an interval length > 0. Negative times wrap
+// the same way (floor, not truncation), so the fraction always lies in [0, 1).
+IntervalFraction intervalFraction(double timeSeconds, double intervalSeconds);
+
+// f = (t mod T) / T for a loop of period T.
+inline double loopFraction(double timeSeconds, double periodSeconds) {
+    return intervalFraction(timeSeconds, periodSeconds).fraction;
+}
+
+// Maps u in [0, 1) to 0 -> 1 -> 0, so a looping animation returns to its start without a jump.
+double pingPong(double u);
+
+// The weights for a sequence through K targets over one period, u in [0, 1]: the period is split
+// into K equal intervals, and in interval i the blend cross-fades from target i-1 to target i
+// (from the neutral mesh when i = 0). For K = 1 this is simply w_0 = u: the lecture's f.
+std::vector<float> sequenceWeights(double u, uint32_t targetCount);
+
+// The time of frame j of frameCount frames spread over one period: t_j = j * T / frameCount,
+// so frame frameCount would be the first frame of the next loop and is not repeated.
+inline double frameTime(uint32_t frame, uint32_t frameCount, double periodSeconds) {
+    return periodSeconds * static_cast<double>(frame) / static_cast<double>(frameCount);
+}
+
+}  // namespace morph

@@ -1,0 +1,41 @@
+// Wavefront OBJ reading, for morph poses: `v`, `vn`, `vt` and `f` (triangles and polygons,
+// 1-based and negative indices, v, v/vt, v//vn, v/vt/vn corners); `o`, `g`, `s`, `usemtl`,
+// `mtllib` and comments are tolerated and ignored.
+//
+// Vertex i of the result is the i-th `v` line: exporters of morph poses keep that order in every
+// pose, so it is what identifies a vertex across files. Normals are per vertex: the `vn`s that a
+// vertex's corners reference are averaged; if any corner has no `vn`, normals are computed from
+// the faces for the whole mesh (area-weighted). Texture coordinates are parsed and checked, then
+// dropped: no morph path uses them yet.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "core/mesh.h"
+
+namespace morph::io {
+
+// Checked while parsing, before anything of that size is allocated.
+struct ObjLimits {
+    uint64_t maxFileBytes = uint64_t{1} << 30;
+    uint64_t maxVertices = uint64_t{1} << 24;
+    uint64_t maxFaceCorners = uint64_t{1} << 26;
+    uint32_t maxCornersPerFace = 4096;
+    uint64_t maxLineBytes = uint64_t{1} << 20;
+};
+
+// Reads `path`. On failure returns nullopt and sets *error to one line naming the file (and the
+// line number where it applies) and the problem, e.g. "pose.obj:12: face index 40 is out of
+// range (the file has 38 vertices)".
+std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* error,
+                            const ObjLimits& limits = {});
+
+// The same parser on text in memory; `fileName` only labels error messages.
+std::optional<Mesh> parseObj(std::string_view text, std::string_view fileName, std::string* error,
+                             const ObjLimits& limits = {});
+
+}  // namespace morph::io

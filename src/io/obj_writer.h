@@ -1,0 +1,25 @@
+// Wavefront OBJ writing: `v` and `vn` per vertex, in the order given, then the faces with
+// 1-based `v//vn` corners (vertex i's normal is `vn` i). Floats are printed with 9 significant
+// digits, enough to round-trip any float exactly. The file is written under a temporary name and
+// renamed, so a failed write never leaves a partial file behind.
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "core/mesh.h"
+
+namespace morph::io {
+
+// faceSizes/faceIndices as in Mesh. `comment` (may be empty) becomes `# ` lines at the top.
+bool writeObj(const std::filesystem::path& path, std::span<const Vertex> vertices,
+              std::span<const uint32_t> faceSizes, std::span<const uint32_t> faceIndices,
+              std::string_view comment, std::string* error);
+
+// Convenience overload for a whole pose.
+bool writeObj(const std::filesystem::path& path, const Mesh& mesh, std::string_view comment,
+              std::string* error);
+
+}  // namespace morph::io

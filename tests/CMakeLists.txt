@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(vkmorph_test name)
+    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_compile_options(${name} PRIVATE ${VKMORPH_WARNINGS})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_compile_definitions(${name} PRIVATE
+        VKMORPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+        VKMORPH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vkmorph_test(core_tests
+    SOURCES core/morph_test.cpp core/mesh_test.cpp core/timing_test.cpp core/camera_test.cpp
+    LIBS morph_core LABELS core)
+
+vkmorph_test(io_tests
+    SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp
+    LIBS morph_io LABELS io)
+
+add_subdirectory(gpu)
