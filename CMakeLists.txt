@@ -17,7 +17,10 @@ endif()
 option(VKMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VKMORPH_WERROR "Treat compiler warnings as errors" OFF)
 
-set(VKMORPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-missing-field-initializers: the Vulkan idiom `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...}`
+# sets sType and value-initializes the rest on purpose.
+set(VKMORPH_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wno-missing-field-initializers)
 if(VKMORPH_WERROR)
     list(APPEND VKMORPH_WARNINGS -Werror)
 endif()
@@ -35,7 +38,14 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 set(VKMORPH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${VKMORPH_GENERATED_DIR}/shaders)
 file(GLOB VKMORPH_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/shared/*)
-set(VKMORPH_SHADERS morph.vert mesh.vert mesh.frag morph.comp)
+# Each entry: symbol, source, extra glslang flags (';'-free). morph_capture_vert is morph.vert
+# with MORPH_CAPTURE defined: the same code, plus a store of what it computed.
+set(VKMORPH_SHADERS
+    "morph_vert|morph.vert|"
+    "morph_capture_vert|morph.vert|-DMORPH_CAPTURE"
+    "mesh_vert|mesh.vert|"
+    "mesh_frag|mesh.frag|"
+    "morph_comp|morph.comp|")
 set(VKMORPH_SHADER_HEADERS)
 set(VKMORPH_SHADER_SPVS)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -43,19 +53,26 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
 else()
     set(VKMORPH_SHADER_DEBUG "-g")
 endif()
-foreach(shader ${VKMORPH_SHADERS})
-    string(REPLACE "." "_" symbol ${shader})
+foreach(entry ${VKMORPH_SHADERS})
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 symbol)
+    list(GET parts 1 source)
+    list(LENGTH parts partCount)
+    set(defines "")
+    if(partCount GREATER 2)
+        list(GET parts 2 defines)
+    endif()
     set(header ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.h)
-    set(spv ${VKMORPH_GENERATED_DIR}/shaders/${shader}.spv)
+    set(spv ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.spv)
     add_custom_command(
         OUTPUT ${header} ${spv}
-        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${VKMORPH_SHADER_DEBUG}
+        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${VKMORPH_SHADER_DEBUG} ${defines}
                 -I${CMAKE_SOURCE_DIR}/shaders/shared --vn ${symbol}_spv
-                -o ${header} ${CMAKE_SOURCE_DIR}/shaders/${shader}
-        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1
-                -I${CMAKE_SOURCE_DIR}/shaders/shared -o ${spv} ${CMAKE_SOURCE_DIR}/shaders/${shader}
-        DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${shader} ${VKMORPH_SHADER_INCLUDES}
-        COMMENT "Compiling shader ${shader}"
+                -o ${header} ${CMAKE_SOURCE_DIR}/shaders/${source}
+        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${defines}
+                -I${CMAKE_SOURCE_DIR}/shaders/shared -o ${spv} ${CMAKE_SOURCE_DIR}/shaders/${source}
+        DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${source} ${VKMORPH_SHADER_INCLUDES}
+        COMMENT "Compiling shader ${symbol}"
         VERBATIM)
     list(APPEND VKMORPH_SHADER_HEADERS ${header})
     list(APPEND VKMORPH_SHADER_SPVS ${spv})
@@ -96,12 +113,13 @@ vkmorph_library(morph_render
     src/render/morph_target_buffers.cpp
     src/render/morph_renderer.cpp)
 add_dependencies(morph_render vkmorph_shaders)
-target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR} ${CMAKE_SOURCE_DIR}/shaders)
+target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}
+    PUBLIC ${CMAKE_SOURCE_DIR}/shaders)
 target_link_libraries(morph_render PUBLIC morph_vk morph_core)
 
 vkmorph_library(morph_app
     src/app/cli.cpp
-    src/app/animation_plan.cpp)
+    src/app/commands.cpp)
 target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
 
 add_executable(vkmorph src/app/main.cpp)

@@ -1,2 +1,33 @@
 #version 450
-void main() {}
+#extension GL_GOOGLE_include_directive : require
+// The compute morph path: one invocation per vertex writes the morphed vertex into a buffer
+// that mesh.vert then draws as its vertex buffer (a barrier in between orders the two).
+#include "morph_common.glsl"
+#include "morph_targets.glsl"
+
+layout(local_size_x = MORPH_WORKGROUP_SIZE) in;
+
+layout(std430, set = 0, binding = MORPH_BINDING_NEUTRAL) readonly buffer NeutralBlock {
+    float neutral[];
+};
+
+layout(std430, set = 0, binding = MORPH_BINDING_OUTPUT) writeonly buffer OutputBlock {
+    float morphed[];
+};
+
+void main() {
+    uint v = gl_GlobalInvocationID.x;
+    if (v >= pc.vertexCount) {
+        return;
+    }
+    uint base = v * MORPH_FLOATS_PER_VERTEX;
+    vec3 position = vec3(neutral[base], neutral[base + 1u], neutral[base + 2u]);
+    vec3 normal = vec3(neutral[base + 3u], neutral[base + 4u], neutral[base + 5u]);
+    applyMorphTargets(v, position, normal);
+    morphed[base] = position.x;
+    morphed[base + 1u] = position.y;
+    morphed[base + 2u] = position.z;
+    morphed[base + 3u] = normal.x;
+    morphed[base + 4u] = normal.y;
+    morphed[base + 5u] = normal.z;
+}

@@ -1,1 +1,206 @@
-// placeholder
+#include "app/cli.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "app/commands.h"
+
+namespace morph::app {
+
+namespace {
+
+// Beyond this a render is a soak test, not an animation; it keeps a typo from running for days.
+constexpr uint32_t kMaxFrames = 100000;
+// Weights far outside [0, 1] extrapolate the shape into nonsense and overflow nothing useful.
+constexpr float kMaxAbsWeight = 1000.0f;
+
+bool parseUnsigned(std::string_view text, uint32_t* value) {
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+    return ec == std::errc() && ptr == end && !text.empty();
+}
+
+void addInputs(CLI::App* command, MorphInputs& inputs) {
+    command->add_option("neutral", inputs.neutralPath, "Neutral model (.obj)")
+        ->required()
+        ->type_name("NEUTRAL.obj");
+    command
+        ->add_option("--target", inputs.targetPaths,
+                     "Morph target (.obj) with the neutral's vertex order; repeat for more")
+        ->required()
+        ->type_name("POSE.obj")
+        ->take_all();
+}
+
+}  // namespace
+
+bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
+               std::string* error) {
+    const size_t x = text.find_first_of("xX");
+    if (x == std::string_view::npos || !parseUnsigned(text.substr(0, x), width) ||
+        !parseUnsigned(text.substr(x + 1), height)) {
+        *error = "--size '" + std::string(text) + "': expected WIDTHxHEIGHT, e.g. 512x512";
+        return false;
+    }
+    if (*width == 0 || *height == 0 || *width > maxSide || *height > maxSide) {
+        *error =
+            "--size '" + std::string(text) + "': each side must be 1.." + std::to_string(maxSide);
+        return false;
+    }
+    return true;
+}
+
+std::optional<std::vector<float>> parseWeights(std::string_view text, std::string* error) {
+    std::vector<float> weights;
+    size_t start = 0;
+    while (true) {
+        const size_t comma = text.find(',', start);
+        const std::string_view item =
+            text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
+        float value = 0.0f;
+        const char* end = item.data() + item.size();
+        const auto [ptr, ec] = std::from_chars(item.data(), end, value);
+        if (item.empty() || ec != std::errc() || ptr != end) {
+            *error = "--weights '" + std::string(text) + "': '" + std::string(item) +
+                     "' is not a number";
+            return std::nullopt;
+        }
+        if (!std::isfinite(value) || std::abs(value) > kMaxAbsWeight) {
+            *error = "--weights '" + std::string(text) + "': '" + std::string(item) +
+                     "' is outside [-1000, 1000]";
+            return std::nullopt;
+        }
+        weights.push_back(value);
+        if (comma == std::string_view::npos) {
+            break;
+        }
+        start = comma + 1;
+    }
+    return weights;
+}
+
+int runCli(int argc, char** argv) {
+    CLI::App app{"vkmorph: blend-shape morphing on the GPU with Vulkan (headless)", "vkmorph"};
+    app.set_version_flag("--version", "vkmorph 0.1.0");
+    app.require_subcommand(0, 1);
+    app.fallthrough();
+
+    DeviceOptions device;
+    bool listGpusFlag = false;
+    app.add_flag("--list-gpus", listGpusFlag, "List Vulkan devices and exit");
+    app.add_option("--gpu", device.gpuIndex, "Use device N from --list-gpus")
+        ->check(CLI::Range(0, 63))
+        ->type_name("N");
+    app.add_flag("--validation", device.validation,
+                 "Enable VK_LAYER_KHRONOS_validation with synchronization validation; any "
+                 "message makes the command fail");
+
+    std::string sizeText = "512x512";
+    std::string pathText = "vertex";
+    std::string weightsText;
+
+    RenderCommand render;
+    CLI::App* renderApp = app.add_subcommand("render",
+                                             "Render a still (--weights) or an "
+                                             "animation with a contact sheet (--frames)");
+    addInputs(renderApp, render.inputs);
+    CLI::Option* renderWeights =
+        renderApp->add_option("--weights", weightsText, "One weight per target, e.g. 0.5,0.25")
+            ->type_name("w1,w2,..");
+    CLI::Option* frames =
+        renderApp->add_option("--frames", render.frameCount, "Animate over one period in N frames")
+            ->check(CLI::Range(1u, kMaxFrames))
+            ->type_name("N");
+    renderWeights->excludes(frames);
+    renderApp->add_flag("--ping-pong", render.pingPong,
+                        "Animate 0 -> 1 -> 0 instead of 0 -> 1 (a seamless loop)");
+    renderApp->add_option("--period", render.periodSeconds, "Animation period in seconds")
+        ->check(CLI::Range(1e-3, 1e6))
+        ->capture_default_str();
+    renderApp
+        ->add_option("--path", pathText,
+                     "Morph on the GPU in the vertex shader, in a "
+                     "compute shader, or on the CPU")
+        ->check(CLI::IsMember({"vertex", "compute", "cpu"}))
+        ->capture_default_str();
+    renderApp->add_option("--size", sizeText, "Image size")
+        ->type_name("WxH")
+        ->capture_default_str();
+    bool noMsaa = false;
+    renderApp->add_flag("--no-msaa", noMsaa, "One sample per pixel instead of 4x MSAA");
+    renderApp->add_option("--out", render.out, "FILE.png for --weights, a directory for --frames")
+        ->required()
+        ->type_name("FILE.png|DIR");
+
+    ExportCommand exportCommand;
+    CLI::App* exportApp =
+        app.add_subcommand("export",
+                           "Write the morphed mesh, as computed on the device and read "
+                           "back, as OBJ");
+    addInputs(exportApp, exportCommand.inputs);
+    exportApp->add_option("--weights", weightsText, "One weight per target, e.g. 0.5,0.25")
+        ->required()
+        ->type_name("w1,w2,..");
+    exportApp->add_option("--path", pathText, "Which morph path computes the result")
+        ->check(CLI::IsMember({"vertex", "compute", "cpu"}))
+        ->capture_default_str();
+    exportApp->add_option("--out", exportCommand.out, "Output mesh")
+        ->required()
+        ->type_name("MESH.obj");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        printError(std::string(e.what()) + " (see vkmorph --help)");
+        return kExitUsage;
+    }
+
+    if (listGpusFlag) {
+        return listGpus();
+    }
+    std::string error;
+    const std::optional<render::MorphPath> path = render::parseMorphPath(pathText);
+    if (renderApp->parsed()) {
+        if (!renderWeights->count() && !frames->count()) {
+            printError("render needs --weights w1,.. (a still) or --frames N (an animation)");
+            return kExitUsage;
+        }
+        if (renderWeights->count()) {
+            render.weights = parseWeights(weightsText, &error);
+            if (!render.weights) {
+                printError(error);
+                return kExitUsage;
+            }
+        }
+        if (!parseSize(sizeText, render::kMaxImageSide, &render.width, &render.height, &error)) {
+            printError(error);
+            return kExitUsage;
+        }
+        render.path = *path;
+        render.multisample = !noMsaa;
+        return runRender(device, render);
+    }
+    if (exportApp->parsed()) {
+        std::optional<std::vector<float>> weights = parseWeights(weightsText, &error);
+        if (!weights) {
+            printError(error);
+            return kExitUsage;
+        }
+        exportCommand.weights = std::move(*weights);
+        exportCommand.path = *path;
+        return runExport(device, exportCommand);
+    }
+    std::fputs(app.help().c_str(), stdout);
+    return kExitUsage;
+}
+
+}  // namespace morph::app

@@ -11,23 +11,26 @@
 namespace morph {
 
 Camera frameBounds(const Bounds& bounds, float aspectRatio) {
-    const glm::vec3 center = bounds.empty() ? glm::vec3(0.0f) : bounds.center();
-    const float radius = std::max(bounds.radius(), 1e-3f);
+    return frameSphere(bounds.empty() ? glm::vec3(0.0f) : bounds.center(), bounds.radius(),
+                       aspectRatio);
+}
+
+Camera frameSphere(const glm::vec3& center, float sphereRadius, float aspectRatio) {
+    const float radius = std::max(sphereRadius, 1e-3f);
     const float verticalFov = glm::radians(40.0f);
-    // The narrower of the two fields of view decides the distance; 1.1 leaves a margin.
+    // The narrower of the two fields of view decides the distance; 1.05 leaves a margin.
     const float horizontalFov = 2.0f * std::atan(std::tan(verticalFov * 0.5f) * aspectRatio);
     const float halfFov = 0.5f * std::min(verticalFov, horizontalFov);
-    const float distance = 1.1f * radius / std::sin(halfFov);
+    const float distance = 1.05f * radius / std::sin(halfFov);
     const glm::vec3 direction = glm::normalize(glm::vec3(0.55f, 0.45f, 1.0f));
 
     Camera camera;
     camera.eye = center + direction * distance;
     camera.view = glm::lookAt(camera.eye, center, glm::vec3(0.0f, 1.0f, 0.0f));
-    camera.projection =
-        glm::perspectiveRH_ZO(verticalFov, aspectRatio, distance - radius * 1.5f > 0.0f
-                                                            ? distance - radius * 1.5f
-                                                            : distance * 0.01f,
-                              distance + radius * 1.5f);
+    camera.projection = glm::perspectiveRH_ZO(
+        verticalFov, aspectRatio,
+        distance - radius * 1.5f > 0.0f ? distance - radius * 1.5f : distance * 0.01f,
+        distance + radius * 1.5f);
     camera.projection[1][1] *= -1.0f;  // Vulkan's framebuffer Y points down
     return camera;
 }

@@ -21,4 +21,7 @@ struct Camera {
 // the bounding sphere fits the vertical and the horizontal field of view.
 Camera frameBounds(const Bounds& bounds, float aspectRatio);
 
+// The same for a sphere: the tighter fit when the points' bounding sphere is known.
+Camera frameSphere(const glm::vec3& center, float radius, float aspectRatio);
+
 }  // namespace morph

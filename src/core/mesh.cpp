@@ -60,7 +60,9 @@ void Bounds::add(const glm::vec3& p) {
     max = glm::max(max, p);
 }
 
-float Bounds::radius() const { return empty() ? 0.0f : 0.5f * glm::length(max - min); }
+float Bounds::radius() const {
+    return empty() ? 0.0f : 0.5f * glm::length(max - min);
+}
 
 Bounds morphBounds(const MorphMesh& mesh) {
     Bounds bounds;
@@ -73,6 +75,21 @@ Bounds morphBounds(const MorphMesh& mesh) {
         }
     }
     return bounds;
+}
+
+float morphRadius(const MorphMesh& mesh, const glm::vec3& center) {
+    float radiusSquared = 0.0f;
+    for (size_t i = 0; i < mesh.neutral.size(); ++i) {
+        const glm::vec3 p = mesh.neutral[i].position - center;
+        radiusSquared = std::max(radiusSquared, glm::dot(p, p));
+    }
+    for (const MorphTarget& target : mesh.targets) {
+        for (size_t i = 0; i < target.deltas.size(); ++i) {
+            const glm::vec3 p = mesh.neutral[i].position + target.deltas[i].position - center;
+            radiusSquared = std::max(radiusSquared, glm::dot(p, p));
+        }
+    }
+    return std::sqrt(radiusSquared);
 }
 
 }  // namespace morph

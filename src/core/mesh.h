@@ -30,9 +30,9 @@ static_assert(sizeof(VertexDelta) == 6 * sizeof(float), "VertexDelta must match 
 // the i-th `v` of the file, because exporters of morph poses keep the vertex order across poses.
 struct Mesh {
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;  // one per position (read from the file, or computed)
-    std::vector<uint32_t> faceSizes;    // corner count of each polygon, in file order
-    std::vector<uint32_t> faceIndices;  // zero-based vertex index of each corner, concatenated
+    std::vector<glm::vec3> normals;         // one per position (read from the file, or computed)
+    std::vector<uint32_t> faceSizes;        // corner count of each polygon, in file order
+    std::vector<uint32_t> faceIndices;      // zero-based vertex index of each corner, concatenated
     std::vector<uint32_t> triangleIndices;  // faces triangulated as fans, three per triangle
 
     size_t vertexCount() const { return positions.size(); }
@@ -57,7 +57,7 @@ struct MorphTarget {
 struct MorphMesh {
     std::vector<Vertex> neutral;
     std::vector<uint32_t> triangleIndices;
-    std::vector<uint32_t> faceSizes;    // the neutral's original polygons, kept for export
+    std::vector<uint32_t> faceSizes;  // the neutral's original polygons, kept for export
     std::vector<uint32_t> faceIndices;
     std::vector<MorphTarget> targets;
 
@@ -79,5 +79,9 @@ struct Bounds {
 // Bounds covering the neutral mesh and every target at full weight, so a camera framed on them
 // holds the model still on screen for any weights in [0, 1].
 Bounds morphBounds(const MorphMesh& mesh);
+
+// The largest distance from `center` to a vertex of the neutral mesh or of any target at full
+// weight: the radius of a sphere around `center` that holds every pose.
+float morphRadius(const MorphMesh& mesh, const glm::vec3& center);
 
 }  // namespace morph

@@ -1,5 +1,6 @@
 #include "core/morph.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -51,7 +52,7 @@ std::optional<MorphMesh> buildMorphMesh(const Mesh& neutral, std::span<const Mes
             size_t corner = 0;
             while (face < neutral.faceSizes.size()) {
                 const uint32_t size = neutral.faceSizes[face];
-                if (target.faceSizes[face] != size ||
+                if (target.faceSizes[face] != size || corner + size > target.faceIndices.size() ||
                     !std::equal(neutral.faceIndices.begin() + corner,
                                 neutral.faceIndices.begin() + corner + size,
                                 target.faceIndices.begin() + corner)) {
@@ -61,8 +62,8 @@ std::optional<MorphMesh> buildMorphMesh(const Mesh& neutral, std::span<const Mes
                 ++face;
             }
             return fail(name + ": face " + std::to_string(face + 1) +
-                        " uses different vertices than in the neutral " + names[0] + " (both have " +
-                        std::to_string(vertexCount) + " vertices and " +
+                        " uses different vertices than in the neutral " + names[0] +
+                        " (both have " + std::to_string(vertexCount) + " vertices and " +
                         std::to_string(neutral.faceSizes.size()) +
                         " faces); morph targets need the same topology");
         }

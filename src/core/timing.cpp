@@ -15,7 +15,9 @@ IntervalFraction intervalFraction(double timeSeconds, double intervalSeconds) {
     return {static_cast<int64_t>(interval), fraction};
 }
 
-double pingPong(double u) { return 1.0 - std::abs(2.0 * u - 1.0); }
+double pingPong(double u) {
+    return 1.0 - std::abs(2.0 * u - 1.0);
+}
 
 std::vector<float> sequenceWeights(double u, uint32_t targetCount) {
     std::vector<float> weights(targetCount, 0.0f);

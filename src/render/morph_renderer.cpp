@@ -1,1 +1,531 @@
-// placeholder
+#include "render/morph_renderer.h"
+
+#include <cstring>
+
+#include <glm/geometric.hpp>
+
+#include "core/morph.h"
+#include "shaders/mesh_frag.h"
+#include "shaders/mesh_vert.h"
+#include "shaders/morph_capture_vert.h"
+#include "shaders/morph_comp.h"
+#include "shaders/morph_vert.h"
+#include "vk/check.h"
+#include "vk/pipeline.h"
+
+namespace morph::render {
+
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+constexpr VkShaderStageFlags kPushStages =
+    VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+// Four samples: every device that offers MSAA offers 4x, and lavapipe offers nothing else.
+constexpr VkSampleCountFlagBits kPreferredSamples = VK_SAMPLE_COUNT_4_BIT;
+
+template <size_t N>
+std::span<const uint32_t> spirv(const uint32_t (&code)[N]) {
+    return {code, N};
+}
+
+VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src, VkAccessFlags dst) {
+    VkBufferMemoryBarrier barrier{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    barrier.srcAccessMask = src;
+    barrier.dstAccessMask = dst;
+    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.buffer = buffer;
+    barrier.size = VK_WHOLE_SIZE;
+    return barrier;
+}
+
+void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     const VkBufferMemoryBarrier& barrier) {
+    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 1, &barrier, 0, nullptr);
+}
+
+}  // namespace
+
+const char* toString(MorphPath path) {
+    switch (path) {
+        case MorphPath::Vertex:
+            return "vertex";
+        case MorphPath::Compute:
+            return "compute";
+        case MorphPath::Cpu:
+            return "cpu";
+    }
+    return "?";
+}
+
+std::optional<MorphPath> parseMorphPath(std::string_view name) {
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+        if (name == toString(path)) {
+            return path;
+        }
+    }
+    return std::nullopt;
+}
+
+MorphRenderer::MorphRenderer(const vk::Context& context, const MorphMesh& mesh,
+                             const RendererOptions& options)
+    : mContext(context), mMesh(mesh), mOptions(options), mCommands(context) {}
+
+MorphRenderer::~MorphRenderer() {
+    vkDeviceWaitIdle(mContext.device());
+}
+
+std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
+                                                     const MorphMesh& mesh,
+                                                     const RendererOptions& options,
+                                                     std::string* error) {
+    std::unique_ptr<MorphRenderer> renderer(new MorphRenderer(context, mesh, options));
+    if (!renderer->init(error)) {
+        return nullptr;
+    }
+    return renderer;
+}
+
+bool MorphRenderer::init(std::string* error) {
+    const uint32_t maxSide =
+        std::min(kMaxImageSide, mContext.properties().limits.maxImageDimension2D);
+    if (mOptions.width == 0 || mOptions.height == 0 || mOptions.width > maxSide ||
+        mOptions.height > maxSide) {
+        *error = "image size " + std::to_string(mOptions.width) + "x" +
+                 std::to_string(mOptions.height) + " is out of range (1.." +
+                 std::to_string(maxSide) + " per side)";
+        return false;
+    }
+    if (mMesh.vertexCount() == 0 || mMesh.triangleIndices.empty()) {
+        *error = "the mesh has no triangles to draw";
+        return false;
+    }
+    const uint64_t vertexBytes = uint64_t{mMesh.vertexCount()} * sizeof(Vertex);
+    if (vertexBytes > mContext.properties().limits.maxStorageBufferRange) {
+        *error = std::to_string(mMesh.vertexCount()) +
+                 " vertices exceed the storage-buffer range of " + mContext.gpu().name;
+        return false;
+    }
+    mTargets = MorphTargetBuffers::create(mContext, mCommands, mMesh, error);
+    if (!mTargets) {
+        return false;
+    }
+    mSamples = mOptions.multisample && (mContext.maxColorDepthSamples() >= kPreferredSamples)
+                   ? kPreferredSamples
+                   : VK_SAMPLE_COUNT_1_BIT;
+    VkFormatProperties depthProperties;
+    vkGetPhysicalDeviceFormatProperties(mContext.physicalDevice(), VK_FORMAT_D32_SFLOAT,
+                                        &depthProperties);
+    // D16 is the one depth format the spec requires; D32 is preferred where it is offered.
+    mDepthFormat =
+        (depthProperties.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT)
+            ? VK_FORMAT_D32_SFLOAT
+            : VK_FORMAT_D16_UNORM;
+
+    mNeutral = vk::createBufferWithData(
+        mContext, mCommands, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+        mMesh.neutral.data(), vertexBytes);
+    mIndices = vk::createBufferWithData(mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                        mMesh.triangleIndices.data(),
+                                        mMesh.triangleIndices.size() * sizeof(uint32_t));
+    mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                               vk::MemoryKind::HostVisible);
+    mMorphed =
+        vk::createBuffer(mContext, vertexBytes,
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                         vk::MemoryKind::DeviceLocal);
+    if (mOptions.path == MorphPath::Cpu) {
+        mCpuVertices = vk::createBuffer(mContext, vertexBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                        vk::MemoryKind::HostVisible);
+    }
+    mReadback = vk::createBuffer(mContext, VkDeviceSize{mOptions.width} * mOptions.height * 4,
+                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryKind::HostVisible);
+    createTargets();
+    createDescriptors();
+    createPipelines();
+    const glm::vec3 center = morphBounds(mMesh).center();
+    setCamera(
+        frameSphere(center, morphRadius(mMesh, center),
+                    static_cast<float>(mOptions.width) / static_cast<float>(mOptions.height)));
+    return true;
+}
+
+void MorphRenderer::createTargets() {
+    const VkDevice device = mContext.device();
+    const bool msaa = mSamples != VK_SAMPLE_COUNT_1_BIT;
+    mColor = vk::createImage2D(
+        mContext, mOptions.width, mOptions.height, kColorFormat,
+        msaa ? VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT
+             : VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+        mSamples);
+    mDepth = vk::createImage2D(
+        mContext, mOptions.width, mOptions.height, mDepthFormat,
+        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+        mSamples);
+    if (msaa) {
+        mResolve =
+            vk::createImage2D(mContext, mOptions.width, mOptions.height, kColorFormat,
+                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                              VK_SAMPLE_COUNT_1_BIT);
+    }
+
+    VkAttachmentDescription attachments[3]{};
+    attachments[0].format = kColorFormat;
+    attachments[0].samples = mSamples;
+    attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    attachments[0].storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    attachments[0].finalLayout =
+        msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    attachments[1].format = mDepthFormat;
+    attachments[1].samples = mSamples;
+    attachments[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    attachments[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+    attachments[2] = attachments[0];
+    attachments[2].samples = VK_SAMPLE_COUNT_1_BIT;
+    attachments[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    attachments[2].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    attachments[2].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+
+    const VkAttachmentReference colorRef{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    const VkAttachmentReference depthRef{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+    const VkAttachmentReference resolveRef{2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    VkSubpassDescription subpass{};
+    subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    subpass.colorAttachmentCount = 1;
+    subpass.pColorAttachments = &colorRef;
+    subpass.pResolveAttachments = msaa ? &resolveRef : nullptr;
+    subpass.pDepthStencilAttachment = &depthRef;
+
+    // In: the previous frame's attachment writes and its copy out of the image must finish
+    // before this frame clears and writes them again (write-after-write, write-after-read).
+    // Out: the resolved colour must be written before the copy to the read-back buffer.
+    VkSubpassDependency dependencies[2]{};
+    dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+    dependencies[0].dstSubpass = 0;
+    dependencies[0].srcStageMask =
+        VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+        VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+    dependencies[0].srcAccessMask =
+        VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    dependencies[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                                   VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                                   VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    dependencies[0].dstAccessMask =
+        VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+        VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+    dependencies[1].srcSubpass = 0;
+    dependencies[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+    dependencies[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+
+    VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    info.attachmentCount = msaa ? 3 : 2;
+    info.pAttachments = attachments;
+    info.subpassCount = 1;
+    info.pSubpasses = &subpass;
+    info.dependencyCount = 2;
+    info.pDependencies = dependencies;
+    VkRenderPass renderPass = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateRenderPass(device, &info, nullptr, &renderPass));
+    mRenderPass = vk::RenderPass(device, renderPass);
+
+    const VkImageView views[3] = {mColor.view(), mDepth.view(), msaa ? mResolve.view() : nullptr};
+    VkFramebufferCreateInfo framebufferInfo{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    framebufferInfo.renderPass = renderPass;
+    framebufferInfo.attachmentCount = info.attachmentCount;
+    framebufferInfo.pAttachments = views;
+    framebufferInfo.width = mOptions.width;
+    framebufferInfo.height = mOptions.height;
+    framebufferInfo.layers = 1;
+    VkFramebuffer framebuffer = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateFramebuffer(device, &framebufferInfo, nullptr, &framebuffer));
+    mFramebuffer = vk::Framebuffer(device, framebuffer);
+}
+
+void MorphRenderer::createDescriptors() {
+    const VkDevice device = mContext.device();
+    std::vector<VkDescriptorSetLayoutBinding> bindings;
+    bindings.push_back({MORPH_BINDING_CAMERA, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1,
+                        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
+    MorphTargetBuffers::appendLayoutBindings(
+        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, bindings);
+    bindings.push_back({MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                        VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    bindings.push_back({MORPH_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    layoutInfo.bindingCount = static_cast<uint32_t>(bindings.size());
+    layoutInfo.pBindings = bindings.data();
+    VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateDescriptorSetLayout(device, &layoutInfo, nullptr, &setLayout));
+    mSetLayout = vk::DescriptorSetLayout(device, setLayout);
+
+    uint32_t storageCount = 0;
+    for (const VkDescriptorSetLayoutBinding& b : bindings) {
+        storageCount += b.descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER ? 1 : 0;
+    }
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageCount}};
+    VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    poolInfo.maxSets = 1;
+    poolInfo.poolSizeCount = 2;
+    poolInfo.pPoolSizes = sizes;
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool));
+    mDescriptorPool = vk::DescriptorPool(device, pool);
+
+    VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    allocate.descriptorPool = pool;
+    allocate.descriptorSetCount = 1;
+    allocate.pSetLayouts = &setLayout;
+    MORPH_VK_CHECK(vkAllocateDescriptorSets(device, &allocate, &mDescriptorSet));
+
+    const VkDescriptorBufferInfo cameraInfo{mCamera.get(), 0, VK_WHOLE_SIZE};
+    const VkDescriptorBufferInfo neutralInfo{mNeutral.get(), 0, VK_WHOLE_SIZE};
+    const VkDescriptorBufferInfo outputInfo{mMorphed.get(), 0, VK_WHOLE_SIZE};
+    std::vector<VkWriteDescriptorSet> writes;
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = mDescriptorSet;
+    write.descriptorCount = 1;
+    write.dstBinding = MORPH_BINDING_CAMERA;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    write.pBufferInfo = &cameraInfo;
+    writes.push_back(write);
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.dstBinding = MORPH_BINDING_NEUTRAL;
+    write.pBufferInfo = &neutralInfo;
+    writes.push_back(write);
+    write.dstBinding = MORPH_BINDING_OUTPUT;
+    write.pBufferInfo = &outputInfo;
+    writes.push_back(write);
+    mTargets->appendDescriptorWrites(mDescriptorSet, writes);
+    vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+
+    mPipelineLayout =
+        vk::createPipelineLayout(device, setLayout, kPushStages, sizeof(MorphPushConstants));
+}
+
+void MorphRenderer::createPipelines() {
+    const VkDevice device = mContext.device();
+    vk::ShaderModule fragment = vk::createShaderModule(device, spirv(mesh_frag_spv));
+
+    vk::GraphicsPipelineDesc desc;
+    desc.fragmentShader = fragment.get();
+    desc.bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+    desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
+    desc.samples = mSamples;
+    desc.layout = mPipelineLayout.get();
+    desc.renderPass = mRenderPass.get();
+
+    if (mOptions.path == MorphPath::Vertex) {
+        vk::ShaderModule vertex = vk::createShaderModule(device, spirv(morph_vert_spv));
+        desc.vertexShader = vertex.get();
+        mMorphPipeline = vk::createGraphicsPipeline(device, desc);
+        if (mContext.vertexPipelineStores()) {
+            vk::ShaderModule capture =
+                vk::createShaderModule(device, spirv(morph_capture_vert_spv));
+            vk::GraphicsPipelineDesc captureDesc = desc;
+            captureDesc.vertexShader = capture.get();
+            captureDesc.fragmentShader = VK_NULL_HANDLE;
+            captureDesc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+            captureDesc.rasterizerDiscard = true;
+            mCapturePipeline = vk::createGraphicsPipeline(device, captureDesc);
+        }
+    } else {
+        vk::ShaderModule vertex = vk::createShaderModule(device, spirv(mesh_vert_spv));
+        desc.vertexShader = vertex.get();
+        mMeshPipeline = vk::createGraphicsPipeline(device, desc);
+    }
+    if (mOptions.path == MorphPath::Compute) {
+        vk::ShaderModule compute = vk::createShaderModule(device, spirv(morph_comp_spv));
+        mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
+    }
+}
+
+void MorphRenderer::setCamera(const Camera& camera) {
+    CameraUniforms uniforms;
+    uniforms.viewProjection = camera.viewProjection();
+    uniforms.eye = glm::vec4(camera.eye, 1.0f);
+    // A key light above, left of and in front of the default three-quarter view.
+    uniforms.lightDirection = glm::vec4(glm::normalize(glm::vec3(-0.45f, 0.8f, 0.6f)), 0.0f);
+    std::memcpy(mCamera.mapped(), &uniforms, sizeof(uniforms));
+}
+
+MorphPushConstants MorphRenderer::pushConstants(std::span<const float> weights,
+                                                const glm::mat4& model) {
+    MorphPushConstants push{};
+    setModelTransform(model, push);
+    mTargets->setWeights(weights, push);
+    return push;
+}
+
+void MorphRenderer::pushAll(VkCommandBuffer cmd, const MorphPushConstants& push) {
+    vkCmdPushConstants(cmd, mPipelineLayout.get(), kPushStages, 0, sizeof(push), &push);
+}
+
+void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const MorphPushConstants& push) {
+    // The previous frame's draw read mMorphed as vertices and a read-back may have copied it;
+    // both must finish before the shader overwrites it (write-after-read needs only an
+    // execution dependency; the write-after-write on the last dispatch needs the access too).
+    pipelineBarrier(
+        cmd,
+        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mComputePipeline.get());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
+                            &mDescriptorSet, 0, nullptr);
+    pushAll(cmd, push);
+    const uint32_t groups = (mMesh.vertexCount() + kWorkgroupSize - 1) / kWorkgroupSize;
+    vkCmdDispatch(cmd, groups, 1, 1);
+}
+
+void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
+    VkClearValue clears[2];
+    clears[0].color = {{0.11f, 0.12f, 0.15f, 1.0f}};
+    clears[1].depthStencil = {1.0f, 0};
+    VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    begin.renderPass = mRenderPass.get();
+    begin.framebuffer = mFramebuffer.get();
+    begin.renderArea = {{0, 0}, {mOptions.width, mOptions.height}};
+    begin.clearValueCount = 2;
+    begin.pClearValues = clears;
+    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
+    const VkViewport viewport{
+        0.0f, 0.0f, static_cast<float>(mOptions.width), static_cast<float>(mOptions.height),
+        0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, {mOptions.width, mOptions.height}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4& model) {
+    const MorphPushConstants push = pushConstants(weights, model);
+    if (mOptions.path == MorphPath::Cpu) {
+        // The previous frame's fence was waited for, so nothing reads this buffer now.
+        blendMorphTargets(mMesh, weights.data(),
+                          std::min<size_t>(weights.size(), mMesh.targetCount()),
+                          static_cast<Vertex*>(mCpuVertices.mapped()));
+    }
+
+    VkCommandBuffer cmd = mCommands.begin();
+    VkBuffer vertexBuffer = mNeutral.get();
+    if (mOptions.path == MorphPath::Compute) {
+        recordComputeMorph(cmd, push);
+        pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                      VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
+        vertexBuffer = mMorphed.get();
+    } else if (mOptions.path == MorphPath::Cpu) {
+        vertexBuffer = mCpuVertices.get();
+    }
+
+    beginRenderPass(cmd);
+    vkCmdBindPipeline(
+        cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+        mOptions.path == MorphPath::Vertex ? mMorphPipeline.get() : mMeshPipeline.get());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
+                            &mDescriptorSet, 0, nullptr);
+    pushAll(cmd, push);
+    const VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+    vkCmdBindIndexBuffer(cmd, mIndices.get(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mMesh.triangleIndices.size()), 1, 0, 0, 0);
+    vkCmdEndRenderPass(cmd);
+
+    VkBufferImageCopy region{};
+    region.imageSubresource.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
+    region.imageSubresource.layerCount = 1;
+    region.imageExtent = {mOptions.width, mOptions.height, 1};
+    const VkImage source = mSamples != VK_SAMPLE_COUNT_1_BIT ? mResolve.get() : mColor.get();
+    vkCmdCopyImageToBuffer(cmd, source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mReadback.get(), 1,
+                           &region);
+    pipelineBarrier(
+        cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+        bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
+    mCommands.submitAndWait();
+
+    Image image;
+    image.width = mOptions.width;
+    image.height = mOptions.height;
+    image.rgba.resize(size_t{mOptions.width} * mOptions.height * 4);
+    std::memcpy(image.rgba.data(), mReadback.mapped(), image.rgba.size());
+    return image;
+}
+
+void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
+                                      const vk::Buffer& destination) {
+    pipelineBarrier(
+        cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
+        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
+    const VkBufferCopy region{0, 0, mMorphed.sizeInBytes()};
+    vkCmdCopyBuffer(cmd, mMorphed.get(), destination.get(), 1, &region);
+    pipelineBarrier(
+        cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+        bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
+}
+
+std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
+                                                                std::string* error) {
+    const uint32_t vertexCount = mMesh.vertexCount();
+    std::vector<Vertex> vertices(vertexCount);
+    if (mOptions.path == MorphPath::Cpu) {
+        blendMorphTargets(mMesh, weights.data(),
+                          std::min<size_t>(weights.size(), mMesh.targetCount()), vertices.data());
+        return vertices;
+    }
+    if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
+        *error = "device " + mContext.gpu().name +
+                 " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
+                 "morph needs; use --path compute";
+        return std::nullopt;
+    }
+
+    vk::Buffer host =
+        vk::createBuffer(mContext, mMorphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                         vk::MemoryKind::HostVisible);
+    const MorphPushConstants push = pushConstants(weights, glm::mat4(1.0f));
+    VkCommandBuffer cmd = mCommands.begin();
+    if (mOptions.path == MorphPath::Compute) {
+        recordComputeMorph(cmd, push);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, host);
+    } else {
+        // Earlier readers of mMorphed (none in the vertex path, but a read-back copy may have
+        // run) finish before the vertex shader stores into it.
+        pipelineBarrier(
+            cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+            bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT));
+        beginRenderPass(cmd);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipeline.get());
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
+                                &mDescriptorSet, 0, nullptr);
+        pushAll(cmd, push);
+        const VkBuffer vertexBuffer = mNeutral.get();
+        const VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+        // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
+        // every vertex is captured, also those that no triangle references.
+        vkCmdDraw(cmd, vertexCount, 1, 0, 0);
+        vkCmdEndRenderPass(cmd);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, host);
+    }
+    mCommands.submitAndWait();
+    std::memcpy(vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
+    return vertices;
+}
+
+}  // namespace morph::render

@@ -1,1 +1,96 @@
-// placeholder
+#include "render/morph_target_buffers.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+namespace morph::render {
+
+void setModelTransform(const glm::mat4& model, MorphPushConstants& push) {
+    // glm is column-major: model[c][r]. The shader wants rows.
+    const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(model)));
+    for (int r = 0; r < 3; ++r) {
+        push.modelRows[r] = glm::vec4(model[0][r], model[1][r], model[2][r], model[3][r]);
+        push.normalRows[r] =
+            glm::vec4(normalMatrix[0][r], normalMatrix[1][r], normalMatrix[2][r], 0.0f);
+    }
+}
+
+std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& context,
+                                                             vk::CommandRunner& commands,
+                                                             const MorphMesh& mesh,
+                                                             std::string* error) {
+    MorphTargetBuffers result;
+    result.mTargetCount = mesh.targetCount();
+    result.mVertexCount = mesh.vertexCount();
+    const VkDeviceSize deltaBytes =
+        VkDeviceSize{result.mTargetCount} * result.mVertexCount * sizeof(VertexDelta);
+    const uint32_t maxRange = context.properties().limits.maxStorageBufferRange;
+    if (deltaBytes > maxRange) {
+        *error = std::to_string(result.mTargetCount) + " targets x " +
+                 std::to_string(result.mVertexCount) + " vertices need " +
+                 std::to_string(deltaBytes) + " bytes of difference vectors, more than the " +
+                 std::to_string(maxRange) + "-byte storage-buffer range of " + context.gpu().name;
+        return std::nullopt;
+    }
+
+    // Concatenate target-major: target k's deltas start at k * vertexCount.
+    std::vector<VertexDelta> packed;
+    packed.reserve(static_cast<size_t>(result.mTargetCount) * result.mVertexCount);
+    for (const MorphTarget& target : mesh.targets) {
+        packed.insert(packed.end(), target.deltas.begin(), target.deltas.end());
+    }
+    result.mDeltas = vk::createBufferWithData(context, commands, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                              packed.data(), deltaBytes);
+    result.mWeights =
+        vk::createBuffer(context, sizeof(float) * std::max<uint32_t>(result.mTargetCount, 1),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryKind::HostVisible);
+    std::memset(result.mWeights.mapped(), 0, result.mWeights.sizeInBytes());
+    result.mDeltaInfo = {result.mDeltas.get(), 0, VK_WHOLE_SIZE};
+    result.mWeightInfo = {result.mWeights.get(), 0, VK_WHOLE_SIZE};
+    return result;
+}
+
+void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
+                                              std::vector<VkDescriptorSetLayoutBinding>& bindings) {
+    bindings.push_back(
+        {MORPH_BINDING_DELTAS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
+    bindings.push_back(
+        {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
+}
+
+void MorphTargetBuffers::appendDescriptorWrites(VkDescriptorSet set,
+                                                std::vector<VkWriteDescriptorSet>& writes) {
+    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = set;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.dstBinding = MORPH_BINDING_DELTAS;
+    write.pBufferInfo = &mDeltaInfo;
+    writes.push_back(write);
+    write.dstBinding = MORPH_BINDING_WEIGHTS;
+    write.pBufferInfo = &mWeightInfo;
+    writes.push_back(write);
+}
+
+void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushConstants& push) {
+    const size_t count = std::min<size_t>(weights.size(), mTargetCount);
+    push.targetCount = mTargetCount;
+    push.vertexCount = mVertexCount;
+    push.pushedWeights = glm::vec4(0.0f);
+    if (mTargetCount <= kMaxPushedWeights) {
+        push.weightsInBuffer = 0;
+        for (size_t k = 0; k < count; ++k) {
+            push.pushedWeights[static_cast<glm::length_t>(k)] = weights[k];
+        }
+        return;
+    }
+    push.weightsInBuffer = 1;
+    float* mapped = static_cast<float*>(mWeights.mapped());
+    std::memset(mapped, 0, sizeof(float) * mTargetCount);
+    std::memcpy(mapped, weights.data(), sizeof(float) * count);
+}
+
+}  // namespace morph::render

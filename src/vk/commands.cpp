@@ -1,1 +1,49 @@
-// placeholder
+#include "vk/commands.h"
+
+#include <cstdint>
+
+#include "vk/check.h"
+
+namespace morph::vk {
+
+CommandRunner::CommandRunner(const Context& context) : mContext(&context) {
+    const VkDevice device = context.device();
+    VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    poolInfo.queueFamilyIndex = context.queueFamily();
+    VkCommandPool pool = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateCommandPool(device, &poolInfo, nullptr, &pool));
+    mPool = CommandPool(device, pool);
+
+    VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    allocate.commandPool = pool;
+    allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    allocate.commandBufferCount = 1;
+    MORPH_VK_CHECK(vkAllocateCommandBuffers(device, &allocate, &mCommandBuffer));
+
+    VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VkFence fence = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateFence(device, &fenceInfo, nullptr, &fence));
+    mFence = Fence(device, fence);
+}
+
+VkCommandBuffer CommandRunner::begin() {
+    MORPH_VK_CHECK(vkResetCommandPool(mContext->device(), mPool.get(), 0));
+    VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    MORPH_VK_CHECK(vkBeginCommandBuffer(mCommandBuffer, &info));
+    return mCommandBuffer;
+}
+
+void CommandRunner::submitAndWait() {
+    MORPH_VK_CHECK(vkEndCommandBuffer(mCommandBuffer));
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &mCommandBuffer;
+    const VkFence fence = mFence.get();
+    MORPH_VK_CHECK(vkQueueSubmit(mContext->queue(), 1, &submit, fence));
+    MORPH_VK_CHECK(vkWaitForFences(mContext->device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    MORPH_VK_CHECK(vkResetFences(mContext->device(), 1, &fence));
+}
+
+}  // namespace morph::vk

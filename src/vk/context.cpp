@@ -1,1 +1,398 @@
-// placeholder
+#include "vk/context.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+
+#include "vk/check.h"
+
+namespace morph::vk {
+
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+// Vulkan 1.1 is enough for everything vkmorph does and is what lavapipe, every desktop driver
+// and MoltenVK offer; the shaders are compiled for --target-env vulkan1.1 to match.
+constexpr uint32_t kApiVersion = VK_API_VERSION_1_1;
+
+VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                             VkDebugUtilsMessageTypeFlagsEXT type,
+                                             const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                             void* userData) {
+    auto* state = static_cast<Context::DebugState*>(userData);
+    // Only warnings and errors count: at info level the layer reports its own status (settings
+    // in use, a missing shader cache), which says nothing about vkmorph's use of Vulkan.
+    (void)type;
+    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
+        state->messageCount.fetch_add(1);
+        if (state->print) {
+            std::fprintf(stderr, "vkmorph: validation: %s\n",
+                         data->pMessage ? data->pMessage : "(no message)");
+        }
+    }
+    return VK_FALSE;  // the spec requires false: never abort the call that triggered it
+}
+
+std::string deviceTypeName(VkPhysicalDeviceType type) {
+    switch (type) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return "discrete";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return "integrated";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return "virtual";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return "cpu";
+        default:
+            return "other";
+    }
+}
+
+int typeRank(VkPhysicalDeviceType type) {
+    switch (type) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return 0;
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return 1;
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return 2;
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return 3;
+        default:
+            return 4;
+    }
+}
+
+bool hasLayer(const char* name) {
+    uint32_t count = 0;
+    if (vkEnumerateInstanceLayerProperties(&count, nullptr) != VK_SUCCESS) {
+        return false;
+    }
+    std::vector<VkLayerProperties> layers(count);
+    if (vkEnumerateInstanceLayerProperties(&count, layers.data()) != VK_SUCCESS) {
+        return false;
+    }
+    return std::any_of(layers.begin(), layers.end(), [&](const VkLayerProperties& l) {
+        return std::strcmp(l.layerName, name) == 0;
+    });
+}
+
+bool hasInstanceExtension(const char* layer, const char* name) {
+    uint32_t count = 0;
+    if (vkEnumerateInstanceExtensionProperties(layer, &count, nullptr) != VK_SUCCESS) {
+        return false;
+    }
+    std::vector<VkExtensionProperties> extensions(count);
+    if (vkEnumerateInstanceExtensionProperties(layer, &count, extensions.data()) != VK_SUCCESS) {
+        return false;
+    }
+    return std::any_of(extensions.begin(), extensions.end(), [&](const VkExtensionProperties& e) {
+        return std::strcmp(e.extensionName, name) == 0;
+    });
+}
+
+// A bare instance for enumeration; the caller destroys it.
+VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance* instance,
+                        std::string* error) {
+    std::vector<const char*> layers;
+    std::vector<const char*> extensions;
+    if (validation) {
+        if (!hasLayer(kValidationLayer)) {
+            *error = std::string("--validation needs ") + kValidationLayer +
+                     ", which is not installed (Debian: apt-get install vulkan-validationlayers)";
+            return VK_ERROR_LAYER_NOT_PRESENT;
+        }
+        layers.push_back(kValidationLayer);
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    }
+    // Loaders that hide portability drivers (MoltenVK) show them only when asked to.
+    VkInstanceCreateFlags flags = 0;
+    if (hasInstanceExtension(nullptr, VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME)) {
+        extensions.push_back(VK_KHR_PORTABILITY_ENUMERATION_EXTENSION_NAME);
+        flags |= VK_INSTANCE_CREATE_ENUMERATE_PORTABILITY_BIT_KHR;
+    }
+
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "vkmorph";
+    app.applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
+    app.pEngineName = "vkmorph";
+    app.apiVersion = kApiVersion;
+
+    // Synchronization validation is off by default in the layer; it is what catches a missing
+    // barrier between the compute morph and the draw that reads its output.
+    const VkValidationFeatureEnableEXT enables[] = {
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+
+    // Chained into instance creation, the messenger also reports vkCreateInstance itself.
+    VkDebugUtilsMessengerCreateInfoEXT messenger{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                                VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                            VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT |
+                            VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+    messenger.pfnUserCallback = debugCallback;
+    messenger.pUserData = debug;
+    if (validation) {
+        features.pNext = &messenger;
+    }
+
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pNext = validation ? &features : nullptr;
+    info.flags = flags;
+    info.pApplicationInfo = &app;
+    info.enabledLayerCount = static_cast<uint32_t>(layers.size());
+    info.ppEnabledLayerNames = layers.data();
+    info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+    info.ppEnabledExtensionNames = extensions.data();
+    const VkResult result = vkCreateInstance(&info, nullptr, instance);
+    if (result != VK_SUCCESS) {
+        *error = std::string("cannot create a Vulkan instance (") + toString(result) +
+                 "); is a Vulkan driver installed? (Debian: apt-get install mesa-vulkan-drivers)";
+    }
+    return result;
+}
+
+std::vector<VkPhysicalDevice> enumerateDevices(VkInstance instance) {
+    uint32_t count = 0;
+    if (vkEnumeratePhysicalDevices(instance, &count, nullptr) != VK_SUCCESS || count == 0) {
+        return {};
+    }
+    std::vector<VkPhysicalDevice> devices(count);
+    if (vkEnumeratePhysicalDevices(instance, &count, devices.data()) < 0) {
+        return {};
+    }
+    devices.resize(count);
+    return devices;
+}
+
+GpuInfo describe(VkPhysicalDevice device, uint32_t index) {
+    VkPhysicalDeviceProperties properties;
+    vkGetPhysicalDeviceProperties(device, &properties);
+    GpuInfo info;
+    info.index = index;
+    info.name = properties.deviceName;
+    info.type = deviceTypeName(properties.deviceType);
+    info.apiVersion = properties.apiVersion;
+    info.driverVersion = properties.driverVersion;
+    info.vendorId = properties.vendorID;
+    info.deviceId = properties.deviceID;
+    return info;
+}
+
+// The first queue family with graphics and compute (the spec guarantees one exists on any
+// device that has graphics; such a family also supports transfers).
+std::optional<uint32_t> findQueueFamily(VkPhysicalDevice device) {
+    uint32_t count = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
+    std::vector<VkQueueFamilyProperties> families(count);
+    vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
+    for (uint32_t i = 0; i < count; ++i) {
+        const VkQueueFlags needed = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+        if ((families[i].queueFlags & needed) == needed) {
+            return i;
+        }
+    }
+    return std::nullopt;
+}
+
+constexpr const char* kNoDeviceHint =
+    "no Vulkan device found (for a software device on Debian: apt-get install "
+    "mesa-vulkan-drivers; check VK_DRIVER_FILES / VK_ICD_FILENAMES if set)";
+
+}  // namespace
+
+std::string formatVersion(uint32_t version) {
+    return std::to_string(VK_API_VERSION_MAJOR(version)) + "." +
+           std::to_string(VK_API_VERSION_MINOR(version)) + "." +
+           std::to_string(VK_API_VERSION_PATCH(version));
+}
+
+std::optional<std::vector<GpuInfo>> Context::listGpus(std::string* error) {
+    Context::DebugState debug;
+    VkInstance instance = VK_NULL_HANDLE;
+    if (createInstance(false, &debug, &instance, error) != VK_SUCCESS) {
+        return std::nullopt;
+    }
+    std::vector<GpuInfo> gpus;
+    const std::vector<VkPhysicalDevice> devices = enumerateDevices(instance);
+    for (uint32_t i = 0; i < devices.size(); ++i) {
+        gpus.push_back(describe(devices[i], i));
+    }
+    vkDestroyInstance(instance, nullptr);
+    return gpus;
+}
+
+std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
+                                                 std::string* error) {
+    std::unique_ptr<Context> context(new Context());
+    context->mDebug->print = options.printValidationMessages;
+    context->mValidation = options.validation;
+    if (createInstance(options.validation, context->mDebug.get(), &context->mInstance, error) !=
+        VK_SUCCESS) {
+        context->mInstance = VK_NULL_HANDLE;
+        return nullptr;
+    }
+    if (options.validation) {
+        auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(context->mInstance, "vkCreateDebugUtilsMessengerEXT"));
+        VkDebugUtilsMessengerCreateInfoEXT info{
+            VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+        info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                               VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+        info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                           VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT |
+                           VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+        info.pfnUserCallback = debugCallback;
+        info.pUserData = context->mDebug.get();
+        if (!createMessenger || createMessenger(context->mInstance, &info, nullptr,
+                                                &context->mMessenger) != VK_SUCCESS) {
+            *error = "cannot create the validation messenger (VK_EXT_debug_utils)";
+            return nullptr;
+        }
+    }
+
+    const std::vector<VkPhysicalDevice> devices = enumerateDevices(context->mInstance);
+    if (devices.empty()) {
+        *error = kNoDeviceHint;
+        return nullptr;
+    }
+    uint32_t chosen = 0;
+    if (options.gpuIndex >= 0) {
+        if (static_cast<size_t>(options.gpuIndex) >= devices.size()) {
+            *error = "--gpu " + std::to_string(options.gpuIndex) +
+                     " is out of range: " + std::to_string(devices.size()) +
+                     " device(s) found (see --list-gpus)";
+            return nullptr;
+        }
+        chosen = static_cast<uint32_t>(options.gpuIndex);
+    } else {
+        int bestRank = 100;
+        for (uint32_t i = 0; i < devices.size(); ++i) {
+            VkPhysicalDeviceProperties properties;
+            vkGetPhysicalDeviceProperties(devices[i], &properties);
+            const int rank = typeRank(properties.deviceType);
+            if (rank < bestRank && findQueueFamily(devices[i])) {
+                bestRank = rank;
+                chosen = i;
+            }
+        }
+    }
+    context->mPhysicalDevice = devices[chosen];
+    context->mGpu = describe(devices[chosen], chosen);
+    vkGetPhysicalDeviceProperties(context->mPhysicalDevice, &context->mProperties);
+    vkGetPhysicalDeviceMemoryProperties(context->mPhysicalDevice, &context->mMemoryProperties);
+    if (context->mProperties.apiVersion < kApiVersion) {
+        *error = "device " + context->mGpu.name + " supports Vulkan " +
+                 formatVersion(context->mProperties.apiVersion) + "; vkmorph needs 1.1";
+        return nullptr;
+    }
+    const std::optional<uint32_t> family = findQueueFamily(context->mPhysicalDevice);
+    if (!family) {
+        *error = "device " + context->mGpu.name + " has no queue with graphics and compute";
+        return nullptr;
+    }
+    context->mQueueFamily = *family;
+
+    VkPhysicalDeviceFeatures available;
+    vkGetPhysicalDeviceFeatures(context->mPhysicalDevice, &available);
+    VkPhysicalDeviceFeatures enabled{};
+    // Needed only by `export --path vertex`, which captures what the vertex shader computed
+    // with a storage-buffer write from the vertex stage; rendering works without it.
+    enabled.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
+    context->mVertexPipelineStores = available.vertexPipelineStoresAndAtomics == VK_TRUE;
+
+    uint32_t familyCount = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(context->mPhysicalDevice, &familyCount, nullptr);
+    std::vector<VkQueueFamilyProperties> families(familyCount);
+    vkGetPhysicalDeviceQueueFamilyProperties(context->mPhysicalDevice, &familyCount,
+                                             families.data());
+    context->mTimestamps = families[*family].timestampValidBits > 0 &&
+                           context->mProperties.limits.timestampPeriod > 0.0f;
+
+    const VkSampleCountFlags sampleCounts =
+        context->mProperties.limits.framebufferColorSampleCounts &
+        context->mProperties.limits.framebufferDepthSampleCounts;
+    for (VkSampleCountFlagBits bits : {VK_SAMPLE_COUNT_8_BIT, VK_SAMPLE_COUNT_4_BIT,
+                                       VK_SAMPLE_COUNT_2_BIT, VK_SAMPLE_COUNT_1_BIT}) {
+        if (sampleCounts & bits) {
+            context->mMaxSamples = bits;
+            break;
+        }
+    }
+
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    queueInfo.queueFamilyIndex = *family;
+    queueInfo.queueCount = 1;
+    queueInfo.pQueuePriorities = &priority;
+    VkDeviceCreateInfo deviceInfo{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    deviceInfo.queueCreateInfoCount = 1;
+    deviceInfo.pQueueCreateInfos = &queueInfo;
+    deviceInfo.pEnabledFeatures = &enabled;
+    // A portability driver (MoltenVK) requires its subset extension to be enabled.
+    uint32_t extensionCount = 0;
+    vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr, &extensionCount,
+                                         nullptr);
+    std::vector<VkExtensionProperties> extensions(extensionCount);
+    vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr, &extensionCount,
+                                         extensions.data());
+    std::vector<const char*> deviceExtensions;
+    for (const VkExtensionProperties& e : extensions) {
+        if (std::strcmp(e.extensionName, "VK_KHR_portability_subset") == 0) {
+            deviceExtensions.push_back("VK_KHR_portability_subset");
+        }
+    }
+    deviceInfo.enabledExtensionCount = static_cast<uint32_t>(deviceExtensions.size());
+    deviceInfo.ppEnabledExtensionNames = deviceExtensions.data();
+    const VkResult result =
+        vkCreateDevice(context->mPhysicalDevice, &deviceInfo, nullptr, &context->mDevice);
+    if (result != VK_SUCCESS) {
+        context->mDevice = VK_NULL_HANDLE;
+        *error = "cannot create a logical device on " + context->mGpu.name + " (" +
+                 toString(result) + ")";
+        return nullptr;
+    }
+    vkGetDeviceQueue(context->mDevice, *family, 0, &context->mQueue);
+    return context;
+}
+
+Context::~Context() {
+    if (mDevice != VK_NULL_HANDLE) {
+        vkDeviceWaitIdle(mDevice);
+        vkDestroyDevice(mDevice, nullptr);
+    }
+    if (mMessenger != VK_NULL_HANDLE) {
+        auto destroyMessenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(mInstance, "vkDestroyDebugUtilsMessengerEXT"));
+        if (destroyMessenger) {
+            destroyMessenger(mInstance, mMessenger, nullptr);
+        }
+    }
+    if (mInstance != VK_NULL_HANDLE) {
+        vkDestroyInstance(mInstance, nullptr);
+    }
+}
+
+uint32_t Context::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required,
+                                 VkMemoryPropertyFlags preferred) const {
+    uint32_t fallback = UINT32_MAX;
+    for (uint32_t i = 0; i < mMemoryProperties.memoryTypeCount; ++i) {
+        const VkMemoryPropertyFlags flags = mMemoryProperties.memoryTypes[i].propertyFlags;
+        if (!(typeBits & (1u << i)) || (flags & required) != required) {
+            continue;
+        }
+        if ((flags & preferred) == preferred) {
+            return i;
+        }
+        if (fallback == UINT32_MAX) {
+            fallback = i;
+        }
+    }
+    return fallback;
+}
+
+}  // namespace morph::vk

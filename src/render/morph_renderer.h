@@ -1,0 +1,115 @@
+// Renders a MorphMesh offscreen and reads the frame back, through one of three morph paths that
+// share every input and output, so tests and benchmarks compare like with like:
+//   Vertex  - the vertex shader adds the weighted deltas (morph.vert)
+//   Compute - a compute shader writes morphed vertices that a plain vertex shader draws
+//   Cpu     - morph::blendMorphTargets on the CPU every frame, uploaded, then drawn
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "core/camera.h"
+#include "core/image.h"
+#include "core/mesh.h"
+#include "render/morph_target_buffers.h"
+#include "vk/buffer.h"
+#include "vk/commands.h"
+#include "vk/image.h"
+
+namespace morph::render {
+
+enum class MorphPath { Vertex, Compute, Cpu };
+
+const char* toString(MorphPath path);
+std::optional<MorphPath> parseMorphPath(std::string_view name);
+
+struct RendererOptions {
+    uint32_t width = 512;
+    uint32_t height = 512;
+    MorphPath path = MorphPath::Vertex;
+    // Up to 4x MSAA where the device offers it; off gives one sample per pixel.
+    bool multisample = true;
+};
+
+// Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
+inline constexpr uint32_t kMaxImageSide = 4096;
+
+class MorphRenderer {
+public:
+    // `context` and `mesh` must outlive the renderer. Fails with a clear message for sizes out
+    // of range or a mesh the device cannot hold.
+    static std::unique_ptr<MorphRenderer> create(const vk::Context& context, const MorphMesh& mesh,
+                                                 const RendererOptions& options,
+                                                 std::string* error);
+    ~MorphRenderer();
+    MorphRenderer(const MorphRenderer&) = delete;
+    MorphRenderer& operator=(const MorphRenderer&) = delete;
+
+    void setCamera(const Camera& camera);
+
+    // One frame: morph with `weights` (index k = target k; fewer than K means zero for the
+    // rest), transform by `model`, draw, and read back the resolved RGBA8 image.
+    Image renderFrame(std::span<const float> weights, const glm::mat4& model);
+
+    // The morphed vertices (object space, before `model`) as the selected path computes them,
+    // read back from the device: the vertex path captures what its vertex shader computed, the
+    // compute path reads its output buffer, the CPU path returns the CPU blend. Fails if the
+    // vertex path's capture needs a feature the device lacks.
+    std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
+                                                     std::string* error);
+
+    MorphPath path() const { return mOptions.path; }
+    VkSampleCountFlagBits samples() const { return mSamples; }
+
+private:
+    MorphRenderer(const vk::Context& context, const MorphMesh& mesh,
+                  const RendererOptions& options);
+    bool init(std::string* error);
+    void createTargets();
+    void createDescriptors();
+    void createPipelines();
+    MorphPushConstants pushConstants(std::span<const float> weights, const glm::mat4& model);
+    void recordComputeMorph(VkCommandBuffer cmd, const MorphPushConstants& push);
+    void pushAll(VkCommandBuffer cmd, const MorphPushConstants& push);
+    void beginRenderPass(VkCommandBuffer cmd);
+    void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
+                           const vk::Buffer& destination);
+
+    const vk::Context& mContext;
+    const MorphMesh& mMesh;
+    RendererOptions mOptions;
+    VkSampleCountFlagBits mSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkFormat mDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+    vk::CommandRunner mCommands;
+    vk::Buffer mNeutral;  // vertex buffer (vertex path) and storage buffer (compute input)
+    vk::Buffer mIndices;
+    vk::Buffer mCamera;  // host-visible uniform
+    std::optional<MorphTargetBuffers> mTargets;
+    vk::Buffer mMorphed;      // compute output / vertex capture; vertex buffer of mesh.vert
+    vk::Buffer mCpuVertices;  // host-visible vertex buffer the CPU path writes every frame
+    vk::Buffer mReadback;     // host-visible copy of the frame
+
+    vk::DeviceImage mColor;
+    vk::DeviceImage mDepth;
+    vk::DeviceImage mResolve;  // single-sample image the frame is read from when MSAA is on
+    vk::RenderPass mRenderPass;
+    vk::Framebuffer mFramebuffer;  // after the render pass and images it refers to
+
+    vk::DescriptorSetLayout mSetLayout;
+    vk::DescriptorPool mDescriptorPool;
+    VkDescriptorSet mDescriptorSet = VK_NULL_HANDLE;  // freed with the pool
+    vk::PipelineLayout mPipelineLayout;
+    vk::Pipeline mMorphPipeline;    // morph.vert + mesh.frag
+    vk::Pipeline mMeshPipeline;     // mesh.vert + mesh.frag
+    vk::Pipeline mCapturePipeline;  // morph_capture.vert, rasterizer discard (vertex export)
+    vk::Pipeline mComputePipeline;  // morph.comp
+};
+
+}  // namespace morph::render

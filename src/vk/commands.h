@@ -1,0 +1,27 @@
+// One primary command buffer, its pool and a fence: headless frames record, submit, then wait
+// on the fence before the CPU touches what the GPU wrote.
+#pragma once
+
+#include "vk/context.h"
+#include "vk/handle.h"
+
+namespace morph::vk {
+
+class CommandRunner {
+public:
+    explicit CommandRunner(const Context& context);
+
+    // Resets the pool and begins recording (one-time submit). The previous submission must
+    // have been waited for, which submitAndWait guarantees.
+    VkCommandBuffer begin();
+    // Ends, submits and waits for completion.
+    void submitAndWait();
+
+private:
+    const Context* mContext;
+    CommandPool mPool;  // declared before the fence; the command buffer is freed with the pool
+    Fence mFence;
+    VkCommandBuffer mCommandBuffer = VK_NULL_HANDLE;
+};
+
+}  // namespace morph::vk

@@ -1,0 +1,101 @@
+// The Vulkan instance and logical device, headless: no surface extensions, and any device is
+// accepted, lavapipe (VK_PHYSICAL_DEVICE_TYPE_CPU) included, which is what CI renders on.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace morph::vk {
+
+struct ContextOptions {
+    // Enables VK_LAYER_KHRONOS_validation with synchronization validation; every message is
+    // printed to stderr and counted (see Context::validationMessageCount).
+    bool validation = false;
+    // Index into the list printed by --list-gpus; -1 picks the first device, preferring a
+    // discrete GPU, then integrated, then virtual, then CPU.
+    int gpuIndex = -1;
+    // Print validation messages to stderr (tests keep this on; it is what makes them readable).
+    bool printValidationMessages = true;
+};
+
+struct GpuInfo {
+    uint32_t index = 0;
+    std::string name;
+    std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
+    uint32_t apiVersion = 0;
+    uint32_t driverVersion = 0;
+    uint32_t vendorId = 0;
+    uint32_t deviceId = 0;
+};
+
+std::string formatVersion(uint32_t version);
+
+class Context {
+public:
+    // On failure returns nullptr and sets *error to one line (no Vulkan loader, no device, the
+    // validation layer requested but not installed, --gpu out of range, ...).
+    static std::unique_ptr<Context> createHeadless(const ContextOptions& options,
+                                                   std::string* error);
+
+    // Lists the devices without creating one.
+    static std::optional<std::vector<GpuInfo>> listGpus(std::string* error);
+
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    VkInstance instance() const { return mInstance; }
+    VkPhysicalDevice physicalDevice() const { return mPhysicalDevice; }
+    VkDevice device() const { return mDevice; }
+    VkQueue queue() const { return mQueue; }
+    uint32_t queueFamily() const { return mQueueFamily; }
+    const VkPhysicalDeviceProperties& properties() const { return mProperties; }
+    const VkPhysicalDeviceMemoryProperties& memoryProperties() const { return mMemoryProperties; }
+    const GpuInfo& gpu() const { return mGpu; }
+
+    // Optional features that the device offered and that were enabled.
+    bool vertexPipelineStores() const { return mVertexPipelineStores; }
+    bool timestamps() const { return mTimestamps; }
+    VkSampleCountFlagBits maxColorDepthSamples() const { return mMaxSamples; }
+
+    // The number of validation warnings and errors (of any message type) seen so far. Zero unless
+    // ContextOptions::validation was set.
+    uint32_t validationMessageCount() const { return mDebug->messageCount.load(); }
+    bool validationEnabled() const { return mValidation; }
+
+    // A memory type index allowed by typeBits with all `required` flags, preferring one that
+    // also has the `preferred` flags. Returns UINT32_MAX if there is none.
+    uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags required,
+                            VkMemoryPropertyFlags preferred) const;
+
+    struct DebugState {
+        std::atomic<uint32_t> messageCount{0};
+        bool print = true;
+    };
+
+private:
+    Context() = default;
+
+    VkInstance mInstance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT mMessenger = VK_NULL_HANDLE;
+    VkPhysicalDevice mPhysicalDevice = VK_NULL_HANDLE;
+    VkDevice mDevice = VK_NULL_HANDLE;
+    VkQueue mQueue = VK_NULL_HANDLE;
+    uint32_t mQueueFamily = 0;
+    VkPhysicalDeviceProperties mProperties{};
+    VkPhysicalDeviceMemoryProperties mMemoryProperties{};
+    GpuInfo mGpu;
+    bool mVertexPipelineStores = false;
+    bool mTimestamps = false;
+    bool mValidation = false;
+    VkSampleCountFlagBits mMaxSamples = VK_SAMPLE_COUNT_1_BIT;
+    std::unique_ptr<DebugState> mDebug = std::make_unique<DebugState>();
+};
+
+}  // namespace morph::vk

@@ -1,0 +1,38 @@
+// Shader modules and pipelines. SPIR-V comes from arrays compiled in at build time.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "vk/context.h"
+#include "vk/handle.h"
+
+namespace morph::vk {
+
+ShaderModule createShaderModule(VkDevice device, std::span<const uint32_t> spirv);
+
+PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayout setLayout,
+                                    VkShaderStageFlags pushStages, uint32_t pushSizeInBytes);
+
+Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader);
+
+// The fixed-function state vkmorph's draws vary; everything else is the same for all of them.
+struct GraphicsPipelineDesc {
+    VkShaderModule vertexShader = VK_NULL_HANDLE;
+    VkShaderModule fragmentShader = VK_NULL_HANDLE;  // may be null with rasterizerDiscard
+    std::vector<VkVertexInputBindingDescription> bindings;
+    std::vector<VkVertexInputAttributeDescription> attributes;
+    VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+    bool depthTest = true;
+    bool rasterizerDiscard = false;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkRenderPass renderPass = VK_NULL_HANDLE;
+};
+
+// Viewport and scissor are dynamic, so one pipeline serves every --size.
+Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& desc);
+
+}  // namespace morph::vk
