@@ -1,1 +1,185 @@
-// placeholder
+#include "io/image_io.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <system_error>
+
+// Debian's libstb carries the implementations; defining STB_*_IMPLEMENTATION here would
+// duplicate them.
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "io/atomic_file.h"
+
+namespace morph::io {
+namespace {
+
+// The contact sheet's border: dark, so the frames (usually on a lighter clear colour) stand out.
+constexpr uint8_t kBorderGrey = 32;
+constexpr uint32_t kBorderPixels = 2;
+
+// The grey of a pixel within tolerance tops out at mid grey, so red marks stay the loudest.
+constexpr uint32_t kMaxDiffGrey = 128;
+
+bool failWith(const std::filesystem::path& path, const std::string& problem, std::string* error) {
+    if (error != nullptr) {
+        *error = path.string() + ": " + problem;
+    }
+    return false;
+}
+
+void appendToString(void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<size_t>(size));
+}
+
+}  // namespace
+
+bool writePng(const std::filesystem::path& path, const Image& image, std::string* error) {
+    if (image.empty()) {
+        return failWith(path, "cannot write an empty image as PNG", error);
+    }
+    if (image.width > INT_MAX / 4 || image.height > INT_MAX ||
+        image.rgba.size() != uint64_t{image.width} * image.height * 4) {
+        return failWith(path,
+                        "cannot write PNG: " + std::to_string(image.width) + "x" +
+                            std::to_string(image.height) + " image holds " +
+                            std::to_string(image.rgba.size()) + " bytes",
+                        error);
+    }
+    std::string bytes;
+    const int width = static_cast<int>(image.width);
+    if (stbi_write_png_to_func(&appendToString, &bytes, width, static_cast<int>(image.height), 4,
+                               image.rgba.data(), width * 4) == 0) {
+        return failWith(path, "cannot encode PNG", error);
+    }
+    return writeFileAtomically(path, bytes, error);
+}
+
+std::optional<Image> readPng(const std::filesystem::path& path, std::string* error) {
+    // Read the bytes ourselves so a missing file reports the system's reason, not stb's
+    // "can't fopen".
+    const std::string name = path.string();
+    std::FILE* file = std::fopen(name.c_str(), "rb");
+    if (file == nullptr) {
+        failWith(path, std::string("cannot open: ") + std::strerror(errno), error);
+        return std::nullopt;
+    }
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, &std::fclose);
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) {
+        failWith(path, "cannot read: " + ec.message(), error);
+        return std::nullopt;
+    }
+    if (size > static_cast<uintmax_t>(INT_MAX)) {
+        failWith(path, "cannot read PNG: the file is too large", error);
+        return std::nullopt;
+    }
+    std::string bytes(static_cast<size_t>(size), '\0');
+    if (std::fread(bytes.data(), 1, bytes.size(), file) != bytes.size()) {
+        failWith(path, std::string("cannot read: ") + std::strerror(errno), error);
+        return std::nullopt;
+    }
+    int width = 0;
+    int height = 0;
+    int channels = 0;
+    std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
+        stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(bytes.data()),
+                              static_cast<int>(bytes.size()), &width, &height, &channels, 4),
+        &stbi_image_free);
+    if (pixels == nullptr) {
+        failWith(path, std::string("cannot decode PNG: ") + stbi_failure_reason(), error);
+        return std::nullopt;
+    }
+    Image image;
+    image.width = static_cast<uint32_t>(width);
+    image.height = static_cast<uint32_t>(height);
+    image.rgba.assign(pixels.get(), pixels.get() + size_t{image.width} * image.height * 4);
+    return image;
+}
+
+std::optional<ImageComparison> compareImages(const Image& expected, const Image& actual,
+                                             uint32_t channelTolerance) {
+    if (expected.width != actual.width || expected.height != actual.height ||
+        expected.rgba.size() != actual.rgba.size() ||
+        expected.rgba.size() != size_t{expected.width} * expected.height * 4) {
+        return std::nullopt;
+    }
+    ImageComparison result;
+    result.diff.width = expected.width;
+    result.diff.height = expected.height;
+    result.diff.rgba.resize(expected.rgba.size());
+    const size_t pixelCount = size_t{expected.width} * expected.height;
+    for (size_t pixel = 0; pixel < pixelCount; ++pixel) {
+        uint32_t difference = 0;
+        for (size_t channel = 0; channel < 4; ++channel) {
+            const int a = expected.rgba[pixel * 4 + channel];
+            const int b = actual.rgba[pixel * 4 + channel];
+            difference = std::max(difference, static_cast<uint32_t>(a > b ? a - b : b - a));
+        }
+        result.maxChannelDifference = std::max(result.maxChannelDifference, difference);
+        uint8_t* out = &result.diff.rgba[pixel * 4];
+        if (difference > channelTolerance) {
+            ++result.differingPixels;
+            out[0] = 255;
+            out[1] = 0;
+            out[2] = 0;
+        } else {
+            // Scaled so that differences just within tolerance still show.
+            const uint32_t grey =
+                channelTolerance == 0 ? 0 : difference * kMaxDiffGrey / channelTolerance;
+            out[0] = out[1] = out[2] = static_cast<uint8_t>(grey);
+        }
+        out[3] = 255;
+    }
+    result.differingFraction = pixelCount == 0 ? 0.0
+                                               : static_cast<double>(result.differingPixels) /
+                                                     static_cast<double>(pixelCount);
+    return result;
+}
+
+Image makeContactSheet(std::span<const Image> frames, uint32_t columns) {
+    assert(columns > 0);
+    Image sheet;
+    if (frames.empty() || frames[0].empty()) {
+        return sheet;
+    }
+    const uint32_t frameWidth = frames[0].width;
+    const uint32_t frameHeight = frames[0].height;
+    // A sheet of fewer frames than columns is only as wide as the frames it holds.
+    const uint32_t columnCount =
+        std::min(std::max(columns, 1u), static_cast<uint32_t>(frames.size()));
+    const uint32_t rowCount =
+        static_cast<uint32_t>((frames.size() + columnCount - 1) / columnCount);
+    sheet.width = columnCount * frameWidth + (columnCount + 1) * kBorderPixels;
+    sheet.height = rowCount * frameHeight + (rowCount + 1) * kBorderPixels;
+    sheet.rgba.resize(size_t{sheet.width} * sheet.height * 4);
+    for (size_t i = 0; i < sheet.rgba.size(); i += 4) {
+        sheet.rgba[i] = sheet.rgba[i + 1] = sheet.rgba[i + 2] = kBorderGrey;
+        sheet.rgba[i + 3] = 255;
+    }
+    for (size_t index = 0; index < frames.size(); ++index) {
+        const Image& frame = frames[index];
+        assert(frame.width == frameWidth && frame.height == frameHeight);
+        if (frame.width != frameWidth || frame.height != frameHeight ||
+            frame.rgba.size() != size_t{frameWidth} * frameHeight * 4) {
+            continue;  // release builds: leave the cell dark rather than read out of bounds
+        }
+        const size_t x0 = kBorderPixels + (index % columnCount) * (frameWidth + kBorderPixels);
+        const size_t y0 = kBorderPixels + (index / columnCount) * (frameHeight + kBorderPixels);
+        const size_t rowBytes = size_t{frameWidth} * 4;
+        for (size_t y = 0; y < frameHeight; ++y) {
+            std::memcpy(&sheet.rgba[((y0 + y) * sheet.width + x0) * 4], &frame.rgba[y * rowBytes],
+                        rowBytes);
+        }
+    }
+    return sheet;
+}
+
+}  // namespace morph::io

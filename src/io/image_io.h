@@ -8,15 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "core/image.h"
+
 namespace morph::io {
 
-struct Image {
-    uint32_t width = 0;
-    uint32_t height = 0;
-    std::vector<uint8_t> rgba;  // width * height * 4 bytes, rows top to bottom
-
-    bool empty() const { return width == 0 || height == 0; }
-};
+// The image type lives in core so the renderer can return it without depending on io.
+using morph::Image;
 
 // Encodes and writes under a temporary name, then renames (see atomic_file.h).
 bool writePng(const std::filesystem::path& path, const Image& image, std::string* error);
