@@ -14,7 +14,14 @@ layout(std430, set = 0, binding = MORPH_BINDING_WEIGHTS) readonly buffer WeightB
 };
 
 float morphWeight(uint k) {
-    return pc.weightsInBuffer != 0u ? weights[k] : pc.pushedWeights[k];
+    if (pc.weightsInBuffer != 0u) {
+        return weights[k];
+    }
+    // The clamp never changes a value (k < MORPH_MAX_PUSHED_WEIGHTS here), but keeps the index
+    // in range even where a compiler evaluates this load speculatively: on lavapipe, an
+    // out-of-range dynamic index into the push-constant block from the untaken side of this
+    // branch made the invocation write nothing (caught by tests/gpu/morph_paths_test.cpp, K=5).
+    return pc.pushedWeights[min(k, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
 }
 
 // p_out = p1 + sum_k w_k d_k, n_out = normalize(n1 + sum_k w_k dn_k): the lecture's blend,

@@ -1,0 +1,115 @@
+// Golden images of the bundled default morph set, one per weight set, each rendered by every
+// path and compared with the same PNG: a per-channel tolerance plus a cap on the share of
+// pixels beyond it. On a mismatch the actual image and a diff land in build/test-output/.
+//
+// The goldens are lavapipe renders (assets/golden/default/). To regenerate after an intended
+// change of the picture:  VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='Golden*'
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/morph.h"
+#include "gpu/gpu_test_support.h"
+#include "io/image_io.h"
+#include "io/obj_loader.h"
+#include "render/morph_renderer.h"
+
+namespace morph::test {
+namespace {
+
+namespace fs = std::filesystem;
+using render::MorphPath;
+
+// MSAA edges and lighting may round differently where the paths' floats differ in the last
+// bit, and between lavapipe builds; 8/255 per channel on at most 0.5% of the pixels allows that
+// and still catches any change of shape, lighting or camera.
+constexpr uint32_t kChannelTolerance = 8;
+constexpr double kMaxDifferingFraction = 0.005;
+constexpr uint32_t kSize = 256;
+
+struct GoldenCase {
+    const char* name;
+    std::vector<float> weights;  // cube, star, twist
+};
+
+const GoldenCase kCases[] = {
+    {"neutral", {0.0f, 0.0f, 0.0f}},
+    {"cube", {1.0f, 0.0f, 0.0f}},
+    {"star_twist", {0.0f, 0.6f, 0.5f}},
+};
+
+std::optional<MorphMesh> loadDefaultMorphSet(std::string* error) {
+    const fs::path assets = fs::path(VKMORPH_SOURCE_DIR) / "assets";
+    const char* names[] = {"blob_neutral.obj", "blob_cube.obj", "blob_star.obj", "blob_twist.obj"};
+    std::vector<Mesh> meshes;
+    std::vector<std::string> labels;
+    for (const char* name : names) {
+        std::optional<Mesh> mesh = io::loadObj(assets / name, error);
+        if (!mesh) {
+            return std::nullopt;
+        }
+        meshes.push_back(std::move(*mesh));
+        labels.push_back(name);
+    }
+    return buildMorphMesh(meshes[0], std::span<const Mesh>(meshes).subspan(1), labels, error);
+}
+
+class GoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {};
+
+TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
+    if (!isLavapipe()) {
+        GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
+    }
+    const MorphPath path = GetParam();
+    std::string error;
+    const std::optional<MorphMesh> mesh = loadDefaultMorphSet(&error);
+    ASSERT_TRUE(mesh) << error;
+    render::RendererOptions options;
+    options.width = kSize;
+    options.height = kSize;
+    options.path = path;
+    auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
+    ASSERT_TRUE(renderer) << error;
+
+    const bool update = std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr;
+    const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "default";
+    const fs::path outputDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "golden";
+    for (const GoldenCase& c : kCases) {
+        SCOPED_TRACE(c.name);
+        const Image actual = renderer->renderFrame(c.weights, glm::mat4(1.0f));
+        const std::string fileName =
+            std::string(c.name) + "_" + std::to_string(kSize) + "x" + std::to_string(kSize);
+        const fs::path goldenPath = goldenDir / (fileName + ".png");
+        if (update && path == MorphPath::Cpu) {
+            // The CPU path is the reference, so it is the one that writes the goldens.
+            fs::create_directories(goldenDir);
+            ASSERT_TRUE(io::writePng(goldenPath, actual, &error)) << error;
+        }
+        const std::optional<Image> golden = io::readPng(goldenPath, &error);
+        ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
+        const std::optional<io::ImageComparison> comparison =
+            io::compareImages(*golden, actual, kChannelTolerance);
+        ASSERT_TRUE(comparison) << "size differs from " << goldenPath;
+        const bool ok = comparison->differingFraction <= kMaxDifferingFraction;
+        if (!ok) {
+            fs::create_directories(outputDir);
+            const std::string stem = fileName + "_" + render::toString(path);
+            io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
+            io::writePng(outputDir / (stem + "_diff.png"), comparison->diff, &error);
+        }
+        EXPECT_TRUE(ok) << comparison->differingPixels << " pixels ("
+                        << comparison->differingFraction * 100.0 << "%) differ by more than "
+                        << kChannelTolerance << "; max difference "
+                        << comparison->maxChannelDifference << "; see " << outputDir;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPaths, GoldenTest,
+                         ::testing::Values(MorphPath::Cpu, MorphPath::Vertex, MorphPath::Compute),
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
+                         });
+
+}  // namespace
+}  // namespace morph::test

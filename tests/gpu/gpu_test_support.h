@@ -1,0 +1,54 @@
+// Shared set-up for tests that touch Vulkan: every one runs with VK_LAYER_KHRONOS_validation and
+// synchronization validation, and fails on any validation warning or error. Without a device the
+// tests skip with the reason, unless VKMORPH_REQUIRE_GPU=1 (set by tools/test.sh in CI), where a
+// missing device is a failure.
+#pragma once
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "vk/context.h"
+
+namespace morph::test {
+
+inline bool gpuRequired() {
+    const char* value = std::getenv("VKMORPH_REQUIRE_GPU");
+    return value && std::string(value) == "1";
+}
+
+// A validated context, or nullptr with the reason in *reason.
+inline std::unique_ptr<vk::Context> createValidatedContext(std::string* reason) {
+    vk::ContextOptions options;
+    options.validation = true;
+    return vk::Context::createHeadless(options, reason);
+}
+
+// Fixture: SetUp creates the context (skipping or failing as above), TearDown asserts that the
+// validation layer stayed silent.
+class GpuTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        std::string reason;
+        mContext = createValidatedContext(&reason);
+        if (!mContext) {
+            if (gpuRequired()) {
+                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
+            }
+            GTEST_SKIP() << "no validated Vulkan device: " << reason;
+        }
+    }
+    void TearDown() override {
+        if (mContext) {
+            EXPECT_EQ(mContext->validationMessageCount(), 0u)
+                << "validation messages were reported (printed above)";
+        }
+    }
+    bool isLavapipe() const { return mContext->gpu().name.find("llvmpipe") != std::string::npos; }
+
+    std::unique_ptr<vk::Context> mContext;
+};
+
+}  // namespace morph::test
