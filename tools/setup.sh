@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# vkmorph set-up, shared by tools/demo.sh and tools/test.sh (Debian 12, as root or with sudo):
+#   1. installs the Debian packages below that are missing (apt-get, only when something is missing),
+#   2. configures build/ with CMake + Ninja (only when build/build.ninja does not exist yet),
+#   3. builds everything (a no-op when nothing changed).
+# Run it (`bash tools/setup.sh`) or source it; it works from any current directory. Sourcing runs
+# it in a subshell, so the caller's shell options are left alone; a failure still returns non-zero.
+
+vkmorph_setup_main() {
+    set -euo pipefail
+
+    local root
+    root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+    local build="$root/build"
+
+    # -- 1. packages ----------------------------------------------------------------------------
+    local packages=(
+        build-essential cmake ninja-build pkg-config git
+        libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
+        glslang-tools spirv-tools
+        libglm-dev libstb-dev libcli11-dev libgtest-dev libbenchmark-dev
+    )
+    if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
+        echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2
+        return 1
+    fi
+    local missing=() pkg
+    for pkg in "${packages[@]}"; do
+        if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
+            missing+=("$pkg")
+        fi
+    done
+    if ((${#missing[@]} > 0)); then
+        local sudo=()
+        if ((EUID != 0)); then
+            if command -v sudo >/dev/null 2>&1; then
+                sudo=(sudo)
+            else
+                echo "vkmorph setup: error: missing Debian packages: ${missing[*]}" >&2
+                echo "vkmorph setup: run this script as root, or install sudo, or install them" \
+                    "yourself: apt-get install ${missing[*]}" >&2
+                return 1
+            fi
+        fi
+        echo "vkmorph setup: installing missing packages: ${missing[*]}"
+        "${sudo[@]}" apt-get update
+        "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive \
+            apt-get install -y --no-install-recommends "${missing[@]}"
+    else
+        echo "vkmorph setup: all ${#packages[@]} required packages are installed"
+    fi
+
+    # -- 2. configure (once) ----------------------------------------------------------------------
+    if [[ ! -f "$build/build.ninja" ]]; then
+        echo "vkmorph setup: configuring $build (Ninja, RelWithDebInfo)"
+        if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo; then
+            echo "vkmorph setup: error: CMake configure failed" >&2
+            if [[ -f "$build/CMakeCache.txt" ]]; then
+                echo "vkmorph setup: (if $build was configured differently before, remove it" \
+                    "and run again)" >&2
+            fi
+            return 1
+        fi
+    fi
+
+    # -- 3. build ---------------------------------------------------------------------------------
+    local jobs
+    jobs="$(nproc)"
+    echo "vkmorph setup: building $build with $jobs jobs"
+    cmake --build "$build" -j"$jobs"
+    echo "vkmorph setup: build is up to date"
+}
+
+if [[ "${BASH_SOURCE[0]}" != "$0" ]]; then
+    # Sourced: run in a subshell so `set -euo pipefail` stays out of the caller's shell.
+    (vkmorph_setup_main "$@")
+else
+    vkmorph_setup_main "$@"
+fi
