@@ -22,3 +22,4 @@ vkmorph_test(io_tests
     LIBS morph_io LABELS io)
 
 add_subdirectory(gpu)
+add_subdirectory(cli)

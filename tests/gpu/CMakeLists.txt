@@ -2,11 +2,6 @@ vkmorph_test(gpu_tests
     SOURCES morph_paths_test.cpp golden_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 
-vkmorph_test(cli_tests
-    SOURCES cli_test.cpp
-    LIBS morph_vk morph_io LABELS "cli;gpu")
-target_compile_definitions(cli_tests PRIVATE VKMORPH_EXE="$<TARGET_FILE:vkmorph>")
-add_dependencies(cli_tests vkmorph)
 
 # Every shader the build embeds must pass spirv-val, the Khronos SPIR-V validator.
 find_program(SPIRV_VAL spirv-val)

@@ -1,0 +1,157 @@
+// The CLI on a device: every command runs with --validation, so a validation message makes it
+// (and the test) fail. `export` must agree across paths within 1e-5.
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "core/morph.h"
+#include "cli/cli_support.h"
+#include "gpu/gpu_test_support.h"
+#include "gpu/random_mesh.h"
+#include "io/obj_loader.h"
+
+namespace morph::test {
+namespace {
+
+class CliGpuTest : public CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        std::string reason;
+        if (!createValidatedContext(&reason)) {
+            if (gpuRequired()) {
+                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
+            }
+            GTEST_SKIP() << "no validated Vulkan device: " << reason;
+        }
+    }
+};
+
+TEST_F(CliGpuTest, listGpusNamesADevice) {
+    const RunResult r = run({"--list-gpus"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("0: ", 0), 0u) << r.out;
+}
+
+TEST_F(CliGpuTest, gpuIndexOutOfRangeExitsTwo) {
+    const RunResult r =
+        run({"--gpu", "63", "render", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"),
+             "--weights", "1", "--out", (mDir / "x.png").string()});
+    expectOneErrorLine(r, "--gpu 63 is out of range");
+    EXPECT_FALSE(fs::exists(mDir / "x.png"));
+}
+
+// Exports with every path and compares them with each other and with the in-process CPU
+// reference: vertices in input order, the neutral's faces, within 1e-5.
+void expectExportsAgree(
+    CliTest& test, const std::function<RunResult(const std::string&, const fs::path&)>& exportWith,
+    const MorphMesh& reference, const std::vector<float>& weights, const fs::path& dir) {
+    (void)test;
+    std::vector<Vertex> expected(reference.vertexCount());
+    blendMorphTargets(reference, weights.data(), weights.size(), expected.data());
+    for (const char* path : {"vertex", "compute", "cpu"}) {
+        SCOPED_TRACE(path);
+        const fs::path out = dir / (std::string(path) + ".obj");
+        const RunResult r = exportWith(path, out);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_TRUE(r.err.empty()) << r.err;
+        std::string error;
+        const std::optional<Mesh> mesh = io::loadObj(out, &error);
+        ASSERT_TRUE(mesh) << error;
+        ASSERT_EQ(mesh->vertexCount(), expected.size());
+        EXPECT_EQ(mesh->faceSizes, reference.faceSizes);
+        EXPECT_EQ(mesh->faceIndices, reference.faceIndices);
+        float worst = 0.0f;
+        for (size_t i = 0; i < expected.size(); ++i) {
+            for (int c = 0; c < 3; ++c) {
+                worst = std::max(worst, std::abs(mesh->positions[i][c] - expected[i].position[c]));
+                worst = std::max(worst, std::abs(mesh->normals[i][c] - expected[i].normal[c]));
+            }
+        }
+        EXPECT_LE(worst, 1e-5f);
+    }
+}
+
+TEST_F(CliGpuTest, exportOfDefaultAssetAgreesAcrossPaths) {
+    const std::vector<std::string> files = {asset("blob_neutral.obj"), asset("blob_cube.obj"),
+                                            asset("blob_star.obj"), asset("blob_twist.obj")};
+    std::vector<Mesh> meshes;
+    std::string error;
+    for (const std::string& f : files) {
+        std::optional<Mesh> m = io::loadObj(f, &error);
+        ASSERT_TRUE(m) << error;
+        meshes.push_back(std::move(*m));
+    }
+    const std::optional<MorphMesh> reference =
+        buildMorphMesh(meshes[0], std::span<const Mesh>(meshes).subspan(1), files, &error);
+    ASSERT_TRUE(reference) << error;
+    const std::vector<float> weights = {0.3f, 0.5f, -0.2f};
+    expectExportsAgree(
+        *this,
+        [&](const std::string& path, const fs::path& out) {
+            return run({"--validation", "export", files[0], "--target", files[1], "--target",
+                        files[2], "--target", files[3], "--weights", "0.3,0.5,-0.2", "--path", path,
+                        "--out", out.string()});
+        },
+        *reference, weights, mDir);
+}
+
+TEST_F(CliGpuTest, exportOfRandomObjPairAgreesAcrossPaths) {
+    // A random pair written as OBJ: the loader, the device paths and the writer end to end.
+    MorphMesh random = randomMorphMesh(777, 1, 4242);
+    Mesh neutral;
+    Mesh target;
+    for (uint32_t i = 0; i < random.vertexCount(); ++i) {
+        neutral.positions.push_back(random.neutral[i].position);
+        target.positions.push_back(random.neutral[i].position +
+                                   random.targets[0].deltas[i].position);
+    }
+    for (Mesh* m : {&neutral, &target}) {
+        m->faceSizes = random.faceSizes;
+        m->faceIndices = random.faceIndices;
+        triangulateFaces(*m);
+        computeVertexNormals(*m);
+    }
+    const fs::path neutralPath = mDir / "random_neutral.obj";
+    const fs::path targetPath = mDir / "random_pose.obj";
+    std::string error;
+    ASSERT_TRUE(io::writeObj(neutralPath, neutral, "", &error)) << error;
+    ASSERT_TRUE(io::writeObj(targetPath, target, "", &error)) << error;
+    // The reference goes through the same files, so it sees the same rounding.
+    const std::optional<Mesh> n = io::loadObj(neutralPath, &error);
+    const std::optional<Mesh> t = io::loadObj(targetPath, &error);
+    ASSERT_TRUE(n && t) << error;
+    const std::vector<std::string> names = {neutralPath.string(), targetPath.string()};
+    const std::optional<MorphMesh> reference =
+        buildMorphMesh(*n, std::span<const Mesh>(&*t, 1), names, &error);
+    ASSERT_TRUE(reference) << error;
+    expectExportsAgree(
+        *this,
+        [&](const std::string& path, const fs::path& out) {
+            return run({"--validation", "export", neutralPath.string(), "--target",
+                        targetPath.string(), "--weights", "0.6180339", "--path", path, "--out",
+                        out.string()});
+        },
+        *reference, {0.6180339f}, mDir);
+}
+
+TEST_F(CliGpuTest, renderFramesWritesFramesAndContactSheet) {
+    const fs::path out = mDir / "anim";
+    const RunResult r = run({"--validation", "render", asset("blob_neutral.obj"), "--target",
+                             asset("blob_cube.obj"), "--frames", "3", "--ping-pong", "--size",
+                             "64x48", "--path", "compute", "--out", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* name :
+         {"frame_0000.png", "frame_0001.png", "frame_0002.png", "contact_sheet.png"}) {
+        EXPECT_TRUE(fs::exists(out / name)) << name;
+    }
+    EXPECT_FALSE(fs::exists(out / "frame_0003.png"));
+    // No temporary files are left behind.
+    for (const auto& entry : fs::directory_iterator(out)) {
+        EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+    }
+}
+
+}  // namespace
+}  // namespace morph::test
