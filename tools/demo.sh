@@ -16,14 +16,7 @@ vkmorph="$root/build/vkmorph"
 # and lavapipe (Mesa's CPU Vulkan driver) is installed, pin it.
 if [[ -z "${VK_DRIVER_FILES:-}" && -z "${VK_ICD_FILENAMES:-}" ]]; then
     if ! "$vkmorph" --list-gpus >/dev/null 2>&1; then
-        lavapipe=""
-        for json in "/usr/share/vulkan/icd.d/lvp_icd.$(uname -m).json" \
-            /usr/share/vulkan/icd.d/lvp_icd.*.json; do
-            if [[ -f "$json" ]]; then
-                lavapipe="$json"
-                break
-            fi
-        done
+        lavapipe="$(bash "$root/tools/find_lavapipe.sh" || true)"
         if [[ -n "$lavapipe" ]]; then
             echo "vkmorph demo: no Vulkan device found by the default search; using lavapipe" \
                 "($lavapipe)"

@@ -9,14 +9,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/tools/setup.sh"
 
-lavapipe=""
-for json in "/usr/share/vulkan/icd.d/lvp_icd.$(uname -m).json" \
-    /usr/share/vulkan/icd.d/lvp_icd.*.json; do
-    if [[ -f "$json" ]]; then
-        lavapipe="$json"
-        break
-    fi
-done
+lavapipe="$(bash "$root/tools/find_lavapipe.sh" || true)"
 if [[ -z "$lavapipe" ]]; then
     echo "vkmorph test: error: lavapipe not found (/usr/share/vulkan/icd.d/lvp_icd.*.json);" \
         "it comes with the Debian package mesa-vulkan-drivers" >&2

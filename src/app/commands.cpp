@@ -111,6 +111,16 @@ int validationVerdict(const Session& session) {
     return kExitOk;
 }
 
+// --weights must give exactly one weight per target: a miscount is almost always a mistake.
+bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
+    if (weightCount == targetCount) {
+        return true;
+    }
+    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
+               std::to_string(targetCount) + " target(s)");
+    return false;
+}
+
 bool isPngPath(const std::string& path) {
     const std::string ext = fs::path(path).extension().string();
     return ext == ".png" || ext == ".PNG";
@@ -150,9 +160,7 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
         return kExitUsage;
     }
     const uint32_t targetCount = mesh->targetCount();
-    if (command.weights && command.weights->size() != targetCount) {
-        printError("--weights has " + std::to_string(command.weights->size()) +
-                   " value(s) but there are " + std::to_string(targetCount) + " target(s)");
+    if (command.weights && !checkWeightCount(command.weights->size(), targetCount)) {
         return kExitUsage;
     }
     const bool singleFile = isPngPath(command.out);
@@ -244,9 +252,7 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
         printError(error);
         return kExitUsage;
     }
-    if (command.weights.size() != mesh->targetCount()) {
-        printError("--weights has " + std::to_string(command.weights.size()) +
-                   " value(s) but there are " + std::to_string(mesh->targetCount()) + " target(s)");
+    if (!checkWeightCount(command.weights.size(), mesh->targetCount())) {
         return kExitUsage;
     }
     render::RendererOptions options;

@@ -8,6 +8,24 @@
 
 namespace morph::vk {
 
+DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& requirements,
+                            VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
+                            VkMemoryPropertyFlags* chosenFlags) {
+    const uint32_t type = context.findMemoryType(requirements.memoryTypeBits, required, preferred);
+    if (type == UINT32_MAX) {
+        reportFatal("findMemoryType", VK_ERROR_OUT_OF_DEVICE_MEMORY, __FILE__, __LINE__);
+    }
+    VkMemoryAllocateInfo allocate{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    allocate.allocationSize = requirements.size;
+    allocate.memoryTypeIndex = type;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkAllocateMemory(context.device(), &allocate, nullptr, &memory));
+    if (chosenFlags) {
+        *chosenFlags = context.memoryProperties().memoryTypes[type].propertyFlags;
+    }
+    return DeviceMemory(context.device(), memory);
+}
+
 Buffer createBuffer(const Context& context, VkDeviceSize sizeInBytes, VkBufferUsageFlags usage,
                     MemoryKind kind) {
     const VkDevice device = context.device();
@@ -32,19 +50,11 @@ Buffer createBuffer(const Context& context, VkDeviceSize sizeInBytes, VkBufferUs
     const VkMemoryPropertyFlags preferred = kind == MemoryKind::HostVisible
                                                 ? VK_MEMORY_PROPERTY_HOST_CACHED_BIT
                                                 : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-    const uint32_t type = context.findMemoryType(requirements.memoryTypeBits, required, preferred);
-    if (type == UINT32_MAX) {
-        reportFatal("findMemoryType", VK_ERROR_OUT_OF_DEVICE_MEMORY, __FILE__, __LINE__);
-    }
-    VkMemoryAllocateInfo allocate{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    allocate.allocationSize = requirements.size;
-    allocate.memoryTypeIndex = type;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    MORPH_VK_CHECK(vkAllocateMemory(device, &allocate, nullptr, &memory));
-    result.mMemory = DeviceMemory(device, memory);
+    VkMemoryPropertyFlags flags = 0;
+    result.mMemory = allocateMemory(context, requirements, required, preferred, &flags);
+    const VkDeviceMemory memory = result.mMemory.get();
     MORPH_VK_CHECK(vkBindBufferMemory(device, buffer, memory, 0));
 
-    const VkMemoryPropertyFlags flags = context.memoryProperties().memoryTypes[type].propertyFlags;
     if (flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
         MORPH_VK_CHECK(vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &result.mMapped));
         // Without HOST_COHERENT the mapping would need explicit flushes; only use it then if it

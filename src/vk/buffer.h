@@ -13,6 +13,13 @@ enum class MemoryKind {
     HostVisible,  // mapped and coherent: per-frame uploads and read-backs
 };
 
+// Allocates memory for `requirements` from a type with all `required` flags, preferring one with
+// the `preferred` flags too; aborts through MORPH_VK_CHECK when none fits or allocation fails.
+// Returns the memory and the chosen type's flags.
+DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& requirements,
+                            VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
+                            VkMemoryPropertyFlags* chosenFlags = nullptr);
+
 class Buffer {
 public:
     Buffer() = default;

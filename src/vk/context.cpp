@@ -33,6 +33,20 @@ VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBits
     return VK_FALSE;  // the spec requires false: never abort the call that triggered it
 }
 
+// Warnings and errors of every type: at info level the layer only reports its own status.
+VkDebugUtilsMessengerCreateInfoEXT messengerInfo(Context::DebugState* debug) {
+    VkDebugUtilsMessengerCreateInfoEXT info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                           VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
+    info.pfnUserCallback = debugCallback;
+    info.pUserData = debug;
+    return info;
+}
+
 std::string deviceTypeName(VkPhysicalDeviceType type) {
     switch (type) {
         case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
@@ -127,15 +141,7 @@ VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance*
     features.pEnabledValidationFeatures = enables;
 
     // Chained into instance creation, the messenger also reports vkCreateInstance itself.
-    VkDebugUtilsMessengerCreateInfoEXT messenger{
-        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    messenger.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
-                                VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                            VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT |
-                            VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
-    messenger.pfnUserCallback = debugCallback;
-    messenger.pUserData = debug;
+    VkDebugUtilsMessengerCreateInfoEXT messenger = messengerInfo(debug);
     if (validation) {
         features.pNext = &messenger;
     }
@@ -239,15 +245,7 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
     if (options.validation) {
         auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(context->mInstance, "vkCreateDebugUtilsMessengerEXT"));
-        VkDebugUtilsMessengerCreateInfoEXT info{
-            VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-        info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
-                               VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-        info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                           VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT |
-                           VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT;
-        info.pfnUserCallback = debugCallback;
-        info.pUserData = context->mDebug.get();
+        const VkDebugUtilsMessengerCreateInfoEXT info = messengerInfo(context->mDebug.get());
         if (!createMessenger || createMessenger(context->mInstance, &info, nullptr,
                                                 &context->mMessenger) != VK_SUCCESS) {
             *error = "cannot create the validation messenger (VK_EXT_debug_utils)";

@@ -1,5 +1,6 @@
 #include "vk/image.h"
 
+#include "vk/buffer.h"
 #include "vk/check.h"
 
 namespace morph::vk {
@@ -27,18 +28,8 @@ DeviceImage createImage2D(const Context& context, uint32_t width, uint32_t heigh
 
     VkMemoryRequirements requirements;
     vkGetImageMemoryRequirements(device, image, &requirements);
-    const uint32_t type =
-        context.findMemoryType(requirements.memoryTypeBits, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    if (type == UINT32_MAX) {
-        reportFatal("findMemoryType", VK_ERROR_OUT_OF_DEVICE_MEMORY, __FILE__, __LINE__);
-    }
-    VkMemoryAllocateInfo allocate{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    allocate.allocationSize = requirements.size;
-    allocate.memoryTypeIndex = type;
-    VkDeviceMemory memory = VK_NULL_HANDLE;
-    MORPH_VK_CHECK(vkAllocateMemory(device, &allocate, nullptr, &memory));
-    result.mMemory = DeviceMemory(device, memory);
-    MORPH_VK_CHECK(vkBindImageMemory(device, image, memory, 0));
+    result.mMemory = allocateMemory(context, requirements, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    MORPH_VK_CHECK(vkBindImageMemory(device, image, result.mMemory.get(), 0));
 
     const bool isDepth = format == VK_FORMAT_D32_SFLOAT || format == VK_FORMAT_D16_UNORM ||
                          format == VK_FORMAT_D24_UNORM_S8_UINT ||
