@@ -28,6 +28,7 @@ endif()
 find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
@@ -90,15 +91,21 @@ vkmorph_library(morph_core
     src/core/mesh.cpp
     src/core/morph.cpp
     src/core/timing.cpp
-    src/core/camera.cpp)
+    src/core/camera.cpp
+    src/core/easing.cpp
+    src/core/curve.cpp
+    src/core/animation.cpp
+    src/core/transform_track.cpp
+    src/core/scene.cpp)
 target_link_libraries(morph_core PUBLIC glm::glm)
 
 vkmorph_library(morph_io
     src/io/obj_loader.cpp
     src/io/obj_writer.cpp
     src/io/image_io.cpp
-    src/io/atomic_file.cpp)
-target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB)
+    src/io/atomic_file.cpp
+    src/io/scene_loader.cpp)
+target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 
 vkmorph_library(morph_vk
     src/vk/check.cpp
