@@ -104,7 +104,8 @@ vkmorph_library(morph_io
     src/io/obj_writer.cpp
     src/io/image_io.cpp
     src/io/atomic_file.cpp
-    src/io/scene_loader.cpp)
+    src/io/scene_loader.cpp
+    src/io/plot.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 
 vkmorph_library(morph_vk

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Renders the bundled default animation: installs what is missing and builds (tools/setup.sh),
-# then renders 24 ping-pong frames of the neutral blob morphing into the cube, star and twist
-# targets, plus a contact sheet, into out/default/ under the repository root.
+# then renders the scene assets/default.json (144 frames), a contact sheet and the timing plan
+# (CSV and plot) into out/default/ under the repository root.
 # Extra arguments are passed on to `vkmorph render` (e.g. --size 1024x1024, --path compute);
 # relative paths in them are taken from the current directory. Giving --out replaces out/default,
-# --frames replaces 24, and --weights W1,W2,W3 renders one still image instead of the animation.
+# --frames replaces 144, and --time T (with --out FILE.png) renders one still instead.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,7 +33,7 @@ echo "vkmorph demo: Vulkan devices:"
 echo "$gpus"
 
 # Defaults for --frames and --out, each left out when the extra arguments give it (the CLI takes
-# each option once); --weights (a still image) replaces --frames.
+# each option once); --time (a still image) replaces --frames.
 out="$root/out/default"
 out_given=0
 frames_given=0
@@ -44,23 +44,26 @@ for ((i = 0; i < ${#args[@]}; i++)); do
     --out) if ((i + 1 < ${#args[@]})); then out="${args[i + 1]}"; out_given=1; fi ;;
     --out=*) out="${args[i]#--out=}"; out_given=1 ;;
     --frames | --frames=*) frames_given=1 ;;
-    --weights | --weights=*) frames_given=1; still=1 ;;
+    --time | --time=*) frames_given=1; still=1 ;;
     esac
 done
 defaults=()
 if ((frames_given == 0)); then
-    defaults+=(--frames 24)
+    defaults+=(--frames 144)  # the scene's 6 s at its 24 frames per second
 fi
 if ((out_given == 0)); then
     defaults+=(--out "$out")
 fi
 
-echo "vkmorph demo: rendering the default morph targets into $out"
-"$vkmorph" render "$root/assets/blob_neutral.obj" \
-    --target "$root/assets/blob_cube.obj" \
-    --target "$root/assets/blob_star.obj" \
-    --target "$root/assets/blob_twist.obj" \
-    --ping-pong "${defaults[@]}" "$@"
+# The bundled default animation is a scene (assets/default.json): the blob morphs through the
+# cube, star and twist poses while it travels a closed constant-speed path, easing in and out,
+# and loops seamlessly.
+echo "vkmorph demo: rendering the default animation (assets/default.json) into $out"
+"$vkmorph" render "$root/assets/default.json" "${defaults[@]}" "$@"
+if ((still == 0)); then
+    "$vkmorph" plan "$root/assets/default.json" --frames 144 --plot "$out/plan.png" \
+        >"$out/plan.csv"
+fi
 
 echo "vkmorph demo: done"
 if ((still)); then
@@ -68,4 +71,5 @@ if ((still)); then
 else
     echo "vkmorph demo:   frames:        $out/frame_NNNN.png"
     echo "vkmorph demo:   contact sheet: $out/contact_sheet.png"
+    echo "vkmorph demo:   timing plan:   $out/plan.csv and $out/plan.png"
 fi

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include <CLI/CLI.hpp>
 
@@ -23,16 +24,23 @@ bool parseUnsigned(std::string_view text, uint32_t* value) {
     return ec == std::errc() && ptr == end && !text.empty();
 }
 
-void addInputs(CLI::App* command, MorphInputs& inputs) {
-    command->add_option("neutral", inputs.neutralPath, "Neutral model (.obj)")
-        ->required()
-        ->type_name("NEUTRAL.obj");
+// `acceptsScene`: render also takes a scene file (which names its own mesh); export needs OBJs.
+void addInputs(CLI::App* command, MorphInputs& inputs, bool acceptsScene) {
     command
-        ->add_option("--target", inputs.targetPaths,
-                     "Morph target (.obj) with the neutral's vertex order; repeat for more")
+        ->add_option(
+            "input", inputs.neutralPath,
+            acceptsScene ? "Neutral model (.obj), or a scene file (.json)" : "Neutral model (.obj)")
         ->required()
-        ->type_name("POSE.obj")
-        ->take_all();
+        ->type_name(acceptsScene ? "NEUTRAL.obj|SCENE.json" : "NEUTRAL.obj");
+    CLI::Option* targets =
+        command
+            ->add_option("--target", inputs.targetPaths,
+                         "Morph target (.obj) with the neutral's vertex order; repeat for more")
+            ->type_name("POSE.obj")
+            ->take_all();
+    if (!acceptsScene) {
+        targets->required();
+    }
 }
 
 }  // namespace
@@ -106,20 +114,34 @@ int runCli(int argc, char** argv) {
     CLI::App* renderApp = app.add_subcommand("render",
                                              "Render a still (--weights) or an "
                                              "animation with a contact sheet (--frames)");
-    addInputs(renderApp, render.inputs);
+    addInputs(renderApp, render.inputs, true);
     CLI::Option* renderWeights =
         renderApp->add_option("--weights", weightsText, "One weight per target, e.g. 0.5,0.25")
             ->type_name("w1,w2,..");
     CLI::Option* frames =
-        renderApp->add_option("--frames", render.frameCount, "Animate over one period in N frames")
+        renderApp
+            ->add_option("--frames", render.frameCount,
+                         "Animate in N frames: one period (OBJ input), or the scene's duration")
             ->check(CLI::Range(1u, kMaxFrames))
             ->type_name("N");
     renderWeights->excludes(frames);
+    double stillTime = 0.0;
+    CLI::Option* timeOption =
+        renderApp->add_option("--time", stillTime, "Render the scene at time T seconds (a still)")
+            ->check(CLI::Range(-1e9, 1e9))
+            ->type_name("T");
+    timeOption->excludes(frames);
+    timeOption->excludes(renderWeights);
+    renderApp
+        ->add_option("--push-log", render.pushLog, "Write the push constants of every frame as CSV")
+        ->type_name("FILE.csv");
     renderApp->add_flag("--ping-pong", render.pingPong,
                         "Animate 0 -> 1 -> 0 instead of 0 -> 1 (a seamless loop)");
-    renderApp->add_option("--period", render.periodSeconds, "Animation period in seconds")
-        ->check(CLI::Range(1e-3, 1e6))
-        ->capture_default_str();
+    double period = 2.0;
+    CLI::Option* periodOption =
+        renderApp->add_option("--period", period, "Animation period in seconds (OBJ input)")
+            ->check(CLI::Range(1e-3, 1e6))
+            ->capture_default_str();
     renderApp
         ->add_option("--path", pathText,
                      "Morph on the GPU in the vertex shader, in a "
@@ -140,7 +162,7 @@ int runCli(int argc, char** argv) {
         app.add_subcommand("export",
                            "Write the morphed mesh, as computed on the device and read "
                            "back, as OBJ");
-    addInputs(exportApp, exportCommand.inputs);
+    addInputs(exportApp, exportCommand.inputs, false);
     exportApp->add_option("--weights", weightsText, "One weight per target, e.g. 0.5,0.25")
         ->required()
         ->type_name("w1,w2,..");
@@ -150,6 +172,25 @@ int runCli(int argc, char** argv) {
     exportApp->add_option("--out", exportCommand.out, "Output mesh")
         ->required()
         ->type_name("MESH.obj");
+
+    PlanCommand plan;
+    std::string formatText = "csv";
+    CLI::App* planApp = app.add_subcommand(
+        "plan",
+        "Print the per-frame timing of a scene: frame, time, x, y, z, qx, qy, qz, qw, f "
+        "(then speed, stretch)");
+    planApp->add_option("scene", plan.scenePath, "Scene file")->required()->type_name("SCENE.json");
+    planApp->add_option("--frames", plan.frameCount, "Number of frames")
+        ->required()
+        ->check(CLI::Range(1u, kMaxFrames))
+        ->type_name("N");
+    planApp->add_option("--format", formatText, "Output format")
+        ->check(CLI::IsMember({"csv", "json"}))
+        ->capture_default_str();
+    planApp
+        ->add_option("--plot", plan.plotPath,
+                     "Also draw position, speed, f and stretch against time")
+        ->type_name("FILE.png");
 
     try {
         app.parse(argc, argv);
@@ -170,9 +211,11 @@ int runCli(int argc, char** argv) {
     std::string error;
     const std::optional<render::MorphPath> path = render::parseMorphPath(pathText);
     if (renderApp->parsed()) {
-        if (!renderWeights->count() && !frames->count()) {
-            printError("render needs --weights w1,.. (a still) or --frames N (an animation)");
-            return kExitUsage;
+        if (timeOption->count()) {
+            render.time = stillTime;
+        }
+        if (periodOption->count()) {
+            render.periodSeconds = period;
         }
         if (renderWeights->count()) {
             render.weights = parseWeights(weightsText, &error);
@@ -198,6 +241,14 @@ int runCli(int argc, char** argv) {
         exportCommand.weights = std::move(*weights);
         exportCommand.path = *path;
         return runExport(device, exportCommand);
+    }
+    if (planApp->parsed()) {
+        plan.format = formatText == "json" ? PlanFormat::Json : PlanFormat::Csv;
+        if (!plan.plotPath.empty() && std::filesystem::path(plan.plotPath).extension() != ".png") {
+            printError("--plot " + plan.plotPath + ": the plot is written as PNG; name it .png");
+            return kExitUsage;
+        }
+        return runPlan(plan);
     }
     std::fputs(app.help().c_str(), stdout);
     return kExitUsage;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scene.h"
 #include "render/morph_renderer.h"
 
 namespace morph::app {
@@ -21,21 +22,23 @@ struct DeviceOptions {
 };
 
 struct MorphInputs {
-    std::string neutralPath;
+    std::string neutralPath;  // NEUTRAL.obj, or SCENE.json for render/plan
     std::vector<std::string> targetPaths;
 };
 
 struct RenderCommand {
     MorphInputs inputs;
-    std::optional<std::vector<float>> weights;  // one still frame
-    std::optional<uint32_t> frameCount;         // or an animation over one period
+    std::optional<std::vector<float>> weights;  // one still frame (OBJ input)
+    std::optional<double> time;                 // one still frame at time T (scene input)
+    std::optional<uint32_t> frameCount;         // or an animation
     bool pingPong = false;
-    double periodSeconds = 2.0;
+    std::optional<double> periodSeconds;  // OBJ animations; default 2
     render::MorphPath path = render::MorphPath::Vertex;
     uint32_t width = 512;
     uint32_t height = 512;
     bool multisample = true;
-    std::string out;  // FILE.png for --weights, a directory for --frames
+    std::string out;      // FILE.png for a still, a directory for --frames
+    std::string pushLog;  // optional CSV of the push constants of every frame
 };
 
 struct ExportCommand {
@@ -45,11 +48,31 @@ struct ExportCommand {
     std::string out;
 };
 
+enum class PlanFormat { Csv, Json };
+
+struct PlanCommand {
+    std::string scenePath;
+    uint32_t frameCount = 0;
+    PlanFormat format = PlanFormat::Csv;
+    std::string plotPath;  // optional PNG
+};
+
+// One row of `vkmorph plan`: the state of frame `frame`, as render pushes it.
+struct PlanRow {
+    uint32_t frame = 0;
+    FrameState state;
+};
+std::vector<PlanRow> planScene(const SceneAnimation& scene, uint32_t targetCount,
+                               uint32_t frameCount);
+
 int listGpus();
 int runRender(const DeviceOptions& device, const RenderCommand& command);
 int runExport(const DeviceOptions& device, const ExportCommand& command);
+int runPlan(const PlanCommand& command);
 
 // Prints "vkmorph: error: <message>" on stderr: the one line every failure ends with.
 void printError(const std::string& message);
+
+bool isScenePath(const std::string& path);
 
 }  // namespace morph::app

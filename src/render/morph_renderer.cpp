@@ -413,6 +413,7 @@ void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
 
 Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4& model) {
     const MorphPushConstants push = pushConstants(weights, model);
+    mLastPush = push;
     if (mOptions.path == MorphPath::Cpu) {
         // The previous frame's fence was waited for, so nothing reads this buffer now.
         blendMorphTargets(mMesh, weights.data(),

@@ -64,6 +64,10 @@ public:
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
                                                      std::string* error);
 
+    // The push constants of the last renderFrame: what the shaders received, for --push-log and
+    // for tests that check the pushed transform and weights against `vkmorph plan`.
+    const MorphPushConstants& lastPushConstants() const { return mLastPush; }
+
     MorphPath path() const { return mOptions.path; }
     VkSampleCountFlagBits samples() const { return mSamples; }
 
@@ -86,6 +90,7 @@ private:
     RendererOptions mOptions;
     VkSampleCountFlagBits mSamples = VK_SAMPLE_COUNT_1_BIT;
     VkFormat mDepthFormat = VK_FORMAT_D32_SFLOAT;
+    MorphPushConstants mLastPush{};
 
     vk::CommandRunner mCommands;
     vk::Buffer mNeutral;  // vertex buffer (vertex path) and storage buffer (compute input)

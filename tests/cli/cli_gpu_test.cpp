@@ -2,11 +2,16 @@
 // (and the test) fail. `export` must agree across paths within 1e-5.
 #include <cmath>
 #include <functional>
+#include <map>
+#include <sstream>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/matrix.hpp>
 
 #include <gtest/gtest.h>
 
-#include "core/morph.h"
 #include "cli/cli_support.h"
+#include "core/morph.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/random_mesh.h"
 #include "io/obj_loader.h"
@@ -150,6 +155,93 @@ TEST_F(CliGpuTest, renderFramesWritesFramesAndContactSheet) {
     // No temporary files are left behind.
     for (const auto& entry : fs::directory_iterator(out)) {
         EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+    }
+}
+
+// A CSV with a header line, as `plan` and `--push-log` write it: one map per row.
+std::vector<std::map<std::string, double>> parseCsv(const std::string& text) {
+    std::vector<std::map<std::string, double>> rows;
+    std::istringstream in(text);
+    std::string line;
+    std::vector<std::string> header;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream cellStream(line);
+        std::string cell;
+        while (std::getline(cellStream, cell, ',')) {
+            cells.push_back(cell);
+        }
+        if (header.empty()) {
+            header = cells;
+            continue;
+        }
+        std::map<std::string, double> row;
+        for (size_t i = 0; i < cells.size() && i < header.size(); ++i) {
+            row[header[i]] = std::stod(cells[i]);
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// Renders frames of each bundled scene through the CLI and checks that what was pushed to the
+// shaders (--push-log) is what `vkmorph plan` prints: the translation is the plan's position,
+// the 3x3 part is the plan's orientation (times the squash-and-stretch scale, which keeps
+// volume), and the first pushed weight is the plan's f.
+TEST_F(CliGpuTest, scenePushConstantsEqualPlan) {
+    for (const char* sceneName : {"default.json", "bounce.json"}) {
+        SCOPED_TRACE(sceneName);
+        const std::string scene = asset(sceneName);
+        const RunResult plan = run({"plan", scene, "--frames", "5", "--format", "csv"});
+        ASSERT_EQ(plan.exitCode, 0) << plan.err;
+        const fs::path out = mDir / fs::path(sceneName).stem();
+        const fs::path pushLog = mDir / (fs::path(sceneName).stem().string() + "_push.csv");
+        const RunResult render =
+            run({"--validation", "render", scene, "--frames", "5", "--size", "64x64", "--out",
+                 out.string(), "--push-log", pushLog.string()});
+        ASSERT_EQ(render.exitCode, 0) << render.err;
+        const auto planned = parseCsv(plan.out);
+        const auto pushed = parseCsv(readFile(pushLog));
+        ASSERT_EQ(planned.size(), 5u);
+        ASSERT_EQ(pushed.size(), 5u);
+        bool sawStretch = false;
+        for (size_t j = 0; j < planned.size(); ++j) {
+            SCOPED_TRACE("frame " + std::to_string(j));
+            const auto& p = planned[j];
+            const auto& q = pushed[j];
+            EXPECT_NEAR(q.at("time"), p.at("time"), 1e-7);
+            EXPECT_NEAR(q.at("m03"), p.at("x"), 1e-5);
+            EXPECT_NEAR(q.at("m13"), p.at("y"), 1e-5);
+            EXPECT_NEAR(q.at("m23"), p.at("z"), 1e-5);
+            if (q.at("target_count") > 0) {
+                EXPECT_NEAR(q.at("w0"), p.at("f"), 1e-6);
+            }
+            glm::dmat3 m;  // m[c][r], from the pushed rows
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c) {
+                    m[c][r] = q.at("m" + std::to_string(r) + std::to_string(c));
+                }
+            }
+            const glm::dmat3 rotation =
+                glm::mat3_cast(glm::dquat(p.at("qw"), p.at("qx"), p.at("qy"), p.at("qz")));
+            const double s = p.at("stretch");
+            EXPECT_NEAR(glm::determinant(m), 1.0, 1e-5);
+            if (std::abs(s - 1.0) < 1e-9) {
+                for (int c = 0; c < 3; ++c) {
+                    for (int r = 0; r < 3; ++r) {
+                        EXPECT_NEAR(m[c][r], rotation[c][r], 1e-5);
+                    }
+                }
+            } else {
+                // M = S·R with S symmetric, R orthogonal: M·Mᵀ = S², trace s² + 2/s.
+                sawStretch = true;
+                const glm::dmat3 mmt = m * glm::transpose(m);
+                EXPECT_NEAR(mmt[0][0] + mmt[1][1] + mmt[2][2], s * s + 2.0 / s, 1e-4);
+            }
+        }
+        if (std::string(sceneName) == "bounce.json") {
+            EXPECT_TRUE(sawStretch) << "the bouncing ball never squashed or stretched";
+        }
     }
 }
 

@@ -1,0 +1,35 @@
+// Line charts as PNG-ready images, drawn with the project's own rasterizer and stb_easy_font
+// labels: enough to see an easing curve or a constant speed at a glance, no plotting library.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/image.h"
+
+namespace morph::io {
+
+struct PlotSeries {
+    std::string label;
+    std::vector<double> values;  // one per x
+    uint8_t red = 0, green = 0, blue = 0;
+};
+
+// One chart with a shared x axis; panels are stacked top to bottom.
+struct PlotPanel {
+    std::string title;
+    std::vector<PlotSeries> series;
+    // Start the y axis at zero (for magnitudes such as speed), so that a nearly constant value
+    // reads as a flat line instead of being stretched to fill the panel.
+    bool includeZero = false;
+};
+
+// Draws every panel over xs (ascending) into one image of width x (panelHeight · panels).
+// Axes are labelled with their ranges; non-finite values are skipped.
+Image plotPanels(std::span<const double> xs, std::string_view xLabel,
+                 std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight);
+
+}  // namespace morph::io
