@@ -207,6 +207,9 @@ std::optional<WeightTrack> WeightTrack::create(std::vector<WeightKey> keys, std:
     }
     WeightTrack track;
     track.mKeys = std::move(keys);
+    track.mTimes.resize(track.mKeys.size());
+    std::transform(track.mKeys.begin(), track.mKeys.end(), track.mTimes.begin(),
+                   [](const WeightKey& key) { return key.time; });
     track.mEase = std::move(ease);
     track.mLoop = loop;
     return track;
@@ -231,10 +234,7 @@ double WeightTrack::weightAt(double t) const {
         }
     }
     // Without loop, findInterval clamps: the first key's weight before it, the last's after.
-    std::vector<double> times(mKeys.size());
-    std::transform(mKeys.begin(), mKeys.end(), times.begin(),
-                   [](const WeightKey& key) { return key.time; });
-    const IntervalLookup lookup = findInterval(times, t);
+    const IntervalLookup lookup = findInterval(mTimes, t);
     const Ease ease = mEase.size() == 1 ? mEase.front() : mEase[lookup.interval];
     const double e = applyEase(ease, lookup.fraction);
     // This form returns each key's weight exactly at e = 0 and e = 1.

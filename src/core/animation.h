@@ -40,7 +40,9 @@ IntervalLookup findInterval(std::span<const double> times, double t);
 
 // Squash and stretch: a volume-preserving scale, s along an axis and 1/sqrt(s) across it
 // (determinant 1). In flight the axis is the velocity and s > 1 grows with speed; where the
-// acceleration opposes the motion hard (an impact) the axis is the acceleration and s < 1.
+// acceleration is well above the track's reference level (an impact, such as the upward spike at
+// the bottom of a bounce) the axis is the acceleration and s < 1. The exact rule is documented
+// at computeSquashStretch in animation.cpp.
 struct SquashStretchSettings {
     bool enabled = false;
     double strength = 0.5;    // 0 = off; 1 = s reaches 2 at twice the reference speed
@@ -129,6 +131,7 @@ public:
 
 private:
     std::vector<WeightKey> mKeys;
+    std::vector<double> mTimes;  // the keys' times, for findInterval without a copy per call
     std::vector<Ease> mEase;
     bool mLoop = false;
 };

@@ -45,7 +45,7 @@ public:
     size_t segmentCount() const;
     const std::vector<glm::dvec3>& points() const { return mPoints; }
 
-    // Position and first/second derivatives with respect to u, in segment `segment`.
+    // Position and first derivative with respect to u, in segment `segment`.
     glm::dvec3 evaluate(size_t segment, double u) const;
     glm::dvec3 derivative(size_t segment, double u) const;
 
