@@ -1,5 +1,8 @@
 // The CLI contract without a device: usage and input errors exit 2 with one line on stderr and
 // leave no output file; they are caught before any Vulkan object exists.
+#include <algorithm>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "cli/cli_support.h"
@@ -95,6 +98,58 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
         expectOneErrorLine(run(c.args), c.needle);
         EXPECT_FALSE(fs::exists(png));
     }
+}
+
+TEST_F(CliTest, sceneCommandErrorsExitTwoWithOneLine) {
+    const std::string scene = asset("bounce.json");
+    const fs::path bad = mDir / "bad.json";
+    {
+        std::ofstream out(bad);
+        out << R"({"mesh": {"neutral": "blob_neutral.obj"}, "keyframes": [{"t": 0}]})";
+    }
+    const std::string png = (mDir / "x.png").string();
+    struct Case {
+        std::vector<std::string> args;
+        std::string needle;
+    };
+    const std::vector<Case> cases = {
+        {{"plan", (mDir / "missing.json").string(), "--frames", "3"}, "missing.json"},
+        {{"plan", bad.string(), "--frames", "3"}, "bad.json"},
+        {{"plan", scene, "--frames", "0"}, "--frames"},
+        {{"plan", scene, "--frames", "3", "--format", "xml"}, "--format"},
+        {{"plan", scene, "--frames", "3", "--plot", (mDir / "plot.jpg").string()}, "--plot"},
+        {{"render", scene, "--target", asset("blob_cube.obj"), "--frames", "2", "--out",
+          (mDir / "d").string()},
+         "--target"},
+        {{"render", scene, "--out", png}, "--time T"},
+        {{"render", scene, "--time", "0.5", "--frames", "2", "--out", png}, "--frames"},
+        {{"render", scene, "--ping-pong", "--frames", "2", "--out", (mDir / "d").string()},
+         "--ping-pong"},
+        {{"render", bad.string(), "--time", "0", "--out", png}, "bad.json"},
+    };
+    for (const Case& c : cases) {
+        std::string joined;
+        for (const std::string& a : c.args) {
+            joined += a + " ";
+        }
+        SCOPED_TRACE(joined);
+        expectOneErrorLine(run(c.args), c.needle);
+        EXPECT_FALSE(fs::exists(png));
+        EXPECT_FALSE(fs::exists(mDir / "plot.jpg"));
+    }
+}
+
+TEST_F(CliTest, planPrintsTheContractColumns) {
+    const RunResult r = run({"plan", asset("bounce.json"), "--frames", "4"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("frame,time,x,y,z,qx,qy,qz,qw,f,", 0), 0u) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5);
+    const RunResult json = run({"plan", asset("bounce.json"), "--frames", "2", "--format", "json",
+                                "--plot", (mDir / "plot.png").string()});
+    ASSERT_EQ(json.exitCode, 0) << json.err;
+    EXPECT_NE(json.out.find("\"frames\""), std::string::npos);
+    EXPECT_NE(json.out.find("\"qw\""), std::string::npos);
+    EXPECT_TRUE(fs::exists(mDir / "plot.png"));
 }
 
 }  // namespace
