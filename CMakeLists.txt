@@ -96,7 +96,8 @@ vkmorph_library(morph_core
     src/core/curve.cpp
     src/core/animation.cpp
     src/core/transform_track.cpp
-    src/core/scene.cpp)
+    src/core/scene.cpp
+    src/core/asset.cpp)
 target_link_libraries(morph_core PUBLIC glm::glm)
 
 vkmorph_library(morph_io
@@ -105,7 +106,9 @@ vkmorph_library(morph_io
     src/io/image_io.cpp
     src/io/atomic_file.cpp
     src/io/scene_loader.cpp
-    src/io/plot.cpp)
+    src/io/plot.cpp
+    src/io/gltf_loader.cpp
+    src/io/tinygltf_impl.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 
 vkmorph_library(morph_vk
@@ -134,10 +137,14 @@ add_executable(vkmorph src/app/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph PRIVATE morph_app)
 
-# The asset generator: its committed output lives in assets/ (see tools/make_assets.cpp).
+# The asset generators: their committed output lives in assets/ (see tools/make_assets.cpp and
+# tools/make_gltf_assets.cpp).
 add_executable(vkmorph_make_assets tools/make_assets.cpp)
 target_compile_options(vkmorph_make_assets PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_assets PRIVATE morph_io)
+add_executable(vkmorph_make_gltf_assets tools/make_gltf_assets.cpp)
+target_compile_options(vkmorph_make_gltf_assets PRIVATE ${VKMORPH_WARNINGS})
+target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::nlohmann_json)
 
 if(VKMORPH_BUILD_TESTS)
     enable_testing()

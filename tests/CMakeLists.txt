@@ -16,11 +16,11 @@ endfunction()
 vkmorph_test(core_tests
     SOURCES core/morph_test.cpp core/mesh_test.cpp core/timing_test.cpp core/camera_test.cpp
         core/easing_test.cpp core/animation_test.cpp core/curve_test.cpp
-        core/transform_track_test.cpp core/scene_test.cpp
+        core/transform_track_test.cpp core/scene_test.cpp core/asset_test.cpp
     LIBS morph_core LABELS core)
 
 vkmorph_test(io_tests
-    SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp io/scene_loader_test.cpp
+    SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp io/scene_loader_test.cpp io/gltf_loader_test.cpp
     LIBS morph_io LABELS io)
 
 add_subdirectory(gpu)

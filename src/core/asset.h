@@ -1,0 +1,137 @@
+// A glTF 2.0 asset after loading (io/gltf_loader.h): node hierarchy, morphable meshes and
+// animations in plain Vulkan-free types, with every accessor already decoded to floats
+// (normalized and quantized integers converted, sparse substitutions applied). The evaluation
+// below turns it into draw items: which primitive, with which world transform and weights.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/mesh.h"
+
+namespace morph {
+
+// A morph attribute beyond position and normal (TANGENT, TEXCOORD_n, COLOR_n): the neutral values
+// and one delta array per target, `components` floats per vertex. Blended by the CPU reference
+// (blendExtraAttribute); TANGENT keeps w, COLOR is clamped to [0, 1].
+struct ExtraAttribute {
+    std::string semantic;  // "TANGENT", "TEXCOORD_0", "COLOR_0", ...
+    uint32_t components = 0;  // 2, 3 or 4
+    std::vector<float> neutral;                   // vertexCount * components
+    std::vector<std::vector<float>> targetDeltas;  // per target: vertexCount * components, or
+                                                   // empty when that target does not move it
+};
+
+struct AssetPrimitive {
+    // Positions, normals (flat normals when the file has none), triangles (strips and fans
+    // converted), and POSITION/NORMAL deltas per target (zero where a target lacks one).
+    MorphMesh mesh;
+    std::vector<ExtraAttribute> extras;
+    // Per target: which attributes it moves ("POSITION", "NORMAL", "TANGENT", ...), for `info`.
+    std::vector<std::vector<std::string>> movedAttributes;
+    bool flatNormals = false;  // normals were generated (NORMAL missing)
+};
+
+struct AssetMesh {
+    std::string name;
+    std::vector<AssetPrimitive> primitives;
+    std::vector<float> weights;           // mesh.weights (empty = none given)
+    std::vector<std::string> targetNames; // mesh.extras.targetNames (empty = none given)
+    uint32_t targetCount = 0;             // the same for every primitive (checked at load)
+};
+
+struct AssetNode {
+    std::string name;
+    // Local transform: `matrix` when hasMatrix, else translation · rotation · scale.
+    bool hasMatrix = false;
+    glm::dmat4 matrix{1.0};
+    glm::dvec3 translation{0.0};
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+    glm::dvec3 scale{1.0};
+    int mesh = -1;
+    std::vector<int> children;
+    std::vector<float> weights;  // node.weights (empty = none given)
+};
+
+enum class Interpolation { Step, Linear, CubicSpline };
+enum class AnimationPath { Translation, Rotation, Scale, Weights };
+
+struct AnimationSampler {
+    Interpolation interpolation = Interpolation::Linear;
+    std::vector<float> input;   // key times, strictly increasing (checked at load)
+    // Decoded outputs, `components` floats per element. CUBICSPLINE stores three elements per
+    // key in the glTF order: in-tangent a_k, value v_k, out-tangent b_k.
+    std::vector<float> output;
+    uint32_t components = 0;    // 3 (T, S), 4 (R), or the target count (weights)
+};
+
+struct AnimationChannel {
+    int sampler = 0;
+    int node = 0;
+    AnimationPath path = AnimationPath::Translation;
+};
+
+struct AssetAnimation {
+    std::string name;
+    std::vector<AnimationSampler> samplers;
+    std::vector<AnimationChannel> channels;
+    double startTime() const;  // the smallest input time of any sampler
+    double endTime() const;    // the largest
+};
+
+struct Asset {
+    std::vector<AssetNode> nodes;
+    std::vector<AssetMesh> meshes;
+    std::vector<std::vector<int>> scenes;  // root nodes of each scene
+    int defaultScene = 0;                  // glTF `scene`, or 0
+    std::vector<AssetAnimation> animations;
+    std::vector<std::string> extensionsUsed;
+    std::vector<std::string> extensionsRequired;
+    std::vector<std::string> warnings;  // unsupported features skipped, e.g. skins, points
+};
+
+// Samples one animation sampler at time t. Times outside the input range clamp to the first or
+// last key (callers wrap t first for --loop). STEP holds the previous key; LINEAR lerps (and
+// slerps when `rotation`, shortest path); CUBICSPLINE evaluates the Hermite spline with the
+// tangents scaled by the key spacing (glTF 2.0 spec, Appendix C); rotations are renormalized.
+// Writes `components` floats to out.
+void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, float* out);
+
+// What to draw: one entry per primitive, in the order the spec of `vkmorph export` gives:
+// the scene's root nodes in order, each node before its children (depth first, children in
+// order), primitives in mesh order.
+struct DrawItem {
+    int node = 0;
+    int mesh = 0;
+    int primitive = 0;
+    glm::dmat4 world{1.0};
+    std::vector<float> weights;  // one per target of the mesh
+};
+
+struct AssetPose {
+    int scene = -1;               // -1: the asset's default scene
+    int animation = -1;           // -1: none
+    double time = 0.0;            // seconds
+    bool loop = false;            // wrap time by the animation's duration instead of clamping
+    std::optional<std::vector<float>> weightsOverride;  // --weights: every morphed node
+};
+
+// Applies the animation at pose.time to the node TRS / weights, then walks the scene.
+// Weight precedence: override > animation > node.weights > mesh.weights > 0.
+// Fails (nullopt + *error) for an out-of-range scene or animation, a node cycle, or an override
+// whose length differs from a mesh's target count.
+std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
+                                                   std::string* error);
+
+// The CPU reference for an extra attribute: neutral + sum_k w_k delta_k, COLOR clamped to [0, 1],
+// TANGENT xyz renormalized and w kept. Writes vertexCount * components floats.
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
+                         size_t weightCount, float* out);
+
+}  // namespace morph

@@ -1,0 +1,29 @@
+// glTF 2.0 loading (.gltf with external or embedded buffers, and .glb) through tinygltf, into
+// core's Asset. Every count, offset and stride is validated against its buffer before use;
+// resources are read only from the asset's own folder.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "core/asset.h"
+
+namespace morph::io {
+
+struct GltfLimits {
+    uint64_t maxFileBytes = uint64_t{1} << 30;
+    uint64_t maxVertices = uint64_t{1} << 24;   // per primitive
+    uint64_t maxTargets = 4096;                 // per mesh
+    uint64_t maxVertexTargets = uint64_t{1} << 26;  // vertices x targets, per primitive
+};
+
+// On failure returns nullopt and sets *error to one line naming the file, the object (e.g.
+// "accessor 7") and the problem. Unsupported but ignorable features (skins, cameras, points and
+// lines, Draco when not required) become Asset::warnings; a required extension that cannot be
+// honoured is an error.
+std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
+                              const GltfLimits& limits = {});
+
+}  // namespace morph::io
