@@ -203,7 +203,7 @@ private:
 class PushLog {
 public:
     explicit PushLog(std::string path) : mPath(std::move(path)) {
-        mText = "frame,time";
+        mText = "frame,time,instance";
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 4; ++c) {
                 mText += ",m" + std::to_string(r) + std::to_string(c);
@@ -212,12 +212,19 @@ public:
         mText += ",w0,w1,w2,w3,target_count,weights_in_buffer\n";
     }
 
-    void add(uint32_t frame, double time, const render::MorphPushConstants& push) {
+    // One row per drawn instance.
+    void add(uint32_t frame, double time, const std::vector<render::MorphPushConstants>& pushes) {
+        for (size_t i = 0; i < pushes.size(); ++i) {
+            add(frame, time, i, pushes[i]);
+        }
+    }
+
+    void add(uint32_t frame, double time, size_t instance, const render::MorphPushConstants& push) {
         if (mPath.empty()) {
             return;
         }
         char buffer[64];
-        std::snprintf(buffer, sizeof(buffer), "%u,%.9g", frame, time);
+        std::snprintf(buffer, sizeof(buffer), "%u,%.9g,%zu", frame, time, instance);
         mText += buffer;
         for (int r = 0; r < 3; ++r) {
             for (int c = 0; c < 4; ++c) {

@@ -1,1 +1,522 @@
-// placeholder
+// Evaluation of a decoded glTF asset: animation sampling (glTF 2.0 spec, section 3.11
+// "Animations" and Appendix C "Interpolation"), the scene-graph walk that turns nodes into draw
+// items, and the CPU reference blend of the extra morph attributes (section 3.7.2.2 "Morph
+// Targets").
+//
+// Decisions where the spec leaves room or the file is invalid:
+// - A node that has a `matrix` and is also the target of a translation, rotation or scale
+//   channel is invalid (spec 3.11: "When a node is targeted for animation ... only TRS
+//   properties MAY be present; matrix MUST NOT be present"). The animation wins: the node's
+//   local transform becomes T·R·S from its TRS fields with the animated ones replaced, and the
+//   matrix is ignored for that evaluation.
+// - A looping animation wraps time into [start, end) of the whole animation (the smallest and
+//   largest key time of any of its samplers), so every channel shares one period; without loop
+//   each sampler clamps to its own keys, as the spec's "before the first / after the last key"
+//   rule says.
+// - glTF nodes form strict trees (spec 3.5.3: "a node ... MUST have at most one parent" and "the
+//   node hierarchy MUST NOT contain cycles"). A node reached a second time during the walk,
+//   whether through a loop or through a second parent, is reported as a cycle in the hierarchy.
+// - The --weights override and the weight-count checks apply to the nodes the walk reaches, so a
+//   mesh used only by another scene cannot make this one fail.
+#include "core/asset.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/animation.h"
+#include "core/morph.h"
+
+namespace morph {
+
+namespace {
+
+bool fail(std::string* error, std::string message) {
+    if (error) {
+        *error = std::move(message);
+    }
+    return false;
+}
+
+std::string outOfRange(const std::string& what, long long index, size_t count) {
+    return what + " " + std::to_string(index) + " is out of range (the asset has " +
+           std::to_string(count) + ")";
+}
+
+// Unit quaternion in place (x, y, z, w). A zero or non-finite result has no direction to keep;
+// it is left as computed, which only an invalid file (zero quaternions as keys) can produce.
+void normalizeQuaternion(double* q) {
+    const double length = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (length > 0.0 && std::isfinite(length)) {
+        for (int i = 0; i < 4; ++i) {
+            q[i] /= length;
+        }
+    }
+}
+
+void writeFloats(const double* values, uint32_t count, float* out) {
+    for (uint32_t i = 0; i < count; ++i) {
+        out[i] = static_cast<float>(values[i]);
+    }
+}
+
+// The value of key k: for CUBICSPLINE the middle element v_k of [a_k, v_k, b_k].
+const float* keyValue(const AnimationSampler& sampler, size_t k) {
+    const size_t element = sampler.interpolation == Interpolation::CubicSpline ? 3 * k + 1 : k;
+    return sampler.output.data() + element * sampler.components;
+}
+
+void writeKey(const AnimationSampler& sampler, size_t k, bool rotation, float* out) {
+    const float* value = keyValue(sampler, k);
+    if (!rotation) {
+        std::copy(value, value + sampler.components, out);
+        return;
+    }
+    double q[4] = {value[0], value[1], value[2], value[3]};
+    normalizeQuaternion(q);
+    writeFloats(q, 4, out);
+}
+
+// The per-node state that animation changes; a copy so that the asset stays untouched.
+struct NodePose {
+    bool hasMatrix = false;
+    glm::dvec3 translation{0.0};
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+    glm::dvec3 scale{1.0};
+    bool hasAnimatedWeights = false;
+    std::vector<float> animatedWeights;
+};
+
+glm::dmat4 localMatrix(const AssetNode& node, const NodePose& pose) {
+    if (pose.hasMatrix) {
+        return node.matrix;
+    }
+    // Spec 3.5.2: "the transformation matrix is M = T * R * S", i.e. scale first, then rotate,
+    // then translate the point.
+    const glm::dmat4 identity(1.0);
+    return glm::translate(identity, pose.translation) * glm::mat4_cast(pose.rotation) *
+           glm::scale(identity, pose.scale);
+}
+
+std::string meshLabel(const AssetMesh& mesh, int index) {
+    return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
+}
+
+std::string countLabel(size_t count, const char* singular, const char* plural) {
+    return std::to_string(count) + " " + (count == 1 ? singular : plural);
+}
+
+bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
+                    std::vector<NodePose>& nodes, std::string* error) {
+    const AssetAnimation& animation = asset.animations[static_cast<size_t>(animationIndex)];
+    double t = pose.time;
+    const double start = animation.startTime();
+    const double end = animation.endTime();
+    const double duration = end - start;
+    if (pose.loop && duration > 0.0) {
+        // The same wrap as TransformTrack: t and t + duration are the same instant, so the last
+        // key's value and the first key's meet without a jump when the file repeats them.
+        double wrapped = start + std::fmod(t - start, duration);
+        if (wrapped < start) {
+            wrapped += duration;
+        }
+        // fmod is exact, but the additions can round onto the end, which is the start again;
+        // a non-finite time has no phase, so it starts from the beginning too.
+        t = wrapped >= end || !std::isfinite(wrapped) ? start : wrapped;
+    }
+    const std::string prefix = "animation " + std::to_string(animationIndex);
+    std::vector<float> values;
+    for (size_t c = 0; c < animation.channels.size(); ++c) {
+        const AnimationChannel& channel = animation.channels[c];
+        const std::string channelName = prefix + " channel " + std::to_string(c);
+        if (channel.sampler < 0 ||
+            static_cast<size_t>(channel.sampler) >= animation.samplers.size()) {
+            return fail(error, channelName + ": sampler " + std::to_string(channel.sampler) +
+                                   " is out of range (the animation has " +
+                                   std::to_string(animation.samplers.size()) + ")");
+        }
+        if (channel.node < 0 || static_cast<size_t>(channel.node) >= asset.nodes.size()) {
+            return fail(error, channelName + ": " +
+                                   outOfRange("node", channel.node, asset.nodes.size()));
+        }
+        const AnimationSampler& sampler = animation.samplers[static_cast<size_t>(channel.sampler)];
+        const AssetNode& node = asset.nodes[static_cast<size_t>(channel.node)];
+        NodePose& target = nodes[static_cast<size_t>(channel.node)];
+        uint32_t expected = 0;
+        const char* pathName = "";
+        switch (channel.path) {
+            case AnimationPath::Translation:
+                expected = 3;
+                pathName = "translation";
+                break;
+            case AnimationPath::Scale:
+                expected = 3;
+                pathName = "scale";
+                break;
+            case AnimationPath::Rotation:
+                expected = 4;
+                pathName = "rotation";
+                break;
+            case AnimationPath::Weights: {
+                pathName = "weights";
+                if (node.mesh < 0 || static_cast<size_t>(node.mesh) >= asset.meshes.size()) {
+                    return fail(error, channelName + ": animates the weights of node " +
+                                           std::to_string(channel.node) + ", which has no mesh");
+                }
+                expected = asset.meshes[static_cast<size_t>(node.mesh)].targetCount;
+                break;
+            }
+        }
+        if (sampler.components != expected) {
+            return fail(error, channelName + ": a " + pathName + " channel needs " +
+                                   countLabel(expected, "component", "components") +
+                                   " per key, the sampler has " +
+                                   std::to_string(sampler.components));
+        }
+        if (sampler.input.empty()) {
+            return fail(error, channelName + ": sampler " + std::to_string(channel.sampler) +
+                                   " has no keys");
+        }
+        values.assign(expected, 0.0f);
+        sampleAnimation(sampler, t, channel.path == AnimationPath::Rotation, values.data());
+        switch (channel.path) {
+            case AnimationPath::Translation:
+                target.hasMatrix = false;
+                target.translation = glm::dvec3(values[0], values[1], values[2]);
+                break;
+            case AnimationPath::Scale:
+                target.hasMatrix = false;
+                target.scale = glm::dvec3(values[0], values[1], values[2]);
+                break;
+            case AnimationPath::Rotation:
+                target.hasMatrix = false;
+                // glTF stores x, y, z, w; glm's constructor takes w first.
+                target.rotation = glm::dquat(values[3], values[0], values[1], values[2]);
+                break;
+            case AnimationPath::Weights:
+                target.hasAnimatedWeights = true;
+                target.animatedWeights = values;
+                break;
+        }
+    }
+    return true;
+}
+
+// Spec 3.7.2.2: node.weights override mesh.weights; with neither, every weight is 0. The
+// override (--weights) and an animation sit above both.
+bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const AssetPose& request,
+                 std::vector<float>& weights, std::string* error) {
+    const AssetNode& node = asset.nodes[static_cast<size_t>(nodeIndex)];
+    const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
+    const size_t targetCount = mesh.targetCount;
+    const std::string label = meshLabel(mesh, node.mesh);
+    const std::string targets = countLabel(targetCount, "target", "targets");
+    if (targetCount == 0) {
+        // Nothing to weigh: the override addresses morphed nodes only.
+        weights.clear();
+        return true;
+    }
+    if (request.weightsOverride) {
+        if (request.weightsOverride->size() != targetCount) {
+            return fail(error, "--weights has " + std::to_string(request.weightsOverride->size()) +
+                                   " values but mesh " + label + " has " + targets);
+        }
+        weights = *request.weightsOverride;
+        return true;
+    }
+    if (pose.hasAnimatedWeights) {
+        // Sized by applyAnimation, which checked the sampler against this mesh.
+        weights = pose.animatedWeights;
+        return true;
+    }
+    if (!node.weights.empty()) {
+        if (node.weights.size() != targetCount) {
+            return fail(error, "node " + std::to_string(nodeIndex) + ": weights has " +
+                                   std::to_string(node.weights.size()) + " values but mesh " +
+                                   label + " has " + targets);
+        }
+        weights = node.weights;
+        return true;
+    }
+    if (!mesh.weights.empty()) {
+        if (mesh.weights.size() != targetCount) {
+            return fail(error, "mesh " + label + ": weights has " +
+                                   std::to_string(mesh.weights.size()) + " values but the mesh has " +
+                                   targets);
+        }
+        weights = mesh.weights;
+        return true;
+    }
+    weights.assign(targetCount, 0.0f);
+    return true;
+}
+
+}  // namespace
+
+double AssetAnimation::startTime() const {
+    bool any = false;
+    double start = 0.0;
+    for (const AnimationSampler& sampler : samplers) {
+        if (!sampler.input.empty()) {
+            // Inputs are strictly increasing (checked at load), so the first key is the smallest.
+            start = any ? std::min(start, double{sampler.input.front()}) : sampler.input.front();
+            any = true;
+        }
+    }
+    return start;
+}
+
+double AssetAnimation::endTime() const {
+    bool any = false;
+    double end = 0.0;
+    for (const AnimationSampler& sampler : samplers) {
+        if (!sampler.input.empty()) {
+            end = any ? std::max(end, double{sampler.input.back()}) : sampler.input.back();
+            any = true;
+        }
+    }
+    return end;
+}
+
+void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, float* out) {
+    const uint32_t c = sampler.components;
+    rotation = rotation && c == 4;
+    const size_t keyCount = sampler.input.size();
+    const bool cubic = sampler.interpolation == Interpolation::CubicSpline;
+    const size_t needed = keyCount * c * (cubic ? 3 : 1);
+    assert(keyCount > 0 && sampler.output.size() >= needed);
+    if (c == 0) {
+        return;
+    }
+    if (keyCount == 0 || sampler.output.size() < needed) {
+        // Nothing to sample (a loader bug caught by the assert in debug builds): the neutral
+        // value, identity for a rotation, rather than a read past the end.
+        std::fill(out, out + c, 0.0f);
+        if (rotation) {
+            out[3] = 1.0f;
+        }
+        return;
+    }
+    // Spec Appendix C: before the first key the first value holds, after the last the last one
+    // (no extrapolation); a NaN time has no place on the timeline, so it gets the first key.
+    if (keyCount == 1 || !(t > sampler.input.front())) {
+        writeKey(sampler, 0, rotation, out);
+        return;
+    }
+    if (t >= sampler.input.back()) {
+        writeKey(sampler, keyCount - 1, rotation, out);
+        return;
+    }
+    // The key at or before t: t_k <= t < t_{k+1}, which exists because t lies strictly inside.
+    const auto after = std::upper_bound(sampler.input.begin(), sampler.input.end(), t,
+                                        [](double time, float key) { return time < key; });
+    const size_t k = static_cast<size_t>(after - sampler.input.begin()) - 1;
+    const double t0 = sampler.input[k];
+    const double t1 = sampler.input[k + 1];
+    // STEP holds the key at or before t; a t exactly on a key is that key's value for every
+    // kind, returned as stored rather than through the blend's rounding.
+    if (sampler.interpolation == Interpolation::Step || t == t0) {
+        writeKey(sampler, k, rotation, out);
+        return;
+    }
+    const double td = t1 - t0;
+    const double s = (t - t0) / td;
+    const float* v0 = keyValue(sampler, k);
+    const float* v1 = keyValue(sampler, k + 1);
+    if (sampler.interpolation == Interpolation::Linear) {
+        if (rotation) {
+            // Spec Appendix C.2: spherical linear interpolation, negating the second quaternion
+            // when the dot product is negative so the rotation takes the shortest path.
+            const glm::dquat a(v0[3], v0[0], v0[1], v0[2]);
+            const glm::dquat b(v1[3], v1[0], v1[1], v1[2]);
+            const glm::dquat q = slerpShortest(a, b, s);
+            const double xyzw[4] = {q.x, q.y, q.z, q.w};
+            writeFloats(xyzw, 4, out);
+            return;
+        }
+        for (uint32_t i = 0; i < c; ++i) {
+            out[i] = static_cast<float>((1.0 - s) * v0[i] + s * v1[i]);
+        }
+        return;
+    }
+    // CUBICSPLINE, spec Appendix C.3: the Hermite basis with the tangents scaled by the key
+    // spacing td, using the out-tangent b_k of the key before and the in-tangent a_{k+1} of the
+    // key after. Rotations are interpolated per component and renormalized (no shortest-path
+    // sign flip: the spec evaluates the spline as written).
+    const float* b0 = v0 + c;  // out-tangent of key k, right after v_k
+    const float* a1 = v1 - c;  // in-tangent of key k + 1, right before v_{k+1}
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    const double h10 = td * (s3 - 2.0 * s2 + s);
+    const double h01 = -2.0 * s3 + 3.0 * s2;
+    const double h11 = td * (s3 - s2);
+    double q[4] = {0.0, 0.0, 0.0, 0.0};
+    for (uint32_t i = 0; i < c; ++i) {
+        const double value = h00 * v0[i] + h10 * b0[i] + h01 * v1[i] + h11 * a1[i];
+        if (rotation) {
+            q[i] = value;
+        } else {
+            out[i] = static_cast<float>(value);
+        }
+    }
+    if (rotation) {
+        normalizeQuaternion(q);
+        writeFloats(q, 4, out);
+    }
+}
+
+std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
+                                                   std::string* error) {
+    const int sceneIndex = pose.scene == -1 ? asset.defaultScene : pose.scene;
+    if (sceneIndex < 0 || static_cast<size_t>(sceneIndex) >= asset.scenes.size()) {
+        fail(error, outOfRange("scene", sceneIndex, asset.scenes.size()));
+        return std::nullopt;
+    }
+    if (pose.animation != -1 &&
+        (pose.animation < 0 || static_cast<size_t>(pose.animation) >= asset.animations.size())) {
+        fail(error, outOfRange("animation", pose.animation, asset.animations.size()));
+        return std::nullopt;
+    }
+
+    std::vector<NodePose> nodes(asset.nodes.size());
+    for (size_t i = 0; i < asset.nodes.size(); ++i) {
+        const AssetNode& node = asset.nodes[i];
+        nodes[i].hasMatrix = node.hasMatrix;
+        nodes[i].translation = node.translation;
+        nodes[i].rotation = node.rotation;
+        nodes[i].scale = node.scale;
+    }
+    if (pose.animation != -1 && !applyAnimation(asset, pose.animation, pose, nodes, error)) {
+        return std::nullopt;
+    }
+
+    // Depth-first pre-order with an explicit stack, so a deep (or hostile) hierarchy cannot
+    // overflow the call stack. A frame is a node already emitted, with the next child to visit.
+    struct Frame {
+        int node;
+        glm::dmat4 world;
+        size_t nextChild;
+    };
+    std::vector<Frame> stack;
+    std::vector<char> visited(asset.nodes.size(), 0);
+    std::vector<DrawItem> items;
+    std::vector<float> weights;
+    // Emits the node's primitives and pushes its frame; false (with *error) on a bad node.
+    const auto enter = [&](int index, const glm::dmat4& parentWorld) -> bool {
+        const size_t slot = static_cast<size_t>(index);
+        if (visited[slot]) {
+            return fail(error, "node " + std::to_string(index) + ": cycle in the node hierarchy");
+        }
+        visited[slot] = 1;
+        const AssetNode& node = asset.nodes[slot];
+        const glm::dmat4 world = parentWorld * localMatrix(node, nodes[slot]);
+        if (node.mesh != -1) {
+            if (node.mesh < 0 || static_cast<size_t>(node.mesh) >= asset.meshes.size()) {
+                return fail(error, "node " + std::to_string(index) + ": " +
+                                       outOfRange("mesh", node.mesh, asset.meshes.size()));
+            }
+            if (!nodeWeights(asset, index, nodes[slot], pose, weights, error)) {
+                return false;
+            }
+            const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
+            for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+                items.push_back({index, node.mesh, static_cast<int>(p), world, weights});
+            }
+        }
+        stack.push_back({index, world, 0});
+        return true;
+    };
+
+    const std::vector<int>& roots = asset.scenes[static_cast<size_t>(sceneIndex)];
+    for (const int root : roots) {
+        if (root < 0 || static_cast<size_t>(root) >= asset.nodes.size()) {
+            fail(error, "scene " + std::to_string(sceneIndex) + ": " +
+                            outOfRange("node", root, asset.nodes.size()));
+            return std::nullopt;
+        }
+        if (!enter(root, glm::dmat4(1.0))) {
+            return std::nullopt;
+        }
+        while (!stack.empty()) {
+            Frame& top = stack.back();
+            const std::vector<int>& children = asset.nodes[static_cast<size_t>(top.node)].children;
+            if (top.nextChild == children.size()) {
+                stack.pop_back();
+                continue;
+            }
+            const int child = children[top.nextChild++];
+            if (child < 0 || static_cast<size_t>(child) >= asset.nodes.size()) {
+                fail(error, "node " + std::to_string(top.node) + ": child " +
+                                outOfRange("node", child, asset.nodes.size()));
+                return std::nullopt;
+            }
+            // Copy the world matrix: enter() may grow the stack and move `top`.
+            const glm::dmat4 parentWorld = top.world;
+            if (!enter(child, parentWorld)) {
+                return std::nullopt;
+            }
+        }
+    }
+    return items;
+}
+
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
+                         size_t weightCount, float* out) {
+    const size_t c = attribute.components;
+    const size_t count = attribute.neutral.size();
+    std::copy(attribute.neutral.begin(), attribute.neutral.end(), out);
+    if (c == 0) {
+        return;
+    }
+    // Target-major like blendMorphTargets, so the additions per value happen in target order;
+    // a zero weight adds exactly nothing, and an empty array is a target that does not move
+    // this attribute (spec 3.7.2.2: a target holds only the attributes it displaces).
+    const size_t used = std::min(weightCount, attribute.targetDeltas.size());
+    for (size_t k = 0; k < used; ++k) {
+        const float w = weights[k];
+        const std::vector<float>& deltas = attribute.targetDeltas[k];
+        assert(deltas.empty() || deltas.size() == count);
+        if (w == 0.0f || deltas.size() != count) {
+            continue;
+        }
+        for (size_t i = 0; i < count; ++i) {
+            out[i] += w * deltas[i];
+        }
+    }
+    if (attribute.semantic.starts_with("COLOR_")) {
+        // Colors are defined on [0, 1] (spec 3.7.2.1); weights outside [0, 1] or summing past 1
+        // would otherwise overshoot.
+        for (size_t i = 0; i < count; ++i) {
+            out[i] = std::clamp(out[i], 0.0f, 1.0f);
+        }
+    } else if (attribute.semantic == "TANGENT" && c >= 3) {
+        // Spec 3.7.2.2: tangent displacements are XYZ only; w is the handedness sign, which
+        // blending must not touch, so it stays the neutral's whatever the delta arrays hold in
+        // their fourth slot. The direction is renormalized like normals (same threshold as
+        // blendMorphTargets: a cancelled tangent keeps the neutral direction).
+        for (size_t v = 0; v + c <= count; v += c) {
+            float* tangent = out + v;
+            const float lengthSquared =
+                tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2];
+            if (lengthSquared > kMinNormalLengthSquared) {
+                const float inverseLength = 1.0f / std::sqrt(lengthSquared);
+                for (size_t i = 0; i < 3; ++i) {
+                    tangent[i] *= inverseLength;
+                }
+            } else {
+                std::copy(attribute.neutral.begin() + static_cast<std::ptrdiff_t>(v),
+                          attribute.neutral.begin() + static_cast<std::ptrdiff_t>(v + 3), tangent);
+            }
+            if (c == 4) {
+                tangent[3] = attribute.neutral[v + 3];
+            }
+        }
+    }
+}
+
+}  // namespace morph

@@ -1,5 +1,6 @@
 #include "render/morph_renderer.h"
 
+#include <cassert>
 #include <cstring>
 
 #include <glm/geometric.hpp>
@@ -67,26 +68,33 @@ std::optional<MorphPath> parseMorphPath(std::string_view name) {
     return std::nullopt;
 }
 
-MorphRenderer::MorphRenderer(const vk::Context& context, const MorphMesh& mesh,
-                             const RendererOptions& options)
-    : mContext(context), mMesh(mesh), mOptions(options), mCommands(context) {}
+MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& options)
+    : mContext(context), mOptions(options), mCommands(context) {}
 
 MorphRenderer::~MorphRenderer() {
     vkDeviceWaitIdle(mContext.device());
 }
 
 std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
-                                                     const MorphMesh& mesh,
+                                                     std::span<const MorphMesh* const> instances,
                                                      const RendererOptions& options,
                                                      std::string* error) {
-    std::unique_ptr<MorphRenderer> renderer(new MorphRenderer(context, mesh, options));
-    if (!renderer->init(error)) {
+    std::unique_ptr<MorphRenderer> renderer(new MorphRenderer(context, options));
+    if (!renderer->init(instances, error)) {
         return nullptr;
     }
     return renderer;
 }
 
-bool MorphRenderer::init(std::string* error) {
+std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
+                                                     const MorphMesh& mesh,
+                                                     const RendererOptions& options,
+                                                     std::string* error) {
+    const MorphMesh* const instances[] = {&mesh};
+    return create(context, instances, options, error);
+}
+
+bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
     const uint32_t maxSide =
         std::min(kMaxImageSide, mContext.properties().limits.maxImageDimension2D);
     if (mOptions.width == 0 || mOptions.height == 0 || mOptions.width > maxSide ||
@@ -96,19 +104,21 @@ bool MorphRenderer::init(std::string* error) {
                  std::to_string(maxSide) + " per side)";
         return false;
     }
-    if (mMesh.vertexCount() == 0 || mMesh.triangleIndices.empty()) {
-        *error = "the mesh has no triangles to draw";
+    if (instances.empty()) {
+        *error = "nothing to draw: the scene has no meshes";
         return false;
     }
-    const uint64_t vertexBytes = uint64_t{mMesh.vertexCount()} * sizeof(Vertex);
-    if (vertexBytes > mContext.properties().limits.maxStorageBufferRange) {
-        *error = std::to_string(mMesh.vertexCount()) +
-                 " vertices exceed the storage-buffer range of " + mContext.gpu().name;
-        return false;
-    }
-    mTargets = MorphTargetBuffers::create(mContext, mCommands, mMesh, error);
-    if (!mTargets) {
-        return false;
+    for (const MorphMesh* mesh : instances) {
+        if (mesh->vertexCount() == 0 || mesh->triangleIndices.empty()) {
+            *error = "a mesh has no triangles to draw";
+            return false;
+        }
+        const uint64_t vertexBytes = uint64_t{mesh->vertexCount()} * sizeof(Vertex);
+        if (vertexBytes > mContext.properties().limits.maxStorageBufferRange) {
+            *error = std::to_string(mesh->vertexCount()) +
+                     " vertices exceed the storage-buffer range of " + mContext.gpu().name;
+            return false;
+        }
     }
     mSamples = mOptions.multisample && (mContext.maxColorDepthSamples() >= kPreferredSamples)
                    ? kPreferredSamples
@@ -122,31 +132,55 @@ bool MorphRenderer::init(std::string* error) {
             ? VK_FORMAT_D32_SFLOAT
             : VK_FORMAT_D16_UNORM;
 
-    mNeutral = vk::createBufferWithData(
-        mContext, mCommands, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-        mMesh.neutral.data(), vertexBytes);
-    mIndices = vk::createBufferWithData(mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                                        mMesh.triangleIndices.data(),
-                                        mMesh.triangleIndices.size() * sizeof(uint32_t));
+    for (const MorphMesh* mesh : instances) {
+        size_t meshIndex = 0;
+        while (meshIndex < mMeshes.size() && mMeshes[meshIndex].mesh != mesh) {
+            ++meshIndex;
+        }
+        if (meshIndex == mMeshes.size()) {
+            MeshGpu gpu;
+            gpu.mesh = mesh;
+            gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh, error);
+            if (!gpu.targets) {
+                return false;
+            }
+            gpu.neutral = vk::createBufferWithData(
+                mContext, mCommands,
+                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                mesh->neutral.data(), uint64_t{mesh->vertexCount()} * sizeof(Vertex));
+            gpu.indices = vk::createBufferWithData(
+                mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, mesh->triangleIndices.data(),
+                mesh->triangleIndices.size() * sizeof(uint32_t));
+            mMeshes.push_back(std::move(gpu));
+        }
+        const VkDeviceSize vertexBytes = VkDeviceSize{mesh->vertexCount()} * sizeof(Vertex);
+        InstanceGpu instance;
+        instance.mesh = meshIndex;
+        instance.weights = mMeshes[meshIndex].targets->createWeightBuffer(mContext);
+        instance.morphed = vk::createBuffer(mContext, vertexBytes,
+                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                            vk::MemoryKind::DeviceLocal);
+        if (mOptions.path == MorphPath::Cpu) {
+            instance.cpuVertices =
+                vk::createBuffer(mContext, vertexBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                 vk::MemoryKind::HostVisible);
+        }
+        mInstances.push_back(std::move(instance));
+    }
     mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                vk::MemoryKind::HostVisible);
-    mMorphed =
-        vk::createBuffer(mContext, vertexBytes,
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
-                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                         vk::MemoryKind::DeviceLocal);
-    if (mOptions.path == MorphPath::Cpu) {
-        mCpuVertices = vk::createBuffer(mContext, vertexBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                        vk::MemoryKind::HostVisible);
-    }
     mReadback = vk::createBuffer(mContext, VkDeviceSize{mOptions.width} * mOptions.height * 4,
                                  VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryKind::HostVisible);
     createTargets();
     createDescriptors();
     createPipelines();
-    const glm::vec3 center = morphBounds(mMesh).center();
+    // Frame the first instance's every pose; callers with several instances set their own.
+    const MorphMesh& first = *instances.front();
+    const glm::vec3 center = morphBounds(first).center();
     setCamera(
-        frameSphere(center, morphRadius(mMesh, center),
+        frameSphere(center, morphRadius(first, center),
                     static_cast<float>(mOptions.width) / static_cast<float>(mOptions.height)));
     return true;
 }
@@ -274,42 +308,47 @@ void MorphRenderer::createDescriptors() {
     for (const VkDescriptorSetLayoutBinding& b : bindings) {
         storageCount += b.descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER ? 1 : 0;
     }
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageCount}};
+    const uint32_t setCount = static_cast<uint32_t>(mInstances.size());
+    const VkDescriptorPoolSize sizes[] = {
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, setCount},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageCount * setCount}};
     VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    poolInfo.maxSets = 1;
+    poolInfo.maxSets = setCount;
     poolInfo.poolSizeCount = 2;
     poolInfo.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     MORPH_VK_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool));
     mDescriptorPool = vk::DescriptorPool(device, pool);
 
-    VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    allocate.descriptorPool = pool;
-    allocate.descriptorSetCount = 1;
-    allocate.pSetLayouts = &setLayout;
-    MORPH_VK_CHECK(vkAllocateDescriptorSets(device, &allocate, &mDescriptorSet));
+    // One set per instance: the camera is shared, the rest is the instance's (and its mesh's).
+    for (InstanceGpu& instance : mInstances) {
+        const MeshGpu& mesh = mMeshes[instance.mesh];
+        VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        allocate.descriptorPool = pool;
+        allocate.descriptorSetCount = 1;
+        allocate.pSetLayouts = &setLayout;
+        MORPH_VK_CHECK(vkAllocateDescriptorSets(device, &allocate, &instance.set));
 
-    const VkDescriptorBufferInfo cameraInfo{mCamera.get(), 0, VK_WHOLE_SIZE};
-    const VkDescriptorBufferInfo neutralInfo{mNeutral.get(), 0, VK_WHOLE_SIZE};
-    const VkDescriptorBufferInfo outputInfo{mMorphed.get(), 0, VK_WHOLE_SIZE};
-    std::vector<VkWriteDescriptorSet> writes;
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = mDescriptorSet;
-    write.descriptorCount = 1;
-    write.dstBinding = MORPH_BINDING_CAMERA;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    write.pBufferInfo = &cameraInfo;
-    writes.push_back(write);
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.dstBinding = MORPH_BINDING_NEUTRAL;
-    write.pBufferInfo = &neutralInfo;
-    writes.push_back(write);
-    write.dstBinding = MORPH_BINDING_OUTPUT;
-    write.pBufferInfo = &outputInfo;
-    writes.push_back(write);
-    mTargets->appendDescriptorWrites(mDescriptorSet, writes);
-    vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+        const VkDescriptorBufferInfo cameraInfo{mCamera.get(), 0, VK_WHOLE_SIZE};
+        const VkDescriptorBufferInfo neutralInfo{mesh.neutral.get(), 0, VK_WHOLE_SIZE};
+        const VkDescriptorBufferInfo outputInfo{instance.morphed.get(), 0, VK_WHOLE_SIZE};
+        VkWriteDescriptorSet writes[3]{};
+        for (VkWriteDescriptorSet& write : writes) {
+            write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+            write.dstSet = instance.set;
+            write.descriptorCount = 1;
+            write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        }
+        writes[0].dstBinding = MORPH_BINDING_CAMERA;
+        writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        writes[0].pBufferInfo = &cameraInfo;
+        writes[1].dstBinding = MORPH_BINDING_NEUTRAL;
+        writes[1].pBufferInfo = &neutralInfo;
+        writes[2].dstBinding = MORPH_BINDING_OUTPUT;
+        writes[2].pBufferInfo = &outputInfo;
+        vkUpdateDescriptorSets(device, 3, writes, 0, nullptr);
+        mesh.targets->writeDescriptors(device, instance.set, instance.weights);
+    }
 
     mPipelineLayout =
         vk::createPipelineLayout(device, setLayout, kPushStages, sizeof(MorphPushConstants));
@@ -362,11 +401,12 @@ void MorphRenderer::setCamera(const Camera& camera) {
     std::memcpy(mCamera.mapped(), &uniforms, sizeof(uniforms));
 }
 
-MorphPushConstants MorphRenderer::pushConstants(std::span<const float> weights,
-                                                const glm::mat4& model) {
+MorphPushConstants MorphRenderer::pushConstants(const InstanceGpu& instance,
+                                                std::span<const float> weights,
+                                                const glm::mat4& model) const {
     MorphPushConstants push{};
     setModelTransform(model, push);
-    mTargets->setWeights(weights, push);
+    mMeshes[instance.mesh].targets->setWeights(weights, push, instance.weights);
     return push;
 }
 
@@ -374,21 +414,22 @@ void MorphRenderer::pushAll(VkCommandBuffer cmd, const MorphPushConstants& push)
     vkCmdPushConstants(cmd, mPipelineLayout.get(), kPushStages, 0, sizeof(push), &push);
 }
 
-void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const MorphPushConstants& push) {
-    // The previous frame's draw read mMorphed as vertices and a read-back may have copied it;
+void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
+                                       const MorphPushConstants& push) {
+    // The previous frame's draw read the output as vertices and a read-back may have copied it;
     // both must finish before the shader overwrites it (write-after-read needs only an
     // execution dependency; the write-after-write on the last dispatch needs the access too).
-    pipelineBarrier(
-        cmd,
-        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
-            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT));
+    pipelineBarrier(cmd,
+                    VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                    bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                  VK_ACCESS_SHADER_WRITE_BIT));
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mComputePipeline.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
-                            &mDescriptorSet, 0, nullptr);
+                            &instance.set, 0, nullptr);
     pushAll(cmd, push);
-    const uint32_t groups = (mMesh.vertexCount() + kWorkgroupSize - 1) / kWorkgroupSize;
+    const uint32_t groups = (meshOf(instance).vertexCount() + kWorkgroupSize - 1) / kWorkgroupSize;
     vkCmdDispatch(cmd, groups, 1, 1);
 }
 
@@ -412,39 +453,57 @@ void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
 }
 
 Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4& model) {
-    const MorphPushConstants push = pushConstants(weights, model);
-    mLastPush = push;
-    if (mOptions.path == MorphPath::Cpu) {
-        // The previous frame's fence was waited for, so nothing reads this buffer now.
-        blendMorphTargets(mMesh, weights.data(),
-                          std::min<size_t>(weights.size(), mMesh.targetCount()),
-                          static_cast<Vertex*>(mCpuVertices.mapped()));
+    const InstanceFrame frame{weights, model};
+    return renderFrame(std::span<const InstanceFrame>(&frame, 1));
+}
+
+Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
+    assert(frames.size() == mInstances.size());
+    mLastPush.resize(mInstances.size());
+    for (size_t i = 0; i < mInstances.size(); ++i) {
+        const InstanceGpu& instance = mInstances[i];
+        mLastPush[i] = pushConstants(instance, frames[i].weights, frames[i].model);
+        if (mOptions.path == MorphPath::Cpu) {
+            // The previous frame's fence was waited for, so nothing reads this buffer now.
+            const MorphMesh& mesh = meshOf(instance);
+            blendMorphTargets(mesh, frames[i].weights.data(),
+                              std::min<size_t>(frames[i].weights.size(), mesh.targetCount()),
+                              static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        }
     }
 
     VkCommandBuffer cmd = mCommands.begin();
-    VkBuffer vertexBuffer = mNeutral.get();
     if (mOptions.path == MorphPath::Compute) {
-        recordComputeMorph(cmd, push);
-        pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
-                        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                      VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
-        vertexBuffer = mMorphed.get();
-    } else if (mOptions.path == MorphPath::Cpu) {
-        vertexBuffer = mCpuVertices.get();
+        for (size_t i = 0; i < mInstances.size(); ++i) {
+            recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
+            pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                            VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                            bufferBarrier(mInstances[i].morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                          VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
+        }
     }
 
     beginRenderPass(cmd);
     vkCmdBindPipeline(
         cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
         mOptions.path == MorphPath::Vertex ? mMorphPipeline.get() : mMeshPipeline.get());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                            &mDescriptorSet, 0, nullptr);
-    pushAll(cmd, push);
-    const VkDeviceSize offset = 0;
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
-    vkCmdBindIndexBuffer(cmd, mIndices.get(), 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mMesh.triangleIndices.size()), 1, 0, 0, 0);
+    for (size_t i = 0; i < mInstances.size(); ++i) {
+        const InstanceGpu& instance = mInstances[i];
+        const MeshGpu& mesh = mMeshes[instance.mesh];
+        VkBuffer vertexBuffer = mesh.neutral.get();
+        if (mOptions.path == MorphPath::Compute) {
+            vertexBuffer = instance.morphed.get();
+        } else if (mOptions.path == MorphPath::Cpu) {
+            vertexBuffer = instance.cpuVertices.get();
+        }
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
+                                &instance.set, 0, nullptr);
+        pushAll(cmd, mLastPush[i]);
+        const VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+        vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);
+    }
     vkCmdEndRenderPass(cmd);
 
     VkBufferImageCopy region{};
@@ -468,24 +527,28 @@ Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                                      const vk::Buffer& destination) {
+                                      const vk::Buffer& source, const vk::Buffer& destination) {
     pipelineBarrier(
         cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
-        bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
-    const VkBufferCopy region{0, 0, mMorphed.sizeInBytes()};
-    vkCmdCopyBuffer(cmd, mMorphed.get(), destination.get(), 1, &region);
+        bufferBarrier(source.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
+    const VkBufferCopy region{0, 0, source.sizeInBytes()};
+    vkCmdCopyBuffer(cmd, source.get(), destination.get(), 1, &region);
     pipelineBarrier(
         cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
         bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
 }
 
 std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
-                                                                std::string* error) {
-    const uint32_t vertexCount = mMesh.vertexCount();
+                                                                std::string* error,
+                                                                size_t instanceIndex) {
+    assert(instanceIndex < mInstances.size());
+    const InstanceGpu& instance = mInstances[instanceIndex];
+    const MorphMesh& mesh = meshOf(instance);
+    const uint32_t vertexCount = mesh.vertexCount();
     std::vector<Vertex> vertices(vertexCount);
     if (mOptions.path == MorphPath::Cpu) {
-        blendMorphTargets(mMesh, weights.data(),
-                          std::min<size_t>(weights.size(), mMesh.targetCount()), vertices.data());
+        blendMorphTargets(mesh, weights.data(),
+                          std::min<size_t>(weights.size(), mesh.targetCount()), vertices.data());
         return vertices;
     }
     if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
@@ -496,33 +559,33 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     }
 
     vk::Buffer host =
-        vk::createBuffer(mContext, mMorphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+        vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
-    const MorphPushConstants push = pushConstants(weights, glm::mat4(1.0f));
+    const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
     VkCommandBuffer cmd = mCommands.begin();
     if (mOptions.path == MorphPath::Compute) {
-        recordComputeMorph(cmd, push);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, host);
+        recordComputeMorph(cmd, instance, push);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, instance.morphed, host);
     } else {
-        // Earlier readers of mMorphed (none in the vertex path, but a read-back copy may have
-        // run) finish before the vertex shader stores into it.
-        pipelineBarrier(
-            cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-            bufferBarrier(mMorphed.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT));
+        // Earlier readers of the output (a read-back copy) finish before the vertex shader
+        // stores into it.
+        pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+                        VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+                        bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                      VK_ACCESS_SHADER_WRITE_BIT));
         beginRenderPass(cmd);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipeline.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &mDescriptorSet, 0, nullptr);
+                                &instance.set, 0, nullptr);
         pushAll(cmd, push);
-        const VkBuffer vertexBuffer = mNeutral.get();
+        const VkBuffer vertexBuffer = mMeshes[instance.mesh].neutral.get();
         const VkDeviceSize offset = 0;
         vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
         // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
         // every vertex is captured, also those that no triangle references.
         vkCmdDraw(cmd, vertexCount, 1, 0, 0);
         vkCmdEndRenderPass(cmd);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, instance.morphed, host);
     }
     mCommands.submitAndWait();
     std::memcpy(vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));

@@ -40,10 +40,24 @@ struct RendererOptions {
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
 inline constexpr uint32_t kMaxImageSide = 4096;
 
+// One drawn object per frame: which instance (see MorphRenderer::create), its weights (index k =
+// target k; fewer than K means zero for the rest) and its object -> world transform.
+struct InstanceFrame {
+    std::span<const float> weights;
+    glm::mat4 model{1.0f};
+};
+
 class MorphRenderer {
 public:
-    // `context` and `mesh` must outlive the renderer. Fails with a clear message for sizes out
-    // of range or a mesh the device cannot hold.
+    // `instances` lists the meshes drawn each frame, in order; a mesh may appear more than once
+    // (glTF nodes sharing a mesh) and is uploaded once. `context` and the meshes must outlive the
+    // renderer. Fails with a clear message for sizes out of range or meshes the device cannot
+    // hold.
+    static std::unique_ptr<MorphRenderer> create(const vk::Context& context,
+                                                 std::span<const MorphMesh* const> instances,
+                                                 const RendererOptions& options,
+                                                 std::string* error);
+    // One mesh, one instance.
     static std::unique_ptr<MorphRenderer> create(const vk::Context& context, const MorphMesh& mesh,
                                                  const RendererOptions& options,
                                                  std::string* error);
@@ -53,53 +67,72 @@ public:
 
     void setCamera(const Camera& camera);
 
-    // One frame: morph with `weights` (index k = target k; fewer than K means zero for the
-    // rest), transform by `model`, draw, and read back the resolved RGBA8 image.
+    // One frame: morph every instance, draw them all, and read back the resolved RGBA8 image.
+    // frames.size() must equal the instance count.
+    Image renderFrame(std::span<const InstanceFrame> frames);
+    // The single-instance form.
     Image renderFrame(std::span<const float> weights, const glm::mat4& model);
 
-    // The morphed vertices (object space, before `model`) as the selected path computes them,
-    // read back from the device: the vertex path captures what its vertex shader computed, the
-    // compute path reads its output buffer, the CPU path returns the CPU blend. Fails if the
-    // vertex path's capture needs a feature the device lacks.
+    // The morphed vertices of one instance (object space, before its transform) as the selected
+    // path computes them, read back from the device: the vertex path captures what its vertex
+    // shader computed, the compute path reads its output buffer, the CPU path returns the CPU
+    // blend. Fails if the vertex path's capture needs a feature the device lacks.
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
-                                                     std::string* error);
+                                                     std::string* error, size_t instance = 0);
 
-    // The push constants of the last renderFrame: what the shaders received, for --push-log and
-    // for tests that check the pushed transform and weights against `vkmorph plan`.
-    const MorphPushConstants& lastPushConstants() const { return mLastPush; }
+    // The push constants of the last renderFrame, one per instance: what the shaders received,
+    // for --push-log and for tests that check the pushed transform and weights.
+    const std::vector<MorphPushConstants>& lastPushConstants() const { return mLastPush; }
 
+    size_t instanceCount() const { return mInstances.size(); }
     MorphPath path() const { return mOptions.path; }
     VkSampleCountFlagBits samples() const { return mSamples; }
 
 private:
-    MorphRenderer(const vk::Context& context, const MorphMesh& mesh,
-                  const RendererOptions& options);
-    bool init(std::string* error);
+    // Uploaded once per distinct mesh.
+    struct MeshGpu {
+        const MorphMesh* mesh = nullptr;
+        vk::Buffer neutral;  // vertex buffer (vertex path) and storage buffer (compute input)
+        vk::Buffer indices;
+        std::optional<MorphTargetBuffers> targets;
+    };
+    // Per drawn instance: what differs between two draws of one mesh within a frame.
+    struct InstanceGpu {
+        size_t mesh = 0;
+        vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
+        vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
+        vk::Buffer cpuVertices;  // host-visible vertex buffer the CPU path writes every frame
+        VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
+    };
+
+    MorphRenderer(const vk::Context& context, const RendererOptions& options);
+    bool init(std::span<const MorphMesh* const> instances, std::string* error);
     void createTargets();
     void createDescriptors();
     void createPipelines();
-    MorphPushConstants pushConstants(std::span<const float> weights, const glm::mat4& model);
-    void recordComputeMorph(VkCommandBuffer cmd, const MorphPushConstants& push);
+    MorphPushConstants pushConstants(const InstanceGpu& instance, std::span<const float> weights,
+                                     const glm::mat4& model) const;
+    void recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
+                            const MorphPushConstants& push);
     void pushAll(VkCommandBuffer cmd, const MorphPushConstants& push);
     void beginRenderPass(VkCommandBuffer cmd);
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                           const vk::Buffer& destination);
+                           const vk::Buffer& source, const vk::Buffer& destination);
+    const MorphMesh& meshOf(const InstanceGpu& instance) const {
+        return *mMeshes[instance.mesh].mesh;
+    }
 
     const vk::Context& mContext;
-    const MorphMesh& mMesh;
     RendererOptions mOptions;
     VkSampleCountFlagBits mSamples = VK_SAMPLE_COUNT_1_BIT;
     VkFormat mDepthFormat = VK_FORMAT_D32_SFLOAT;
-    MorphPushConstants mLastPush{};
+    std::vector<MorphPushConstants> mLastPush;
 
     vk::CommandRunner mCommands;
-    vk::Buffer mNeutral;  // vertex buffer (vertex path) and storage buffer (compute input)
-    vk::Buffer mIndices;
-    vk::Buffer mCamera;  // host-visible uniform
-    std::optional<MorphTargetBuffers> mTargets;
-    vk::Buffer mMorphed;      // compute output / vertex capture; vertex buffer of mesh.vert
-    vk::Buffer mCpuVertices;  // host-visible vertex buffer the CPU path writes every frame
-    vk::Buffer mReadback;     // host-visible copy of the frame
+    std::vector<MeshGpu> mMeshes;
+    std::vector<InstanceGpu> mInstances;
+    vk::Buffer mCamera;    // host-visible uniform
+    vk::Buffer mReadback;  // host-visible copy of the frame
 
     vk::DeviceImage mColor;
     vk::DeviceImage mDepth;
@@ -109,7 +142,6 @@ private:
 
     vk::DescriptorSetLayout mSetLayout;
     vk::DescriptorPool mDescriptorPool;
-    VkDescriptorSet mDescriptorSet = VK_NULL_HANDLE;  // freed with the pool
     vk::PipelineLayout mPipelineLayout;
     vk::Pipeline mMorphPipeline;    // morph.vert + mesh.frag
     vk::Pipeline mMeshPipeline;     // mesh.vert + mesh.frag

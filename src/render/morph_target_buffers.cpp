@@ -44,12 +44,6 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     }
     result.mDeltas = vk::createBufferWithData(context, commands, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                               packed.data(), deltaBytes);
-    result.mWeights =
-        vk::createBuffer(context, sizeof(float) * std::max<uint32_t>(result.mTargetCount, 1),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryKind::HostVisible);
-    std::memset(result.mWeights.mapped(), 0, result.mWeights.sizeInBytes());
-    result.mDeltaInfo = {result.mDeltas.get(), 0, VK_WHOLE_SIZE};
-    result.mWeightInfo = {result.mWeights.get(), 0, VK_WHOLE_SIZE};
     return result;
 }
 
@@ -61,21 +55,34 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
         {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
 }
 
-void MorphTargetBuffers::appendDescriptorWrites(VkDescriptorSet set,
-                                                std::vector<VkWriteDescriptorSet>& writes) {
-    VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    write.dstSet = set;
-    write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.dstBinding = MORPH_BINDING_DELTAS;
-    write.pBufferInfo = &mDeltaInfo;
-    writes.push_back(write);
-    write.dstBinding = MORPH_BINDING_WEIGHTS;
-    write.pBufferInfo = &mWeightInfo;
-    writes.push_back(write);
+vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) const {
+    vk::Buffer buffer =
+        vk::createBuffer(context, sizeof(float) * std::max<uint32_t>(mTargetCount, 1),
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryKind::HostVisible);
+    std::memset(buffer.mapped(), 0, buffer.sizeInBytes());
+    return buffer;
 }
 
-void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushConstants& push) {
+void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
+                                          const vk::Buffer& weights) const {
+    const VkDescriptorBufferInfo deltaInfo{mDeltas.get(), 0, VK_WHOLE_SIZE};
+    const VkDescriptorBufferInfo weightInfo{weights.get(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet writes[2]{};
+    for (VkWriteDescriptorSet& write : writes) {
+        write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        write.dstSet = set;
+        write.descriptorCount = 1;
+        write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    }
+    writes[0].dstBinding = MORPH_BINDING_DELTAS;
+    writes[0].pBufferInfo = &deltaInfo;
+    writes[1].dstBinding = MORPH_BINDING_WEIGHTS;
+    writes[1].pBufferInfo = &weightInfo;
+    vkUpdateDescriptorSets(device, 2, writes, 0, nullptr);
+}
+
+void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushConstants& push,
+                                    const vk::Buffer& weightBuffer) const {
     const size_t count = std::min<size_t>(weights.size(), mTargetCount);
     push.targetCount = mTargetCount;
     push.vertexCount = mVertexCount;
@@ -88,7 +95,7 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         return;
     }
     push.weightsInBuffer = 1;
-    float* mapped = static_cast<float*>(mWeights.mapped());
+    float* mapped = static_cast<float*>(weightBuffer.mapped());
     std::memset(mapped, 0, sizeof(float) * mTargetCount);
     std::memcpy(mapped, weights.data(), sizeof(float) * count);
 }

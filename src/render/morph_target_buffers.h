@@ -1,7 +1,8 @@
-// The GPU side of a MorphMesh's targets: the difference vectors in a storage buffer and, for
-// more than kMaxPushedWeights targets, a weight buffer. This type is the one place on the C++
-// side that knows the delta layout and binding scheme (shaders/shared/morph_targets.glsl is the
-// other), so a faster scheme can replace it without the renderer or the tests noticing.
+// The GPU side of a MorphMesh's targets: the difference vectors in a storage buffer, plus the
+// weights of one drawn instance (push constants for small K, a weight buffer for larger K).
+// This type is the one place on the C++ side that knows the delta layout and binding scheme
+// (shaders/shared/morph_targets.glsl is the other), so a faster scheme can replace it without
+// the renderer or the tests noticing.
 #pragma once
 
 #include <optional>
@@ -28,14 +29,18 @@ public:
     static void appendLayoutBindings(VkShaderStageFlags stages,
                                      std::vector<VkDescriptorSetLayoutBinding>& bindings);
 
-    // Descriptor writes for `set`; the buffer infos live in this object, so it must outlive the
-    // vkUpdateDescriptorSets call that consumes them.
-    void appendDescriptorWrites(VkDescriptorSet set, std::vector<VkWriteDescriptorSet>& writes);
+    // A host-visible buffer for one instance's weights (one float per target). Each drawn
+    // instance has its own, so two instances of one mesh can differ in one frame.
+    vk::Buffer createWeightBuffer(const vk::Context& context) const;
 
-    // Puts the weights where the shaders look for them: push constants for small K, the weight
-    // buffer for larger K. weights.size() must not exceed the target count (missing ones are
-    // zero). Call only while no submitted work reads the weight buffer.
-    void setWeights(std::span<const float> weights, MorphPushConstants& push);
+    // Points `set`'s delta and weight bindings at this mesh's deltas and `weights`.
+    void writeDescriptors(VkDevice device, VkDescriptorSet set, const vk::Buffer& weights) const;
+
+    // Puts the weights where the shaders look for them: push constants for small K, `weights`
+    // (from createWeightBuffer) for larger K. weights.size() may be below the target count
+    // (missing ones are zero). Call only while no submitted work reads `weightBuffer`.
+    void setWeights(std::span<const float> weights, MorphPushConstants& push,
+                    const vk::Buffer& weightBuffer) const;
 
     uint32_t targetCount() const { return mTargetCount; }
     uint32_t vertexCount() const { return mVertexCount; }
@@ -44,9 +49,6 @@ private:
     uint32_t mTargetCount = 0;
     uint32_t mVertexCount = 0;
     vk::Buffer mDeltas;
-    vk::Buffer mWeights;  // host visible, one float per target
-    VkDescriptorBufferInfo mDeltaInfo{};
-    VkDescriptorBufferInfo mWeightInfo{};
 };
 
 }  // namespace morph::render

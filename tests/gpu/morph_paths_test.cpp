@@ -127,6 +127,38 @@ TEST_F(RendererTest, rejectsImageSizesOutOfRange) {
     EXPECT_FALSE(render::MorphRenderer::create(*mContext, mesh, options, &error));
 }
 
+TEST_F(RendererTest, instancesOfOneMeshKeepTheirOwnWeights) {
+    // Two instances of a 6-target mesh (weights in buffers, not push constants) and one of a
+    // 2-target mesh in one frame: each instance's read-back follows its own weights.
+    const MorphMesh shared = randomMorphMesh(150, 6, 11);
+    const MorphMesh other = randomMorphMesh(90, 2, 12);
+    const MorphMesh* const instances[] = {&shared, &other, &shared};
+    const std::vector<std::vector<float>> weights = {
+        {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f}, {0.7f, -0.3f}, {-0.6f, 0.0f, 0.9f, 0.0f, 0.2f, 1.0f}};
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+        SCOPED_TRACE(render::toString(path));
+        render::RendererOptions options;
+        options.path = path;
+        options.width = options.height = 24;
+        std::string error;
+        auto renderer = render::MorphRenderer::create(*mContext, instances, options, &error);
+        ASSERT_TRUE(renderer) << error;
+        ASSERT_EQ(renderer->instanceCount(), 3u);
+        const render::InstanceFrame frames[] = {{weights[0], glm::mat4(1.0f)},
+                                                {weights[1], glm::mat4(2.0f)},
+                                                {weights[2], glm::mat4(1.0f)}};
+        renderer->renderFrame(frames);
+        ASSERT_EQ(renderer->lastPushConstants().size(), 3u);
+        EXPECT_EQ(renderer->lastPushConstants()[0].weightsInBuffer, 1u);
+        EXPECT_EQ(renderer->lastPushConstants()[1].weightsInBuffer, 0u);
+        for (size_t i = 0; i < 3; ++i) {
+            auto vertices = renderer->readBackMorph(weights[i], &error, i);
+            ASSERT_TRUE(vertices) << error;
+            expectMatchesReference(*instances[i], weights[i], *vertices);
+        }
+    }
+}
+
 TEST(MorphPushConstants, carryTheModelTransformAsRows) {
     // The model transform is pushed as rows of a 3x4 matrix plus the normal matrix.
     render::MorphPushConstants push{};
