@@ -45,33 +45,37 @@ bool failWith(const std::filesystem::path& path, const std::string& problem, std
 
 }  // namespace
 
-bool writeObj(const std::filesystem::path& path, std::span<const Vertex> vertices,
-              std::span<const uint32_t> faceSizes, std::span<const uint32_t> faceIndices,
-              std::string_view comment, std::string* error) {
+bool writeObjGroups(const std::filesystem::path& path, std::span<const ObjGroup> groups,
+                    std::string_view comment, std::string* error) {
     // Inconsistent faces would write a file that no reader accepts; refuse before writing.
-    uint64_t cornerCount = 0;
-    for (uint32_t size : faceSizes) {
-        cornerCount += size;
-    }
-    if (cornerCount != faceIndices.size()) {
-        return failWith(path,
-                        "the face sizes add up to " + std::to_string(cornerCount) +
-                            " corners but there are " + std::to_string(faceIndices.size()) +
-                            " face indices",
-                        error);
-    }
-    for (uint32_t index : faceIndices) {
-        if (index >= vertices.size()) {
+    size_t reserve = comment.size() + 64;
+    for (const ObjGroup& group : groups) {
+        uint64_t cornerCount = 0;
+        for (uint32_t size : group.faceSizes) {
+            cornerCount += size;
+        }
+        if (cornerCount != group.faceIndices.size()) {
             return failWith(path,
-                            "face index " + std::to_string(index) + " is out of range (there are " +
-                                std::to_string(vertices.size()) + " vertices)",
+                            "the face sizes add up to " + std::to_string(cornerCount) +
+                                " corners but there are " +
+                                std::to_string(group.faceIndices.size()) + " face indices",
                             error);
         }
+        for (uint32_t index : group.faceIndices) {
+            if (index >= group.vertices.size()) {
+                return failWith(path,
+                                "face index " + std::to_string(index) +
+                                    " is out of range (there are " +
+                                    std::to_string(group.vertices.size()) + " vertices)",
+                                error);
+            }
+        }
+        // About 2 * 3 * 16 bytes per vertex and 12 per corner; reserving avoids regrowth.
+        reserve += group.name.size() + group.vertices.size() * 96 + group.faceIndices.size() * 24;
     }
 
     std::string text;
-    // About 2 * 3 * 16 bytes per vertex and 12 per corner; reserving avoids regrowth.
-    text.reserve(comment.size() + vertices.size() * 96 + faceIndices.size() * 24 + 64);
+    text.reserve(reserve);
     while (!comment.empty()) {
         const size_t newline = comment.find('\n');
         std::string_view line = comment.substr(0, newline);
@@ -84,26 +88,42 @@ bool writeObj(const std::filesystem::path& path, std::span<const Vertex> vertice
         text += line;
         text += '\n';
     }
-    for (const Vertex& v : vertices) {
-        appendVector(&text, "v", v.position);
-    }
-    for (const Vertex& v : vertices) {
-        appendVector(&text, "vn", v.normal);
-    }
-    size_t first = 0;
-    for (uint32_t size : faceSizes) {
-        text += 'f';
-        for (uint32_t corner = 0; corner < size; ++corner) {
-            const uint64_t oneBased = uint64_t{faceIndices[first + corner]} + 1;
-            text += ' ';
-            appendUnsigned(&text, oneBased);
-            text += "//";
-            appendUnsigned(&text, oneBased);
+    uint64_t base = 1;  // OBJ indices are 1-based and global across groups
+    for (const ObjGroup& group : groups) {
+        if (!group.name.empty()) {
+            text += "o ";
+            text += group.name;
+            text += '\n';
         }
-        text += '\n';
-        first += size;
+        for (const Vertex& v : group.vertices) {
+            appendVector(&text, "v", v.position);
+        }
+        for (const Vertex& v : group.vertices) {
+            appendVector(&text, "vn", v.normal);
+        }
+        size_t first = 0;
+        for (uint32_t size : group.faceSizes) {
+            text += 'f';
+            for (uint32_t corner = 0; corner < size; ++corner) {
+                const uint64_t index = base + group.faceIndices[first + corner];
+                text += ' ';
+                appendUnsigned(&text, index);
+                text += "//";
+                appendUnsigned(&text, index);
+            }
+            text += '\n';
+            first += size;
+        }
+        base += group.vertices.size();
     }
     return writeFileAtomically(path, text, error);
+}
+
+bool writeObj(const std::filesystem::path& path, std::span<const Vertex> vertices,
+              std::span<const uint32_t> faceSizes, std::span<const uint32_t> faceIndices,
+              std::string_view comment, std::string* error) {
+    const ObjGroup group{"", vertices, faceSizes, faceIndices};
+    return writeObjGroups(path, std::span<const ObjGroup>(&group, 1), comment, error);
 }
 
 bool writeObj(const std::filesystem::path& path, const Mesh& mesh, std::string_view comment,

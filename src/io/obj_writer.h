@@ -13,6 +13,19 @@
 
 namespace morph::io {
 
+// One `o` group: its vertices and its faces (indices into this group's vertices).
+struct ObjGroup {
+    std::string name;  // written as `o name` unless empty
+    std::span<const Vertex> vertices;
+    std::span<const uint32_t> faceSizes;
+    std::span<const uint32_t> faceIndices;
+};
+
+// Groups in order, each `o`, then its `v` lines, `vn` lines and faces; vertex numbering runs on
+// across groups as OBJ requires. `comment` (may be empty) becomes `# ` lines at the top.
+bool writeObjGroups(const std::filesystem::path& path, std::span<const ObjGroup> groups,
+                    std::string_view comment, std::string* error);
+
 // faceSizes/faceIndices as in Mesh. `comment` (may be empty) becomes `# ` lines at the top.
 bool writeObj(const std::filesystem::path& path, std::span<const Vertex> vertices,
               std::span<const uint32_t> faceSizes, std::span<const uint32_t> faceIndices,

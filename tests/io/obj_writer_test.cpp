@@ -111,6 +111,25 @@ TEST(ObjWriter, writesNineSignificantDigitsAndOneBasedCorners) {
               "f 1//1 2//2 3//3\n");
 }
 
+TEST(ObjWriter, groupsNumberVerticesAcrossGroups) {
+    testing::TempDir dir;
+    const std::vector<Vertex> first = {
+        {{0, 0, 0}, {0, 0, 1}}, {{1, 0, 0}, {0, 0, 1}}, {{0, 1, 0}, {0, 0, 1}}};
+    const std::vector<Vertex> second = {
+        {{2, 0, 0}, {1, 0, 0}}, {{3, 0, 0}, {1, 0, 0}}, {{2, 1, 0}, {1, 0, 0}}};
+    const std::vector<uint32_t> sizes = {3};
+    const std::vector<uint32_t> faces = {0, 2, 1};
+    const ObjGroup groups[] = {{"a", first, sizes, faces}, {"b", second, sizes, faces}};
+    const std::filesystem::path path = dir / "groups.obj";
+    std::string error;
+    ASSERT_TRUE(writeObjGroups(path, groups, "", &error)) << error;
+    EXPECT_EQ(readText(path),
+              "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\n"
+              "f 1//1 3//3 2//2\n"
+              "o b\nv 2 0 0\nv 3 0 0\nv 2 1 0\nvn 1 0 0\nvn 1 0 0\nvn 1 0 0\n"
+              "f 4//4 6//6 5//5\n");
+}
+
 TEST(ObjWriter, polygonsArePreserved) {
     testing::TempDir dir;
     Mesh mesh;
