@@ -130,7 +130,9 @@ target_link_libraries(morph_render PUBLIC morph_vk morph_core)
 
 vkmorph_library(morph_app
     src/app/cli.cpp
-    src/app/commands.cpp)
+    src/app/commands.cpp
+    src/app/command_support.cpp
+    src/app/gltf_commands.cpp)
 target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
 
 add_executable(vkmorph src/app/main.cpp)

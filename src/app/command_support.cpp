@@ -1,0 +1,308 @@
+#include "app/command_support.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/morph.h"
+#include "io/atomic_file.h"
+#include "io/image_io.h"
+#include "io/obj_loader.h"
+
+namespace morph::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The contact sheet shows at most this many frames (evenly sampled) and is at most this wide,
+// so a 10,000-frame render still gets a sheet a person can open.
+constexpr uint32_t kMaxSheetFrames = 48;
+constexpr uint32_t kMaxSheetWidth = 2048;
+
+// Writes frame_NNNN.png files and, at the end, contact_sheet.png from evenly sampled frames.
+class AnimationWriter {
+public:
+    AnimationWriter(fs::path dir, uint32_t frameCount, uint32_t frameWidth)
+        : mDir(std::move(dir)),
+          mFrameCount(frameCount),
+          mSheetFrames(std::min(frameCount, kMaxSheetFrames)),
+          mColumns(static_cast<uint32_t>(std::ceil(std::sqrt(static_cast<double>(mSheetFrames))))),
+          mFactor(std::max<uint32_t>(
+              1, (frameWidth * mColumns + kMaxSheetWidth - 1) / kMaxSheetWidth)) {}
+
+    bool addFrame(uint32_t frame, const Image& image, std::string* error) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "frame_%04u.png", frame);
+        if (!io::writePng(mDir / name, image, error)) {
+            return false;
+        }
+        if (mThumbnails.size() < mSheetFrames &&
+            frame == uint64_t{mThumbnails.size()} * mFrameCount / mSheetFrames) {
+            mThumbnails.push_back(downscale(image, mFactor));
+        }
+        return true;
+    }
+
+    bool finish(std::string* error) {
+        return io::writePng(sheetPath(), io::makeContactSheet(mThumbnails, mColumns), error);
+    }
+
+    fs::path sheetPath() const { return mDir / "contact_sheet.png"; }
+
+private:
+    fs::path mDir;
+    uint32_t mFrameCount;
+    uint32_t mSheetFrames;
+    uint32_t mColumns;
+    uint32_t mFactor;
+    std::vector<Image> mThumbnails;
+};
+
+// --push-log: the 128-byte push block of every frame, decoded, so what the shaders received can
+// be compared with `vkmorph plan` (and between paths).
+class PushLog {
+public:
+    explicit PushLog(std::string path) : mPath(std::move(path)) {
+        mText = "frame,time,instance";
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 4; ++c) {
+                mText += ",m" + std::to_string(r) + std::to_string(c);
+            }
+        }
+        mText += ",w0,w1,w2,w3,target_count,weights_in_buffer\n";
+    }
+
+    // One row per drawn instance.
+    void add(uint32_t frame, double time, const std::vector<render::MorphPushConstants>& pushes) {
+        for (size_t i = 0; i < pushes.size(); ++i) {
+            add(frame, time, i, pushes[i]);
+        }
+    }
+
+    void add(uint32_t frame, double time, size_t instance, const render::MorphPushConstants& push) {
+        if (mPath.empty()) {
+            return;
+        }
+        char buffer[64];
+        std::snprintf(buffer, sizeof(buffer), "%u,%.9g,%zu", frame, time, instance);
+        mText += buffer;
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 4; ++c) {
+                std::snprintf(buffer, sizeof(buffer), ",%.9g",
+                              static_cast<double>(push.modelRows[r][c]));
+                mText += buffer;
+            }
+        }
+        for (int k = 0; k < 4; ++k) {
+            std::snprintf(buffer, sizeof(buffer), ",%.9g",
+                          static_cast<double>(push.pushedWeights[k]));
+            mText += buffer;
+        }
+        mText += "," + std::to_string(push.targetCount) + "," +
+                 std::to_string(push.weightsInBuffer) + "\n";
+    }
+
+    bool finish(std::string* error) const {
+        return mPath.empty() || io::writeFileAtomically(mPath, mText, error);
+    }
+
+private:
+    std::string mPath;
+    std::string mText;
+};
+
+}  // namespace
+
+std::optional<MorphMesh> loadMorphMesh(const MorphInputs& inputs, std::string* error) {
+    std::vector<std::string> names{inputs.neutralPath};
+    std::optional<Mesh> neutral = io::loadObj(inputs.neutralPath, error);
+    if (!neutral) {
+        return std::nullopt;
+    }
+    std::vector<Mesh> targets;
+    targets.reserve(inputs.targetPaths.size());
+    for (const std::string& path : inputs.targetPaths) {
+        std::optional<Mesh> target = io::loadObj(path, error);
+        if (!target) {
+            return std::nullopt;
+        }
+        targets.push_back(std::move(*target));
+        names.push_back(path);
+    }
+    return buildMorphMesh(*neutral, targets, names, error);
+}
+
+// Box filter by an integer factor: each output pixel averages factor x factor input pixels.
+Image downscale(const Image& image, uint32_t factor) {
+    if (factor <= 1) {
+        return image;
+    }
+    Image out;
+    out.width = std::max(1u, image.width / factor);
+    out.height = std::max(1u, image.height / factor);
+    out.rgba.resize(size_t{out.width} * out.height * 4);
+    for (uint32_t y = 0; y < out.height; ++y) {
+        for (uint32_t x = 0; x < out.width; ++x) {
+            for (uint32_t c = 0; c < 4; ++c) {
+                uint32_t sum = 0;
+                uint32_t count = 0;
+                for (uint32_t dy = 0; dy < factor && y * factor + dy < image.height; ++dy) {
+                    for (uint32_t dx = 0; dx < factor && x * factor + dx < image.width; ++dx) {
+                        sum +=
+                            image.rgba[(size_t{y * factor + dy} * image.width + x * factor + dx) *
+                                           4 +
+                                       c];
+                        ++count;
+                    }
+                }
+                out.rgba[(size_t{y} * out.width + x) * 4 + c] =
+                    static_cast<uint8_t>((sum + count / 2) / count);
+            }
+        }
+    }
+    return out;
+}
+
+std::optional<Session> openSession(const DeviceOptions& device,
+                                   std::span<const MorphMesh* const> instances,
+                                   const render::RendererOptions& options, int* exitCode) {
+    std::string error;
+    Session session;
+    vk::ContextOptions contextOptions;
+    contextOptions.validation = device.validation;
+    contextOptions.gpuIndex = device.gpuIndex;
+    session.context = vk::Context::createHeadless(contextOptions, &error);
+    if (!session.context) {
+        printError(error);
+        *exitCode = error.rfind("--gpu", 0) == 0 ? kExitUsage : kExitFailure;
+        return std::nullopt;
+    }
+    session.renderer = render::MorphRenderer::create(*session.context, instances, options, &error);
+    if (!session.renderer) {
+        printError(error);
+        *exitCode = kExitFailure;
+        return std::nullopt;
+    }
+    return session;
+}
+
+std::optional<Session> openSession(const DeviceOptions& device, const MorphMesh& mesh,
+                                   const render::RendererOptions& options, int* exitCode) {
+    const MorphMesh* const instances[] = {&mesh};
+    return openSession(device, instances, options, exitCode);
+}
+
+int validationVerdict(const Session& session) {
+    if (session.context->validationMessageCount() > 0) {
+        printError(std::to_string(session.context->validationMessageCount()) +
+                   " validation message(s) reported (see above)");
+        return kExitFailure;
+    }
+    return kExitOk;
+}
+
+// --weights must give exactly one weight per target: a miscount is almost always a mistake.
+bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
+    if (weightCount == targetCount) {
+        return true;
+    }
+    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
+               std::to_string(targetCount) + " target(s)");
+    return false;
+}
+
+bool isPngPath(const std::string& path) {
+    const std::string ext = fs::path(path).extension().string();
+    return ext == ".png" || ext == ".PNG";
+}
+
+// Prepares --out: a directory for animations (created), a .png file for stills.
+bool prepareOutput(const RenderCommand& command, bool animation) {
+    const bool singleFile = isPngPath(command.out);
+    if (animation && singleFile) {
+        printError("--out " + command.out +
+                   ": --frames writes one PNG per frame, so --out must be a directory");
+        return false;
+    }
+    if (!animation && !singleFile) {
+        printError("--out " + command.out + ": a still image needs a FILE.png");
+        return false;
+    }
+    if (animation) {
+        std::error_code ec;
+        fs::create_directories(command.out, ec);
+        if (ec || !fs::is_directory(command.out)) {
+            printError("--out " + command.out + ": cannot create directory" +
+                       (ec ? ": " + ec.message() : std::string()));
+            return false;
+        }
+    }
+    return true;
+}
+
+render::RendererOptions rendererOptions(const RenderCommand& command) {
+    render::RendererOptions options;
+    options.width = command.width;
+    options.height = command.height;
+    options.path = command.path;
+    options.multisample = command.multisample;
+    return options;
+}
+
+FrameInput singleInstanceFrame(double time, std::vector<float> weights, const glm::mat4& model) {
+    FrameInput input;
+    input.time = time;
+    input.weights.push_back(std::move(weights));
+    input.models.push_back(model);
+    return input;
+}
+
+Image renderInput(const Session& session, const FrameInput& input) {
+    std::vector<render::InstanceFrame> frames(input.models.size());
+    for (size_t i = 0; i < frames.size(); ++i) {
+        frames[i] = {input.weights[i], input.models[i]};
+    }
+    return session.renderer->renderFrame(frames);
+}
+
+// Renders frameCount frames into command.out (frames, contact sheet, push log).
+int renderAnimation(const Session& session, const RenderCommand& command, uint32_t frameCount,
+                    const std::function<FrameInput(uint32_t)>& frameInput) {
+    std::string error;
+    AnimationWriter writer(command.out, frameCount, command.width);
+    PushLog pushLog(command.pushLog);
+    for (uint32_t frame = 0; frame < frameCount; ++frame) {
+        const FrameInput input = frameInput(frame);
+        const Image image = renderInput(session, input);
+        pushLog.add(frame, input.time, session.renderer->lastPushConstants());
+        if (!writer.addFrame(frame, image, &error)) {
+            printError(error);
+            return kExitFailure;
+        }
+    }
+    if (!writer.finish(&error) || !pushLog.finish(&error)) {
+        printError(error);
+        return kExitFailure;
+    }
+    std::printf("wrote %u frames and %s (%s path, %ux%u, %s, %ux MSAA)\n", frameCount,
+                writer.sheetPath().string().c_str(), render::toString(command.path), command.width,
+                command.height, session.context->gpu().name.c_str(),
+                static_cast<unsigned>(session.renderer->samples()));
+    return validationVerdict(session);
+}
+
+int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input) {
+    std::string error;
+    const Image image = renderInput(session, input);
+    PushLog pushLog(command.pushLog);
+    pushLog.add(0, input.time, session.renderer->lastPushConstants());
+    if (!io::writePng(command.out, image, &error) || !pushLog.finish(&error)) {
+        printError(error);
+        return kExitFailure;
+    }
+    std::printf("wrote %s\n", command.out.c_str());
+    return validationVerdict(session);
+}
+
+}  // namespace morph::app
