@@ -24,23 +24,35 @@ bool parseUnsigned(std::string_view text, uint32_t* value) {
     return ec == std::errc() && ptr == end && !text.empty();
 }
 
-// `acceptsScene`: render also takes a scene file (which names its own mesh); export needs OBJs.
+// `acceptsScene`: render also takes a scene file (which names its own mesh).
 void addInputs(CLI::App* command, MorphInputs& inputs, bool acceptsScene) {
     command
         ->add_option(
             "input", inputs.neutralPath,
             acceptsScene ? "Neutral model (.obj), or a scene file (.json)" : "Neutral model (.obj)")
         ->required()
-        ->type_name(acceptsScene ? "NEUTRAL.obj|SCENE.json" : "NEUTRAL.obj");
+        ->type_name(acceptsScene ? "NEUTRAL.obj|SCENE.json|FILE.gltf|FILE.glb"
+                                 : "NEUTRAL.obj|FILE.gltf|FILE.glb");
     CLI::Option* targets =
         command
             ->add_option("--target", inputs.targetPaths,
                          "Morph target (.obj) with the neutral's vertex order; repeat for more")
             ->type_name("POSE.obj")
             ->take_all();
-    if (!acceptsScene) {
-        targets->required();
-    }
+    (void)targets;
+}
+
+// --scene, --animation and --loop for glTF input.
+void addGltfSelection(CLI::App* command, GltfSelection& selection) {
+    command->add_option("--scene", selection.scene, "glTF scene N (default: the asset's)")
+        ->check(CLI::Range(0, 1 << 20))
+        ->type_name("N");
+    command
+        ->add_option("--animation", selection.animation,
+                     "glTF animation by index or name (default: the first)")
+        ->type_name("N|NAME");
+    command->add_flag("--loop", selection.loop,
+                      "Wrap time by the animation's duration instead of clamping (glTF)");
 }
 
 }  // namespace
@@ -163,15 +175,31 @@ int runCli(int argc, char** argv) {
                            "Write the morphed mesh, as computed on the device and read "
                            "back, as OBJ");
     addInputs(exportApp, exportCommand.inputs, false);
-    exportApp->add_option("--weights", weightsText, "One weight per target, e.g. 0.5,0.25")
-        ->required()
-        ->type_name("w1,w2,..");
+    CLI::Option* exportWeights =
+        exportApp
+            ->add_option("--weights", weightsText,
+                         "One weight per target, e.g. 0.5,0.25 (glTF: overrides every morphed "
+                         "node)")
+            ->type_name("w1,w2,..");
+    double exportTime = 0.0;
+    CLI::Option* exportTimeOption =
+        exportApp->add_option("--time", exportTime, "glTF: export the pose at time T seconds")
+            ->check(CLI::Range(-1e9, 1e9))
+            ->type_name("T");
+    addGltfSelection(exportApp, exportCommand.gltf);
     exportApp->add_option("--path", pathText, "Which morph path computes the result")
         ->check(CLI::IsMember({"vertex", "compute", "cpu"}))
         ->capture_default_str();
     exportApp->add_option("--out", exportCommand.out, "Output mesh")
         ->required()
         ->type_name("MESH.obj");
+
+    InfoCommand info;
+    CLI::App* infoApp = app.add_subcommand(
+        "info", "Describe a glTF asset: meshes, primitives, targets, animations, extensions");
+    infoApp->add_option("file", info.path, "glTF asset")
+        ->required()
+        ->type_name("FILE.gltf|FILE.glb");
 
     PlanCommand plan;
     std::string formatText = "csv";
@@ -233,14 +261,21 @@ int runCli(int argc, char** argv) {
         return runRender(device, render);
     }
     if (exportApp->parsed()) {
-        std::optional<std::vector<float>> weights = parseWeights(weightsText, &error);
-        if (!weights) {
-            printError(error);
-            return kExitUsage;
+        if (exportWeights->count()) {
+            exportCommand.weights = parseWeights(weightsText, &error);
+            if (!exportCommand.weights) {
+                printError(error);
+                return kExitUsage;
+            }
         }
-        exportCommand.weights = std::move(*weights);
+        if (exportTimeOption->count()) {
+            exportCommand.time = exportTime;
+        }
         exportCommand.path = *path;
         return runExport(device, exportCommand);
+    }
+    if (infoApp->parsed()) {
+        return runInfo(info);
     }
     if (planApp->parsed()) {
         plan.format = formatText == "json" ? PlanFormat::Json : PlanFormat::Csv;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <glm/geometric.hpp>
+
 #include "core/morph.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
@@ -210,6 +212,17 @@ bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
     printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
                std::to_string(targetCount) + " target(s)");
     return false;
+}
+
+void addWorldSphere(const MorphMesh& mesh, const glm::mat4& model, std::vector<glm::vec3>& centers,
+                    std::vector<float>& radii) {
+    const glm::vec3 meshCenter = morphBounds(mesh).center();
+    float scale = 0.0f;
+    for (int c = 0; c < 3; ++c) {
+        scale = std::max(scale, glm::length(glm::vec3(model[c])));
+    }
+    centers.push_back(glm::vec3(model * glm::vec4(meshCenter, 1.0f)));
+    radii.push_back(morphRadius(mesh, meshCenter) * scale);
 }
 
 bool isPngPath(const std::string& path) {

@@ -46,6 +46,11 @@ bool checkWeightCount(size_t weightCount, uint32_t targetCount);
 
 bool isPngPath(const std::string& path);
 
+// Appends the bounding sphere of `mesh` in every pose, carried by `model` (scaled by its largest
+// axis, for squash and stretch and node scales): what a camera must hold for that draw.
+void addWorldSphere(const MorphMesh& mesh, const glm::mat4& model, std::vector<glm::vec3>& centers,
+                    std::vector<float>& radii);
+
 // Prepares --out: a directory for animations (created), a .png file for stills. Prints the
 // error and returns false when --out does not fit.
 bool prepareOutput(const RenderCommand& command, bool animation);

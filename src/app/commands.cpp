@@ -3,6 +3,7 @@
 #include "app/command_support.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -103,30 +104,15 @@ int runRenderObj(const DeviceOptions& device, const RenderCommand& command) {
 // that contains the mesh's bounding sphere carried along by each frame's transform (scaled by its
 // largest axis, for squash and stretch).
 Camera sceneCamera(const MorphMesh& mesh, const SceneAnimation& scene, float aspectRatio) {
-    const glm::vec3 meshCenter = morphBounds(mesh).center();
-    const float meshRadius = morphRadius(mesh, meshCenter);
     constexpr uint32_t kSamples = 256;
     std::vector<glm::vec3> centers;
     std::vector<float> radii;
-    Bounds bounds;
     for (uint32_t i = 0; i < kSamples; ++i) {
         const FrameState state =
             evaluateScene(scene, mesh.targetCount(), sceneFrameTime(scene, i, kSamples));
-        const glm::mat4 model(state.model);
-        float scale = 0.0f;
-        for (int c = 0; c < 3; ++c) {
-            scale = std::max(scale, glm::length(glm::vec3(model[c])));
-        }
-        centers.push_back(glm::vec3(model * glm::vec4(meshCenter, 1.0f)));
-        radii.push_back(meshRadius * scale);
-        bounds.add(centers.back());
+        addWorldSphere(mesh, glm::mat4(state.model), centers, radii);
     }
-    const glm::vec3 center = bounds.center();
-    float radius = 0.0f;
-    for (size_t i = 0; i < centers.size(); ++i) {
-        radius = std::max(radius, glm::length(centers[i] - center) + radii[i]);
-    }
-    return frameSphere(center, radius, aspectRatio);
+    return frameSpheres(centers, radii, aspectRatio);
 }
 
 int runRenderScene(const DeviceOptions& device, const RenderCommand& command) {
@@ -195,19 +181,46 @@ bool isScenePath(const std::string& path) {
     return ext == ".json" || ext == ".JSON";
 }
 
+bool isGltfPath(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == ".gltf" || ext == ".glb";
+}
+
 int runRender(const DeviceOptions& device, const RenderCommand& command) {
+    if (isGltfPath(command.inputs.neutralPath)) {
+        return runRenderGltf(device, command);
+    }
     return isScenePath(command.inputs.neutralPath) ? runRenderScene(device, command)
                                                    : runRenderObj(device, command);
 }
 
 int runExport(const DeviceOptions& device, const ExportCommand& command) {
+    if (isGltfPath(command.inputs.neutralPath)) {
+        return runExportGltf(device, command);
+    }
+    if (command.inputs.targetPaths.empty()) {
+        printError("export " + command.inputs.neutralPath +
+                   " needs at least one --target POSE.obj");
+        return kExitUsage;
+    }
+    if (!command.weights) {
+        printError("export " + command.inputs.neutralPath + " needs --weights w1,..");
+        return kExitUsage;
+    }
+    if (command.time) {
+        printError("--time applies to glTF input; give --weights for OBJ input");
+        return kExitUsage;
+    }
+    const std::vector<float>& weights = *command.weights;
     std::string error;
     std::optional<MorphMesh> mesh = loadMorphMesh(command.inputs, &error);
     if (!mesh) {
         printError(error);
         return kExitUsage;
     }
-    if (!checkWeightCount(command.weights.size(), mesh->targetCount())) {
+    if (!checkWeightCount(weights.size(), mesh->targetCount())) {
         return kExitUsage;
     }
     render::RendererOptions options;
@@ -221,8 +234,7 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     if (!session) {
         return exitCode;
     }
-    std::optional<std::vector<Vertex>> vertices =
-        session->renderer->readBackMorph(command.weights, &error);
+    std::optional<std::vector<Vertex>> vertices = session->renderer->readBackMorph(weights, &error);
     if (!vertices) {
         printError(error);
         return kExitFailure;
@@ -230,9 +242,9 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     std::string comment = "vkmorph export: " + std::string(render::toString(command.path)) +
                           " path on " + session->context->gpu().name + "\nneutral " +
                           command.inputs.neutralPath + "\nweights";
-    for (size_t k = 0; k < command.weights.size(); ++k) {
+    for (size_t k = 0; k < weights.size(); ++k) {
         char value[32];
-        std::snprintf(value, sizeof(value), " %.9g", static_cast<double>(command.weights[k]));
+        std::snprintf(value, sizeof(value), " %.9g", static_cast<double>(weights[k]));
         comment += value;
         comment += " (" + command.inputs.targetPaths[k] + ")";
     }

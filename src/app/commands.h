@@ -26,6 +26,13 @@ struct MorphInputs {
     std::vector<std::string> targetPaths;
 };
 
+// Which part of a glTF asset to pose (glTF input only).
+struct GltfSelection {
+    int scene = -1;         // --scene N; -1: the asset's default scene
+    std::string animation;  // --animation N|NAME; empty: the first animation, if any
+    bool loop = false;      // --loop: wrap time by the animation's duration instead of clamping
+};
+
 struct RenderCommand {
     MorphInputs inputs;
     std::optional<std::vector<float>> weights;  // one still frame (OBJ input)
@@ -39,13 +46,21 @@ struct RenderCommand {
     bool multisample = true;
     std::string out;      // FILE.png for a still, a directory for --frames
     std::string pushLog;  // optional CSV of the push constants of every frame
+    GltfSelection gltf;   // glTF input only
 };
 
 struct ExportCommand {
     MorphInputs inputs;
-    std::vector<float> weights;
+    std::optional<std::vector<float>> weights;  // required for OBJ input; overrides for glTF
+    std::optional<double> time;                 // glTF input: the pose at time T
     render::MorphPath path = render::MorphPath::Vertex;
     std::string out;
+    GltfSelection gltf;
+};
+
+struct InfoCommand {
+    std::string path;
+    int scene = -1;
 };
 
 enum class PlanFormat { Csv, Json };
@@ -69,10 +84,16 @@ int listGpus();
 int runRender(const DeviceOptions& device, const RenderCommand& command);
 int runExport(const DeviceOptions& device, const ExportCommand& command);
 int runPlan(const PlanCommand& command);
+int runInfo(const InfoCommand& command);
+
+// glTF input (src/app/gltf_commands.cpp).
+int runRenderGltf(const DeviceOptions& device, const RenderCommand& command);
+int runExportGltf(const DeviceOptions& device, const ExportCommand& command);
 
 // Prints "vkmorph: error: <message>" on stderr: the one line every failure ends with.
 void printError(const std::string& message);
 
 bool isScenePath(const std::string& path);
+bool isGltfPath(const std::string& path);
 
 }  // namespace morph::app

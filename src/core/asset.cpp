@@ -1,21 +1,21 @@
-// Evaluation of a decoded glTF asset: animation sampling (glTF 2.0 spec, section 3.11
-// "Animations" and Appendix C "Interpolation"), the scene-graph walk that turns nodes into draw
-// items, and the CPU reference blend of the extra morph attributes (section 3.7.2.2 "Morph
-// Targets").
+// Evaluation of a decoded glTF asset: animation sampling (glTF 2.0 spec, "Animations" and
+// Appendix C "Interpolation"), the scene-graph walk that turns nodes into draw items, and the
+// CPU reference blend of the extra morph attributes ("Morph Targets").
 //
 // Decisions where the spec leaves room or the file is invalid:
 // - A node that has a `matrix` and is also the target of a translation, rotation or scale
-//   channel is invalid (spec 3.11: "When a node is targeted for animation ... only TRS
+//   channel is invalid (spec, "Animations": "When a node is targeted for animation ... only TRS
 //   properties MAY be present; matrix MUST NOT be present"). The animation wins: the node's
 //   local transform becomes T·R·S from its TRS fields with the animated ones replaced, and the
 //   matrix is ignored for that evaluation.
 // - A looping animation wraps time into [start, end) of the whole animation (the smallest and
 //   largest key time of any of its samplers), so every channel shares one period; without loop
-//   each sampler clamps to its own keys, as the spec's "before the first / after the last key"
-//   rule says.
-// - glTF nodes form strict trees (spec 3.5.3: "a node ... MUST have at most one parent" and "the
-//   node hierarchy MUST NOT contain cycles"). A node reached a second time during the walk,
-//   whether through a loop or through a second parent, is reported as a cycle in the hierarchy.
+//   each sampler clamps to its own first and last key, as the spec has it for times outside
+//   a sampler's input range.
+// - glTF nodes form strict trees (spec, "Nodes and Hierarchy": a disjoint union of strict trees,
+//   no node the direct descendant of more than one node, no cycles). A node reached a second
+//   time during the walk, whether through a loop or through a second parent, is reported as a
+//   cycle in the hierarchy.
 // - The --weights override and the weight-count checks apply to the nodes the walk reaches, so a
 //   mesh used only by another scene cannot make this one fail.
 #include "core/asset.h"
@@ -95,8 +95,8 @@ glm::dmat4 localMatrix(const AssetNode& node, const NodePose& pose) {
     if (pose.hasMatrix) {
         return node.matrix;
     }
-    // Spec 3.5.2: "the transformation matrix is M = T * R * S", i.e. scale first, then rotate,
-    // then translate the point.
+    // Spec, "Transformations": TRS compose as T * R * S, i.e. scale first, then rotate, then
+    // translate the point.
     const glm::dmat4 identity(1.0);
     return glm::translate(identity, pose.translation) * glm::mat4_cast(pose.rotation) *
            glm::scale(identity, pose.scale);
@@ -140,8 +140,8 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
                                    std::to_string(animation.samplers.size()) + ")");
         }
         if (channel.node < 0 || static_cast<size_t>(channel.node) >= asset.nodes.size()) {
-            return fail(error, channelName + ": " +
-                                   outOfRange("node", channel.node, asset.nodes.size()));
+            return fail(error,
+                        channelName + ": " + outOfRange("node", channel.node, asset.nodes.size()));
         }
         const AnimationSampler& sampler = animation.samplers[static_cast<size_t>(channel.sampler)];
         const AssetNode& node = asset.nodes[static_cast<size_t>(channel.node)];
@@ -206,7 +206,7 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
     return true;
 }
 
-// Spec 3.7.2.2: node.weights override mesh.weights; with neither, every weight is 0. The
+// Spec, "Morph Targets": node.weights override mesh.weights; with neither, every weight is 0. The
 // override (--weights) and an animation sit above both.
 bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const AssetPose& request,
                  std::vector<float>& weights, std::string* error) {
@@ -245,8 +245,8 @@ bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const 
     if (!mesh.weights.empty()) {
         if (mesh.weights.size() != targetCount) {
             return fail(error, "mesh " + label + ": weights has " +
-                                   std::to_string(mesh.weights.size()) + " values but the mesh has " +
-                                   targets);
+                                   std::to_string(mesh.weights.size()) +
+                                   " values but the mesh has " + targets);
         }
         weights = mesh.weights;
         return true;
@@ -329,8 +329,8 @@ void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, f
     const float* v1 = keyValue(sampler, k + 1);
     if (sampler.interpolation == Interpolation::Linear) {
         if (rotation) {
-            // Spec Appendix C.2: spherical linear interpolation, negating the second quaternion
-            // when the dot product is negative so the rotation takes the shortest path.
+            // Spec Appendix C, "Spherical Linear Interpolation": slerp, negating the second
+            // quaternion when the dot product is negative so the rotation takes the short path.
             const glm::dquat a(v0[3], v0[0], v0[1], v0[2]);
             const glm::dquat b(v1[3], v1[0], v1[1], v1[2]);
             const glm::dquat q = slerpShortest(a, b, s);
@@ -343,10 +343,10 @@ void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, f
         }
         return;
     }
-    // CUBICSPLINE, spec Appendix C.3: the Hermite basis with the tangents scaled by the key
-    // spacing td, using the out-tangent b_k of the key before and the in-tangent a_{k+1} of the
-    // key after. Rotations are interpolated per component and renormalized (no shortest-path
-    // sign flip: the spec evaluates the spline as written).
+    // CUBICSPLINE, spec Appendix C, "Cubic Spline Interpolation": the Hermite basis with the
+    // tangents scaled by the key spacing td, using the out-tangent b_k of the key before and the
+    // in-tangent a_{k+1} of the key after. Rotations are interpolated per component and
+    // renormalized (no shortest-path sign flip: the spec evaluates the spline as written).
     const float* b0 = v0 + c;  // out-tangent of key k, right after v_k
     const float* a1 = v1 - c;  // in-tangent of key k + 1, right before v_{k+1}
     const double s2 = s * s;
@@ -465,8 +465,8 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
     return items;
 }
 
-void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
-                         size_t weightCount, float* out) {
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,
+                         float* out) {
     const size_t c = attribute.components;
     const size_t count = attribute.neutral.size();
     std::copy(attribute.neutral.begin(), attribute.neutral.end(), out);
@@ -475,7 +475,7 @@ void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
     }
     // Target-major like blendMorphTargets, so the additions per value happen in target order;
     // a zero weight adds exactly nothing, and an empty array is a target that does not move
-    // this attribute (spec 3.7.2.2: a target holds only the attributes it displaces).
+    // this attribute (spec, "Morph Targets": a target holds only the attributes it displaces).
     const size_t used = std::min(weightCount, attribute.targetDeltas.size());
     for (size_t k = 0; k < used; ++k) {
         const float w = weights[k];
@@ -489,15 +489,15 @@ void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
         }
     }
     if (attribute.semantic.starts_with("COLOR_")) {
-        // Colors are defined on [0, 1] (spec 3.7.2.1); weights outside [0, 1] or summing past 1
-        // would otherwise overshoot.
+        // COLOR_n is RGB or RGBA in [0, 1]; weights outside [0, 1], or summing past 1, would
+        // otherwise overshoot.
         for (size_t i = 0; i < count; ++i) {
             out[i] = std::clamp(out[i], 0.0f, 1.0f);
         }
     } else if (attribute.semantic == "TANGENT" && c >= 3) {
-        // Spec 3.7.2.2: tangent displacements are XYZ only; w is the handedness sign, which
-        // blending must not touch, so it stays the neutral's whatever the delta arrays hold in
-        // their fourth slot. The direction is renormalized like normals (same threshold as
+        // Spec, "Morph Targets": tangent displacements are XYZ only; w is the handedness sign,
+        // which blending must not touch, so it stays the neutral's whatever the delta arrays hold
+        // in their fourth slot. The direction is renormalized like normals (same threshold as
         // blendMorphTargets: a cancelled tangent keeps the neutral direction).
         for (size_t v = 0; v + c <= count; v += c) {
             float* tangent = out + v;

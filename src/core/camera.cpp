@@ -35,4 +35,18 @@ Camera frameSphere(const glm::vec3& center, float sphereRadius, float aspectRati
     return camera;
 }
 
+Camera frameSpheres(std::span<const glm::vec3> centers, std::span<const float> radii,
+                    float aspectRatio) {
+    Bounds bounds;
+    for (const glm::vec3& c : centers) {
+        bounds.add(c);
+    }
+    const glm::vec3 center = bounds.empty() ? glm::vec3(0.0f) : bounds.center();
+    float radius = 0.0f;
+    for (size_t i = 0; i < centers.size() && i < radii.size(); ++i) {
+        radius = std::max(radius, glm::length(centers[i] - center) + radii[i]);
+    }
+    return frameSphere(center, radius, aspectRatio);
+}
+
 }  // namespace morph

@@ -2,6 +2,8 @@
 // [0, 1], +Y down in framebuffer space), so the renderer can use the matrices unchanged.
 #pragma once
 
+#include <span>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -23,5 +25,10 @@ Camera frameBounds(const Bounds& bounds, float aspectRatio);
 
 // The same for a sphere: the tighter fit when the points' bounding sphere is known.
 Camera frameSphere(const glm::vec3& center, float radius, float aspectRatio);
+
+// Frames a set of spheres (e.g. a mesh's bounding sphere at every frame of an animation): the
+// sphere around the centres' bounding-box centre that holds them all.
+Camera frameSpheres(std::span<const glm::vec3> centers, std::span<const float> radii,
+                    float aspectRatio);
 
 }  // namespace morph
