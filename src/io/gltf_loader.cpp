@@ -1,1 +1,1716 @@
-// placeholder
+#include "io/gltf_loader.h"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <new>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+// tinygltf's implementation lives in tinygltf_impl.cpp; this is only its interface, wrapped like
+// there so that third-party code does not trip our warning flags. The options must match that
+// file's exactly: they change inline code of the header (TinyGLTF's default callbacks), and two
+// different definitions would break the one-definition rule.
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
+
+#include "core/morph.h"
+
+namespace morph::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Component types, glTF 2.0 spec §3.6.2.2 "Accessor Data Types".
+constexpr int kByte = TINYGLTF_COMPONENT_TYPE_BYTE;
+constexpr int kUnsignedByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+constexpr int kShort = TINYGLTF_COMPONENT_TYPE_SHORT;
+constexpr int kUnsignedShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+constexpr int kUnsignedInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+constexpr uint64_t kMaxU64 = std::numeric_limits<uint64_t>::max();
+
+// MorphMesh indexes vertices with uint32_t, whatever GltfLimits says.
+constexpr uint64_t kMaxIndexableVertices = std::numeric_limits<uint32_t>::max();
+
+// Extensions a file may require that change nothing vkmorph reads: materials and texture
+// transforms only affect shading, which vkmorph does not take from the file.
+bool isIgnorableRequiredExtension(const std::string& name) {
+    return name.rfind("KHR_materials_", 0) == 0 || name == "KHR_texture_transform";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Small text helpers for one-line error messages.
+
+// Joins tinygltf's newline-separated messages into one line.
+std::string oneLine(std::string_view text) {
+    std::string line;
+    bool pendingBreak = false;
+    for (char c : text) {
+        if (c == '\n' || c == '\r') {
+            pendingBreak = !line.empty();
+            continue;
+        }
+        if (pendingBreak) {
+            line += "; ";
+            pendingBreak = false;
+        }
+        line += c;
+    }
+    return line;
+}
+
+// Splits tinygltf's warning text into lines, dropping empty ones.
+std::vector<std::string> splitLines(std::string_view text) {
+    std::vector<std::string> lines;
+    size_t begin = 0;
+    while (begin <= text.size()) {
+        size_t end = text.find_first_of("\r\n", begin);
+        if (end == std::string_view::npos) {
+            end = text.size();
+        }
+        if (end > begin) {
+            lines.emplace_back(text.substr(begin, end - begin));
+        }
+        begin = end + 1;
+    }
+    return lines;
+}
+
+// Renders a URI for an error message: quoted, cut short, control characters escaped, so that a
+// hostile URI cannot break the one-line error or turn it into a megabyte.
+std::string quoteUri(std::string_view uri) {
+    constexpr size_t kMaxShown = 80;
+    std::string text = "'";
+    for (size_t i = 0; i < uri.size() && i < kMaxShown; ++i) {
+        const auto c = static_cast<unsigned char>(uri[i]);
+        if (c < 0x20 || c == 0x7f) {
+            static constexpr char kHex[] = "0123456789abcdef";
+            text += "\\x";
+            text += kHex[c >> 4];
+            text += kHex[c & 0xf];
+        } else {
+            text += static_cast<char>(c);
+        }
+    }
+    if (uri.size() > kMaxShown) {
+        text += "...";
+    }
+    text += "'";
+    return text;
+}
+
+std::string str(uint64_t value) {
+    return std::to_string(value);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overflow-safe arithmetic: offsets, counts and strides come straight from the file, so
+// a * b + c must not wrap before it is compared with a buffer length.
+
+bool checkedMulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t* out) {
+    if (b != 0 && a > (kMaxU64 - c) / b) {
+        return false;
+    }
+    *out = a * b + c;
+    return true;
+}
+
+bool checkedAdd(uint64_t a, uint64_t b, uint64_t* out) {
+    if (a > kMaxU64 - b) {
+        return false;
+    }
+    *out = a + b;
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// External resources (CVE-2022-3008 and friends): tinygltf resolves a buffer URI by joining it
+// to the base directory and asking these callbacks. They refuse everything that is not a
+// relative path to a regular file inside the asset's own folder, after resolving symbolic
+// links, so a file cannot make vkmorph read /etc/passwd or ~/.ssh through its buffers.
+
+struct ResourceGuard {
+    fs::path folder;     // the asset's folder, canonical
+    std::string prefix;  // folder as tinygltf joins it, ending in '/'
+    uint64_t maxFileBytes = 0;
+    std::string rejection;  // the first refusal, reported instead of tinygltf's "not found"
+
+    void reject(std::string_view uri, std::string_view why) {
+        if (rejection.empty()) {
+            rejection = "external resource " + quoteUri(uri) + ": " + std::string(why) +
+                        "; resources must lie in the asset's folder";
+        }
+    }
+};
+
+bool hasUriScheme(std::string_view uri) {
+    // RFC 3986 §3.1: scheme = ALPHA *( ALPHA / DIGIT / "+" / "-" / "." ) ":". A relative
+    // reference cannot start like this (§4.2), so this also catches Windows drive letters.
+    if (uri.empty() || !std::isalpha(static_cast<unsigned char>(uri[0]))) {
+        return false;
+    }
+    for (size_t i = 1; i < uri.size(); ++i) {
+        const auto c = static_cast<unsigned char>(uri[i]);
+        if (c == ':') {
+            return true;
+        }
+        if (!std::isalnum(c) && c != '+' && c != '-' && c != '.') {
+            return false;
+        }
+    }
+    return false;
+}
+
+bool startsWithNoCase(std::string_view text, std::string_view prefix) {
+    if (text.size() < prefix.size()) {
+        return false;
+    }
+    for (size_t i = 0; i < prefix.size(); ++i) {
+        if (std::tolower(static_cast<unsigned char>(text[i])) !=
+            std::tolower(static_cast<unsigned char>(prefix[i]))) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool hasDotDotComponent(std::string_view uri) {
+    size_t begin = 0;
+    while (begin <= uri.size()) {
+        size_t end = uri.find_first_of("/\\", begin);
+        if (end == std::string_view::npos) {
+            end = uri.size();
+        }
+        if (uri.substr(begin, end - begin) == "..") {
+            return true;
+        }
+        begin = end + 1;
+    }
+    return false;
+}
+
+// True when `path` is `folder` or lies below it; both canonical.
+bool isInside(const fs::path& folder, const fs::path& path) {
+    auto p = path.begin();
+    for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
+        if (f->empty()) {
+            continue;  // a trailing separator yields an empty last element
+        }
+        if (p == path.end() || *p != *f) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// Maps the path tinygltf built (base dir + '/' + percent-decoded URI) back to the URI and checks
+// it. Returns false without a refusal for paths that are not ours to judge: tinygltf also tries
+// "./uri" (the working directory) after the base directory, which must simply not be found.
+bool resolveResource(ResourceGuard& guard, const std::string& joined, fs::path* resolved) {
+    if (joined.compare(0, guard.prefix.size(), guard.prefix) != 0) {
+        return false;
+    }
+    const std::string_view uri = std::string_view(joined).substr(guard.prefix.size());
+    if (uri.empty()) {
+        return false;
+    }
+    if (uri.find('\0') != std::string_view::npos) {
+        guard.reject(uri, "a NUL byte is not allowed");
+        return false;
+    }
+    if (startsWithNoCase(uri, "file:")) {
+        guard.reject(uri, "file: URIs are not allowed (use a relative path)");
+        return false;
+    }
+    if (hasUriScheme(uri)) {
+        guard.reject(uri, "only relative paths and base64 data: URIs are supported");
+        return false;
+    }
+    if (uri[0] == '/' || uri[0] == '\\') {
+        guard.reject(uri, "absolute paths are not allowed");
+        return false;
+    }
+    if (hasDotDotComponent(uri)) {
+        guard.reject(uri, "'..' path components are not allowed");
+        return false;
+    }
+    std::error_code ec;
+    const fs::path candidate = fs::weakly_canonical(guard.folder / fs::path(std::string(uri)), ec);
+    if (ec) {
+        return false;
+    }
+    if (!isInside(guard.folder, candidate)) {
+        guard.reject(uri, "it resolves (through a symbolic link) outside the asset's folder");
+        return false;
+    }
+    *resolved = candidate;
+    return true;
+}
+
+bool guardedFileExists(const std::string& path, void* userData) {
+    auto& guard = *static_cast<ResourceGuard*>(userData);
+    fs::path resolved;
+    if (!resolveResource(guard, path, &resolved)) {
+        return false;
+    }
+    std::error_code ec;
+    return fs::is_regular_file(resolved, ec);
+}
+
+// Never wordexp (the CVE): glTF URIs are not shell words. Paths are used as given.
+std::string guardedExpandFilePath(const std::string& path, void*) {
+    return path;
+}
+
+bool guardedReadWholeFile(std::vector<unsigned char>* out, std::string* err,
+                          const std::string& path, void* userData) {
+    auto& guard = *static_cast<ResourceGuard*>(userData);
+    fs::path resolved;
+    if (!resolveResource(guard, path, &resolved)) {
+        *err = "refused";
+        return false;
+    }
+    // Size first (stat), so a huge or endless file is never read.
+    std::error_code ec;
+    const uint64_t size = fs::file_size(resolved, ec);
+    if (ec) {
+        *err = ec.message();
+        return false;
+    }
+    if (size > guard.maxFileBytes) {
+        if (guard.rejection.empty()) {
+            guard.rejection = "external resource " +
+                              quoteUri(std::string_view(path).substr(guard.prefix.size())) +
+                              " is " + str(size) + " bytes, more than the limit of " +
+                              str(guard.maxFileBytes);
+        }
+        *err = "too large";
+        return false;
+    }
+    std::ifstream in(resolved, std::ios::binary);
+    if (!in) {
+        *err = "cannot open";
+        return false;
+    }
+    out->resize(static_cast<size_t>(size));
+    if (size > 0) {
+        in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
+        if (static_cast<uint64_t>(in.gcount()) != size) {
+            *err = "short read";
+            return false;
+        }
+    }
+    return true;
+}
+
+bool refuseWriteWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                          void*) {
+    *err = "vkmorph never writes glTF files";
+    return false;
+}
+
+// Images are never decoded: vkmorph draws geometry only. tinygltf insists on a loader for
+// images stored in buffer views; this one accepts them without touching the bytes.
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+               const unsigned char*, int, void*) {
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accessor decoding (glTF 2.0 spec §3.6.2 "Accessors").
+
+uint32_t componentSize(int componentType) {
+    switch (componentType) {
+        case kByte:
+        case kUnsignedByte:
+            return 1;
+        case kShort:
+        case kUnsignedShort:
+            return 2;
+        case kUnsignedInt:
+        case kFloat:
+            return 4;
+        default:
+            return 0;  // INT (5124) and DOUBLE are not glTF 2.0 component types
+    }
+}
+
+const char* componentName(int componentType) {
+    switch (componentType) {
+        case kByte:
+            return "BYTE";
+        case kUnsignedByte:
+            return "UNSIGNED_BYTE";
+        case kShort:
+            return "SHORT";
+        case kUnsignedShort:
+            return "UNSIGNED_SHORT";
+        case kUnsignedInt:
+            return "UNSIGNED_INT";
+        case kFloat:
+            return "FLOAT";
+        default:
+            return "an unknown component type";
+    }
+}
+
+// Components of the vector types. Matrices are only used by skins, which vkmorph skips, and
+// would need the column padding rules of §3.6.2.4, so they are not decoded.
+uint32_t typeComponents(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        default:
+            return 0;
+    }
+}
+
+const char* typeName(int type) {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR:
+            return "SCALAR";
+        case TINYGLTF_TYPE_VEC2:
+            return "VEC2";
+        case TINYGLTF_TYPE_VEC3:
+            return "VEC3";
+        case TINYGLTF_TYPE_VEC4:
+            return "VEC4";
+        case TINYGLTF_TYPE_MAT2:
+            return "MAT2";
+        case TINYGLTF_TYPE_MAT3:
+            return "MAT3";
+        case TINYGLTF_TYPE_MAT4:
+            return "MAT4";
+        default:
+            return "an unknown type";
+    }
+}
+
+// glTF data is little-endian (§3.6.1 "Buffers and Buffer Views"); assembling bytes explicitly
+// is correct on any host and needs no alignment.
+uint32_t readLittleEndian(const uint8_t* p, uint32_t size) {
+    uint32_t value = 0;
+    for (uint32_t i = 0; i < size; ++i) {
+        value |= uint32_t{p[i]} << (8 * i);
+    }
+    return value;
+}
+
+uint32_t readUnsigned(const uint8_t* p, int componentType) {
+    return readLittleEndian(p, componentSize(componentType));
+}
+
+// One component as float. Normalized integers follow the spec's table (§3.11 "Animations",
+// also used for KHR_mesh_quantization): signed max(c / (2^(n-1) - 1), -1), unsigned
+// c / (2^n - 1). Unnormalized integers are their value: KHR_mesh_quantization puts the
+// dequantization scale in the node transform, which the evaluator applies.
+float readComponent(const uint8_t* p, int componentType, bool normalized) {
+    switch (componentType) {
+        case kByte: {
+            const auto c = static_cast<int8_t>(p[0]);
+            return normalized ? static_cast<float>(std::max(c / 127.0, -1.0))
+                              : static_cast<float>(c);
+        }
+        case kUnsignedByte:
+            return normalized ? static_cast<float>(p[0] / 255.0) : static_cast<float>(p[0]);
+        case kShort: {
+            const auto c = static_cast<int16_t>(static_cast<uint16_t>(readLittleEndian(p, 2)));
+            return normalized ? static_cast<float>(std::max(c / 32767.0, -1.0))
+                              : static_cast<float>(c);
+        }
+        case kUnsignedShort: {
+            const uint32_t c = readLittleEndian(p, 2);
+            return normalized ? static_cast<float>(c / 65535.0) : static_cast<float>(c);
+        }
+        case kUnsignedInt:
+            return static_cast<float>(readLittleEndian(p, 4));
+        default:
+            return std::bit_cast<float>(readLittleEndian(p, 4));
+    }
+}
+
+// Where an accessor's bytes are, after every offset and length has been checked.
+struct AccessorLayout {
+    const uint8_t* data = nullptr;  // element 0, or null: the base values are zeros (§3.6.2.3)
+    uint64_t stride = 0;
+    uint64_t count = 0;
+    uint32_t components = 0;
+    uint32_t componentSize = 0;
+    int componentType = 0;
+    bool normalized = false;
+    // Sparse substitution (§3.6.2.3 "Sparse Accessors"): indices validated strictly increasing
+    // and below count; values tightly packed, one element each.
+    uint64_t sparseCount = 0;
+    const uint8_t* sparseIndices = nullptr;
+    int sparseIndexType = 0;
+    const uint8_t* sparseValues = nullptr;
+};
+
+// Decodes a laid-out accessor, `convert` turning one component's bytes into a T.
+template <typename T, typename Convert>
+void readAccessor(const AccessorLayout& layout, Convert convert, std::vector<T>* out) {
+    const uint32_t components = layout.components;
+    out->assign(static_cast<size_t>(layout.count * components), T{});
+    if (layout.data != nullptr) {
+        for (uint64_t i = 0; i < layout.count; ++i) {
+            const uint8_t* element = layout.data + i * layout.stride;
+            for (uint32_t c = 0; c < components; ++c) {
+                (*out)[i * components + c] = convert(element + c * layout.componentSize);
+            }
+        }
+    }
+    const uint32_t indexSize = componentSize(layout.sparseIndexType);
+    const uint64_t elementSize = uint64_t{components} * layout.componentSize;
+    for (uint64_t s = 0; s < layout.sparseCount; ++s) {
+        const uint64_t target =
+            readUnsigned(layout.sparseIndices + s * indexSize, layout.sparseIndexType);
+        const uint8_t* element = layout.sparseValues + s * elementSize;
+        for (uint32_t c = 0; c < components; ++c) {
+            (*out)[target * components + c] = convert(element + c * layout.componentSize);
+        }
+    }
+}
+
+// The accessor types an attribute accepts: `type`, or `otherType` (COLOR is VEC3 or VEC4).
+struct VectorShape {
+    int type;
+    int otherType;
+};
+constexpr VectorShape kVec2{TINYGLTF_TYPE_VEC2, TINYGLTF_TYPE_VEC2};
+constexpr VectorShape kVec3{TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC3};
+constexpr VectorShape kVec4{TINYGLTF_TYPE_VEC4, TINYGLTF_TYPE_VEC4};
+constexpr VectorShape kVec3Or4{TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4};
+
+struct FloatData {
+    std::vector<float> values;
+    uint32_t components = 0;
+    uint64_t count = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+class Converter {
+public:
+    Converter(const tinygltf::Model& model, const GltfLimits& limits, Asset* asset)
+        : mModel(model), mLimits(limits), mAsset(*asset) {}
+
+    // Fills the asset; on failure returns false with problem() naming the object.
+    bool run() {
+        return checkExtensions() && convertMeshes() && convertNodes() && convertScenes() &&
+               convertAnimations();
+    }
+
+    const std::string& problem() const { return mProblem; }
+
+private:
+    bool fail(std::string problem) {
+        mProblem = std::move(problem);
+        return false;
+    }
+
+    void warn(std::string warning) { mAsset.warnings.push_back(std::move(warning)); }
+
+    // -----------------------------------------------------------------------------------------
+    // Extensions (§3.12): a required one that vkmorph cannot honour makes the file unreadable,
+    // since its data is only meaningful through it (Draco and meshopt replace the buffers).
+    bool checkExtensions() {
+        mAsset.extensionsUsed = mModel.extensionsUsed;
+        mAsset.extensionsRequired = mModel.extensionsRequired;
+        for (const std::string& name : mModel.extensionsRequired) {
+            if (name == "KHR_mesh_quantization") {
+                continue;  // decoded: every integer component type is read (readComponent)
+            }
+            if (isIgnorableRequiredExtension(name)) {
+                warn("requires extension " + name +
+                     ", which only affects materials; ignored (vkmorph draws geometry only)");
+                continue;
+            }
+            return fail("requires extension " + name + ", which vkmorph cannot decode");
+        }
+        for (const std::string& name : mModel.extensionsUsed) {
+            const bool required =
+                std::find(mModel.extensionsRequired.begin(), mModel.extensionsRequired.end(),
+                          name) != mModel.extensionsRequired.end();
+            if (!required &&
+                (name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression")) {
+                warn("uses extension " + name +
+                     ", which vkmorph cannot decode; reading the uncompressed fallback data");
+            }
+        }
+        if (!mModel.skins.empty()) {
+            warn("skins are not applied");
+        }
+        if (!mModel.cameras.empty()) {
+            warn("cameras are ignored (vkmorph frames the scene itself)");
+        }
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Accessors.
+
+    bool checkAccessorIndex(int index, const std::string& user) {
+        if (index < 0 || static_cast<size_t>(index) >= mModel.accessors.size()) {
+            return fail(user + " refers to accessor " + std::to_string(index) +
+                        ", but the file has " + str(mModel.accessors.size()) + " accessors");
+        }
+        return true;
+    }
+
+    // The bytes of a buffer view, checked against its buffer.
+    bool viewBytes(int viewIndex, const std::string& user, const uint8_t** data, uint64_t* length,
+                   uint64_t* stride) {
+        if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= mModel.bufferViews.size()) {
+            return fail(user + ": bufferView " + std::to_string(viewIndex) +
+                        " does not exist (the file has " + str(mModel.bufferViews.size()) + ")");
+        }
+        const tinygltf::BufferView& view = mModel.bufferViews[static_cast<size_t>(viewIndex)];
+        const std::string name = "bufferView " + std::to_string(viewIndex);
+        if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= mModel.buffers.size()) {
+            return fail(name + ": buffer " + std::to_string(view.buffer) +
+                        " does not exist (the file has " + str(mModel.buffers.size()) + ")");
+        }
+        const tinygltf::Buffer& buffer = mModel.buffers[static_cast<size_t>(view.buffer)];
+        uint64_t end = 0;
+        if (!checkedAdd(view.byteOffset, view.byteLength, &end) || end > buffer.data.size()) {
+            return fail(name + ": bytes " + str(view.byteOffset) + " + " + str(view.byteLength) +
+                        " do not fit in buffer " + std::to_string(view.buffer) + " (" +
+                        str(buffer.data.size()) + " bytes)");
+        }
+        *data = buffer.data.data() + view.byteOffset;
+        *length = view.byteLength;
+        *stride = view.byteStride;
+        return true;
+    }
+
+    // Validates accessor `index` for reading and describes where its bytes are. `maxCount`
+    // bounds the element count before anything is allocated.
+    bool layoutAccessor(int index, uint64_t maxCount, AccessorLayout* layout) {
+        const tinygltf::Accessor& accessor = mModel.accessors[static_cast<size_t>(index)];
+        const std::string name = "accessor " + std::to_string(index);
+        layout->components = typeComponents(accessor.type);
+        if (layout->components == 0) {
+            return fail(name + ": type " + typeName(accessor.type) +
+                        " is not vertex or animation data");
+        }
+        layout->componentType = accessor.componentType;
+        layout->componentSize = componentSize(accessor.componentType);
+        if (layout->componentSize == 0) {
+            return fail(name + ": component type " + std::to_string(accessor.componentType) +
+                        " is not a glTF 2.0 component type");
+        }
+        // §3.6.2.2: normalized MUST NOT be true for FLOAT or UNSIGNED_INT.
+        if (accessor.normalized &&
+            (accessor.componentType == kFloat || accessor.componentType == kUnsignedInt)) {
+            return fail(name + ": " + componentName(accessor.componentType) +
+                        " components cannot be normalized");
+        }
+        layout->normalized = accessor.normalized;
+        if (accessor.count == 0) {
+            return fail(name + ": count is 0 (glTF requires at least 1)");
+        }
+        if (accessor.count > maxCount) {
+            return fail(name + ": " + str(accessor.count) + " elements, more than the limit of " +
+                        str(maxCount));
+        }
+        layout->count = accessor.count;
+        const uint64_t elementSize = uint64_t{layout->components} * layout->componentSize;
+
+        if (accessor.bufferView >= 0) {
+            const uint8_t* data = nullptr;
+            uint64_t viewLength = 0;
+            uint64_t viewStride = 0;
+            if (!viewBytes(accessor.bufferView, name, &data, &viewLength, &viewStride)) {
+                return false;
+            }
+            // §3.6.2.4: byteStride 0 (undefined) means tightly packed; otherwise elements must
+            // not overlap and components stay aligned to their size.
+            layout->stride = viewStride == 0 ? elementSize : viewStride;
+            if (viewStride != 0 &&
+                (viewStride < elementSize || viewStride % layout->componentSize != 0)) {
+                return fail(name + ": bufferView " + std::to_string(accessor.bufferView) +
+                            " has byteStride " + str(viewStride) + ", but " +
+                            typeName(accessor.type) + " of " +
+                            componentName(accessor.componentType) + " needs a stride of at least " +
+                            str(elementSize) + " that is a multiple of " +
+                            str(layout->componentSize));
+            }
+            // byteOffset + (count - 1) * stride + elementSize <= byteLength, without wrapping.
+            uint64_t elementsEnd = 0;
+            uint64_t needed = 0;
+            const bool fits =
+                checkedMulAdd(accessor.count - 1, layout->stride, elementSize, &elementsEnd) &&
+                checkedAdd(elementsEnd, accessor.byteOffset, &needed);
+            if (!fits || needed > viewLength) {
+                return fail(name + ": bufferView " + std::to_string(accessor.bufferView) + " is " +
+                            str(viewLength) + " bytes but the accessor needs " +
+                            (fits ? str(needed) : std::string("more than 2^64")));
+            }
+            layout->data = data + accessor.byteOffset;
+        } else {
+            layout->data = nullptr;
+            layout->stride = elementSize;
+        }
+
+        if (accessor.sparse.isSparse) {
+            if (!layoutSparse(index, accessor, elementSize, layout)) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    bool layoutSparse(int index, const tinygltf::Accessor& accessor, uint64_t elementSize,
+                      AccessorLayout* layout) {
+        const std::string name = "accessor " + std::to_string(index);
+        const auto& sparse = accessor.sparse;
+        if (sparse.count < 1 || static_cast<uint64_t>(sparse.count) > accessor.count) {
+            return fail(name + ": sparse count " + std::to_string(sparse.count) +
+                        " must be between 1 and the accessor's count " + str(accessor.count));
+        }
+        const auto sparseCount = static_cast<uint64_t>(sparse.count);
+        const int indexType = sparse.indices.componentType;
+        if (indexType != kUnsignedByte && indexType != kUnsignedShort &&
+            indexType != kUnsignedInt) {
+            return fail(name +
+                        ": sparse indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or "
+                        "UNSIGNED_INT, not " +
+                        std::string(componentName(indexType)));
+        }
+        if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
+            return fail(name + ": negative sparse byteOffset");
+        }
+        const uint32_t indexSize = componentSize(indexType);
+
+        // Sparse index and value views are tightly packed (§3.6.2.3).
+        const uint8_t* indexData = nullptr;
+        uint64_t indexLength = 0;
+        uint64_t ignoredStride = 0;
+        if (!viewBytes(sparse.indices.bufferView, name + " sparse indices", &indexData,
+                       &indexLength, &ignoredStride)) {
+            return false;
+        }
+        uint64_t needed = 0;
+        if (!checkedMulAdd(sparseCount, indexSize, static_cast<uint64_t>(sparse.indices.byteOffset),
+                           &needed) ||
+            needed > indexLength) {
+            return fail(name + ": sparse indices bufferView " +
+                        std::to_string(sparse.indices.bufferView) + " is " + str(indexLength) +
+                        " bytes but the indices need " + str(needed));
+        }
+        indexData += sparse.indices.byteOffset;
+
+        const uint8_t* valueData = nullptr;
+        uint64_t valueLength = 0;
+        if (!viewBytes(sparse.values.bufferView, name + " sparse values", &valueData, &valueLength,
+                       &ignoredStride)) {
+            return false;
+        }
+        if (!checkedMulAdd(sparseCount, elementSize,
+                           static_cast<uint64_t>(sparse.values.byteOffset), &needed) ||
+            needed > valueLength) {
+            return fail(name + ": sparse values bufferView " +
+                        std::to_string(sparse.values.bufferView) + " is " + str(valueLength) +
+                        " bytes but the values need " + str(needed));
+        }
+        valueData += sparse.values.byteOffset;
+
+        // §3.6.2.3: indices MUST strictly increase and be below the accessor's count.
+        uint64_t previous = 0;
+        for (uint64_t s = 0; s < sparseCount; ++s) {
+            const uint64_t value = readUnsigned(indexData + s * indexSize, indexType);
+            if (value >= accessor.count) {
+                return fail(name + ": sparse index " + str(s) + " is " + str(value) +
+                            ", but the accessor has " + str(accessor.count) + " elements");
+            }
+            if (s > 0 && value <= previous) {
+                return fail(name + ": sparse indices must strictly increase, but index " + str(s) +
+                            " is " + str(value) + " after " + str(previous));
+            }
+            previous = value;
+        }
+        layout->sparseCount = sparseCount;
+        layout->sparseIndices = indexData;
+        layout->sparseIndexType = indexType;
+        layout->sparseValues = valueData;
+        return true;
+    }
+
+    // Decodes accessor `index` (already range-checked) to floats.
+    bool decodeFloats(int index, uint64_t maxCount, FloatData* out) {
+        AccessorLayout layout;
+        if (!layoutAccessor(index, maxCount, &layout)) {
+            return false;
+        }
+        const int type = layout.componentType;
+        const bool normalized = layout.normalized;
+        readAccessor(
+            layout,
+            [type, normalized](const uint8_t* p) { return readComponent(p, type, normalized); },
+            &out->values);
+        out->components = layout.components;
+        out->count = layout.count;
+        // NaN or infinity would poison bounds, blending and animation alike; the glTF
+        // validator reports them as errors too.
+        for (size_t i = 0; i < out->values.size(); ++i) {
+            if (!std::isfinite(out->values[i])) {
+                return fail("accessor " + std::to_string(index) + ": element " +
+                            str(i / layout.components) + " is not a finite number");
+            }
+        }
+        return true;
+    }
+
+    // Decodes an index accessor exactly (floats cannot hold every uint32).
+    bool decodeIndices(int index, const std::string& user, std::vector<uint32_t>* out) {
+        if (!checkAccessorIndex(index, user + " indices")) {
+            return false;
+        }
+        const tinygltf::Accessor& accessor = mModel.accessors[static_cast<size_t>(index)];
+        // §3.7.2.1: indices are SCALAR UNSIGNED_BYTE/SHORT/INT, not normalized.
+        if (accessor.type != TINYGLTF_TYPE_SCALAR ||
+            (accessor.componentType != kUnsignedByte && accessor.componentType != kUnsignedShort &&
+             accessor.componentType != kUnsignedInt) ||
+            accessor.normalized) {
+            return fail(user + ": indices accessor " + std::to_string(index) + " is " +
+                        typeName(accessor.type) + " of " + componentName(accessor.componentType) +
+                        (accessor.normalized ? " (normalized)" : "") +
+                        "; expected SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
+        }
+        AccessorLayout layout;
+        if (!layoutAccessor(index, kMaxU64, &layout)) {
+            return false;
+        }
+        const int type = layout.componentType;
+        readAccessor(
+            layout, [type](const uint8_t* p) { return readUnsigned(p, type); }, out);
+        return true;
+    }
+
+    // A vertex attribute or target delta: checks the accessor's type (one of the vector types
+    // in `shape`) and count, then decodes.
+    bool decodeAttribute(int index, const std::string& user, VectorShape shape,
+                         uint64_t vertexCount, FloatData* out) {
+        if (!checkAccessorIndex(index, user)) {
+            return false;
+        }
+        const tinygltf::Accessor& accessor = mModel.accessors[static_cast<size_t>(index)];
+        if (accessor.type != shape.type && accessor.type != shape.otherType) {
+            std::string expected = typeName(shape.type);
+            if (shape.otherType != shape.type) {
+                expected += std::string(" or ") + typeName(shape.otherType);
+            }
+            return fail(user + ": accessor " + std::to_string(index) + " is " +
+                        typeName(accessor.type) + "; expected " + expected);
+        }
+        if (accessor.count != vertexCount) {
+            return fail(user + ": accessor " + std::to_string(index) + " has " +
+                        str(accessor.count) + " elements, but POSITION has " + str(vertexCount));
+        }
+        return decodeFloats(index, vertexCount, out);
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Meshes (§3.7.2).
+
+    bool convertMeshes() {
+        mAsset.meshes.resize(mModel.meshes.size());
+        for (size_t m = 0; m < mModel.meshes.size(); ++m) {
+            if (!convertMesh(m, &mAsset.meshes[m])) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    bool convertMesh(size_t meshIndex, AssetMesh* out) {
+        const tinygltf::Mesh& mesh = mModel.meshes[meshIndex];
+        const std::string name = "mesh " + str(meshIndex);
+        out->name = mesh.name;
+
+        // §3.7.2.2: every primitive of a mesh MUST have the same number of targets, in the
+        // same order, since mesh.weights and the animations address them by index.
+        const size_t targetCount = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
+        for (size_t p = 1; p < mesh.primitives.size(); ++p) {
+            if (mesh.primitives[p].targets.size() != targetCount) {
+                return fail(name + ": primitive " + str(p) + " has " +
+                            str(mesh.primitives[p].targets.size()) +
+                            " morph targets but primitive 0 has " + str(targetCount) +
+                            "; every primitive of a mesh must have the same count");
+            }
+        }
+        if (targetCount > mLimits.maxTargets) {
+            return fail(name + ": " + str(targetCount) + " morph targets, more than the limit of " +
+                        str(mLimits.maxTargets));
+        }
+        out->targetCount = static_cast<uint32_t>(targetCount);
+
+        if (!mesh.weights.empty() && mesh.weights.size() != targetCount) {
+            return fail(name + ": " + str(mesh.weights.size()) + " weights but " +
+                        str(targetCount) + " morph targets");
+        }
+        if (!toFloats(mesh.weights, name + " weights", &out->weights)) {
+            return false;
+        }
+        readTargetNames(mesh, name, targetCount, &out->targetNames);
+
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const std::string where = name + " primitive " + str(p);
+            const int mode = mesh.primitives[p].mode;
+            const char* skipped = nullptr;
+            switch (mode) {
+                case TINYGLTF_MODE_POINTS:
+                    skipped = "points";
+                    break;
+                case TINYGLTF_MODE_LINE:
+                    skipped = "lines";
+                    break;
+                case TINYGLTF_MODE_LINE_LOOP:
+                    skipped = "line loops";
+                    break;
+                case TINYGLTF_MODE_LINE_STRIP:
+                    skipped = "line strips";
+                    break;
+                case TINYGLTF_MODE_TRIANGLES:
+                case TINYGLTF_MODE_TRIANGLE_STRIP:
+                case TINYGLTF_MODE_TRIANGLE_FAN:
+                    break;
+                default:
+                    return fail(where + ": mode " + std::to_string(mode) +
+                                " is not a glTF primitive mode");
+            }
+            if (skipped != nullptr) {
+                warn(where + ": " + skipped + " are not drawn; skipped");
+                continue;
+            }
+            AssetPrimitive primitive;
+            if (!convertPrimitive(mesh.primitives[p], where, out->targetNames, &primitive)) {
+                return false;
+            }
+            out->primitives.push_back(std::move(primitive));
+        }
+        return true;
+    }
+
+    bool toFloats(const std::vector<double>& values, const std::string& what,
+                  std::vector<float>* out) {
+        out->clear();
+        out->reserve(values.size());
+        for (double value : values) {
+            if (!std::isfinite(value)) {
+                return fail(what + ": not a finite number");
+            }
+            out->push_back(static_cast<float>(value));
+        }
+        return true;
+    }
+
+    // mesh.extras.targetNames: a common convention (Blender, three.js) rather than part of the
+    // spec, so malformed names are warnings, never errors.
+    void readTargetNames(const tinygltf::Mesh& mesh, const std::string& name, size_t targetCount,
+                         std::vector<std::string>* out) {
+        if (!mesh.extras.IsObject() || !mesh.extras.Has("targetNames")) {
+            return;
+        }
+        const tinygltf::Value& names = mesh.extras.Get("targetNames");
+        if (!names.IsArray()) {
+            warn(name + ": extras.targetNames is not an array; ignored");
+            return;
+        }
+        for (size_t i = 0; i < names.ArrayLen(); ++i) {
+            const tinygltf::Value& entry = names.Get(static_cast<int>(i));
+            if (entry.IsString()) {
+                out->push_back(entry.Get<std::string>());
+            } else {
+                // Kept as "" so that the names stay aligned with the targets.
+                warn(name + ": extras.targetNames[" + str(i) + "] is not a string; using \"\"");
+                out->emplace_back();
+            }
+        }
+        if (out->size() != targetCount) {
+            warn(name + ": extras.targetNames has " + str(out->size()) + " names for " +
+                 str(targetCount) + " morph targets");
+        }
+    }
+
+    // Triangle lists from the primitive's indices (§3.7.2.1, the topology table).
+    void buildTriangles(int mode, const std::vector<uint32_t>& indices, const std::string& where,
+                        std::vector<uint32_t>* triangles) {
+        triangles->clear();
+        const size_t n = indices.size();
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            if (n % 3 != 0) {
+                warn(where + ": " + str(n) +
+                     " indices is not a multiple of 3; the last incomplete triangle is dropped");
+            }
+            triangles->assign(indices.begin(), indices.begin() + static_cast<ptrdiff_t>(n - n % 3));
+            return;
+        }
+        if (n < 3) {
+            return;
+        }
+        triangles->reserve((n - 2) * 3);
+        for (size_t i = 0; i + 2 < n; ++i) {
+            uint32_t a = 0;
+            uint32_t b = 0;
+            uint32_t c = 0;
+            if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+                // p_i = {v_i, v_(i+(1+i%2)), v_(i+(2-i%2))}: every odd triangle swaps its last
+                // two corners so that all keep the winding of the first.
+                a = indices[i];
+                b = indices[i + 1 + i % 2];
+                c = indices[i + 2 - i % 2];
+                // Strips are stitched with repeated indices; those triangles have no area.
+                if (a == b || b == c || a == c) {
+                    continue;
+                }
+            } else {
+                // TRIANGLE_FAN: p_i = {v_(i+1), v_(i+2), v_0}.
+                a = indices[i + 1];
+                b = indices[i + 2];
+                c = indices[0];
+            }
+            triangles->push_back(a);
+            triangles->push_back(b);
+            triangles->push_back(c);
+        }
+    }
+
+    // The extra attribute for `semantic`, created with the primitive's neutral values the first
+    // time a target moves it; null (after a warning) when the primitive lacks that attribute.
+    ExtraAttribute* extraFor(const tinygltf::Primitive& primitive, const std::string& semantic,
+                             const std::string& where, size_t target, uint64_t vertexCount,
+                             size_t targetCount, AssetPrimitive* out, bool* failed) {
+        for (ExtraAttribute& extra : out->extras) {
+            if (extra.semantic == semantic) {
+                return &extra;
+            }
+        }
+        const auto it = primitive.attributes.find(semantic);
+        if (it == primitive.attributes.end()) {
+            warn(where + ": target " + str(target) + " moves " + semantic +
+                 ", which the primitive does not have; ignored");
+            return nullptr;
+        }
+        VectorShape shape = kVec4;
+        if (semantic.rfind("TEXCOORD_", 0) == 0) {
+            shape = kVec2;
+        } else if (semantic.rfind("COLOR_", 0) == 0) {
+            shape = kVec3Or4;
+        }
+        FloatData neutral;
+        if (!decodeAttribute(it->second, where + " " + semantic, shape, vertexCount, &neutral)) {
+            *failed = true;
+            return nullptr;
+        }
+        ExtraAttribute extra;
+        extra.semantic = semantic;
+        extra.components = neutral.components;
+        extra.neutral = std::move(neutral.values);
+        extra.targetDeltas.resize(targetCount);
+        out->extras.push_back(std::move(extra));
+        return &out->extras.back();
+    }
+
+    bool convertPrimitive(const tinygltf::Primitive& primitive, const std::string& where,
+                          const std::vector<std::string>& targetNames, AssetPrimitive* out) {
+        const auto positionIt = primitive.attributes.find("POSITION");
+        if (positionIt == primitive.attributes.end()) {
+            return fail(where + ": no POSITION attribute");
+        }
+        if (!checkAccessorIndex(positionIt->second, where + " POSITION")) {
+            return false;
+        }
+        // Limits before any allocation of that size.
+        const uint64_t vertexCount =
+            mModel.accessors[static_cast<size_t>(positionIt->second)].count;
+        const uint64_t maxVertices = std::min(mLimits.maxVertices, kMaxIndexableVertices);
+        if (vertexCount > maxVertices) {
+            return fail(where + ": " + str(vertexCount) + " vertices, more than the limit of " +
+                        str(maxVertices));
+        }
+        const size_t targetCount = primitive.targets.size();
+        const uint64_t maxVertexTargets =
+            std::min(mLimits.maxVertexTargets, kMaxMorphVertexTargets);
+        if (targetCount > 0 && vertexCount > maxVertexTargets / targetCount) {
+            return fail(where + ": " + str(vertexCount) + " vertices x " + str(targetCount) +
+                        " targets is more than the limit of " + str(maxVertexTargets));
+        }
+
+        FloatData positions;
+        if (!decodeAttribute(positionIt->second, where + " POSITION", kVec3, vertexCount,
+                             &positions)) {
+            return false;
+        }
+        FloatData normals;
+        const auto normalIt = primitive.attributes.find("NORMAL");
+        const bool hasNormals = normalIt != primitive.attributes.end();
+        if (hasNormals &&
+            !decodeAttribute(normalIt->second, where + " NORMAL", kVec3, vertexCount, &normals)) {
+            return false;
+        }
+
+        std::vector<uint32_t> indices;
+        if (primitive.indices >= 0) {
+            if (!decodeIndices(primitive.indices, where, &indices)) {
+                return false;
+            }
+            for (size_t i = 0; i < indices.size(); ++i) {
+                if (indices[i] >= vertexCount) {
+                    return fail(where + ": index " + str(i) + " is " + str(indices[i]) +
+                                ", but the primitive has " + str(vertexCount) + " vertices");
+                }
+            }
+        } else {
+            // Non-indexed: vertices are used in order (§3.7.2.1).
+            indices.resize(static_cast<size_t>(vertexCount));
+            for (size_t i = 0; i < indices.size(); ++i) {
+                indices[i] = static_cast<uint32_t>(i);
+            }
+        }
+
+        MorphMesh& mesh = out->mesh;
+        buildTriangles(primitive.mode, indices, where, &mesh.triangleIndices);
+        mesh.faceIndices = mesh.triangleIndices;
+        mesh.faceSizes.assign(mesh.triangleIndices.size() / 3, 3);
+        mesh.neutral.resize(static_cast<size_t>(vertexCount));
+        for (size_t v = 0; v < mesh.neutral.size(); ++v) {
+            mesh.neutral[v].position = {positions.values[3 * v], positions.values[3 * v + 1],
+                                        positions.values[3 * v + 2]};
+        }
+        if (hasNormals) {
+            for (size_t v = 0; v < mesh.neutral.size(); ++v) {
+                mesh.neutral[v].normal = {normals.values[3 * v], normals.values[3 * v + 1],
+                                          normals.values[3 * v + 2]};
+            }
+        } else {
+            // §3.7.2.1: without NORMAL the client MUST use flat normals. True flat shading needs
+            // one vertex per triangle corner, but vertex i must stay accessor element i (export
+            // writes the vertices in file order, and the targets' deltas are per element). So
+            // the normals are area-weighted vertex normals: exactly the flat face normal when no
+            // two triangles share a vertex (the usual non-indexed case), a smooth approximation
+            // otherwise. flatNormals tells the renderer they were generated.
+            Mesh normalMesh;
+            normalMesh.positions.resize(mesh.neutral.size());
+            for (size_t v = 0; v < mesh.neutral.size(); ++v) {
+                normalMesh.positions[v] = mesh.neutral[v].position;
+            }
+            normalMesh.triangleIndices = mesh.triangleIndices;
+            computeVertexNormals(normalMesh);
+            for (size_t v = 0; v < mesh.neutral.size(); ++v) {
+                mesh.neutral[v].normal = normalMesh.normals[v];
+            }
+            out->flatNormals = true;
+        }
+
+        // Morph targets (§3.7.2.2): deltas are added to the neutral attribute.
+        mesh.targets.resize(targetCount);
+        out->movedAttributes.resize(targetCount);
+        for (size_t k = 0; k < targetCount; ++k) {
+            MorphTarget& target = mesh.targets[k];
+            if (k < targetNames.size()) {
+                target.name = targetNames[k];
+            }
+            target.deltas.assign(static_cast<size_t>(vertexCount),
+                                 VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+            std::vector<std::string>& moved = out->movedAttributes[k];
+            const std::string targetWhere = where + " target " + str(k);
+            for (const auto& [semantic, accessorIndex] : primitive.targets[k]) {
+                const std::string user = targetWhere + " " + semantic;
+                if (semantic == "POSITION" || semantic == "NORMAL") {
+                    if (semantic == "NORMAL" && !hasNormals) {
+                        warn(where + ": target " + str(k) +
+                             " moves NORMAL, which the primitive does not have (its normals are "
+                             "generated); ignored");
+                        continue;
+                    }
+                    FloatData deltas;
+                    if (!decodeAttribute(accessorIndex, user, kVec3, vertexCount, &deltas)) {
+                        return false;
+                    }
+                    for (size_t v = 0; v < target.deltas.size(); ++v) {
+                        const glm::vec3 d{deltas.values[3 * v], deltas.values[3 * v + 1],
+                                          deltas.values[3 * v + 2]};
+                        if (semantic == "POSITION") {
+                            target.deltas[v].position = d;
+                        } else {
+                            target.deltas[v].normal = d;
+                        }
+                    }
+                    moved.push_back(semantic);
+                    continue;
+                }
+                const bool isTangent = semantic == "TANGENT";
+                const bool isTexcoord = semantic.rfind("TEXCOORD_", 0) == 0;
+                const bool isColor = semantic.rfind("COLOR_", 0) == 0;
+                if (!isTangent && !isTexcoord && !isColor) {
+                    warn(where + ": target " + str(k) + " moves " + semantic +
+                         ", which vkmorph does not morph; ignored");
+                    continue;
+                }
+                bool failed = false;
+                ExtraAttribute* extra =
+                    extraFor(primitive, semantic, where, k, vertexCount, targetCount, out, &failed);
+                if (failed) {
+                    return false;
+                }
+                if (extra == nullptr) {
+                    continue;
+                }
+                // TANGENT deltas are VEC3 for a VEC4 tangent (w, the handedness, never morphs);
+                // COLOR deltas may be VEC3 or VEC4 whatever the neutral colour is.
+                VectorShape shape = kVec3;
+                if (isTexcoord) {
+                    shape = kVec2;
+                } else if (isColor) {
+                    shape = kVec3Or4;
+                }
+                FloatData deltas;
+                if (!decodeAttribute(accessorIndex, user, shape, vertexCount, &deltas)) {
+                    return false;
+                }
+                std::vector<float>& stored = extra->targetDeltas[k];
+                stored.assign(static_cast<size_t>(vertexCount) * extra->components, 0.0f);
+                const uint32_t copied = std::min(extra->components, deltas.components);
+                for (size_t v = 0; v < static_cast<size_t>(vertexCount); ++v) {
+                    for (uint32_t c = 0; c < copied; ++c) {
+                        stored[v * extra->components + c] =
+                            deltas.values[v * deltas.components + c];
+                    }
+                }
+                moved.push_back(semantic);
+            }
+            // POSITION, NORMAL, then the rest, so `info` reads the same for every file.
+            std::stable_sort(moved.begin(), moved.end(),
+                             [](const std::string& a, const std::string& b) {
+                                 const auto rank = [](const std::string& s) {
+                                     return s == "POSITION" ? 0 : s == "NORMAL" ? 1 : 2;
+                                 };
+                                 return rank(a) < rank(b);
+                             });
+        }
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Nodes (§3.5).
+
+    bool convertNodes() {
+        const size_t nodeCount = mModel.nodes.size();
+        mAsset.nodes.resize(nodeCount);
+        for (size_t i = 0; i < nodeCount; ++i) {
+            const tinygltf::Node& node = mModel.nodes[i];
+            AssetNode& out = mAsset.nodes[i];
+            const std::string name = "node " + str(i);
+            out.name = node.name;
+            if (!node.matrix.empty()) {
+                if (node.matrix.size() != 16) {
+                    return fail(name + ": matrix has " + str(node.matrix.size()) +
+                                " numbers; expected 16");
+                }
+                // Column-major (§3.5.2), as glm stores it: element c*4+r is column c, row r.
+                out.hasMatrix = true;
+                for (int c = 0; c < 4; ++c) {
+                    for (int r = 0; r < 4; ++r) {
+                        const double value = node.matrix[static_cast<size_t>(c * 4 + r)];
+                        if (!std::isfinite(value)) {
+                            return fail(name + ": matrix is not finite");
+                        }
+                        out.matrix[c][r] = value;
+                    }
+                }
+            }
+            if (!readVector(node.translation, 3, name + " translation", &out.translation[0]) ||
+                !readVector(node.scale, 3, name + " scale", &out.scale[0])) {
+                return false;
+            }
+            if (!node.rotation.empty()) {
+                double xyzw[4] = {0.0, 0.0, 0.0, 1.0};
+                if (!readVector(node.rotation, 4, name + " rotation", xyzw)) {
+                    return false;
+                }
+                // glTF stores x, y, z, w; glm's constructor takes w first.
+                out.rotation = glm::dquat(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
+            }
+            if (node.mesh >= 0 && static_cast<size_t>(node.mesh) >= mAsset.meshes.size()) {
+                return fail(name + ": mesh " + std::to_string(node.mesh) +
+                            " does not exist (the file has " + str(mAsset.meshes.size()) + ")");
+            }
+            out.mesh = node.mesh < 0 ? -1 : node.mesh;
+            for (int child : node.children) {
+                if (child < 0 || static_cast<size_t>(child) >= nodeCount) {
+                    return fail(name + ": child " + std::to_string(child) +
+                                " does not exist (the file has " + str(nodeCount) + " nodes)");
+                }
+            }
+            out.children = node.children;
+            if (!node.weights.empty()) {
+                // §3.7.2.2: node.weights override mesh.weights, one per target.
+                if (out.mesh < 0) {
+                    return fail(name + ": has weights but no mesh");
+                }
+                const uint32_t targets = mAsset.meshes[static_cast<size_t>(out.mesh)].targetCount;
+                if (node.weights.size() != targets) {
+                    return fail(name + ": " + str(node.weights.size()) + " weights but mesh " +
+                                std::to_string(out.mesh) + " has " + str(targets) +
+                                " morph targets");
+                }
+                if (!toFloats(node.weights, name + " weights", &out.weights)) {
+                    return false;
+                }
+            }
+        }
+        return checkHierarchy();
+    }
+
+    bool readVector(const std::vector<double>& values, size_t size, const std::string& what,
+                    double* out) {
+        if (values.empty()) {
+            return true;  // the default stays
+        }
+        if (values.size() != size) {
+            return fail(what + " has " + str(values.size()) + " numbers; expected " + str(size));
+        }
+        for (size_t i = 0; i < size; ++i) {
+            if (!std::isfinite(values[i])) {
+                return fail(what + " is not finite");
+            }
+            out[i] = values[i];
+        }
+        return true;
+    }
+
+    // §3.5.1: the node hierarchy MUST be a set of disjoint strict trees: no node has two
+    // parents and there is no cycle. With at most one parent each, a node is in (or hangs below)
+    // a cycle exactly when walking down from the parentless nodes never reaches it.
+    bool checkHierarchy() {
+        const size_t nodeCount = mAsset.nodes.size();
+        std::vector<int> parent(nodeCount, -1);
+        for (size_t i = 0; i < nodeCount; ++i) {
+            for (int child : mAsset.nodes[i].children) {
+                const auto c = static_cast<size_t>(child);
+                if (parent[c] >= 0 || child == static_cast<int>(i)) {
+                    return fail("node " + str(c) +
+                                " is a child of more than one parent / part of a cycle");
+                }
+                parent[c] = static_cast<int>(i);
+            }
+        }
+        std::vector<char> reached(nodeCount, 0);
+        std::vector<size_t> stack;
+        for (size_t i = 0; i < nodeCount; ++i) {
+            if (parent[i] < 0) {
+                stack.push_back(i);
+            }
+        }
+        while (!stack.empty()) {
+            const size_t n = stack.back();
+            stack.pop_back();
+            reached[n] = 1;
+            for (int child : mAsset.nodes[n].children) {
+                stack.push_back(static_cast<size_t>(child));
+            }
+        }
+        for (size_t i = 0; i < nodeCount; ++i) {
+            if (!reached[i]) {
+                return fail("node " + str(i) + " is part of a cycle");
+            }
+        }
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Scenes (§3.5.3).
+
+    bool convertScenes() {
+        for (size_t s = 0; s < mModel.scenes.size(); ++s) {
+            for (int root : mModel.scenes[s].nodes) {
+                if (root < 0 || static_cast<size_t>(root) >= mAsset.nodes.size()) {
+                    return fail("scene " + str(s) + ": node " + std::to_string(root) +
+                                " does not exist (the file has " + str(mAsset.nodes.size()) +
+                                " nodes)");
+                }
+            }
+            mAsset.scenes.push_back(mModel.scenes[s].nodes);
+        }
+        if (mModel.scenes.empty() && !mAsset.nodes.empty()) {
+            // The spec leaves a scene-less file's display to the client; showing every tree is
+            // the useful reading.
+            std::vector<char> isChild(mAsset.nodes.size(), 0);
+            for (const AssetNode& node : mAsset.nodes) {
+                for (int child : node.children) {
+                    isChild[static_cast<size_t>(child)] = 1;
+                }
+            }
+            std::vector<int> roots;
+            for (size_t i = 0; i < mAsset.nodes.size(); ++i) {
+                if (!isChild[i]) {
+                    roots.push_back(static_cast<int>(i));
+                }
+            }
+            warn("the file has no scenes; using one scene of its " + str(roots.size()) +
+                 " root nodes");
+            mAsset.scenes.push_back(std::move(roots));
+        }
+        if (mModel.defaultScene >= 0) {
+            if (static_cast<size_t>(mModel.defaultScene) >= mAsset.scenes.size()) {
+                return fail("scene " + std::to_string(mModel.defaultScene) +
+                            " (the default) does not exist (the file has " +
+                            str(mAsset.scenes.size()) + " scenes)");
+            }
+            mAsset.defaultScene = mModel.defaultScene;
+        } else {
+            mAsset.defaultScene = 0;
+        }
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Animations (§3.11). Decoded and validated only; core/asset.cpp evaluates them.
+
+    bool convertAnimations() {
+        mAsset.animations.resize(mModel.animations.size());
+        for (size_t a = 0; a < mModel.animations.size(); ++a) {
+            if (!convertAnimation(a, &mAsset.animations[a])) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    bool convertAnimation(size_t animationIndex, AssetAnimation* out) {
+        const tinygltf::Animation& animation = mModel.animations[animationIndex];
+        const std::string name = "animation " + str(animationIndex);
+        out->name = animation.name;
+        const size_t samplerCount = animation.samplers.size();
+
+        // The components of a sampler's output follow from the channels that use it: 3 for
+        // translation and scale, 4 for rotation, the mesh's target count for weights.
+        constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
+        std::vector<uint32_t> components(samplerCount, kUnused);
+        std::vector<AnimationPath> paths(samplerCount, AnimationPath::Translation);
+        for (size_t c = 0; c < animation.channels.size(); ++c) {
+            const tinygltf::AnimationChannel& channel = animation.channels[c];
+            const std::string where = name + " channel " + str(c);
+            AnimationPath path = AnimationPath::Translation;
+            uint32_t needed = 3;
+            if (channel.target_path == "translation") {
+                path = AnimationPath::Translation;
+            } else if (channel.target_path == "rotation") {
+                path = AnimationPath::Rotation;
+                needed = 4;
+            } else if (channel.target_path == "scale") {
+                path = AnimationPath::Scale;
+            } else if (channel.target_path == "weights") {
+                path = AnimationPath::Weights;
+            } else {
+                // "pointer" (KHR_animation_pointer) and unknown paths animate things vkmorph
+                // has no model of.
+                warn(where + ": path '" + channel.target_path + "' is not supported; skipped");
+                continue;
+            }
+            if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= samplerCount) {
+                return fail(where + ": sampler " + std::to_string(channel.sampler) +
+                            " does not exist (the animation has " + str(samplerCount) + ")");
+            }
+            if (channel.target_node < 0 ||
+                static_cast<size_t>(channel.target_node) >= mAsset.nodes.size()) {
+                return fail(where + ": node " + std::to_string(channel.target_node) +
+                            " does not exist (the file has " + str(mAsset.nodes.size()) +
+                            " nodes)");
+            }
+            if (path == AnimationPath::Weights) {
+                const int mesh = mAsset.nodes[static_cast<size_t>(channel.target_node)].mesh;
+                if (mesh < 0) {
+                    warn(where + ": animates the weights of node " +
+                         std::to_string(channel.target_node) + ", which has no mesh; skipped");
+                    continue;
+                }
+                needed = mAsset.meshes[static_cast<size_t>(mesh)].targetCount;
+                if (needed == 0) {
+                    return fail(where + ": animates the weights of node " +
+                                std::to_string(channel.target_node) + ", whose mesh " +
+                                std::to_string(mesh) + " has no morph targets");
+                }
+            }
+            const auto s = static_cast<size_t>(channel.sampler);
+            if (components[s] != kUnused && (components[s] != needed || paths[s] != path)) {
+                return fail(where + ": sampler " + str(s) +
+                            " is shared by channels that need different outputs");
+            }
+            components[s] = needed;
+            paths[s] = path;
+            out->channels.push_back(AnimationChannel{channel.sampler, channel.target_node, path});
+        }
+
+        out->samplers.resize(samplerCount);
+        for (size_t s = 0; s < samplerCount; ++s) {
+            if (!convertSampler(animation.samplers[s], name + " sampler " + str(s), components[s],
+                                components[s] == kUnused ? nullptr : &paths[s],
+                                &out->samplers[s])) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    bool convertSampler(const tinygltf::AnimationSampler& sampler, const std::string& where,
+                        uint32_t components, const AnimationPath* path, AnimationSampler* out) {
+        if (sampler.interpolation == "LINEAR") {
+            out->interpolation = Interpolation::Linear;
+        } else if (sampler.interpolation == "STEP") {
+            out->interpolation = Interpolation::Step;
+        } else if (sampler.interpolation == "CUBICSPLINE") {
+            out->interpolation = Interpolation::CubicSpline;
+        } else {
+            return fail(where + ": interpolation '" + sampler.interpolation +
+                        "' is not LINEAR, STEP or CUBICSPLINE");
+        }
+        const uint64_t maxCount = std::min(mLimits.maxVertexTargets, kMaxMorphVertexTargets);
+
+        // Input: SCALAR FLOAT key times, strictly increasing (§3.11).
+        if (!checkAccessorIndex(sampler.input, where + " input")) {
+            return false;
+        }
+        const tinygltf::Accessor& input = mModel.accessors[static_cast<size_t>(sampler.input)];
+        if (input.type != TINYGLTF_TYPE_SCALAR || input.componentType != kFloat) {
+            return fail(where + ": input accessor " + std::to_string(sampler.input) + " is " +
+                        typeName(input.type) + " of " + componentName(input.componentType) +
+                        "; expected SCALAR FLOAT");
+        }
+        FloatData times;
+        if (!decodeFloats(sampler.input, maxCount, &times)) {
+            return false;
+        }
+        for (size_t i = 1; i < times.values.size(); ++i) {
+            if (!(times.values[i] > times.values[i - 1])) {
+                return fail(where + ": input times must strictly increase, but key " + str(i) +
+                            " (" + std::to_string(times.values[i]) + ") follows " +
+                            std::to_string(times.values[i - 1]));
+            }
+        }
+        out->input = std::move(times.values);
+
+        // Output: float for translation and scale; float or a normalized integer type for
+        // rotation and weights (§3.11, the accessor table).
+        if (!checkAccessorIndex(sampler.output, where + " output")) {
+            return false;
+        }
+        const tinygltf::Accessor& output = mModel.accessors[static_cast<size_t>(sampler.output)];
+        if (path != nullptr) {
+            int expectedType = TINYGLTF_TYPE_VEC3;
+            bool integersAllowed = false;
+            switch (*path) {
+                case AnimationPath::Translation:
+                case AnimationPath::Scale:
+                    break;
+                case AnimationPath::Rotation:
+                    expectedType = TINYGLTF_TYPE_VEC4;
+                    integersAllowed = true;
+                    break;
+                case AnimationPath::Weights:
+                    expectedType = TINYGLTF_TYPE_SCALAR;
+                    integersAllowed = true;
+                    break;
+            }
+            const bool integerOk = integersAllowed && output.normalized &&
+                                   output.componentType != kUnsignedInt &&
+                                   output.componentType != kFloat;
+            if (output.type != expectedType || (output.componentType != kFloat && !integerOk)) {
+                return fail(where + ": output accessor " + std::to_string(sampler.output) + " is " +
+                            typeName(output.type) + " of " + componentName(output.componentType) +
+                            (output.normalized ? " (normalized)" : "") + "; expected " +
+                            typeName(expectedType) + " of FLOAT" +
+                            (integersAllowed ? " or a normalized integer type" : ""));
+            }
+        }
+        FloatData values;
+        if (!decodeFloats(sampler.output, maxCount, &values)) {
+            return false;
+        }
+        if (path == nullptr) {
+            // No channel uses this sampler: keep it decoded as stored, for `info`.
+            out->components = values.components;
+            out->output = std::move(values.values);
+            return true;
+        }
+        // Weights are SCALAR accessors holding `components` values per key.
+        const uint64_t perKey = out->interpolation == Interpolation::CubicSpline ? 3 : 1;
+        const uint64_t elementsPerValue = *path == AnimationPath::Weights ? components : 1;
+        const uint64_t expected = out->input.size() * perKey * elementsPerValue;
+        if (values.count != expected) {
+            return fail(
+                where + ": output accessor " + std::to_string(sampler.output) + " has " +
+                str(values.count) + " elements, but " + str(out->input.size()) + " keys need " +
+                str(expected) +
+                (perKey == 3 ? " (CUBICSPLINE stores in-tangent, value, out-tangent)" : ""));
+        }
+        out->components = components;
+        out->output = std::move(values.values);
+        return true;
+    }
+
+    const tinygltf::Model& mModel;
+    const GltfLimits& mLimits;
+    Asset& mAsset;
+    std::string mProblem;
+};
+
+// Reads and parses the file; on failure returns false with *problem set (without the file name).
+bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std::string* problem) {
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (ec || !fs::exists(status)) {
+        *problem = "cannot open: " + (ec ? ec.message() : std::string("no such file"));
+        return false;
+    }
+    if (!fs::is_regular_file(status)) {
+        *problem = "is not a regular file";
+        return false;
+    }
+    // Size first, so that a huge file is refused before it is read.
+    const uint64_t size = fs::file_size(path, ec);
+    if (ec) {
+        *problem = "cannot read its size: " + ec.message();
+        return false;
+    }
+    if (size > limits.maxFileBytes) {
+        *problem = "is " + str(size) + " bytes, more than the limit of " + str(limits.maxFileBytes);
+        return false;
+    }
+    // tinygltf takes 32-bit lengths (and GLB's length field is 32 bits, §4.4.2).
+    if (size > std::numeric_limits<uint32_t>::max()) {
+        *problem = "is " + str(size) + " bytes; glTF files are limited to 4 GiB";
+        return false;
+    }
+    if (size == 0) {
+        *problem = "is empty";
+        return false;
+    }
+    std::vector<unsigned char> bytes(static_cast<size_t>(size));
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) {
+            *problem = "cannot open";
+            return false;
+        }
+        in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+        if (static_cast<uint64_t>(in.gcount()) != size) {
+            *problem = "cannot read";
+            return false;
+        }
+    }
+
+    ResourceGuard guard;
+    fs::path parent = path.parent_path();
+    if (parent.empty()) {
+        parent = ".";
+    }
+    guard.folder = fs::weakly_canonical(fs::absolute(parent, ec), ec);
+    if (ec) {
+        *problem = "cannot resolve its folder: " + ec.message();
+        return false;
+    }
+    const std::string baseDir = guard.folder.string();
+    guard.prefix = !baseDir.empty() && baseDir.back() == '/' ? baseDir : baseDir + "/";
+    guard.maxFileBytes = limits.maxFileBytes;
+
+    tinygltf::TinyGLTF gltf;
+    tinygltf::FsCallbacks callbacks{};
+    callbacks.FileExists = &guardedFileExists;
+    callbacks.ExpandFilePath = &guardedExpandFilePath;
+    callbacks.ReadWholeFile = &guardedReadWholeFile;
+    callbacks.WriteWholeFile = &refuseWriteWholeFile;
+    callbacks.user_data = &guard;
+    gltf.SetFsCallbacks(callbacks);
+    gltf.SetImageLoader(&skipImage, nullptr);
+
+    // The file is read here once (size-checked above) and handed to tinygltf from memory: the
+    // GLB magic decides the format (§4.4.2), which is more robust than the extension.
+    tinygltf::Model model;
+    std::string err;
+    std::string warn;
+    const bool binary = size >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    const auto length = static_cast<unsigned int>(size);
+    const bool ok =
+        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), length, baseDir)
+               : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                          reinterpret_cast<const char*>(bytes.data()), length,
+                                          baseDir);
+    if (!guard.rejection.empty()) {
+        *problem = guard.rejection;
+        return false;
+    }
+    if (!ok) {
+        *problem = err.empty() ? std::string("tinygltf could not parse the file") : oneLine(err);
+        return false;
+    }
+    // tinygltf reports what it dropped while still succeeding (a channel without a target
+    // node, a primitive without attributes) in err; those become warnings.
+    for (const std::string& line : splitLines(err)) {
+        asset->warnings.push_back("tinygltf: " + line);
+    }
+    for (const std::string& line : splitLines(warn)) {
+        asset->warnings.push_back("tinygltf: " + line);
+    }
+
+    Converter converter(model, limits, asset);
+    if (!converter.run()) {
+        *problem = converter.problem();
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
+                              const GltfLimits& limits) {
+    std::string problem;
+    // tinygltf and the standard library may throw (bad_alloc above all); nothing escapes.
+    try {
+        Asset asset;
+        if (loadFile(path, limits, &asset, &problem)) {
+            return asset;
+        }
+    } catch (const std::bad_alloc&) {
+        problem = "out of memory";
+    } catch (const std::exception& e) {
+        problem = e.what();
+    } catch (...) {
+        problem = "unexpected failure";
+    }
+    if (error != nullptr) {
+        try {
+            *error = oneLine(path.string() + ": " + problem);
+        } catch (...) {
+            error->clear();
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace morph::io

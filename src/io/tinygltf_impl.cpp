@@ -9,6 +9,9 @@
 // - The file system is reached only through the callbacks gltf_loader.cpp installs, which confine
 //   external buffers to the asset's folder (CVE-2022-3008 came from the default path expansion).
 //
+// gltf_loader.cpp defines the same TINYGLTF_NO_* options before its include: they change inline
+// code of the header, which must be the same in every translation unit.
+//
 // tinygltf is third-party code that does not build cleanly under our warning flags, so its
 // warnings are silenced here and in gltf_loader.cpp only, around the include.
 #define TINYGLTF_IMPLEMENTATION

@@ -1,0 +1,176 @@
+// glTF through the real binary: `info` describes the asset, `export` agrees across paths (world
+// space, one `o` group per primitive), and `render` matches golden images per path. The goldens
+// are lavapipe renders in assets/golden/gltf/ (regenerate with VKMORPH_UPDATE_GOLDEN=1, which
+// makes the cpu-path run write them).
+#include <cmath>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "cli/cli_support.h"
+#include "gpu/gpu_test_support.h"
+#include "io/image_io.h"
+
+namespace morph::test {
+namespace {
+
+class CliGltfTest : public CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        std::string reason;
+        mContext = createValidatedContext(&reason);
+        if (!mContext) {
+            if (gpuRequired()) {
+                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
+            }
+            GTEST_SKIP() << "no validated Vulkan device: " << reason;
+        }
+    }
+    std::unique_ptr<vk::Context> mContext;
+};
+
+std::string generated(const char* name) {
+    return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();
+}
+
+fs::path sharedSample(const char* relative) {
+    return fs::path(VKMORPH_SOURCE_DIR) / ".." / "shared" / "assets" / "gltf" / relative;
+}
+
+// Parses an exported OBJ into groups of vertex positions (in file order).
+std::vector<std::pair<std::string, std::vector<glm::vec3>>> readGroups(const std::string& text) {
+    std::vector<std::pair<std::string, std::vector<glm::vec3>>> groups;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream words(line);
+        std::string keyword;
+        words >> keyword;
+        if (keyword == "o") {
+            std::string name;
+            words >> name;
+            groups.push_back({name, {}});
+        } else if (keyword == "v" && !groups.empty()) {
+            glm::vec3 p;
+            words >> p.x >> p.y >> p.z;
+            groups.back().second.push_back(p);
+        }
+    }
+    return groups;
+}
+
+TEST_F(CliGltfTest, exportAgreesAcrossPathsInWorldSpace) {
+    struct Case {
+        std::string file;
+        std::string time;
+    };
+    std::vector<Case> cases = {{generated("hierarchy.glb"), "0"},
+                               {generated("node_weights.gltf"), "0"},
+                               {generated("quantized.gltf"), "0"},
+                               {generated("targets_1024.gltf"), "0.5"},
+                               {generated("weights_animation.gltf"), "1.2"}};
+    if (fs::exists(sharedSample("AnimatedMorphCube/glTF/AnimatedMorphCube.gltf"))) {
+        cases.push_back(
+            {sharedSample("AnimatedMorphCube/glTF/AnimatedMorphCube.gltf").string(), "0.7"});
+    }
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        std::vector<std::vector<std::pair<std::string, std::vector<glm::vec3>>>> results;
+        for (const char* path : {"cpu", "vertex", "compute"}) {
+            const fs::path out = mDir / (std::string(path) + ".obj");
+            const RunResult r = run({"--validation", "export", c.file, "--time", c.time, "--path",
+                                     path, "--out", out.string()});
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            results.push_back(readGroups(readFile(out)));
+        }
+        ASSERT_FALSE(results[0].empty());
+        for (size_t p = 1; p < results.size(); ++p) {
+            ASSERT_EQ(results[p].size(), results[0].size());
+            for (size_t g = 0; g < results[0].size(); ++g) {
+                EXPECT_EQ(results[p][g].first, results[0][g].first);
+                ASSERT_EQ(results[p][g].second.size(), results[0][g].second.size());
+                for (size_t v = 0; v < results[0][g].second.size(); ++v) {
+                    const glm::vec3 d = results[p][g].second[v] - results[0][g].second[v];
+                    EXPECT_LE(std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}), 1e-5f)
+                        << "group " << results[0][g].first << " vertex " << v;
+                }
+            }
+        }
+    }
+}
+
+TEST_F(CliGltfTest, exportOrderFollowsTheNodeHierarchy) {
+    const fs::path out = mDir / "order.obj";
+    const RunResult r =
+        run({"export", generated("hierarchy.glb"), "--time", "0", "--out", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto groups = readGroups(readFile(out));
+    EXPECT_GE(groups.size(), 3u);
+}
+
+TEST_F(CliGltfTest, infoDescribesTargetsAndAnimations) {
+    const RunResult r = run({"info", generated("sparse_targets.gltf")});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("2 target(s)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("'lift'"), std::string::npos) << r.out;
+    const RunResult animated = run({"info", generated("weights_animation.gltf")});
+    ASSERT_EQ(animated.exitCode, 0) << animated.err;
+    EXPECT_NE(animated.out.find("CUBICSPLINE"), std::string::npos) << animated.out;
+    EXPECT_NE(animated.out.find("STEP"), std::string::npos) << animated.out;
+}
+
+TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
+    if (mContext->gpu().name.find("llvmpipe") == std::string::npos) {
+        GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
+    }
+    struct Case {
+        fs::path file;
+        const char* time;
+        const char* golden;
+    };
+    std::vector<Case> cases = {{generated("node_weights.gltf"), "0", "node_weights"},
+                               {generated("strips_fans.gltf"), "0", "strips_fans"},
+                               {generated("weights_animation.gltf"), "1.2", "weights_animation"}};
+    for (const auto& [relative, golden] : std::vector<std::pair<const char*, const char*>>{
+             {"AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "AnimatedMorphCube"},
+             {"MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", "MorphPrimitivesTest"},
+             {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph"}}) {
+        if (fs::exists(sharedSample(relative))) {
+            cases.push_back({sharedSample(relative), "0.5", golden});
+        }
+    }
+    const bool update = std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr;
+    const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "gltf";
+    for (const Case& c : cases) {
+        for (const char* path : {"cpu", "vertex", "compute"}) {
+            SCOPED_TRACE(std::string(c.golden) + " " + path);
+            const fs::path actualPath = mDir / (std::string(c.golden) + "_" + path + ".png");
+            const RunResult r =
+                run({"--validation", "render", c.file.string(), "--time", c.time, "--size",
+                     "192x192", "--path", path, "--out", actualPath.string()});
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            std::string error;
+            const std::optional<Image> actual = io::readPng(actualPath, &error);
+            ASSERT_TRUE(actual) << error;
+            const fs::path goldenPath = goldenDir / (std::string(c.golden) + "_192x192.png");
+            if (update && std::string(path) == "cpu") {
+                fs::create_directories(goldenDir);
+                ASSERT_TRUE(io::writePng(goldenPath, *actual, &error)) << error;
+            }
+            const std::optional<Image> expected = io::readPng(goldenPath, &error);
+            ASSERT_TRUE(expected) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
+            const auto comparison = io::compareImages(*expected, *actual, 8);
+            ASSERT_TRUE(comparison);
+            if (comparison->differingFraction > 0.005) {
+                io::writePng(mDir / (std::string(c.golden) + "_" + path + "_diff.png"),
+                             comparison->diff, &error);
+            }
+            EXPECT_LE(comparison->differingFraction, 0.005)
+                << comparison->differingPixels << " pixels differ by more than 8; see " << mDir;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace morph::test

@@ -1,0 +1,111 @@
+// glTF assets on the device: for the generated test assets (assets/gltf/) and, where present,
+// the Khronos samples in ../shared/assets/gltf, every primitive's vertex and compute read-back
+// equals the CPU reference within 1e-5 at several times; 1024 targets included.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/asset.h"
+#include "core/morph.h"
+#include "gpu/gpu_test_support.h"
+#include "io/gltf_loader.h"
+#include "render/morph_renderer.h"
+
+namespace morph::test {
+namespace {
+
+namespace fs = std::filesystem;
+using render::MorphPath;
+
+struct AssetCase {
+    std::string path;
+    std::vector<double> times;
+};
+
+std::vector<AssetCase> assetCases() {
+    std::vector<AssetCase> cases;
+    const fs::path generated = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf";
+    for (const char* name :
+         {"sparse_targets.gltf", "weights_animation.gltf", "node_weights.gltf", "targets_1024.gltf",
+          "quantized.gltf", "strips_fans.gltf", "hierarchy.glb"}) {
+        cases.push_back({(generated / name).string(), {0.0, 0.37, 1.0, 1.9}});
+    }
+    const fs::path shared = fs::path(VKMORPH_SOURCE_DIR) / ".." / "shared" / "assets" / "gltf";
+    for (const char* name :
+         {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
+          "AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
+          "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
+          "AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf",
+          "MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf"}) {
+        if (fs::exists(shared / name)) {
+            cases.push_back({(shared / name).string(), {0.0, 0.5, 1.25, 2.0}});
+        }
+    }
+    return cases;
+}
+
+class GltfPathTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {};
+
+TEST_P(GltfPathTest, everyPrimitiveMatchesTheCpuReference) {
+    const MorphPath path = GetParam();
+    float worst = 0.0f;
+    size_t checkedPrimitives = 0;
+    for (const AssetCase& c : assetCases()) {
+        SCOPED_TRACE(c.path);
+        std::string error;
+        const std::optional<Asset> asset = io::loadGltf(c.path, &error);
+        ASSERT_TRUE(asset) << error;
+        AssetPose pose;
+        pose.animation = asset->animations.empty() ? -1 : 0;
+        const std::optional<std::vector<DrawItem>> first = evaluateAsset(*asset, pose, &error);
+        ASSERT_TRUE(first) << error;
+        std::vector<const MorphMesh*> instances;
+        for (const DrawItem& item : *first) {
+            instances.push_back(&asset->meshes[item.mesh].primitives[item.primitive].mesh);
+        }
+        render::RendererOptions options;
+        options.width = options.height = 16;
+        options.path = path;
+        auto renderer = render::MorphRenderer::create(*mContext, instances, options, &error);
+        ASSERT_TRUE(renderer) << error;
+        for (double t : c.times) {
+            pose.time = t;
+            const std::optional<std::vector<DrawItem>> items = evaluateAsset(*asset, pose, &error);
+            ASSERT_TRUE(items) << error;
+            for (size_t i = 0; i < items->size(); ++i) {
+                const MorphMesh& mesh = *instances[i];
+                const std::vector<float>& weights = (*items)[i].weights;
+                auto actual = renderer->readBackMorph(weights, &error, i);
+                ASSERT_TRUE(actual) << error;
+                std::vector<Vertex> expected(mesh.vertexCount());
+                blendMorphTargets(mesh, weights.data(),
+                                  std::min<size_t>(weights.size(), mesh.targetCount()),
+                                  expected.data());
+                for (size_t v = 0; v < expected.size(); ++v) {
+                    for (int a = 0; a < 3; ++a) {
+                        worst = std::max(
+                            worst, std::abs((*actual)[v].position[a] - expected[v].position[a]));
+                        worst = std::max(worst,
+                                         std::abs((*actual)[v].normal[a] - expected[v].normal[a]));
+                    }
+                }
+                ++checkedPrimitives;
+            }
+        }
+    }
+    std::printf("%s path: %zu primitive poses checked, largest difference %.3g\n",
+                render::toString(path), checkedPrimitives, static_cast<double>(worst));
+    EXPECT_GT(checkedPrimitives, 0u);
+    EXPECT_LE(worst, 1e-5f);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPaths, GltfPathTest,
+                         ::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
+                         });
+
+}  // namespace
+}  // namespace morph::test
