@@ -6,9 +6,9 @@ layout(push_constant) uniform MorphPush {
     vec4 modelRows[3];   // object -> world, the rows of a 3x4 affine matrix
     vec4 normalRows[3];  // inverse transpose of the 3x3 part, for normals
     vec4 pushedWeights;  // weights of the first MORPH_MAX_PUSHED_WEIGHTS targets
-    uint targetCount;
+    uint targetCount;      // K, or the active-list length when weightsInBuffer is set
     uint vertexCount;
-    uint weightsInBuffer;  // nonzero: read every weight from the weight buffer instead
+    uint weightsInBuffer;  // nonzero: read the active list from the weight buffer instead
     uint reserved;
 } pc;
 

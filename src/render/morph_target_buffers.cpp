@@ -56,8 +56,9 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
 }
 
 vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) const {
+    // Room for every target in the active list: (index, weight bits) pairs.
     vk::Buffer buffer =
-        vk::createBuffer(context, sizeof(float) * std::max<uint32_t>(mTargetCount, 1),
+        vk::createBuffer(context, 2 * sizeof(uint32_t) * std::max<uint32_t>(mTargetCount, 1),
                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryKind::HostVisible);
     std::memset(buffer.mapped(), 0, buffer.sizeInBytes());
     return buffer;
@@ -94,10 +95,19 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         }
         return;
     }
+    // The active list: zero weights add nothing (the CPU reference skips them too), so only the
+    // others are listed, in target order, and the shader's loop runs over those alone.
     push.weightsInBuffer = 1;
-    float* mapped = static_cast<float*>(weightBuffer.mapped());
-    std::memset(mapped, 0, sizeof(float) * mTargetCount);
-    std::memcpy(mapped, weights.data(), sizeof(float) * count);
+    uint32_t* entries = static_cast<uint32_t*>(weightBuffer.mapped());
+    uint32_t active = 0;
+    for (size_t k = 0; k < count; ++k) {
+        if (weights[k] != 0.0f) {
+            entries[2 * active] = static_cast<uint32_t>(k);
+            std::memcpy(&entries[2 * active + 1], &weights[k], sizeof(float));
+            ++active;
+        }
+    }
+    push.targetCount = active;
 }
 
 }  // namespace morph::render

@@ -36,9 +36,11 @@ public:
     // Points `set`'s delta and weight bindings at this mesh's deltas and `weights`.
     void writeDescriptors(VkDevice device, VkDescriptorSet set, const vk::Buffer& weights) const;
 
-    // Puts the weights where the shaders look for them: push constants for small K, `weights`
-    // (from createWeightBuffer) for larger K. weights.size() may be below the target count
-    // (missing ones are zero). Call only while no submitted work reads `weightBuffer`.
+    // Puts the weights where the shaders look for them: push constants for small K; for larger K
+    // the active list (the targets with a nonzero weight) in `weightBuffer` (from
+    // createWeightBuffer), so a change of weights never touches a pipeline and zero-weight
+    // targets cost nothing. weights.size() may be below the target count (missing ones are
+    // zero). Call only while no submitted work reads `weightBuffer`.
     void setWeights(std::span<const float> weights, MorphPushConstants& push,
                     const vk::Buffer& weightBuffer) const;
 
