@@ -46,7 +46,8 @@ set(VKMORPH_SHADERS
     "morph_capture_vert|morph.vert|-DMORPH_CAPTURE"
     "mesh_vert|mesh.vert|"
     "mesh_frag|mesh.frag|"
-    "morph_comp|morph.comp|")
+    "morph_comp|morph.comp|"
+    "morph_extra_comp|morph_extra.comp|")
 set(VKMORPH_SHADER_HEADERS)
 set(VKMORPH_SHADER_SPVS)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -105,6 +106,7 @@ vkmorph_library(morph_io
     src/io/obj_writer.cpp
     src/io/image_io.cpp
     src/io/atomic_file.cpp
+    src/io/file_read.cpp
     src/io/scene_loader.cpp
     src/io/plot.cpp
     src/io/gltf_loader.cpp
@@ -122,7 +124,8 @@ target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render
     src/render/morph_target_buffers.cpp
-    src/render/morph_renderer.cpp)
+    src/render/morph_renderer.cpp
+    src/render/extra_attribute_morph.cpp)
 add_dependencies(morph_render vkmorph_shaders)
 target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}
     PUBLIC ${CMAKE_SOURCE_DIR}/shaders)

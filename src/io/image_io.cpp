@@ -15,6 +15,7 @@
 #include <stb_image_write.h>
 
 #include "io/atomic_file.h"
+#include "io/file_read.h"
 
 namespace morph::io {
 namespace {
@@ -63,29 +64,13 @@ bool writePng(const std::filesystem::path& path, const Image& image, std::string
 
 std::optional<Image> readPng(const std::filesystem::path& path, std::string* error) {
     // Read the bytes ourselves so a missing file reports the system's reason, not stb's
-    // "can't fopen".
-    const std::string name = path.string();
-    std::FILE* file = std::fopen(name.c_str(), "rb");
-    if (file == nullptr) {
-        failWith(path, std::string("cannot open: ") + std::strerror(errno), error);
+    // "can't fopen"; stb takes the length as an int.
+    const std::optional<std::string> read =
+        readFileBounded(path, static_cast<uint64_t>(INT_MAX), error);
+    if (!read) {
         return std::nullopt;
     }
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, &std::fclose);
-    std::error_code ec;
-    const uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec) {
-        failWith(path, "cannot read: " + ec.message(), error);
-        return std::nullopt;
-    }
-    if (size > static_cast<uintmax_t>(INT_MAX)) {
-        failWith(path, "cannot read PNG: the file is too large", error);
-        return std::nullopt;
-    }
-    std::string bytes(static_cast<size_t>(size), '\0');
-    if (std::fread(bytes.data(), 1, bytes.size(), file) != bytes.size()) {
-        failWith(path, std::string("cannot read: ") + std::strerror(errno), error);
-        return std::nullopt;
-    }
+    const std::string& bytes = *read;
     int width = 0;
     int height = 0;
     int channels = 0;

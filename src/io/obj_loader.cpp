@@ -1,4 +1,5 @@
 #include "io/obj_loader.h"
+#include "io/file_read.h"
 
 #include <cerrno>
 #include <charconv>
@@ -519,35 +520,11 @@ std::optional<Mesh> parseObj(std::string_view text, std::string_view fileName, s
 
 std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* error,
                             const ObjLimits& limits) {
-    const std::string name = path.string();
-    auto failWith = [&](const std::string& problem) -> std::optional<Mesh> {
-        if (error != nullptr) {
-            *error = name + ": " + problem;
-        }
+    const std::optional<std::string> text = readFileBounded(path, limits.maxFileBytes, error);
+    if (!text) {
         return std::nullopt;
-    };
-    std::FILE* file = std::fopen(name.c_str(), "rb");
-    if (file == nullptr) {
-        return failWith(std::string("cannot open: ") + std::strerror(errno));
     }
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, &std::fclose);
-    // The size is checked before the buffer is allocated, so a huge or hostile file costs nothing.
-    std::error_code ec;
-    const uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec) {
-        return failWith("cannot read: " + ec.message());
-    }
-    if (size > limits.maxFileBytes) {
-        return failWith("the file is " + std::to_string(size) + " bytes, over the limit of " +
-                        std::to_string(limits.maxFileBytes));
-    }
-    std::string text(static_cast<size_t>(size), '\0');
-    const size_t read = std::fread(text.data(), 1, text.size(), file);
-    if (read != text.size() || std::ferror(file) != 0) {
-        return failWith(std::string("cannot read: ") +
-                        (std::ferror(file) != 0 ? std::strerror(errno) : "the file shrank"));
-    }
-    return parseObj(text, name, error, limits);
+    return parseObj(*text, path.string(), error, limits);
 }
 
 }  // namespace morph::io

@@ -1,4 +1,5 @@
 #include "io/scene_loader.h"
+#include "io/file_read.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -1063,35 +1064,11 @@ std::optional<SceneFile> parseScene(std::string_view json, const std::filesystem
 }
 
 std::optional<SceneFile> loadScene(const std::filesystem::path& path, std::string* error) {
-    const std::string name = path.string();
-    auto failWith = [&](const std::string& problem) -> std::optional<SceneFile> {
-        if (error != nullptr) {
-            *error = name + ": " + problem;
-        }
+    const std::optional<std::string> text = readFileBounded(path, kMaxFileBytes, error);
+    if (!text) {
         return std::nullopt;
-    };
-    std::FILE* file = std::fopen(name.c_str(), "rb");
-    if (file == nullptr) {
-        return failWith(std::string("cannot open: ") + std::strerror(errno));
     }
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, &std::fclose);
-    // The size is checked before the buffer is allocated, so a huge or hostile file costs nothing.
-    std::error_code ec;
-    const uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec) {
-        return failWith("cannot read: " + ec.message());
-    }
-    if (size > kMaxFileBytes) {
-        return failWith("the file is " + std::to_string(size) + " bytes, over the limit of " +
-                        std::to_string(kMaxFileBytes) + " (16 MiB) for a scene");
-    }
-    std::string text(static_cast<size_t>(size), '\0');
-    const size_t read = std::fread(text.data(), 1, text.size(), file);
-    if (read != text.size() || std::ferror(file) != 0) {
-        return failWith(std::string("cannot read: ") +
-                        (std::ferror(file) != 0 ? std::strerror(errno) : "the file shrank"));
-    }
-    return parseScene(text, path, error);
+    return parseScene(*text, path, error);
 }
 
 }  // namespace morph::io
