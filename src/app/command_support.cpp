@@ -263,6 +263,15 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     return options;
 }
 
+render::RendererOptions exportRendererOptions(render::MorphPath path) {
+    render::RendererOptions options;
+    options.width = 16;
+    options.height = 16;
+    options.path = path;
+    options.multisample = false;
+    return options;
+}
+
 FrameInput singleInstanceFrame(double time, std::vector<float> weights, const glm::mat4& model) {
     FrameInput input;
     input.time = time;

@@ -57,6 +57,9 @@ bool prepareOutput(const RenderCommand& command, bool animation);
 
 render::RendererOptions rendererOptions(const RenderCommand& command);
 
+// For `export`, which draws nothing a person sees: the smallest target keeps the set-up cheap.
+render::RendererOptions exportRendererOptions(render::MorphPath path);
+
 // What one frame draws: per instance, its weights and its object -> world transform.
 struct FrameInput {
     double time = 0.0;

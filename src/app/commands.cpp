@@ -223,12 +223,7 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     if (!checkWeightCount(weights.size(), mesh->targetCount())) {
         return kExitUsage;
     }
-    render::RendererOptions options;
-    // Export draws nothing a person sees; the smallest target keeps the set-up cheap.
-    options.width = 16;
-    options.height = 16;
-    options.path = command.path;
-    options.multisample = false;
+    const render::RendererOptions options = exportRendererOptions(command.path);
     int exitCode = kExitOk;
     std::optional<Session> session = openSession(device, *mesh, options, &exitCode);
     if (!session) {

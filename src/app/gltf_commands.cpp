@@ -326,12 +326,7 @@ int runExportGltf(const DeviceOptions& device, const ExportCommand& command) {
     if (!posed) {
         return kExitUsage;
     }
-    render::RendererOptions options;
-    // Export draws nothing a person sees; the smallest target keeps the set-up cheap.
-    options.width = 16;
-    options.height = 16;
-    options.path = command.path;
-    options.multisample = false;
+    const render::RendererOptions options = exportRendererOptions(command.path);
     const std::vector<const MorphMesh*> instances = instancesOf(*posed);
     int exitCode = kExitOk;
     std::optional<Session> session = openSession(device, instances, options, &exitCode);
