@@ -7,7 +7,6 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <new>
 #include <string_view>
 #include <system_error>
@@ -30,6 +29,7 @@
 #pragma GCC diagnostic pop
 
 #include "core/morph.h"
+#include "io/file_read.h"
 
 namespace morph::io {
 namespace {
@@ -409,7 +409,7 @@ const char* typeName(int type) {
     }
 }
 
-// glTF data is little-endian (§3.6.1 "Buffers and Buffer Views"); assembling bytes explicitly
+// glTF buffer data is little-endian (§3.6.2.2); assembling bytes explicitly
 // is correct on any host and needs no alignment.
 uint32_t readLittleEndian(const uint8_t* p, uint32_t size) {
     uint32_t value = 0;
@@ -454,7 +454,7 @@ float readComponent(const uint8_t* p, int componentType, bool normalized) {
 
 // Where an accessor's bytes are, after every offset and length has been checked.
 struct AccessorLayout {
-    const uint8_t* data = nullptr;  // element 0, or null: the base values are zeros (§3.6.2.3)
+    const uint8_t* data = nullptr;  // element 0, or null: zeros (§5.1 accessor.bufferView)
     uint64_t stride = 0;
     uint64_t count = 0;
     uint32_t components = 0;
@@ -622,7 +622,7 @@ private:
             return fail(name + ": component type " + std::to_string(accessor.componentType) +
                         " is not a glTF 2.0 component type");
         }
-        // §3.6.2.2: normalized MUST NOT be true for FLOAT or UNSIGNED_INT.
+        // §5.1 accessor.normalized: MUST NOT be true for FLOAT or UNSIGNED_INT.
         if (accessor.normalized &&
             (accessor.componentType == kFloat || accessor.componentType == kUnsignedInt)) {
             return fail(name + ": " + componentName(accessor.componentType) +
@@ -811,7 +811,9 @@ private:
     }
 
     // A vertex attribute or target delta: checks the accessor's type (one of the vector types
-    // in `shape`) and count, then decodes.
+    // in `shape`) and count, then decodes. Every component type is accepted: the core spec
+    // allows FLOAT and some normalized types, KHR_mesh_quantization the rest, and decoding each
+    // exactly as stored is never wrong, only more lenient than a validator.
     bool decodeAttribute(int index, const std::string& user, VectorShape shape,
                          uint64_t vertexCount, FloatData* out) {
         if (!checkAccessorIndex(index, user)) {
@@ -1231,7 +1233,7 @@ private:
                     return fail(name + ": matrix has " + str(node.matrix.size()) +
                                 " numbers; expected 16");
                 }
-                // Column-major (§3.5.2), as glm stores it: element c*4+r is column c, row r.
+                // Column-major (§3.5.3), as glm stores it: element c*4+r is column c, row r.
                 out.hasMatrix = true;
                 for (int c = 0; c < 4; ++c) {
                     for (int r = 0; r < 4; ++r) {
@@ -1303,7 +1305,7 @@ private:
         return true;
     }
 
-    // §3.5.1: the node hierarchy MUST be a set of disjoint strict trees: no node has two
+    // §3.5.2: the node hierarchy MUST be a set of disjoint strict trees: no node has two
     // parents and there is no cycle. With at most one parent each, a node is in (or hangs below)
     // a cycle exactly when walking down from the parentless nodes never reaches it.
     bool checkHierarchy() {
@@ -1343,7 +1345,7 @@ private:
     }
 
     // -----------------------------------------------------------------------------------------
-    // Scenes (§3.5.3).
+    // Scenes (§3.5.1).
 
     bool convertScenes() {
         for (size_t s = 0; s < mModel.scenes.size(); ++s) {
@@ -1579,60 +1581,36 @@ private:
     std::string mProblem;
 };
 
-// Reads and parses the file; on failure returns false with *problem set (without the file name).
-bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std::string* problem) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) {
-        *problem = "cannot open: " + (ec ? ec.message() : std::string("no such file"));
+// Reads and parses the file; on failure returns false with *error set to the whole message
+// (the file name, then the problem).
+bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std::string* error) {
+    const auto fail = [&](const std::string& problem) {
+        *error = path.string() + ": " + problem;
+        return false;
+    };
+    // The shared bounded reader checks the size before reading. tinygltf takes 32-bit lengths
+    // (and GLB's length field is 32 bits, §4.3.2), hence the second bound.
+    const uint64_t maxBytes =
+        std::min<uint64_t>(limits.maxFileBytes, std::numeric_limits<uint32_t>::max());
+    const std::optional<std::string> text = readFileBounded(path, maxBytes, error);
+    if (!text) {
         return false;
     }
-    if (!fs::is_regular_file(status)) {
-        *problem = "is not a regular file";
-        return false;
+    if (text->empty()) {
+        return fail("is empty");
     }
-    // Size first, so that a huge file is refused before it is read.
-    const uint64_t size = fs::file_size(path, ec);
-    if (ec) {
-        *problem = "cannot read its size: " + ec.message();
-        return false;
-    }
-    if (size > limits.maxFileBytes) {
-        *problem = "is " + str(size) + " bytes, more than the limit of " + str(limits.maxFileBytes);
-        return false;
-    }
-    // tinygltf takes 32-bit lengths (and GLB's length field is 32 bits, §4.4.2).
-    if (size > std::numeric_limits<uint32_t>::max()) {
-        *problem = "is " + str(size) + " bytes; glTF files are limited to 4 GiB";
-        return false;
-    }
-    if (size == 0) {
-        *problem = "is empty";
-        return false;
-    }
-    std::vector<unsigned char> bytes(static_cast<size_t>(size));
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            *problem = "cannot open";
-            return false;
-        }
-        in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
-        if (static_cast<uint64_t>(in.gcount()) != size) {
-            *problem = "cannot read";
-            return false;
-        }
-    }
+    const auto* bytes = reinterpret_cast<const unsigned char*>(text->data());
+    const size_t size = text->size();
 
     ResourceGuard guard;
     fs::path parent = path.parent_path();
     if (parent.empty()) {
         parent = ".";
     }
+    std::error_code ec;
     guard.folder = fs::weakly_canonical(fs::absolute(parent, ec), ec);
     if (ec) {
-        *problem = "cannot resolve its folder: " + ec.message();
-        return false;
+        return fail("cannot resolve its folder: " + ec.message());
     }
     const std::string baseDir = guard.folder.string();
     guard.prefix = !baseDir.empty() && baseDir.back() == '/' ? baseDir : baseDir + "/";
@@ -1648,25 +1626,30 @@ bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std:
     gltf.SetFsCallbacks(callbacks);
     gltf.SetImageLoader(&skipImage, nullptr);
 
-    // The file is read here once (size-checked above) and handed to tinygltf from memory: the
-    // GLB magic decides the format (§4.4.2), which is more robust than the extension.
+    // The file is read once (size-checked above) and handed to tinygltf from memory, instead of
+    // through LoadBinaryFromFile / LoadASCIIFromFile: the GLB magic decides the format (§4.3.2),
+    // which is more robust than the extension.
     tinygltf::Model model;
     std::string err;
     std::string warn;
-    const bool binary = size >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    const bool binary = size >= 4 && std::memcmp(bytes, "glTF", 4) == 0;
+    if (binary && size >= 8) {
+        // tinygltf does not look at the container version; 1 was glTF 1.0's KHR_binary_glTF,
+        // with a different layout.
+        const uint32_t version = readLittleEndian(bytes + 4, 4);
+        if (version != 2) {
+            return fail("GLB container version " + str(version) + " is not 2");
+        }
+    }
     const auto length = static_cast<unsigned int>(size);
     const bool ok =
-        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), length, baseDir)
-               : gltf.LoadASCIIFromString(&model, &err, &warn,
-                                          reinterpret_cast<const char*>(bytes.data()), length,
-                                          baseDir);
+        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes, length, baseDir)
+               : gltf.LoadASCIIFromString(&model, &err, &warn, text->data(), length, baseDir);
     if (!guard.rejection.empty()) {
-        *problem = guard.rejection;
-        return false;
+        return fail(guard.rejection);
     }
     if (!ok) {
-        *problem = err.empty() ? std::string("tinygltf could not parse the file") : oneLine(err);
-        return false;
+        return fail(err.empty() ? std::string("tinygltf could not parse the file") : oneLine(err));
     }
     // tinygltf reports what it dropped while still succeeding (a channel without a target
     // node, a primitive without attributes) in err; those become warnings.
@@ -1679,8 +1662,7 @@ bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std:
 
     Converter converter(model, limits, asset);
     if (!converter.run()) {
-        *problem = converter.problem();
-        return false;
+        return fail(converter.problem());
     }
     return true;
 }
@@ -1689,23 +1671,23 @@ bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std:
 
 std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
                               const GltfLimits& limits) {
-    std::string problem;
+    std::string message;
     // tinygltf and the standard library may throw (bad_alloc above all); nothing escapes.
     try {
         Asset asset;
-        if (loadFile(path, limits, &asset, &problem)) {
+        if (loadFile(path, limits, &asset, &message)) {
             return asset;
         }
     } catch (const std::bad_alloc&) {
-        problem = "out of memory";
+        message = path.string() + ": out of memory";
     } catch (const std::exception& e) {
-        problem = e.what();
+        message = path.string() + ": " + e.what();
     } catch (...) {
-        problem = "unexpected failure";
+        message = path.string() + ": unexpected failure";
     }
     if (error != nullptr) {
         try {
-            *error = oneLine(path.string() + ": " + problem);
+            *error = oneLine(message);
         } catch (...) {
             error->clear();
         }

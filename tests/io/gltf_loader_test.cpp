@@ -183,7 +183,7 @@ std::optional<Asset> loadDoc(const std::string& name, const Doc& doc, const Blob
     return loadGltf(path, error, limits);
 }
 
-// Packs JSON and BIN chunks into a GLB (glTF 2.0 spec §4.4): 12-byte header, then chunks of
+// Packs JSON and BIN chunks into a GLB (glTF 2.0 spec §4.3): 12-byte header, then chunks of
 // length, type and data, each padded to 4 bytes (JSON with spaces, BIN with zeros).
 std::vector<uint8_t> makeGlb(std::string json, std::vector<uint8_t> bin) {
     while (json.size() % 4 != 0) {
@@ -527,6 +527,21 @@ TEST(GltfAccessor, SparseWithoutBufferViewStartsFromZeros) {
     }
 }
 
+TEST(GltfAccessor, NoBufferViewAndNoSparseIsZeros) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"componentType": 5126, "count": 3, "type": "VEC3"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0},
+                                      "targets": [{"POSITION": 1}]}]}])";
+    std::string error;
+    const auto asset = loadDoc("zeros", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    for (const VertexDelta& delta : asset->meshes[0].primitives[0].mesh.targets[0].deltas) {
+        expectVec3(delta.position, 0, 0, 0);
+    }
+}
+
 TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
     std::string error;
     SparseTargetFile f = sparseTarget(kUnsignedShort, {2, 1});
@@ -587,6 +602,16 @@ TEST(GltfPrimitive, TrianglesKeepIndexOrder) {
     EXPECT_EQ(mesh.triangleIndices, (std::vector<uint32_t>{0, 1, 2, 2, 1, 3}));
     EXPECT_EQ(mesh.faceSizes, (std::vector<uint32_t>{3, 3}));
     EXPECT_EQ(mesh.faceIndices, mesh.triangleIndices);
+}
+
+TEST(GltfPrimitive, IncompleteTriangleIsDroppedWithAWarning) {
+    std::string error;
+    const auto asset = loadTopology("incomplete", 4, {0, 1, 2, 3}, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_EQ(asset->meshes[0].primitives[0].mesh.triangleIndices,
+              (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_TRUE(hasWarning(*asset, "mesh 0 primitive 0: 4 indices is not a multiple of 3"))
+        << allWarnings(*asset);
 }
 
 TEST(GltfPrimitive, TriangleStripAlternatesWinding) {
@@ -878,7 +903,7 @@ TEST(GltfTargets, LimitsAreCheckedBeforeAllocation) {
     EXPECT_NE(error.find("3 vertices x 2 targets is more than the limit of 5"), std::string::npos)
         << error;
     EXPECT_FALSE(loadDoc("limits", doc, blob, &error, GltfLimits{.maxFileBytes = 100}));
-    EXPECT_NE(error.find("more than the limit of 100"), std::string::npos) << error;
+    EXPECT_NE(error.find("over the limit of 100"), std::string::npos) << error;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1351,16 +1376,12 @@ TEST(GltfFiles, LoadsGlb) {
     EXPECT_FALSE(loadGltf(dir / "truncated.glb", &error));
     EXPECT_EQ(error.rfind((dir / "truncated.glb").string() + ": ", 0), 0u) << error;
 
-    // Version 1 is not glTF 2.0 binary.
+    // Version 1 is glTF 1.0's binary container, not GLB 2.
     std::vector<uint8_t> version1 = glb;
     version1[4] = 1;
     writeBytes(dir / "v1.glb", version1);
-    const auto v1 = loadGltf(dir / "v1.glb", &error);
-    // tinygltf does not check the version field; either way nothing may crash, and an error
-    // must be one line.
-    if (!v1) {
-        EXPECT_EQ(error.find('\n'), std::string::npos);
-    }
+    EXPECT_FALSE(loadGltf(dir / "v1.glb", &error));
+    EXPECT_EQ(error, (dir / "v1.glb").string() + ": GLB container version 1 is not 2");
 }
 
 TEST(GltfFiles, ErrorsAreOneLineAndNameTheFile) {
@@ -1505,7 +1526,7 @@ int32_t s16At(const std::vector<uint8_t>& bytes, size_t offset) {
     return static_cast<int16_t>(static_cast<uint16_t>(u16At(bytes, offset)));
 }
 
-// The BIN chunk of a GLB, found from its header (§4.4.3).
+// The BIN chunk of a GLB, found from its header (§4.3.3).
 std::vector<uint8_t> glbBin(const std::vector<uint8_t>& glb) {
     const size_t jsonLength = glb.at(12) | (size_t{glb.at(13)} << 8) | (size_t{glb.at(14)} << 16) |
                               (size_t{glb.at(15)} << 24);
