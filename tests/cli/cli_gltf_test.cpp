@@ -133,13 +133,20 @@ TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
                                {generated("strips_fans.gltf"), "0", "strips_fans"},
                                {generated("weights_animation.gltf"), "1.2", "weights_animation"}};
     for (const auto& [relative, golden] : std::vector<std::pair<const char*, const char*>>{
+             // Variants of one asset share its golden: embedded, binary and quantized files
+             // must decode to the same picture.
              {"AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "AnimatedMorphCube"},
+             {"AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb", "AnimatedMorphCube"},
+             {"AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf", "AnimatedMorphCube"},
              {"MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", "MorphPrimitivesTest"},
-             {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph"}}) {
+             {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph"},
+             {"SimpleMorph/glTF-Embedded/SimpleMorph.gltf", "SimpleMorph"}}) {
         if (fs::exists(sharedSample(relative))) {
             cases.push_back({sharedSample(relative), "0.5", golden});
         }
     }
+    // Updating writes each missing golden from the first (cpu-path) render of it; delete the
+    // old files first to regenerate them.
     const bool update = std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr;
     const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "gltf";
     for (const Case& c : cases) {
@@ -154,7 +161,7 @@ TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
             const std::optional<Image> actual = io::readPng(actualPath, &error);
             ASSERT_TRUE(actual) << error;
             const fs::path goldenPath = goldenDir / (std::string(c.golden) + "_192x192.png");
-            if (update && std::string(path) == "cpu") {
+            if (update && std::string(path) == "cpu" && !fs::exists(goldenPath)) {
                 fs::create_directories(goldenDir);
                 ASSERT_TRUE(io::writePng(goldenPath, *actual, &error)) << error;
             }
