@@ -136,14 +136,12 @@ int runCli(int argc, char** argv) {
                          "Animate in N frames: one period (OBJ input), or the scene's duration")
             ->check(CLI::Range(1u, kMaxFrames))
             ->type_name("N");
-    renderWeights->excludes(frames);
     double stillTime = 0.0;
     CLI::Option* timeOption =
         renderApp->add_option("--time", stillTime, "Render the scene at time T seconds (a still)")
             ->check(CLI::Range(-1e9, 1e9))
             ->type_name("T");
     timeOption->excludes(frames);
-    timeOption->excludes(renderWeights);
     renderApp
         ->add_option("--push-log", render.pushLog, "Write the push constants of every frame as CSV")
         ->type_name("FILE.csv");

@@ -61,8 +61,9 @@ int runRenderObj(const DeviceOptions& device, const RenderCommand& command) {
                    " needs at least one --target POSE.obj");
         return kExitUsage;
     }
-    if (!command.weights && !command.frameCount) {
-        printError("render needs --weights w1,.. (a still) or --frames N (an animation)");
+    if (command.weights.has_value() == command.frameCount.has_value()) {
+        printError("render " + command.inputs.neutralPath +
+                   " needs --weights w1,.. (a still) or --frames N (an animation), not both");
         return kExitUsage;
     }
     std::string error;

@@ -100,6 +100,21 @@ TEST_F(CliGltfTest, exportAgreesAcrossPathsInWorldSpace) {
     }
 }
 
+TEST_F(CliGltfTest, weightsOverrideWorksForStillsAndAnimations) {
+    const RunResult still =
+        run({"--validation", "render", generated("node_weights.gltf"), "--time", "0", "--weights",
+             "1,0", "--size", "32x32", "--out", (mDir / "still.png").string()});
+    EXPECT_EQ(still.exitCode, 0) << still.err;
+    const RunResult frames =
+        run({"--validation", "render", generated("weights_animation.gltf"), "--frames", "2",
+             "--weights", "0,1,0", "--size", "32x32", "--out", (mDir / "frames").string()});
+    EXPECT_EQ(frames.exitCode, 0) << frames.err;
+    const RunResult wrong = run({"render", generated("node_weights.gltf"), "--time", "0",
+                                 "--weights", "1", "--out", (mDir / "wrong.png").string()});
+    expectOneErrorLine(wrong, "--weights has 1 value");
+    EXPECT_FALSE(fs::exists(mDir / "wrong.png"));
+}
+
 TEST_F(CliGltfTest, exportOrderFollowsTheNodeHierarchy) {
     const fs::path out = mDir / "order.obj";
     const RunResult r =
