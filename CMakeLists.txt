@@ -16,6 +16,7 @@ endif()
 
 option(VKMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VKMORPH_WERROR "Treat compiler warnings as errors" OFF)
+option(VKMORPH_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang; see tools/fuzz.sh)" OFF)
 
 # -Wno-missing-field-initializers: the Vulkan idiom `VkFooCreateInfo info{VK_STRUCTURE_TYPE_...}`
 # sets sType and value-initializes the rest on purpose.
@@ -115,6 +116,7 @@ target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann
 
 vkmorph_library(morph_vk
     src/vk/check.cpp
+    src/vk/fault_injection.cpp
     src/vk/context.cpp
     src/vk/buffer.cpp
     src/vk/image.cpp
@@ -154,4 +156,7 @@ target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::n
 if(VKMORPH_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(VKMORPH_FUZZ)
+    add_subdirectory(fuzz)
 endif()

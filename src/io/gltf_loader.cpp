@@ -76,6 +76,33 @@ std::string oneLine(std::string_view text) {
     return line;
 }
 
+// tinygltf's parse errors, made fit for one line: a data: URI it quotes whole (megabytes for a
+// large embedded buffer) is cut to its head, and the two messages that hide the real cause are
+// replaced by what the spec requires (glTF 2.0 §5.2 asset.version, §5.10 buffer.byteLength).
+std::string tinygltfError(std::string_view err) {
+    std::string text = oneLine(err);
+    if (text.find("\"asset\" object not found") != std::string::npos) {
+        return "the required 'asset' object or its 'version' is missing (glTF 2.0 5.2)";
+    }
+    const size_t decode = text.find("Failed to decode 'uri'");
+    if (decode != std::string::npos) {
+        return "a buffer's data: URI is not valid base64 or does not decode to its declared "
+               "byteLength";
+    }
+    constexpr size_t kMaxLength = 400;
+    for (size_t at = text.find("data:"); at != std::string::npos; at = text.find("data:", at + 1)) {
+        const size_t end = text.find_first_of(" '\"", at);
+        const size_t length = (end == std::string::npos ? text.size() : end) - at;
+        if (length > 48) {
+            text.replace(at + 40, length - 40, "...(" + std::to_string(length) + " bytes)");
+        }
+    }
+    if (text.size() > kMaxLength) {
+        text = text.substr(0, kMaxLength) + "...";
+    }
+    return text;
+}
+
 // Splits tinygltf's warning text into lines, dropping empty ones.
 std::vector<std::string> splitLines(std::string_view text) {
     std::vector<std::string> lines;
@@ -1581,26 +1608,30 @@ private:
     std::string mProblem;
 };
 
-// Reads and parses the file; on failure returns false with *error set to the whole message
-// (the file name, then the problem).
-bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std::string* error) {
+// tinygltf takes 32-bit lengths (and GLB's length field is 32 bits, §4.3.2), hence the second
+// bound on top of the caller's.
+uint64_t maxInputBytes(const GltfLimits& limits) {
+    return std::min<uint64_t>(limits.maxFileBytes, std::numeric_limits<uint32_t>::max());
+}
+
+// Parses the file's bytes; `path` names it in messages and anchors external resources. On
+// failure returns false with *error set to the whole message (the file name, then the problem).
+bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& limits, Asset* asset,
+                std::string* error) {
     const auto fail = [&](const std::string& problem) {
         *error = path.string() + ": " + problem;
         return false;
     };
-    // The shared bounded reader checks the size before reading. tinygltf takes 32-bit lengths
-    // (and GLB's length field is 32 bits, §4.3.2), hence the second bound.
-    const uint64_t maxBytes =
-        std::min<uint64_t>(limits.maxFileBytes, std::numeric_limits<uint32_t>::max());
-    const std::optional<std::string> text = readFileBounded(path, maxBytes, error);
-    if (!text) {
-        return false;
+    // Checked here too, so in-memory input is held to the same bound as a file.
+    if (text.size() > maxInputBytes(limits)) {
+        return fail("the file is " + str(text.size()) + " bytes, over the limit of " +
+                    str(maxInputBytes(limits)));
     }
-    if (text->empty()) {
+    if (text.empty()) {
         return fail("is empty");
     }
-    const auto* bytes = reinterpret_cast<const unsigned char*>(text->data());
-    const size_t size = text->size();
+    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+    const size_t size = text.size();
 
     ResourceGuard guard;
     fs::path parent = path.parent_path();
@@ -1644,12 +1675,22 @@ bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std:
     const auto length = static_cast<unsigned int>(size);
     const bool ok =
         binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes, length, baseDir)
-               : gltf.LoadASCIIFromString(&model, &err, &warn, text->data(), length, baseDir);
+               : gltf.LoadASCIIFromString(&model, &err, &warn, text.data(), length, baseDir);
     if (!guard.rejection.empty()) {
         return fail(guard.rejection);
     }
     if (!ok) {
-        return fail(err.empty() ? std::string("tinygltf could not parse the file") : oneLine(err));
+        return fail(err.empty() ? std::string("tinygltf could not parse the file")
+                                : tinygltfError(err));
+    }
+    // A loader must refuse a major version it does not know (glTF 2.0 5.2: asset.version is
+    // "<major>.<minor>", and minVersion, when present, is the least a loader must support).
+    const std::string& version =
+        model.asset.minVersion.empty() ? model.asset.version : model.asset.minVersion;
+    if (version.rfind("2.", 0) != 0) {
+        return fail("asset." +
+                    std::string(model.asset.minVersion.empty() ? "version" : "minVersion") +
+                    " is " + quoteUri(version) + "; vkmorph reads glTF 2.x");
     }
     // tinygltf reports what it dropped while still succeeding (a channel without a target
     // node, a primitive without attributes) in err; those become warnings.
@@ -1667,15 +1708,24 @@ bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std:
     return true;
 }
 
-}  // namespace
+// Reads the file (the shared bounded reader checks the size before reading), then parses it.
+bool loadFile(const fs::path& path, const GltfLimits& limits, Asset* asset, std::string* error) {
+    const std::optional<std::string> text = readFileBounded(path, maxInputBytes(limits), error);
+    if (!text) {
+        return false;
+    }
+    return parseBytes(*text, path, limits, asset, error);
+}
 
-std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
-                              const GltfLimits& limits) {
+// loadGltf and parseGltf share this: `load` fills the asset or the message, and whatever it
+// throws (tinygltf and the standard library may throw, bad_alloc above all) becomes an error, so
+// nothing escapes.
+template <typename Load>
+std::optional<Asset> guardedLoad(const fs::path& path, std::string* error, Load&& load) {
     std::string message;
-    // tinygltf and the standard library may throw (bad_alloc above all); nothing escapes.
     try {
         Asset asset;
-        if (loadFile(path, limits, &asset, &message)) {
+        if (load(&asset, &message)) {
             return asset;
         }
     } catch (const std::bad_alloc&) {
@@ -1693,6 +1743,22 @@ std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* er
         }
     }
     return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
+                              const GltfLimits& limits) {
+    return guardedLoad(path, error, [&](Asset* asset, std::string* message) {
+        return loadFile(path, limits, asset, message);
+    });
+}
+
+std::optional<Asset> parseGltf(std::string_view bytes, const std::filesystem::path& path,
+                               std::string* error, const GltfLimits& limits) {
+    return guardedLoad(path, error, [&](Asset* asset, std::string* message) {
+        return parseBytes(bytes, path, limits, asset, message);
+    });
 }
 
 }  // namespace morph::io

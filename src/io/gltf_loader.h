@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/asset.h"
 
@@ -25,5 +26,11 @@ struct GltfLimits {
 // honoured is an error.
 std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
                               const GltfLimits& limits = {});
+
+// The same on the file's bytes in memory (.gltf text or .glb, told apart by the GLB magic):
+// `path` names the file in messages, and external resources (buffers, images) are read from its
+// folder, as loadGltf would.
+std::optional<Asset> parseGltf(std::string_view bytes, const std::filesystem::path& path,
+                               std::string* error, const GltfLimits& limits = {});
 
 }  // namespace morph::io

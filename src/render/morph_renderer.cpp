@@ -72,7 +72,9 @@ MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& 
     : mContext(context), mOptions(options), mCommands(context) {}
 
 MorphRenderer::~MorphRenderer() {
-    vkDeviceWaitIdle(mContext.device());
+    // Nothing to report from a destructor; a failed wait (lost device) still lets the members
+    // be destroyed, which is all that is left to do.
+    (void)vkDeviceWaitIdle(mContext.device());
 }
 
 std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,

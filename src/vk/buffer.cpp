@@ -5,6 +5,7 @@
 
 #include "vk/check.h"
 #include "vk/commands.h"
+#include "vk/fault_injection.h"
 
 namespace morph::vk {
 
@@ -19,7 +20,15 @@ DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& 
     allocate.allocationSize = requirements.size;
     allocate.memoryTypeIndex = type;
     VkDeviceMemory memory = VK_NULL_HANDLE;
-    MORPH_VK_CHECK(vkAllocateMemory(context.device(), &allocate, nullptr, &memory));
+    // An injected failure stands in for the driver's: the same result, the same report.
+    const VkResult allocated =
+        fault::failNextAllocation()
+            ? VK_ERROR_OUT_OF_DEVICE_MEMORY
+            : vkAllocateMemory(context.device(), &allocate, nullptr, &memory);
+    if (allocated != VK_SUCCESS) {
+        reportFatal("vkAllocateMemory(context.device(), &allocate, nullptr, &memory)", allocated,
+                    __FILE__, __LINE__);
+    }
     if (chosenFlags) {
         *chosenFlags = context.memoryProperties().memoryTypes[type].propertyFlags;
     }

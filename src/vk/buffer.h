@@ -14,7 +14,8 @@ enum class MemoryKind {
 };
 
 // Allocates memory for `requirements` from a type with all `required` flags, preferring one with
-// the `preferred` flags too; aborts through MORPH_VK_CHECK when none fits or allocation fails.
+// the `preferred` flags too; when none fits or allocation fails, reports through reportFatal
+// (one line, exit status 1).
 // Returns the memory and the chosen type's flags.
 DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& requirements,
                             VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,

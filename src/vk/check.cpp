@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 namespace morph::vk {
 
@@ -39,11 +40,37 @@ const char* toString(VkResult result) {
     }
 }
 
+namespace {
+
+// What a person can act on: memory and device loss in words, anything else by its name.
+const char* describe(VkResult result) {
+    switch (result) {
+        case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+        case VK_ERROR_OUT_OF_HOST_MEMORY:
+            return "out of memory";
+        case VK_ERROR_DEVICE_LOST:
+            return "the device was lost";
+        default:
+            return toString(result);
+    }
+}
+
+// The file name alone: the build machine's source path says nothing to a user.
+const char* baseName(const char* path) {
+    const char* slash = std::strrchr(path, '/');
+    return slash ? slash + 1 : path;
+}
+
+}  // namespace
+
 void reportFatal(const char* expression, VkResult result, const char* file, int line) {
-    std::fprintf(stderr, "vkmorph: fatal Vulkan error: %s returned %s (%s:%d)\n", expression,
-                 toString(result), file, line);
+    std::fflush(stdout);
+    std::fprintf(stderr, "vkmorph: error: Vulkan: %s (%s returned %s, %s:%d)\n", describe(result),
+                 expression, toString(result), baseName(file), line);
     std::fflush(stderr);
-    std::abort();
+    // exit, not abort: the failure is reported, so it is a clean failure (status 1), and no
+    // destructor of a half-built object graph runs (std::exit skips automatic objects).
+    std::exit(1);
 }
 
 }  // namespace morph::vk

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "vk/check.h"
+#include "vk/fault_injection.h"
 
 namespace morph::vk {
 
@@ -42,7 +43,16 @@ void CommandRunner::submitAndWait() {
     submit.pCommandBuffers = &mCommandBuffer;
     const VkFence fence = mFence.get();
     MORPH_VK_CHECK(vkQueueSubmit(mContext->queue(), 1, &submit, fence));
-    MORPH_VK_CHECK(vkWaitForFences(mContext->device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    VkResult waited = vkWaitForFences(mContext->device(), 1, &fence, VK_TRUE, UINT64_MAX);
+    // An injected loss replaces a successful wait, so the GPU work really finished and the exit
+    // that follows leaves nothing in flight, as after a real lost device.
+    if (waited == VK_SUCCESS && fault::loseDeviceOnNextWait()) {
+        waited = VK_ERROR_DEVICE_LOST;
+    }
+    if (waited != VK_SUCCESS) {
+        reportFatal("vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX)", waited, __FILE__,
+                    __LINE__);
+    }
     MORPH_VK_CHECK(vkResetFences(mContext->device(), 1, &fence));
 }
 

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "vk/check.h"
+#include "vk/fault_injection.h"
 
 namespace morph::vk {
 
@@ -25,7 +26,9 @@ VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBits
     (void)type;
     if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
         state->messageCount.fetch_add(1);
-        if (state->print) {
+        if (state->deferring) {
+            state->deferred.emplace_back(data->pMessage ? data->pMessage : "(no message)");
+        } else if (state->print) {
             std::fprintf(stderr, "vkmorph: validation: %s\n",
                          data->pMessage ? data->pMessage : "(no message)");
         }
@@ -105,6 +108,10 @@ bool hasInstanceExtension(const char* layer, const char* name) {
     });
 }
 
+constexpr const char* kNoDeviceHint =
+    "no Vulkan device found (for a software device on Debian: apt-get install "
+    "mesa-vulkan-drivers; check VK_DRIVER_FILES / VK_ICD_FILENAMES if set)";
+
 // A bare instance for enumeration; the caller destroys it.
 VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance* instance,
                         std::string* error) {
@@ -154,8 +161,20 @@ VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance*
     info.ppEnabledLayerNames = layers.data();
     info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
     info.ppEnabledExtensionNames = extensions.data();
+    debug->deferring = validation;
     const VkResult result = vkCreateInstance(&info, nullptr, instance);
-    if (result != VK_SUCCESS) {
+    debug->deferring = false;
+    if (result == VK_SUCCESS && debug->print) {
+        for (const std::string& message : debug->deferred) {
+            std::fprintf(stderr, "vkmorph: validation: %s\n", message.c_str());
+        }
+    }
+    debug->deferred.clear();
+    if (result == VK_ERROR_INCOMPATIBLE_DRIVER) {
+        // What the loader returns when it finds no driver at all (none installed, or
+        // VK_DRIVER_FILES naming nothing): to a user that is simply "no device".
+        *error = std::string(kNoDeviceHint) + " [vkCreateInstance: " + toString(result) + "]";
+    } else if (result != VK_SUCCESS) {
         *error = std::string("cannot create a Vulkan instance (") + toString(result) +
                  "); is a Vulkan driver installed? (Debian: apt-get install mesa-vulkan-drivers)";
     }
@@ -204,10 +223,6 @@ std::optional<uint32_t> findQueueFamily(VkPhysicalDevice device) {
     }
     return std::nullopt;
 }
-
-constexpr const char* kNoDeviceHint =
-    "no Vulkan device found (for a software device on Debian: apt-get install "
-    "mesa-vulkan-drivers; check VK_DRIVER_FILES / VK_ICD_FILENAMES if set)";
 
 }  // namespace
 
@@ -300,6 +315,11 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
     VkPhysicalDeviceFeatures enabled{};
     // Needed only by `export --path vertex`, which captures what the vertex shader computed
     // with a storage-buffer write from the vertex stage; rendering works without it.
+    // VKMORPH_FAULT=no-vertex-stores: behave as a device without the feature (not enabled
+    // either, so validation catches any use of it).
+    if (fault::hideVertexPipelineStores()) {
+        available.vertexPipelineStoresAndAtomics = VK_FALSE;
+    }
     enabled.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
     context->mVertexPipelineStores = available.vertexPipelineStoresAndAtomics == VK_TRUE;
 
@@ -333,11 +353,21 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
     deviceInfo.pEnabledFeatures = &enabled;
     // A portability driver (MoltenVK) requires its subset extension to be enabled.
     uint32_t extensionCount = 0;
-    vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr, &extensionCount,
-                                         nullptr);
+    VkResult listed = vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr,
+                                                           &extensionCount, nullptr);
     std::vector<VkExtensionProperties> extensions(extensionCount);
-    vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr, &extensionCount,
-                                         extensions.data());
+    if (listed == VK_SUCCESS) {
+        listed = vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr,
+                                                      &extensionCount, extensions.data());
+    }
+    // VK_INCOMPLETE (the list grew between the calls) still gives a usable prefix; an error
+    // gives nothing trustworthy, so stop with a message instead of guessing at extensions.
+    if (listed < 0) {
+        *error = "cannot list the device extensions of " + context->mGpu.name + " (" +
+                 toString(listed) + ")";
+        return nullptr;
+    }
+    extensions.resize(extensionCount);
     std::vector<const char*> deviceExtensions;
     for (const VkExtensionProperties& e : extensions) {
         if (std::strcmp(e.extensionName, "VK_KHR_portability_subset") == 0) {
@@ -360,7 +390,9 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
 
 Context::~Context() {
     if (mDevice != VK_NULL_HANDLE) {
-        vkDeviceWaitIdle(mDevice);
+        // A destructor cannot report, and after a failure (a lost device) the wait fails too:
+        // its result is ignored on purpose, destruction proceeds either way.
+        (void)vkDeviceWaitIdle(mDevice);
         vkDestroyDevice(mDevice, nullptr);
     }
     if (mMessenger != VK_NULL_HANDLE) {

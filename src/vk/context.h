@@ -77,6 +77,10 @@ public:
     struct DebugState {
         std::atomic<uint32_t> messageCount{0};
         bool print = true;
+        // While vkCreateInstance runs, messages are held here: if it fails (no driver), the
+        // loader's own complaints would only repeat the one error line vkmorph prints.
+        bool deferring = false;
+        std::vector<std::string> deferred;
     };
 
 private:

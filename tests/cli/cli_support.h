@@ -50,8 +50,21 @@ protected:
         fs::create_directories(mDir);
     }
 
-    RunResult run(const std::vector<std::string>& args) {
-        std::string command = quote(VKMORPH_EXE);
+    RunResult run(const std::vector<std::string>& args) { return runWithEnv({}, args); }
+
+    // The same with extra environment for the child only, each "NAME=value" (through env(1), so
+    // the test process's own environment stays as it was).
+    RunResult runWithEnv(const std::vector<std::string>& environment,
+                         const std::vector<std::string>& args) {
+        std::string command;
+        if (!environment.empty()) {
+            command = "env";
+            for (const std::string& e : environment) {
+                command += " " + quote(e);
+            }
+            command += " ";
+        }
+        command += quote(VKMORPH_EXE);
         for (const std::string& a : args) {
             command += " " + quote(a);
         }

@@ -1,5 +1,6 @@
 vkmorph_test(gpu_tests
-    SOURCES morph_paths_test.cpp golden_test.cpp gltf_gpu_test.cpp
+    SOURCES morph_paths_test.cpp golden_test.cpp gltf_gpu_test.cpp soak_test.cpp
+        determinism_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 
 

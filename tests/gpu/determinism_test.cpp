@@ -1,0 +1,154 @@
+// Determinism: the same mesh, weights and camera give the same PNG bytes every time, so a golden
+// or a cached frame can be compared byte for byte. Per path that must hold on any device: two
+// renderer instances (fresh buffers, pipelines and images) produce identical files. Across paths
+// the float operations may differ in order (GPU fma vs the CPU blend), so in general the paths
+// agree within the golden tolerance; on lavapipe they are measured byte-identical (max channel
+// difference 0 at 128x128 with 4x MSAA), which is asserted there so a change is noticed.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "core/morph.h"
+#include "gpu/gpu_test_support.h"
+#include "io/image_io.h"
+#include "io/obj_loader.h"
+#include "render/morph_renderer.h"
+
+namespace morph::test {
+namespace {
+
+namespace fs = std::filesystem;
+using render::MorphPath;
+
+constexpr uint32_t kSize = 128;
+// The golden tests' tolerance (golden_test.cpp): 8/255 per channel on at most 0.5% of pixels.
+constexpr uint32_t kChannelTolerance = 8;
+constexpr double kMaxDifferingFraction = 0.005;
+
+const std::vector<float> kWeightSets[] = {
+    {0.0f, 0.0f, 0.0f},
+    {1.0f, 0.0f, 0.0f},
+    {0.0f, 0.6f, 0.5f},
+    {0.35f, -0.2f, 0.8f},
+};
+
+std::optional<MorphMesh> loadDefaultMorphSet(std::string* error) {
+    const fs::path assets = fs::path(VKMORPH_SOURCE_DIR) / "assets";
+    const char* names[] = {"blob_neutral.obj", "blob_cube.obj", "blob_star.obj", "blob_twist.obj"};
+    std::vector<Mesh> meshes;
+    std::vector<std::string> labels;
+    for (const char* name : names) {
+        std::optional<Mesh> mesh = io::loadObj(assets / name, error);
+        if (!mesh) {
+            return std::nullopt;
+        }
+        meshes.push_back(std::move(*mesh));
+        labels.push_back(name);
+    }
+    return buildMorphMesh(meshes[0], std::span<const Mesh>(meshes).subspan(1), labels, error);
+}
+
+class DeterminismTest : public GpuTest {
+protected:
+    void SetUp() override {
+        GpuTest::SetUp();
+        if (IsSkipped() || HasFatalFailure()) {
+            return;
+        }
+        std::string error;
+        mMesh = loadDefaultMorphSet(&error);
+        ASSERT_TRUE(mMesh) << error;
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        mDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "determinism" / info->name();
+        fs::remove_all(mDir);
+        fs::create_directories(mDir);
+    }
+
+    // One frame per weight set from a fresh renderer.
+    std::vector<Image> renderAll(MorphPath path) {
+        render::RendererOptions options;
+        options.width = kSize;
+        options.height = kSize;
+        options.path = path;
+        std::string error;
+        auto renderer = render::MorphRenderer::create(*mContext, *mMesh, options, &error);
+        EXPECT_TRUE(renderer) << error;
+        std::vector<Image> images;
+        if (renderer) {
+            for (const std::vector<float>& weights : kWeightSets) {
+                images.push_back(renderer->renderFrame(weights, glm::mat4(1.0f)));
+            }
+        }
+        return images;
+    }
+
+    // The bytes `vkmorph render` would write for the image.
+    std::string pngBytes(const Image& image, const std::string& name) {
+        const fs::path path = mDir / (name + ".png");
+        std::string error;
+        EXPECT_TRUE(io::writePng(path, image, &error)) << error;
+        std::ifstream in(path, std::ios::binary);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+    }
+
+    std::optional<MorphMesh> mMesh;
+    fs::path mDir;
+};
+
+TEST_F(DeterminismTest, eachPathGivesIdenticalPngBytesAcrossRenderers) {
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+        SCOPED_TRACE(render::toString(path));
+        const std::vector<Image> first = renderAll(path);
+        const std::vector<Image> second = renderAll(path);
+        ASSERT_EQ(first.size(), std::size(kWeightSets));
+        ASSERT_EQ(second.size(), first.size());
+        for (size_t i = 0; i < first.size(); ++i) {
+            const std::string stem = std::string(render::toString(path)) + std::to_string(i);
+            const std::string a = pngBytes(first[i], stem + "_a");
+            const std::string b = pngBytes(second[i], stem + "_b");
+            EXPECT_FALSE(a.empty());
+            EXPECT_TRUE(a == b) << "weight set " << i << ": PNG bytes differ between two runs";
+        }
+        // Not vacuous: the weights change the picture.
+        EXPECT_NE(first[0].rgba, first[1].rgba);
+    }
+}
+
+TEST_F(DeterminismTest, pathsAgreeWithinGoldenTolerance) {
+    const std::vector<Image> cpu = renderAll(MorphPath::Cpu);
+    ASSERT_EQ(cpu.size(), std::size(kWeightSets));
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute}) {
+        SCOPED_TRACE(render::toString(path));
+        const std::vector<Image> gpu = renderAll(path);
+        ASSERT_EQ(gpu.size(), cpu.size());
+        for (size_t i = 0; i < cpu.size(); ++i) {
+            const std::optional<io::ImageComparison> exact = io::compareImages(cpu[i], gpu[i], 0);
+            ASSERT_TRUE(exact);
+            const std::optional<io::ImageComparison> within =
+                io::compareImages(cpu[i], gpu[i], kChannelTolerance);
+            ASSERT_TRUE(within);
+            const bool identical = pngBytes(cpu[i], "cpu" + std::to_string(i)) ==
+                                   pngBytes(gpu[i], render::toString(path) + std::to_string(i));
+            std::printf(
+                "determinism: %s vs cpu, weight set %zu: %s; max channel difference %u, "
+                "%llu pixel(s) differ at all, %llu beyond %u\n",
+                render::toString(path), i, identical ? "identical PNG bytes" : "differ",
+                exact->maxChannelDifference,
+                static_cast<unsigned long long>(exact->differingPixels),
+                static_cast<unsigned long long>(within->differingPixels), kChannelTolerance);
+            if (isLavapipe()) {
+                EXPECT_TRUE(identical)
+                    << "weight set " << i << ": max difference " << exact->maxChannelDifference;
+            }
+            EXPECT_LE(within->differingFraction, kMaxDifferingFraction)
+                << "weight set " << i << ": max difference " << exact->maxChannelDifference;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace morph::test

@@ -1,0 +1,116 @@
+// Soak: the bundled scene rendered for 10,000 frames through one renderer, validated. A leak of a
+// few hundred bytes per frame (a buffer, a descriptor set, a command buffer not reused) would
+// show here as megabytes of resident memory; a validation message at frame 7,000 would show
+// here and nowhere else. The image is tiny so the run measures per-frame overhead, not fill.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/camera.h"
+#include "core/morph.h"
+#include "core/scene.h"
+#include "gpu/gpu_test_support.h"
+#include "io/obj_loader.h"
+#include "io/scene_loader.h"
+#include "render/morph_renderer.h"
+
+namespace morph::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr uint32_t kFrames = 10000;
+constexpr uint32_t kWarmUpFrames = 500;
+constexpr uint32_t kSize = 32;
+// Allocator pools, the driver's lazily built pipeline variants and the validation layer's
+// bookkeeping settle during the warm-up; after it, growth beyond this is a leak.
+constexpr double kMaxGrowthMiB = 2.0;
+
+double residentMiB() {
+    std::ifstream statm("/proc/self/statm");
+    long long size = 0;
+    long long resident = 0;
+    statm >> size >> resident;
+    return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) /
+           (1024.0 * 1024.0);
+}
+
+// The scene's OBJ meshes, loaded the way `vkmorph render SCENE.json` loads them.
+std::optional<MorphMesh> loadSceneMesh(const io::SceneFile& scene, std::string* error) {
+    std::vector<std::string> names{scene.neutralPath};
+    std::optional<Mesh> neutral = io::loadObj(scene.neutralPath, error);
+    if (!neutral) {
+        return std::nullopt;
+    }
+    std::vector<Mesh> targets;
+    for (const std::string& path : scene.targetPaths) {
+        std::optional<Mesh> target = io::loadObj(path, error);
+        if (!target) {
+            return std::nullopt;
+        }
+        targets.push_back(std::move(*target));
+        names.push_back(path);
+    }
+    return buildMorphMesh(*neutral, targets, names, error);
+}
+
+using SoakTest = GpuTest;
+
+TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
+    if (!fs::exists("/proc/self/statm")) {
+        GTEST_SKIP() << "no /proc/self/statm to read resident memory from";
+    }
+    std::string error;
+    const std::optional<io::SceneFile> scene =
+        io::loadScene(fs::path(VKMORPH_SOURCE_DIR) / "assets" / "default.json", &error);
+    ASSERT_TRUE(scene) << error;
+    ASSERT_TRUE(scene->gltfPath.empty());
+    const std::optional<MorphMesh> mesh = loadSceneMesh(*scene, &error);
+    ASSERT_TRUE(mesh) << error;
+
+    render::RendererOptions options;
+    options.width = kSize;
+    options.height = kSize;
+    auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
+    ASSERT_TRUE(renderer) << error;
+    // The scene's keyframes stay within 2.6 of the origin; the blob is about unit size.
+    renderer->setCamera(frameSphere(glm::vec3(0.0f), 3.8f, 1.0f));
+
+    const uint32_t targetCount = mesh->targetCount();
+    uint64_t checksum = 0;  // uses every frame, so no frame's read-back can be skipped
+    auto renderRange = [&](uint32_t first, uint32_t last) {
+        for (uint32_t frame = first; frame < last; ++frame) {
+            const FrameState state = evaluateScene(
+                scene->animation, targetCount, sceneFrameTime(scene->animation, frame, kFrames));
+            const Image image = renderer->renderFrame(state.weights, glm::mat4(state.model));
+            checksum += image.rgba[(image.rgba.size() / 2) & ~size_t{3}];
+        }
+    };
+
+    renderRange(0, kWarmUpFrames);
+    const double before = residentMiB();
+    const auto start = std::chrono::steady_clock::now();
+    renderRange(kWarmUpFrames, kFrames);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double after = residentMiB();
+
+    std::printf(
+        "soak: %u frames at %ux%u on %s (%s path): RSS %.2f MiB after %u warm-up frames, "
+        "%.2f MiB at the end (%+.2f MiB); %.0f frames/s; checksum %llu\n",
+        kFrames, kSize, kSize, mContext->gpu().name.c_str(), render::toString(renderer->path()),
+        before, kWarmUpFrames, after, after - before, (kFrames - kWarmUpFrames) / seconds,
+        static_cast<unsigned long long>(checksum));
+    EXPECT_LE(after - before, kMaxGrowthMiB)
+        << "resident memory grew by " << after - before << " MiB over " << kFrames - kWarmUpFrames
+        << " frames";
+    EXPECT_EQ(mContext->validationMessageCount(), 0u);
+}
+
+}  // namespace
+}  // namespace morph::test
