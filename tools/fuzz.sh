@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# Fuzzes the three loaders (OBJ, scene JSON, glTF/GLB) with libFuzzer + ASan + UBSan:
+#   1. configures build-fuzz/ with clang (-DVKMORPH_FUZZ=ON, tests off) once, builds the harnesses,
+#   2. copies the seeds (assets/, tests/corpus/, ../shared/assets/gltf/) into a scratch corpus per
+#      harness under build-fuzz/corpus/, so the fuzzer's additions never land in the source tree,
+#   3. runs each harness for VKMORPH_FUZZ_SECONDS (default 30) and prints its execution count.
+# Exits non-zero if any harness finds a crash, leak or timeout; the reproducer stays in
+# build-fuzz/findings/<harness>/.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="$root/build-fuzz"
+seconds="${VKMORPH_FUZZ_SECONDS:-30}"
+# -j2: the builders share two cores with other work; more jobs would only thrash.
+jobs="${VKMORPH_FUZZ_JOBS:-2}"
+
+for tool in clang clang++; do
+    if ! command -v "$tool" >/dev/null 2>&1; then
+        echo "vkmorph fuzz: error: $tool not found (Debian packages clang, libclang-rt-14-dev)" >&2
+        exit 1
+    fi
+done
+
+# The library code must carry fuzzer-no-link (coverage instrumentation) and the sanitizers too,
+# or the fuzzer is blind inside it and its bugs go unreported; the harnesses add -fsanitize=fuzzer
+# themselves, which also links libFuzzer's main().
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
+flags+=" -fno-sanitize-recover=undefined"
+if [[ ! -f "$build/build.ninja" ]]; then
+    echo "vkmorph fuzz: configuring $build (clang, RelWithDebInfo)"
+    CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DVKMORPH_FUZZ=ON -DVKMORPH_BUILD_TESTS=OFF -DCMAKE_CXX_FLAGS="$flags"
+fi
+harnesses=(fuzz_obj fuzz_scene fuzz_gltf)
+echo "vkmorph fuzz: building ${harnesses[*]} with $jobs jobs"
+cmake --build "$build" -j"$jobs" --target "${harnesses[@]}"
+
+# Seeds per harness: globs that match nothing expand to nothing (nullglob), so a missing
+# tests/corpus or ../shared is simply skipped.
+seeds_for() {
+    shopt -s nullglob globstar
+    case "$1" in
+        fuzz_obj) printf '%s\n' "$root"/assets/*.obj "$root"/tests/corpus/**/*.obj ;;
+        fuzz_scene) printf '%s\n' "$root"/assets/*.json "$root"/tests/corpus/**/*.json ;;
+        fuzz_gltf)
+            printf '%s\n' "$root"/assets/gltf/* "$root"/tests/corpus/**/*.gltf \
+                "$root"/tests/corpus/**/*.glb "$root"/tests/corpus/**/*.bin \
+                "$root"/../shared/assets/gltf/**/*.gltf "$root"/../shared/assets/gltf/**/*.glb
+            ;;
+    esac
+}
+
+# ASan's leak check stays on (the default); UBSan reports abort, so libFuzzer saves the input.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+
+failed=()
+summary=()
+for harness in "${harnesses[@]}"; do
+    corpus="$build/corpus/$harness"
+    findings="$build/findings/$harness"
+    log="$build/logs/$harness.log"
+    rm -rf "$corpus"
+    mkdir -p "$corpus" "$findings" "$(dirname "$log")"
+    count=0
+    while IFS= read -r seed; do
+        if [[ -f "$seed" ]]; then
+            # Flattened names, so same-named seeds from different folders do not overwrite.
+            cp "$seed" "$corpus/seed-$count-$(basename "$seed")"
+            count=$((count + 1))
+        fi
+    done < <(seeds_for "$harness")
+    echo "vkmorph fuzz: $harness: $count seeds, ${seconds}s"
+    status=0
+    # The corpus directory is where the fuzzer writes its new inputs; artifact_prefix is where
+    # it writes a crashing/leaking/slow input.
+    "$build/fuzz/$harness" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+        -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
+    runs="$(grep -Eo 'Done [0-9]+ runs' "$log" | tail -n 1 | grep -Eo '[0-9]+' || true)"
+    if ((status != 0)); then
+        failed+=("$harness")
+        summary+=("$harness: FAILED (exit $status) after ${runs:-?} runs")
+        echo "vkmorph fuzz: $harness: FAILED (exit $status); log: $log" >&2
+        tail -n 40 "$log" >&2
+        for artifact in "$findings"/*; do
+            [[ -f "$artifact" ]] || continue
+            echo "vkmorph fuzz: reproducer saved: $artifact" >&2
+            echo "vkmorph fuzz:   replay: $build/fuzz/$harness $artifact" >&2
+            echo "vkmorph fuzz:   once fixed, keep it as a regression input:" \
+                "cp $artifact $root/tests/corpus/<area>/<name>" >&2
+        done
+    else
+        summary+=("$harness: ok, ${runs:-?} runs in ${seconds}s")
+    fi
+done
+
+for line in "${summary[@]}"; do
+    echo "vkmorph fuzz: $line"
+done
+if ((${#failed[@]} > 0)); then
+    echo "vkmorph fuzz: error: findings in ${failed[*]}" >&2
+    exit 1
+fi
+echo "vkmorph fuzz: no findings"
