@@ -35,28 +35,6 @@ struct ExtraPushConstants {
 };
 static_assert(sizeof(ExtraPushConstants) == 16, "must match ExtraPush");
 
-template <size_t N>
-std::span<const uint32_t> spirv(const uint32_t (&code)[N]) {
-    return {code, N};
-}
-
-VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src, VkAccessFlags dst) {
-    VkBufferMemoryBarrier barrier{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
-    barrier.srcAccessMask = src;
-    barrier.dstAccessMask = dst;
-    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.buffer = buffer;
-    barrier.size = VK_WHOLE_SIZE;
-    return barrier;
-}
-
-void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
-                     std::span<const VkBufferMemoryBarrier> barriers) {
-    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, static_cast<uint32_t>(barriers.size()),
-                         barriers.data(), 0, nullptr);
-}
-
 }  // namespace
 
 ExtraAttributeMorph::ExtraAttributeMorph(const vk::Context& context)
@@ -225,7 +203,7 @@ void ExtraAttributeMorph::createDescriptors() {
 
 void ExtraAttributeMorph::createPipeline() {
     const VkDevice device = mContext.device();
-    vk::ShaderModule shader = vk::createShaderModule(device, spirv(morph_extra_comp_spv));
+    vk::ShaderModule shader = vk::createShaderModule(device, vk::spirvOf(morph_extra_comp_spv));
     mPipeline = vk::createComputePipeline(device, mPipelineLayout.get(), shader.get());
 }
 
@@ -257,10 +235,11 @@ std::optional<std::vector<float>> ExtraAttributeMorph::morph(std::span<const flo
     // shader rewrites mOutput and its copy rewrites mHost (the fence wait orders the host, not
     // the device's own accesses across submissions).
     const VkBufferMemoryBarrier before[] = {
-        bufferBarrier(mOutput.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT),
-        bufferBarrier(mHost.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT)};
-    pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, before);
+        vk::bufferBarrier(mOutput.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_SHADER_WRITE_BIT),
+        vk::bufferBarrier(mHost.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_WRITE_BIT)};
+    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        before);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipeline.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1, &mSet,
                             0, nullptr);
@@ -270,14 +249,14 @@ std::optional<std::vector<float>> ExtraAttributeMorph::morph(std::span<const flo
 
     // Shader write -> transfer read, copy, transfer write -> host read.
     const VkBufferMemoryBarrier written[] = {
-        bufferBarrier(mOutput.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT)};
-    pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                    written);
+        vk::bufferBarrier(mOutput.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT)};
+    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        written);
     const VkBufferCopy region{0, 0, values.size() * sizeof(float)};
     vkCmdCopyBuffer(cmd, mOutput.get(), mHost.get(), 1, &region);
     const VkBufferMemoryBarrier copied[] = {
-        bufferBarrier(mHost.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT)};
-    pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, copied);
+        vk::bufferBarrier(mHost.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT)};
+    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, copied);
     mCommands.submitAndWait();
 
     std::memcpy(values.data(), mHost.mapped(), values.size() * sizeof(float));

@@ -18,7 +18,7 @@ struct MorphPushConstants {
     glm::vec4 modelRows[3];   // object -> world as the rows of a 3x4 affine matrix
     glm::vec4 normalRows[3];  // inverse transpose of its 3x3 part
     glm::vec4 pushedWeights;  // weights of the first kMaxPushedWeights targets
-    uint32_t targetCount;      // K, or the active-list length when weightsInBuffer is set
+    uint32_t targetCount;     // K, or the active-list length when weightsInBuffer is set
     uint32_t vertexCount;
     uint32_t weightsInBuffer;  // nonzero: the shader reads the active list in the weight buffer
     uint32_t reserved;

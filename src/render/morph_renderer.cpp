@@ -24,27 +24,6 @@ constexpr VkShaderStageFlags kPushStages =
 // Four samples: every device that offers MSAA offers 4x, and lavapipe offers nothing else.
 constexpr VkSampleCountFlagBits kPreferredSamples = VK_SAMPLE_COUNT_4_BIT;
 
-template <size_t N>
-std::span<const uint32_t> spirv(const uint32_t (&code)[N]) {
-    return {code, N};
-}
-
-VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src, VkAccessFlags dst) {
-    VkBufferMemoryBarrier barrier{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
-    barrier.srcAccessMask = src;
-    barrier.dstAccessMask = dst;
-    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.buffer = buffer;
-    barrier.size = VK_WHOLE_SIZE;
-    return barrier;
-}
-
-void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
-                     const VkBufferMemoryBarrier& barrier) {
-    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 1, &barrier, 0, nullptr);
-}
-
 }  // namespace
 
 const char* toString(MorphPath path) {
@@ -358,7 +337,7 @@ void MorphRenderer::createDescriptors() {
 
 void MorphRenderer::createPipelines() {
     const VkDevice device = mContext.device();
-    vk::ShaderModule fragment = vk::createShaderModule(device, spirv(mesh_frag_spv));
+    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
 
     vk::GraphicsPipelineDesc desc;
     desc.fragmentShader = fragment.get();
@@ -370,12 +349,12 @@ void MorphRenderer::createPipelines() {
     desc.renderPass = mRenderPass.get();
 
     if (mOptions.path == MorphPath::Vertex) {
-        vk::ShaderModule vertex = vk::createShaderModule(device, spirv(morph_vert_spv));
+        vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(morph_vert_spv));
         desc.vertexShader = vertex.get();
         mMorphPipeline = vk::createGraphicsPipeline(device, desc);
         if (mContext.vertexPipelineStores()) {
             vk::ShaderModule capture =
-                vk::createShaderModule(device, spirv(morph_capture_vert_spv));
+                vk::createShaderModule(device, vk::spirvOf(morph_capture_vert_spv));
             vk::GraphicsPipelineDesc captureDesc = desc;
             captureDesc.vertexShader = capture.get();
             captureDesc.fragmentShader = VK_NULL_HANDLE;
@@ -384,12 +363,12 @@ void MorphRenderer::createPipelines() {
             mCapturePipeline = vk::createGraphicsPipeline(device, captureDesc);
         }
     } else {
-        vk::ShaderModule vertex = vk::createShaderModule(device, spirv(mesh_vert_spv));
+        vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         desc.vertexShader = vertex.get();
         mMeshPipeline = vk::createGraphicsPipeline(device, desc);
     }
     if (mOptions.path == MorphPath::Compute) {
-        vk::ShaderModule compute = vk::createShaderModule(device, spirv(morph_comp_spv));
+        vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
         mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
     }
 }
@@ -421,12 +400,12 @@ void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& i
     // The previous frame's draw read the output as vertices and a read-back may have copied it;
     // both must finish before the shader overwrites it (write-after-read needs only an
     // execution dependency; the write-after-write on the last dispatch needs the access too).
-    pipelineBarrier(cmd,
-                    VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
-                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                    VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                    bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                  VK_ACCESS_SHADER_WRITE_BIT));
+    vk::pipelineBarrier(cmd,
+                        VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
+                            VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                        vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                          VK_ACCESS_SHADER_WRITE_BIT));
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mComputePipeline.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
                             &instance.set, 0, nullptr);
@@ -478,10 +457,10 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
     if (mOptions.path == MorphPath::Compute) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
-            pipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                            VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
-                            bufferBarrier(mInstances[i].morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                          VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
+            vk::pipelineBarrier(
+                cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                vk::bufferBarrier(mInstances[i].morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                  VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
         }
     }
 
@@ -515,9 +494,9 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
     const VkImage source = mSamples != VK_SAMPLE_COUNT_1_BIT ? mResolve.get() : mColor.get();
     vkCmdCopyImageToBuffer(cmd, source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mReadback.get(), 1,
                            &region);
-    pipelineBarrier(
+    vk::pipelineBarrier(
         cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-        bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
+        vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
     mCommands.submitAndWait();
 
     Image image;
@@ -530,14 +509,14 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
                                       const vk::Buffer& source, const vk::Buffer& destination) {
-    pipelineBarrier(
+    vk::pipelineBarrier(
         cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
-        bufferBarrier(source.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
+        vk::bufferBarrier(source.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
     const VkBufferCopy region{0, 0, source.sizeInBytes()};
     vkCmdCopyBuffer(cmd, source.get(), destination.get(), 1, &region);
-    pipelineBarrier(
-        cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-        bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
+    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                        vk::bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT,
+                                          VK_ACCESS_HOST_READ_BIT));
 }
 
 std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
@@ -571,10 +550,11 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     } else {
         // Earlier readers of the output (a read-back copy) finish before the vertex shader
         // stores into it.
-        pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                        VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                        bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                      VK_ACCESS_SHADER_WRITE_BIT));
+        vk::pipelineBarrier(cmd,
+                            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+                            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
+                            vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                              VK_ACCESS_SHADER_WRITE_BIT));
         beginRenderPass(cmd);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipeline.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,

@@ -7,6 +7,23 @@
 
 namespace morph::vk {
 
+VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src, VkAccessFlags dst) {
+    VkBufferMemoryBarrier barrier{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    barrier.srcAccessMask = src;
+    barrier.dstAccessMask = dst;
+    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.buffer = buffer;
+    barrier.size = VK_WHOLE_SIZE;
+    return barrier;
+}
+
+void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     std::span<const VkBufferMemoryBarrier> barriers) {
+    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, static_cast<uint32_t>(barriers.size()),
+                         barriers.data(), 0, nullptr);
+}
+
 CommandRunner::CommandRunner(const Context& context) : mContext(&context) {
     const VkDevice device = context.device();
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

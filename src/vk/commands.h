@@ -2,10 +2,23 @@
 // on the fence before the CPU touches what the GPU wrote.
 #pragma once
 
+#include <span>
+
 #include "vk/context.h"
 #include "vk/handle.h"
 
 namespace morph::vk {
+
+// A barrier on a whole buffer, queue family unchanged.
+VkBufferMemoryBarrier bufferBarrier(VkBuffer buffer, VkAccessFlags src, VkAccessFlags dst);
+
+// Records buffer barriers between two stage masks.
+void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     std::span<const VkBufferMemoryBarrier> barriers);
+inline void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                            const VkBufferMemoryBarrier& barrier) {
+    pipelineBarrier(cmd, src, dst, std::span<const VkBufferMemoryBarrier>(&barrier, 1));
+}
 
 class CommandRunner {
 public:

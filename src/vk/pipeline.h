@@ -13,6 +13,12 @@ namespace morph::vk {
 
 ShaderModule createShaderModule(VkDevice device, std::span<const uint32_t> spirv);
 
+// A compiled-in SPIR-V array (from build/generated/shaders/*.h) as a span.
+template <size_t N>
+std::span<const uint32_t> spirvOf(const uint32_t (&code)[N]) {
+    return {code, N};
+}
+
 PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayout setLayout,
                                     VkShaderStageFlags pushStages, uint32_t pushSizeInBytes);
 

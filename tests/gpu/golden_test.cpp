@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/morph.h"
+#include "gpu/default_morph_set.h"
 #include "gpu/gpu_test_support.h"
 #include "io/image_io.h"
 #include "io/obj_loader.h"
@@ -38,22 +39,6 @@ const GoldenCase kCases[] = {
     {"cube", {1.0f, 0.0f, 0.0f}},
     {"star_twist", {0.0f, 0.6f, 0.5f}},
 };
-
-std::optional<MorphMesh> loadDefaultMorphSet(std::string* error) {
-    const fs::path assets = fs::path(VKMORPH_SOURCE_DIR) / "assets";
-    const char* names[] = {"blob_neutral.obj", "blob_cube.obj", "blob_star.obj", "blob_twist.obj"};
-    std::vector<Mesh> meshes;
-    std::vector<std::string> labels;
-    for (const char* name : names) {
-        std::optional<Mesh> mesh = io::loadObj(assets / name, error);
-        if (!mesh) {
-            return std::nullopt;
-        }
-        meshes.push_back(std::move(*mesh));
-        labels.push_back(name);
-    }
-    return buildMorphMesh(meshes[0], std::span<const Mesh>(meshes).subspan(1), labels, error);
-}
 
 class GoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {};
 
