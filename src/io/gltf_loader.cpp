@@ -13,20 +13,8 @@
 #include <utility>
 #include <vector>
 
-// tinygltf's implementation lives in tinygltf_impl.cpp; this is only its interface, wrapped like
-// there so that third-party code does not trip our warning flags. The options must match that
-// file's exactly: they change inline code of the header (TinyGLTF's default callbacks), and two
-// different definitions would break the one-definition rule.
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#include <tiny_gltf.h>
-#pragma GCC diagnostic pop
+// tinygltf's implementation lives in tinygltf_impl.cpp; this is only its interface.
+#include "io/tinygltf_include.h"
 
 #include "core/morph.h"
 #include "io/file_read.h"

@@ -1,0 +1,26 @@
+// How vkmorph includes tinygltf (Debian's header-only /usr/include/tiny_gltf.h, v2.7.0), in the
+// one place both users share: tinygltf_impl.cpp (which defines TINYGLTF_IMPLEMENTATION first)
+// and gltf_loader.cpp. The options change inline code of the header (TinyGLTF's default
+// callbacks), so they must be the same in every translation unit (the one-definition rule).
+//
+// - No stb_image / stb_image_write: vkmorph draws geometry only, so images are never decoded;
+//   gltf_loader.cpp installs a no-op image callback (tinygltf requires one for images stored in
+//   buffer views).
+// - TINYGLTF_NO_EXTERNAL_IMAGE: external image files are never opened, so a texture URI cannot
+//   make the loader touch the file system at all.
+//
+// tinygltf is third-party code that does not build cleanly under our warning flags, so its
+// warnings are silenced around the include only.
+#pragma once
+
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
