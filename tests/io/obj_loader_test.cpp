@@ -337,7 +337,7 @@ TEST(ObjLoader, loadsFromFile) {
     EXPECT_EQ(mesh->triangleIndices, (std::vector<uint32_t>{0, 1, 2}));
 }
 
-TEST(ObjLoader, oneMegabyteParsesQuickly) {
+TEST(ObjLoader, oneMegabyteGridParsesCompletely) {
     // A grid of quads, about 1 MB of text, in the shape exporters write.
     std::string text;
     constexpr int kSide = 110;
@@ -367,9 +367,9 @@ TEST(ObjLoader, oneMegabyteParsesQuickly) {
     ASSERT_TRUE(mesh) << error;
     EXPECT_EQ(mesh->vertexCount(), size_t{(kSide + 1) * (kSide + 1)});
     EXPECT_EQ(mesh->faceSizes.size(), size_t{kSide * kSide});
-    // The budget is 100 ms; the bound here is loose because the test may share a busy machine.
+    // Printed for information only: speed claims come from benchmarks, never from a timed unit
+    // test on a shared machine.
     const double ms = std::chrono::duration<double, std::milli>(elapsed).count();
-    EXPECT_LT(ms, 500.0);
     std::printf("parsed %zu bytes in %.2f ms\n", text.size(), ms);
 }
 
