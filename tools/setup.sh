@@ -18,7 +18,7 @@ vkmorph_setup_main() {
         build-essential cmake ninja-build pkg-config git
         libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
         glslang-tools spirv-tools
-        libglm-dev libstb-dev libcli11-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+        libglm-dev libstb-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev libgtest-dev libbenchmark-dev
         clang libclang-rt-14-dev
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
