@@ -116,25 +116,6 @@ private:
 
 }  // namespace
 
-std::optional<MorphMesh> loadMorphMesh(const MorphInputs& inputs, std::string* error) {
-    std::vector<std::string> names{inputs.neutralPath};
-    std::optional<Mesh> neutral = io::loadObj(inputs.neutralPath, error);
-    if (!neutral) {
-        return std::nullopt;
-    }
-    std::vector<Mesh> targets;
-    targets.reserve(inputs.targetPaths.size());
-    for (const std::string& path : inputs.targetPaths) {
-        std::optional<Mesh> target = io::loadObj(path, error);
-        if (!target) {
-            return std::nullopt;
-        }
-        targets.push_back(std::move(*target));
-        names.push_back(path);
-    }
-    return buildMorphMesh(*neutral, targets, names, error);
-}
-
 // Box filter by an integer factor: each output pixel averages factor x factor input pixels.
 Image downscale(const Image& image, uint32_t factor) {
     if (factor <= 1) {
@@ -270,6 +251,16 @@ render::RendererOptions exportRendererOptions(render::MorphPath path) {
     options.path = path;
     options.multisample = false;
     return options;
+}
+
+std::optional<Session> openRenderSession(const DeviceOptions& device,
+                                         std::span<const MorphMesh* const> instances,
+                                         const RenderCommand& command, int* exitCode) {
+    if (!prepareOutput(command, command.frameCount.has_value())) {
+        *exitCode = kExitUsage;
+        return std::nullopt;
+    }
+    return openSession(device, instances, rendererOptions(command), exitCode);
 }
 
 FrameInput singleInstanceFrame(double time, std::vector<float> weights, const glm::mat4& model) {

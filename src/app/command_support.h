@@ -21,8 +21,6 @@
 
 namespace morph::app {
 
-std::optional<MorphMesh> loadMorphMesh(const MorphInputs& inputs, std::string* error);
-
 // Box filter by an integer factor: each output pixel averages factor x factor input pixels.
 Image downscale(const Image& image, uint32_t factor);
 
@@ -37,6 +35,11 @@ std::optional<Session> openSession(const DeviceOptions& device,
                                    const render::RendererOptions& options, int* exitCode);
 std::optional<Session> openSession(const DeviceOptions& device, const MorphMesh& mesh,
                                    const render::RendererOptions& options, int* exitCode);
+
+// prepareOutput, then openSession with rendererOptions(command): the start of every `render`.
+std::optional<Session> openRenderSession(const DeviceOptions& device,
+                                         std::span<const MorphMesh* const> instances,
+                                         const RenderCommand& command, int* exitCode);
 
 // kExitFailure (with a message) if the validation layer reported anything, else kExitOk.
 int validationVerdict(const Session& session);

@@ -67,7 +67,8 @@ int runRenderObj(const DeviceOptions& device, const RenderCommand& command) {
         return kExitUsage;
     }
     std::string error;
-    std::optional<MorphMesh> mesh = loadMorphMesh(command.inputs, &error);
+    std::optional<MorphMesh> mesh =
+        io::loadObjMorphSet(command.inputs.neutralPath, command.inputs.targetPaths, &error);
     if (!mesh) {
         printError(error);
         return kExitUsage;
@@ -76,12 +77,9 @@ int runRenderObj(const DeviceOptions& device, const RenderCommand& command) {
     if (command.weights && !checkWeightCount(command.weights->size(), targetCount)) {
         return kExitUsage;
     }
-    if (!prepareOutput(command, command.frameCount.has_value())) {
-        return kExitUsage;
-    }
+    const MorphMesh* const instances[] = {&*mesh};
     int exitCode = kExitOk;
-    std::optional<Session> session =
-        openSession(device, *mesh, rendererOptions(command), &exitCode);
+    std::optional<Session> session = openRenderSession(device, instances, command, &exitCode);
     if (!session) {
         return exitCode;
     }
@@ -143,17 +141,15 @@ int runRenderScene(const DeviceOptions& device, const RenderCommand& command) {
                    "): glTF meshes are not supported yet; use mesh.neutral/targets OBJ files");
         return kExitUsage;
     }
-    std::optional<MorphMesh> mesh = loadMorphMesh({scene->neutralPath, scene->targetPaths}, &error);
+    std::optional<MorphMesh> mesh =
+        io::loadObjMorphSet(scene->neutralPath, scene->targetPaths, &error);
     if (!mesh) {
         printError(error);
         return kExitUsage;
     }
-    if (!prepareOutput(command, command.frameCount.has_value())) {
-        return kExitUsage;
-    }
+    const MorphMesh* const instances[] = {&*mesh};
     int exitCode = kExitOk;
-    std::optional<Session> session =
-        openSession(device, *mesh, rendererOptions(command), &exitCode);
+    std::optional<Session> session = openRenderSession(device, instances, command, &exitCode);
     if (!session) {
         return exitCode;
     }
@@ -216,7 +212,8 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     }
     const std::vector<float>& weights = *command.weights;
     std::string error;
-    std::optional<MorphMesh> mesh = loadMorphMesh(command.inputs, &error);
+    std::optional<MorphMesh> mesh =
+        io::loadObjMorphSet(command.inputs.neutralPath, command.inputs.targetPaths, &error);
     if (!mesh) {
         printError(error);
         return kExitUsage;

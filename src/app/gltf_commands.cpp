@@ -285,13 +285,9 @@ int runRenderGltf(const DeviceOptions& device, const RenderCommand& command) {
         printError(path + ": --frames needs an animation, and the asset has none (use --time 0)");
         return kExitUsage;
     }
-    if (!prepareOutput(command, command.frameCount.has_value())) {
-        return kExitUsage;
-    }
     const std::vector<const MorphMesh*> instances = instancesOf(*posed);
     int exitCode = kExitOk;
-    std::optional<Session> session =
-        openSession(device, instances, rendererOptions(command), &exitCode);
+    std::optional<Session> session = openRenderSession(device, instances, command, &exitCode);
     if (!session) {
         return exitCode;
     }

@@ -1,4 +1,5 @@
 #include "io/obj_loader.h"
+#include "core/morph.h"
 #include "io/file_read.h"
 
 #include <cerrno>
@@ -525,6 +526,27 @@ std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* erro
         return std::nullopt;
     }
     return parseObj(*text, path.string(), error, limits);
+}
+
+std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPath,
+                                         std::span<const std::string> targetPaths,
+                                         std::string* error) {
+    std::vector<std::string> names{neutralPath.string()};
+    std::optional<Mesh> neutral = loadObj(neutralPath, error);
+    if (!neutral) {
+        return std::nullopt;
+    }
+    std::vector<Mesh> targets;
+    targets.reserve(targetPaths.size());
+    for (const std::string& path : targetPaths) {
+        std::optional<Mesh> target = loadObj(path, error);
+        if (!target) {
+            return std::nullopt;
+        }
+        targets.push_back(std::move(*target));
+        names.push_back(path);
+    }
+    return buildMorphMesh(*neutral, targets, names, error);
 }
 
 }  // namespace morph::io

@@ -15,6 +15,9 @@
 #include <string>
 #include <string_view>
 
+#include <span>
+#include <vector>
+
 #include "core/mesh.h"
 
 namespace morph::io {
@@ -37,5 +40,12 @@ std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* erro
 // The same parser on text in memory; `fileName` only labels error messages.
 std::optional<Mesh> parseObj(std::string_view text, std::string_view fileName, std::string* error,
                              const ObjLimits& limits = {});
+
+// A neutral OBJ and its target OBJs (same vertex order and faces) as one MorphMesh: the
+// difference vectors of core's buildMorphMesh. Errors name the file (loading) or both files and
+// both counts (a mismatch).
+std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPath,
+                                         std::span<const std::string> targetPaths,
+                                         std::string* error);
 
 }  // namespace morph::io

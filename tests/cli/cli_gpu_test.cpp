@@ -81,15 +81,9 @@ void expectExportsAgree(
 TEST_F(CliGpuTest, exportOfDefaultAssetAgreesAcrossPaths) {
     const std::vector<std::string> files = {asset("blob_neutral.obj"), asset("blob_cube.obj"),
                                             asset("blob_star.obj"), asset("blob_twist.obj")};
-    std::vector<Mesh> meshes;
     std::string error;
-    for (const std::string& f : files) {
-        std::optional<Mesh> m = io::loadObj(f, &error);
-        ASSERT_TRUE(m) << error;
-        meshes.push_back(std::move(*m));
-    }
     const std::optional<MorphMesh> reference =
-        buildMorphMesh(meshes[0], std::span<const Mesh>(meshes).subspan(1), files, &error);
+        io::loadObjMorphSet(files[0], std::span<const std::string>(files).subspan(1), &error);
     ASSERT_TRUE(reference) << error;
     const std::vector<float> weights = {0.3f, 0.5f, -0.2f};
     expectExportsAgree(
@@ -124,12 +118,8 @@ TEST_F(CliGpuTest, exportOfRandomObjPairAgreesAcrossPaths) {
     ASSERT_TRUE(io::writeObj(neutralPath, neutral, "", &error)) << error;
     ASSERT_TRUE(io::writeObj(targetPath, target, "", &error)) << error;
     // The reference goes through the same files, so it sees the same rounding.
-    const std::optional<Mesh> n = io::loadObj(neutralPath, &error);
-    const std::optional<Mesh> t = io::loadObj(targetPath, &error);
-    ASSERT_TRUE(n && t) << error;
-    const std::vector<std::string> names = {neutralPath.string(), targetPath.string()};
-    const std::optional<MorphMesh> reference =
-        buildMorphMesh(*n, std::span<const Mesh>(&*t, 1), names, &error);
+    const std::vector<std::string> targets = {targetPath.string()};
+    const std::optional<MorphMesh> reference = io::loadObjMorphSet(neutralPath, targets, &error);
     ASSERT_TRUE(reference) << error;
     expectExportsAgree(
         *this,

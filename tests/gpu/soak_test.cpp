@@ -40,25 +40,6 @@ double residentMiB() {
            (1024.0 * 1024.0);
 }
 
-// The scene's OBJ meshes, loaded the way `vkmorph render SCENE.json` loads them.
-std::optional<MorphMesh> loadSceneMesh(const io::SceneFile& scene, std::string* error) {
-    std::vector<std::string> names{scene.neutralPath};
-    std::optional<Mesh> neutral = io::loadObj(scene.neutralPath, error);
-    if (!neutral) {
-        return std::nullopt;
-    }
-    std::vector<Mesh> targets;
-    for (const std::string& path : scene.targetPaths) {
-        std::optional<Mesh> target = io::loadObj(path, error);
-        if (!target) {
-            return std::nullopt;
-        }
-        targets.push_back(std::move(*target));
-        names.push_back(path);
-    }
-    return buildMorphMesh(*neutral, targets, names, error);
-}
-
 using SoakTest = GpuTest;
 
 TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
@@ -70,7 +51,8 @@ TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
         io::loadScene(fs::path(VKMORPH_SOURCE_DIR) / "assets" / "default.json", &error);
     ASSERT_TRUE(scene) << error;
     ASSERT_TRUE(scene->gltfPath.empty());
-    const std::optional<MorphMesh> mesh = loadSceneMesh(*scene, &error);
+    const std::optional<MorphMesh> mesh =
+        io::loadObjMorphSet(scene->neutralPath, scene->targetPaths, &error);
     ASSERT_TRUE(mesh) << error;
 
     render::RendererOptions options;
