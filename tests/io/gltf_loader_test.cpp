@@ -152,8 +152,18 @@ struct Doc {
     }
 };
 
+// One folder per test: ctest runs the tests of this binary as parallel processes, and two tests
+// writing the same <name>/model.gltf at once would read each other's documents.
+fs::path testRoot() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string test = info == nullptr ? std::string("no_test")
+                                       : std::string(info->test_suite_name()) + "." + info->name();
+    std::replace(test.begin(), test.end(), '/', '_');  // parameterized test names
+    return fs::path(::testing::TempDir()) / "vkmorph_gltf_loader_test" / test;
+}
+
 fs::path freshDir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / "vkmorph_gltf_loader_test" / name;
+    const fs::path dir = testRoot() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -418,8 +428,7 @@ TEST(GltfAccessor, OutOfBoundsNamesTheAccessor) {
     // 3 float VEC3 need 36 bytes; the view has 24.
     doc.bufferViews = R"([{"buffer": 0, "byteLength": 24}])";
     std::string error;
-    const fs::path path =
-        fs::path(::testing::TempDir()) / "vkmorph_gltf_loader_test" / "oob" / "model.gltf";
+    const fs::path path = testRoot() / "oob" / "model.gltf";
     EXPECT_FALSE(loadDoc("oob", doc, blob, &error));
     EXPECT_EQ(error,
               path.string() + ": accessor 0: bufferView 0 is 24 bytes but the accessor needs 36");
@@ -1301,8 +1310,7 @@ TEST(GltfExtensions, RequiredExtensions) {
          {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_basisu"}) {
         doc.more = std::string(R"(, "extensionsUsed": [")") + name +
                    R"("], "extensionsRequired": [")" + name + "\"]";
-        const fs::path path =
-            fs::path(::testing::TempDir()) / "vkmorph_gltf_loader_test" / "ext" / "model.gltf";
+        const fs::path path = testRoot() / "ext" / "model.gltf";
         EXPECT_FALSE(loadDoc("ext", doc, blob, &error));
         EXPECT_EQ(error,
                   path.string() + ": requires extension " + name + ", which vkmorph cannot decode");
