@@ -118,6 +118,7 @@ vkmorph_library(morph_vk
     src/vk/check.cpp
     src/vk/fault_injection.cpp
     src/vk/context.cpp
+    src/vk/leak_check_support.cpp
     src/vk/buffer.cpp
     src/vk/image.cpp
     src/vk/pipeline.cpp

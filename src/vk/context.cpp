@@ -6,6 +6,7 @@
 
 #include "vk/check.h"
 #include "vk/fault_injection.h"
+#include "vk/leak_check_support.h"
 
 namespace morph::vk {
 
@@ -164,6 +165,10 @@ VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance*
     debug->deferring = validation;
     const VkResult result = vkCreateInstance(&info, nullptr, instance);
     debug->deferring = false;
+    if (result == VK_SUCCESS) {
+        // The loader has now opened the driver and the layers (a no-op outside sanitizer builds).
+        keepLoadedLibrariesForLeakReports();
+    }
     if (result == VK_SUCCESS && debug->print) {
         for (const std::string& message : debug->deferred) {
             std::fprintf(stderr, "vkmorph: validation: %s\n", message.c_str());

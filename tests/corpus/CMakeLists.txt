@@ -6,6 +6,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/cases.txt vkmorph_corpus_lines ENCODING UTF-8)
 
 find_program(VKMORPH_BASH bash REQUIRED)
+# How run_case.sh bounds memory: `ulimit -v` normally; in an AddressSanitizer build (whose shadow
+# memory needs terabytes of address space) ASan's own limits on resident memory and on any
+# single allocation instead.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
+    set(vkmorph_corpus_memory asan)
+else()
+    set(vkmorph_corpus_memory ulimit)
+endif()
 set(vkmorph_corpus_names "")
 foreach(line IN LISTS vkmorph_corpus_lines)
     if(line MATCHES "^[ \t]*(#|$)")
@@ -26,7 +34,7 @@ foreach(line IN LISTS vkmorph_corpus_lines)
     add_test(NAME corpus.${name}
         COMMAND ${VKMORPH_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.sh
             $<TARGET_FILE:vkmorph> ${name} "${args}" "${substring}"
-            ${CMAKE_CURRENT_BINARY_DIR}/out/${name})
+            ${CMAKE_CURRENT_BINARY_DIR}/out/${name} ${vkmorph_corpus_memory})
     set_tests_properties(corpus.${name} PROPERTIES LABELS corpus TIMEOUT 30)
 endforeach()
 list(LENGTH vkmorph_corpus_names vkmorph_corpus_count)

@@ -1,21 +1,25 @@
 #!/usr/bin/env bash
 # Runs one bad-input case of the corpus and checks how vkmorph rejects it.
 #
-#   run_case.sh VKMORPH_BINARY NAME "ARGS" "SUBSTRING" OUTDIR
+#   run_case.sh VKMORPH_BINARY NAME "ARGS" "SUBSTRING" OUTDIR [ulimit|asan]
 #
 # ARGS is one line of cases.txt's second field. {corpus} becomes this script's folder, {out}
 # becomes OUTDIR/NAME.out (the stem every output of the case must start with), and
 # {gen:REL} runs the script {corpus}/REL to write a file (too big to commit) into
 # OUTDIR/NAME.gen/ and becomes that file's path (REL without its ".sh").
 #
-# The case passes when vkmorph, run under `timeout 20`, a 4 GiB address-space limit and no
-# stdin: exits with status exactly 2; writes exactly one line to stderr, which starts with
+# The case passes when vkmorph, run under `timeout 20`, a 4 GiB memory limit and no stdin: exits with status exactly 2; writes exactly one line to stderr, which starts with
 # "vkmorph: error: ", contains SUBSTRING (a fixed string) and is at most 1024 bytes; and leaves
 # no file matching {out}* and no *.tmp-* file in OUTDIR.
+#
+# The memory limit is `ulimit -v` (address space), or with "asan" for an AddressSanitizer build,
+# whose shadow memory alone needs terabytes of address space, ASan's hard_rss_limit_mb (resident
+# memory) and max_allocation_size_mb (any one allocation): either way an attempt to allocate
+# what a hostile size asks for fails the case instead of passing as an error exit.
 set -u
 
-if [ "$#" -ne 5 ]; then
-    echo "usage: run_case.sh VKMORPH_BINARY NAME ARGS SUBSTRING OUTDIR" >&2
+if [ "$#" -ne 5 ] && [ "$#" -ne 6 ]; then
+    echo "usage: run_case.sh VKMORPH_BINARY NAME ARGS SUBSTRING OUTDIR [ulimit|asan]" >&2
     exit 1
 fi
 binary=$1
@@ -23,6 +27,15 @@ name=$2
 args=$3
 substring=$4
 outdir=$5
+memory=${6:-ulimit}
+memory_mib=4096
+case $memory in
+ulimit | asan) ;;
+*)
+    echo "run_case.sh: memory limit mode must be ulimit or asan, not '$memory'" >&2
+    exit 1
+    ;;
+esac
 corpus=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 out="$outdir/$name.out"
 max_line_bytes=1024
@@ -59,7 +72,13 @@ errfile="$outdir/$name.stderr"
 stdoutfile="$outdir/$name.stdout"
 rm -f "$errfile" "$stdoutfile"
 (
-    ulimit -v 4194304
+    if [ "$memory" = asan ]; then
+        # Appended, so these win over the same keys in the caller's ASAN_OPTIONS.
+        export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}hard_rss_limit_mb=$memory_mib"
+        ASAN_OPTIONS+=":max_allocation_size_mb=$memory_mib:allocator_may_return_null=0"
+    else
+        ulimit -v $((memory_mib * 1024))
+    fi
     exec timeout 20 "$binary" "${argv[@]}" </dev/null >"$stdoutfile" 2>"$errfile"
 )
 status=$?

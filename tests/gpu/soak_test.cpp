@@ -18,6 +18,11 @@
 #include "io/obj_loader.h"
 #include "io/scene_loader.h"
 #include "render/morph_renderer.h"
+#include "vk/leak_check_support.h"
+
+#if defined(VKMORPH_ADDRESS_SANITIZED)
+#include <sanitizer/allocator_interface.h>
+#endif
 
 namespace morph::test {
 namespace {
@@ -31,7 +36,19 @@ constexpr uint32_t kSize = 32;
 // bookkeeping settle during the warm-up; after it, growth beyond this is a leak.
 constexpr double kMaxGrowthMiB = 2.0;
 
-double residentMiB() {
+// What the test holds flat. Normally resident memory, which any leak raises: ours, the driver's
+// or the validation layer's, heap or mapped. Under AddressSanitizer freed blocks wait in a
+// quarantine of up to 256 MiB before reuse, so resident memory climbs with the quarantine and
+// says nothing; there the allocator's count of live heap bytes (every malloc in the process,
+// the driver's included) is what a leak raises.
+#if defined(VKMORPH_ADDRESS_SANITIZED)
+constexpr const char* kMeasured = "live heap";
+double measuredMiB() {
+    return static_cast<double>(__sanitizer_get_current_allocated_bytes()) / (1024.0 * 1024.0);
+}
+#else
+constexpr const char* kMeasured = "RSS";
+double measuredMiB() {
     std::ifstream statm("/proc/self/statm");
     long long size = 0;
     long long resident = 0;
@@ -39,6 +56,7 @@ double residentMiB() {
     return static_cast<double>(resident) * static_cast<double>(::sysconf(_SC_PAGESIZE)) /
            (1024.0 * 1024.0);
 }
+#endif
 
 using SoakTest = GpuTest;
 
@@ -75,21 +93,21 @@ TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
     };
 
     renderRange(0, kWarmUpFrames);
-    const double before = residentMiB();
+    const double before = measuredMiB();
     const auto start = std::chrono::steady_clock::now();
     renderRange(kWarmUpFrames, kFrames);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double after = residentMiB();
+    const double after = measuredMiB();
 
     std::printf(
-        "soak: %u frames at %ux%u on %s (%s path): RSS %.2f MiB after %u warm-up frames, "
+        "soak: %u frames at %ux%u on %s (%s path): %s %.2f MiB after %u warm-up frames, "
         "%.2f MiB at the end (%+.2f MiB); %.0f frames/s; checksum %llu\n",
         kFrames, kSize, kSize, mContext->gpu().name.c_str(), render::toString(renderer->path()),
-        before, kWarmUpFrames, after, after - before, (kFrames - kWarmUpFrames) / seconds,
-        static_cast<unsigned long long>(checksum));
+        kMeasured, before, kWarmUpFrames, after, after - before,
+        (kFrames - kWarmUpFrames) / seconds, static_cast<unsigned long long>(checksum));
     EXPECT_LE(after - before, kMaxGrowthMiB)
-        << "resident memory grew by " << after - before << " MiB over " << kFrames - kWarmUpFrames
+        << kMeasured << " grew by " << after - before << " MiB over " << kFrames - kWarmUpFrames
         << " frames";
     EXPECT_EQ(mContext->validationMessageCount(), 0u);
 }
