@@ -1,39 +1,25 @@
 #!/usr/bin/env bash
 # Fuzzes the three loaders (OBJ, scene JSON, glTF/GLB) with libFuzzer + ASan + UBSan:
-#   1. configures build-fuzz/ with clang (-DVKMORPH_FUZZ=ON, tests off) once, builds the harnesses,
-#   2. copies the seeds (assets/, tests/corpus/, ../shared/assets/gltf/) into a scratch corpus per
-#      harness under build-fuzz/corpus/, so the fuzzer's additions never land in the source tree,
+#   1. builds the harnesses in build-san/ (tools/sanitized_build.sh, shared with tools/sanitize.sh),
+#   2. copies the seeds (assets/, tests/corpus/, ../shared/assets/gltf/ when present) into a
+#      scratch corpus per harness under build-san/fuzz-corpus/, so the fuzzer's additions never
+#      land in the source tree,
 #   3. runs each harness for VKMORPH_FUZZ_SECONDS (default 30) and prints its execution count.
 # Exits non-zero if any harness finds a crash, leak or timeout; the reproducer stays in
-# build-fuzz/findings/<harness>/.
+# build-san/fuzz-findings/<harness>/.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="$root/build-fuzz"
+build="$root/build-san"
 seconds="${VKMORPH_FUZZ_SECONDS:-30}"
-# -j2: the builders share two cores with other work; more jobs would only thrash.
-jobs="${VKMORPH_FUZZ_JOBS:-2}"
-
-for tool in clang clang++; do
-    if ! command -v "$tool" >/dev/null 2>&1; then
-        echo "vkmorph fuzz: error: $tool not found (Debian packages clang, libclang-rt-14-dev)" >&2
-        exit 1
-    fi
-done
-
-# The library code must carry fuzzer-no-link (coverage instrumentation) and the sanitizers too,
-# or the fuzzer is blind inside it and its bugs go unreported; the harnesses add -fsanitize=fuzzer
-# themselves, which also links libFuzzer's main().
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
-flags+=" -fno-sanitize-recover=undefined"
-if [[ ! -f "$build/build.ninja" ]]; then
-    echo "vkmorph fuzz: configuring $build (clang, RelWithDebInfo)"
-    CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DVKMORPH_FUZZ=ON -DVKMORPH_BUILD_TESTS=OFF -DCMAKE_CXX_FLAGS="$flags"
+if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
+    echo "vkmorph fuzz: error: VKMORPH_FUZZ_SECONDS must be a whole number of seconds, not" \
+        "'$seconds'" >&2
+    exit 2
 fi
+
 harnesses=(fuzz_obj fuzz_scene fuzz_gltf)
-echo "vkmorph fuzz: building ${harnesses[*]} with $jobs jobs"
-cmake --build "$build" -j"$jobs" --target "${harnesses[@]}"
+bash "$root/tools/sanitized_build.sh" "${harnesses[@]}"
 
 # Seeds per harness: globs that match nothing expand to nothing (nullglob), so a missing
 # tests/corpus or ../shared is simply skipped.
@@ -57,9 +43,9 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=()
 summary=()
 for harness in "${harnesses[@]}"; do
-    corpus="$build/corpus/$harness"
-    findings="$build/findings/$harness"
-    log="$build/logs/$harness.log"
+    corpus="$build/fuzz-corpus/$harness"
+    findings="$build/fuzz-findings/$harness"
+    log="$build/fuzz-logs/$harness.log"
     rm -rf "$corpus"
     mkdir -p "$corpus" "$findings" "$(dirname "$log")"
     count=0
