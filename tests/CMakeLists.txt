@@ -26,3 +26,4 @@ vkmorph_test(io_tests
 add_subdirectory(gpu)
 add_subdirectory(cli)
 add_subdirectory(corpus)
+add_subdirectory(valgrind)

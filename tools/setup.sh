@@ -19,7 +19,7 @@ vkmorph_setup_main() {
         libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
         glslang-tools spirv-tools
         libglm-dev libstb-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev libgtest-dev libbenchmark-dev
-        clang libclang-rt-14-dev
+        clang libclang-rt-14-dev valgrind
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
         echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2

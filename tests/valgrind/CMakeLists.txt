@@ -1,0 +1,17 @@
+# A short render under valgrind's memcheck (tests/valgrind/run_valgrind.sh). Not in sanitizer
+# builds: ASan and memcheck cannot share a process, and ASan covers that build itself.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    return()
+endif()
+find_program(VKMORPH_BASH bash REQUIRED)
+find_program(VKMORPH_VALGRIND valgrind)
+if(NOT VKMORPH_VALGRIND)
+    message(STATUS "valgrind not found (Debian package valgrind): no valgrind test")
+    return()
+endif()
+add_test(NAME valgrind.renderShortAnimation
+    COMMAND ${VKMORPH_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_valgrind.sh ${VKMORPH_VALGRIND}
+        $<TARGET_FILE:vkmorph> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out)
+# 77: no Vulkan device outside CI (see the script).
+set_tests_properties(valgrind.renderShortAnimation PROPERTIES
+    LABELS "gpu;valgrind" TIMEOUT 600 SKIP_RETURN_CODE 77)
