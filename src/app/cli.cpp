@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "vk/check.h"
 
 namespace morph::app {
 
@@ -102,7 +103,10 @@ std::optional<std::vector<float>> parseWeights(std::string_view text, std::strin
     return weights;
 }
 
-int runCli(int argc, char** argv) {
+namespace {
+
+// The whole command line; runCli adds the one catch for fatal Vulkan errors.
+int runCommandLine(int argc, char** argv) {
     CLI::App app{"vkmorph: blend-shape morphing on the GPU with Vulkan (headless)", "vkmorph"};
     app.set_version_flag("--version", "vkmorph 0.1.0");
     app.require_subcommand(0, 1);
@@ -285,6 +289,19 @@ int runCli(int argc, char** argv) {
     }
     std::fputs(app.help().c_str(), stdout);
     return kExitUsage;
+}
+
+}  // namespace
+
+int runCli(int argc, char** argv) {
+    try {
+        return runCommandLine(argc, argv);
+    } catch (const vk::FatalError& e) {
+        // By now the unwinding has destroyed every Vulkan object (see vk/check.h).
+        std::fflush(stdout);
+        printError(e.what());
+        return kExitFailure;
+    }
 }
 
 }  // namespace morph::app

@@ -1,8 +1,7 @@
 #include "vk/check.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
+#include <string>
 
 namespace morph::vk {
 
@@ -64,13 +63,8 @@ const char* baseName(const char* path) {
 }  // namespace
 
 void reportFatal(const char* expression, VkResult result, const char* file, int line) {
-    std::fflush(stdout);
-    std::fprintf(stderr, "vkmorph: error: Vulkan: %s (%s returned %s, %s:%d)\n", describe(result),
-                 expression, toString(result), baseName(file), line);
-    std::fflush(stderr);
-    // exit, not abort: the failure is reported, so it is a clean failure (status 1), and no
-    // destructor of a half-built object graph runs (std::exit skips automatic objects).
-    std::exit(1);
+    throw FatalError(std::string("Vulkan: ") + describe(result) + " (" + expression + " returned " +
+                     toString(result) + ", " + baseName(file) + ":" + std::to_string(line) + ")");
 }
 
 }  // namespace morph::vk

@@ -1,13 +1,16 @@
 // Error handling for Vulkan calls. Calls that must succeed go through MORPH_VK_CHECK, which in
-// every build reports a failure as one line and exits with status 1:
-//   vkmorph: error: Vulkan: out of memory (vkAllocateMemory(...) returned
-//   VK_ERROR_OUT_OF_DEVICE_MEMORY, buffer.cpp:22)
+// every build turns a failure into a vk::FatalError whose message is one line:
+//   Vulkan: out of memory (vkAllocateMemory(...) returned VK_ERROR_OUT_OF_DEVICE_MEMORY,
+//   buffer.cpp:22)
 // A failure there is a driver fault, memory exhaustion or a lost device, not bad user input; it
 // is not recoverable within the run, but it is not a crash either, so there is no abort (no core
-// dump, no signal for scripts to misread). Files already written stay complete: every output
-// goes through io::writeFileAtomically, so an exit can leave no partial or temporary file.
-// Expected failures (no device, missing feature) are reported through std::optional +
-// std::string* error by the functions that can have them.
+// dump, no signal for scripts to misread). The CLI catches it at the top, prints
+// "vkmorph: error: <message>" and exits with status 1; a test sees it as a failed test. The
+// unwinding on the way destroys every Vulkan object in order (the destroy calls are valid on a
+// lost device too), so a fatal error still ends in a clean exit: nothing leaks, nothing is left
+// half-written. Files already written stay complete, because every output goes through
+// io::writeFileAtomically. Expected failures (no device, missing feature) are reported through
+// std::optional + std::string* error by the functions that can have them.
 //
 // Fault injection (tests only): VKMORPH_FAULT, read once per process, is a comma-separated list of
 //   alloc-fail-after=N    the (N+1)-th and later vkAllocateMemory calls fail with
@@ -20,10 +23,21 @@
 
 #include <vulkan/vulkan.h>
 
+#include <stdexcept>
+#include <string>
+
 namespace morph::vk {
 
 const char* toString(VkResult result);
 
+// A Vulkan call that had to succeed failed; what() is the one-line message, without the
+// "vkmorph: error: " prefix.
+class FatalError : public std::runtime_error {
+public:
+    explicit FatalError(const std::string& message) : std::runtime_error(message) {}
+};
+
+// Throws FatalError describing `expression` returning `result` at file:line.
 [[noreturn]] void reportFatal(const char* expression, VkResult result, const char* file, int line);
 
 }  // namespace morph::vk
