@@ -4,10 +4,10 @@
 # UBSan does not recover, ASan aborts on its first error, and LeakSanitizer checks every test
 # process at exit. Extra arguments go to ctest (e.g. -L core).
 #
-# Leaks inside the Vulkan driver, loader and validation layer are suppressed by tools/lsan.supp
-# (ours are not). That works because vk::keepLoadedLibrariesForLeakReports() keeps those
-# libraries mapped until exit: once vkDestroyInstance has unloaded them, their frames would print
-# as "<unknown module>" and match nothing.
+# One known leak inside the validation layer is suppressed by tools/lsan.supp (ours are not; the
+# driver and the loader need no suppression). A suppression can only match because
+# vk::keepLoadedLibrariesForLeakReports() keeps those libraries mapped until exit: once
+# vkDestroyInstance has unloaded them, their frames would print as "<unknown module>".
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Runs the whole vkmorph test suite (the README's second command; .ci/run calls it):
-#   1. tools/setup.sh installs what is missing and builds build/,
-#   2. ctest on build/, GPU tests on lavapipe (Mesa's CPU Vulkan driver: the golden images are
-#      lavapipe renders) with the validation layer on,
-#   3. sanitize: the same suite built with ASan + UBSan in build-san/ (tools/sanitize.sh),
-#   4. fuzz: libFuzzer on the OBJ, scene and glTF/GLB loaders, VKMORPH_FUZZ_SECONDS each
+# Runs the whole vkmorph test suite (the README's second command; .ci/run calls it). First
+# tools/setup.sh installs what is missing and builds build/, then three stages run:
+#   1. ctest: the suite on build/, GPU tests on lavapipe (Mesa's CPU Vulkan driver: the golden
+#      images are lavapipe renders) with the validation layer on,
+#   2. sanitize: the same suite built with ASan + UBSan in build-san/ (tools/sanitize.sh),
+#   3. fuzz: libFuzzer on the OBJ, scene and glTF/GLB loaders, VKMORPH_FUZZ_SECONDS each
 #      (default 30; tools/fuzz.sh).
 # With CI set, a missing Vulkan device fails the GPU tests instead of skipping them.
-# Extra arguments go to both ctest runs (e.g. -L core, -R Morph). VKMORPH_QUICK=1 runs stage 2
+# Extra arguments go to both ctest runs (e.g. -L core, -R Morph). VKMORPH_QUICK=1 runs stage 1
 # only, for a quick check while editing; CI never sets it.
 # Every stage runs even when an earlier one failed, so one run reports everything; the summary
 # names each stage's result and time, and the exit status is non-zero if any stage failed.
