@@ -3,6 +3,18 @@ vkmorph_test(gpu_tests
         determinism_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 
+# In AddressSanitizer builds only: passes when LeakSanitizer reports the canary's own leak, with
+# a stack that names the function that leaked it.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
+    add_executable(leak_canary leak_canary.cpp)
+    target_compile_options(leak_canary PRIVATE ${VKMORPH_WARNINGS})
+    target_include_directories(leak_canary PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_link_libraries(leak_canary PRIVATE morph_vk GTest::gtest)
+    add_test(NAME sanitizer.leakCanaryIsReported COMMAND leak_canary)
+    set_tests_properties(sanitizer.leakCanaryIsReported PROPERTIES LABELS "gpu;sanitizer"
+        PASS_REGULAR_EXPRESSION "Direct leak of 123 byte\\(s\\) in 1 object\\(s\\)[^=]*leakOneBlockOnPurpose"
+        SKIP_RETURN_CODE 77)
+endif()
 
 # Every shader the build embeds must pass spirv-val, the Khronos SPIR-V validator.
 find_program(SPIRV_VAL spirv-val)
