@@ -121,6 +121,26 @@ int runCommandLine(int argc, char** argv) {
     app.add_flag("--validation", device.validation,
                  "Enable VK_LAYER_KHRONOS_validation with synchronization validation; any "
                  "message makes the command fail");
+    // Input limits: 0 keeps the loader's default. Upper bounds keep the product with the
+    // element sizes far from overflow; the loaders' own hard caps apply beyond them.
+    uint64_t maxFileMiB = 0;
+    uint64_t maxVertices = 0;
+    uint64_t maxTargets = 0;
+    app.add_option("--max-file-mib", maxFileMiB,
+                   "Largest OBJ, glTF, GLB or glTF buffer file to read, in MiB (default " +
+                       std::to_string(io::ObjLimits{}.maxFileBytes >> 20) + ")")
+        ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 20))
+        ->type_name("N");
+    app.add_option("--max-vertices", maxVertices,
+                   "Most vertices per OBJ file or glTF primitive (default " +
+                       std::to_string(io::ObjLimits{}.maxVertices) + ")")
+        ->check(CLI::Range(uint64_t{1}, uint64_t{4294967293}))
+        ->type_name("N");
+    app.add_option("--max-targets", maxTargets,
+                   "Most morph targets per glTF mesh (default " +
+                       std::to_string(io::GltfLimits{}.maxTargets) + ")")
+        ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 20))
+        ->type_name("N");
 
     std::string sizeText = "512x512";
     std::string pathText = "vertex";
@@ -238,6 +258,10 @@ int runCommandLine(int argc, char** argv) {
     if (listGpusFlag) {
         return listGpus();
     }
+    const InputLimits limits = inputLimits(maxFileMiB, maxVertices, maxTargets);
+    render.inputs.limits = limits;
+    exportCommand.inputs.limits = limits;
+    info.limits = limits;
     std::string error;
     const std::optional<render::MorphPath> path = render::parseMorphPath(pathText);
     if (renderApp->parsed()) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "core/camera.h"
@@ -27,6 +28,47 @@ namespace fs = std::filesystem;
 
 void printError(const std::string& message) {
     std::fprintf(stderr, "vkmorph: error: %s\n", message.c_str());
+}
+
+namespace {
+
+// value * factor, saturating instead of wrapping: a limit can only end up too generous for the
+// loaders' own hard caps, which still apply.
+uint64_t saturatingProduct(uint64_t value, uint64_t factor) {
+    return factor != 0 && value > std::numeric_limits<uint64_t>::max() / factor
+               ? std::numeric_limits<uint64_t>::max()
+               : value * factor;
+}
+
+// How many times `requested` exceeds `fallback`, rounded up; 1 when it does not exceed it.
+uint64_t growthFactor(uint64_t requested, uint64_t fallback) {
+    return requested > fallback ? (requested + fallback - 1) / fallback : 1;
+}
+
+}  // namespace
+
+InputLimits inputLimits(uint64_t maxFileMiB, uint64_t maxVertices, uint64_t maxTargets) {
+    const io::ObjLimits objDefaults;
+    const io::GltfLimits gltfDefaults;
+    InputLimits limits;
+    if (maxFileMiB != 0) {
+        limits.obj.maxFileBytes = saturatingProduct(maxFileMiB, uint64_t{1} << 20);
+        limits.gltf.maxFileBytes = limits.obj.maxFileBytes;
+    }
+    if (maxVertices != 0) {
+        limits.obj.maxVertices = maxVertices;
+        limits.gltf.maxVertices = maxVertices;
+        limits.obj.maxFaceCorners = saturatingProduct(
+            objDefaults.maxFaceCorners, growthFactor(maxVertices, objDefaults.maxVertices));
+    }
+    if (maxTargets != 0) {
+        limits.gltf.maxTargets = maxTargets;
+    }
+    limits.gltf.maxVertexTargets = saturatingProduct(
+        saturatingProduct(gltfDefaults.maxVertexTargets,
+                          growthFactor(limits.gltf.maxVertices, gltfDefaults.maxVertices)),
+        growthFactor(limits.gltf.maxTargets, gltfDefaults.maxTargets));
+    return limits;
 }
 
 int listGpus() {
@@ -67,8 +109,8 @@ int runRenderObj(const DeviceOptions& device, const RenderCommand& command) {
         return kExitUsage;
     }
     std::string error;
-    std::optional<MorphMesh> mesh =
-        io::loadObjMorphSet(command.inputs.neutralPath, command.inputs.targetPaths, &error);
+    std::optional<MorphMesh> mesh = io::loadObjMorphSet(
+        command.inputs.neutralPath, command.inputs.targetPaths, &error, command.inputs.limits.obj);
     if (!mesh) {
         printError(error);
         return kExitUsage;
@@ -141,8 +183,8 @@ int runRenderScene(const DeviceOptions& device, const RenderCommand& command) {
                    "): glTF meshes are not supported yet; use mesh.neutral/targets OBJ files");
         return kExitUsage;
     }
-    std::optional<MorphMesh> mesh =
-        io::loadObjMorphSet(scene->neutralPath, scene->targetPaths, &error);
+    std::optional<MorphMesh> mesh = io::loadObjMorphSet(scene->neutralPath, scene->targetPaths,
+                                                        &error, command.inputs.limits.obj);
     if (!mesh) {
         printError(error);
         return kExitUsage;
@@ -212,8 +254,8 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     }
     const std::vector<float>& weights = *command.weights;
     std::string error;
-    std::optional<MorphMesh> mesh =
-        io::loadObjMorphSet(command.inputs.neutralPath, command.inputs.targetPaths, &error);
+    std::optional<MorphMesh> mesh = io::loadObjMorphSet(
+        command.inputs.neutralPath, command.inputs.targetPaths, &error, command.inputs.limits.obj);
     if (!mesh) {
         printError(error);
         return kExitUsage;

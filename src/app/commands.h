@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "core/scene.h"
+#include "io/gltf_loader.h"
+#include "io/obj_loader.h"
 #include "render/morph_renderer.h"
 
 namespace morph::app {
@@ -21,9 +23,24 @@ struct DeviceOptions {
     int gpuIndex = -1;
 };
 
+// Limits on what an input file may ask for, checked before anything of that size is allocated:
+// the loaders' defaults, or what the global flags --max-file-mib, --max-vertices and
+// --max-targets set (see inputLimits).
+struct InputLimits {
+    io::ObjLimits obj;
+    io::GltfLimits gltf;
+};
+
+// The flags' values (0: not given) applied to the defaults. Limits derived from them (an OBJ's
+// face corners, a glTF primitive's vertices x targets) grow by the same factor when a flag
+// raises a limit above its default, and keep their default otherwise, so raising one limit is
+// never defeated by another.
+InputLimits inputLimits(uint64_t maxFileMiB, uint64_t maxVertices, uint64_t maxTargets);
+
 struct MorphInputs {
     std::string neutralPath;  // NEUTRAL.obj, or SCENE.json for render/plan
     std::vector<std::string> targetPaths;
+    InputLimits limits;
 };
 
 // Which part of a glTF asset to pose (glTF input only).
@@ -61,6 +78,7 @@ struct ExportCommand {
 struct InfoCommand {
     std::string path;
     int scene = -1;
+    InputLimits limits;
 };
 
 enum class PlanFormat { Csv, Json };

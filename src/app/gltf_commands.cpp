@@ -59,10 +59,11 @@ struct PosedAsset {
 
 // Loads, resolves scene and animation, and evaluates once (which checks --weights against
 // every mesh). Prints the error and returns nullopt on failure (always a usage/input error).
-std::optional<PosedAsset> loadPosed(const std::string& path, const GltfSelection& selection,
+std::optional<PosedAsset> loadPosed(const std::string& path, const io::GltfLimits& limits,
+                                    const GltfSelection& selection,
                                     const std::optional<std::vector<float>>& weights, double time) {
     std::string error;
-    std::optional<Asset> asset = io::loadGltf(path, &error);
+    std::optional<Asset> asset = io::loadGltf(path, &error, limits);
     if (!asset) {
         printError(error);
         return std::nullopt;
@@ -198,7 +199,7 @@ std::string joined(const std::vector<std::string>& items, const char* separator)
 
 int runInfo(const InfoCommand& command) {
     std::string error;
-    const std::optional<Asset> asset = io::loadGltf(command.path, &error);
+    const std::optional<Asset> asset = io::loadGltf(command.path, &error, command.limits.gltf);
     if (!asset) {
         printError(error);
         return kExitUsage;
@@ -276,8 +277,8 @@ int runRenderGltf(const DeviceOptions& device, const RenderCommand& command) {
         printError("render " + path + " needs --time T (a still) or --frames N (an animation)");
         return kExitUsage;
     }
-    std::optional<PosedAsset> posed =
-        loadPosed(path, command.gltf, command.weights, command.time.value_or(0.0));
+    std::optional<PosedAsset> posed = loadPosed(path, command.inputs.limits.gltf, command.gltf,
+                                                command.weights, command.time.value_or(0.0));
     if (!posed) {
         return kExitUsage;
     }
@@ -318,7 +319,8 @@ int runExportGltf(const DeviceOptions& device, const ExportCommand& command) {
         printError("export " + path + " needs --time T (the pose to export)");
         return kExitUsage;
     }
-    std::optional<PosedAsset> posed = loadPosed(path, command.gltf, command.weights, *command.time);
+    std::optional<PosedAsset> posed =
+        loadPosed(path, command.inputs.limits.gltf, command.gltf, command.weights, *command.time);
     if (!posed) {
         return kExitUsage;
     }

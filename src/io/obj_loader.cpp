@@ -530,16 +530,16 @@ std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* erro
 
 std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPath,
                                          std::span<const std::string> targetPaths,
-                                         std::string* error) {
+                                         std::string* error, const ObjLimits& limits) {
     std::vector<std::string> names{neutralPath.string()};
-    std::optional<Mesh> neutral = loadObj(neutralPath, error);
+    std::optional<Mesh> neutral = loadObj(neutralPath, error, limits);
     if (!neutral) {
         return std::nullopt;
     }
     std::vector<Mesh> targets;
     targets.reserve(targetPaths.size());
     for (const std::string& path : targetPaths) {
-        std::optional<Mesh> target = loadObj(path, error);
+        std::optional<Mesh> target = loadObj(path, error, limits);
         if (!target) {
             return std::nullopt;
         }

@@ -46,6 +46,6 @@ std::optional<Mesh> parseObj(std::string_view text, std::string_view fileName, s
 // both counts (a mismatch).
 std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPath,
                                          std::span<const std::string> targetPaths,
-                                         std::string* error);
+                                         std::string* error, const ObjLimits& limits = {});
 
 }  // namespace morph::io

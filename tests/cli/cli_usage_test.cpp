@@ -103,6 +103,68 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
     }
 }
 
+// --max-file-mib, --max-vertices and --max-targets bound what a file may ask for; a file over a
+// limit is an input error like any other. Only commands that stop before a device is needed run
+// here (a rejected input, or `info`), so this needs no GPU.
+TEST_F(CliTest, inputLimitFlagsBoundWhatAFileMayAsk) {
+    const std::string n = asset("blob_neutral.obj");  // 2562 vertices
+    const std::string t = asset("blob_cube.obj");
+    const std::string targets1024 = asset("gltf/targets_1024.gltf");
+    const fs::path out = mDir / "x.obj";
+    const auto exportArgs = [&](std::vector<std::string> flags, const std::string& neutral) {
+        for (const std::string& a :
+             {std::string("export"), neutral, std::string("--target"), t, std::string("--weights"),
+              std::string("0.5"), std::string("--path"), std::string("cpu"), std::string("--out"),
+              out.string()}) {
+            flags.push_back(a);
+        }
+        return flags;
+    };
+
+    expectOneErrorLine(run(exportArgs({"--max-vertices", "2561"}, n)),
+                       "blob_neutral.obj:2565: more than 2561 vertices (the limit)");
+    EXPECT_FALSE(fs::exists(out));
+
+    // A 1.5 MiB OBJ (comment lines, then the blob's lines) against a 1 MiB file limit.
+    const fs::path big = mDir / "big.obj";
+    {
+        std::ofstream file(big, std::ios::binary);
+        const std::string comment = "# " + std::string(1022, 'x') + "\n";
+        for (int i = 0; i < 1536; ++i) {
+            file << comment;
+        }
+        file << readFile(n);
+    }
+    expectOneErrorLine(run(exportArgs({"--max-file-mib", "1"}, big.string())),
+                       "over the limit of 1048576");
+    EXPECT_FALSE(fs::exists(out));
+
+    expectOneErrorLine(
+        run({"--max-targets", "1023", "info", targets1024}),
+        "targets_1024.gltf: mesh 0: 1024 morph targets, more than the limit of 1023");
+    EXPECT_EQ(run({"--max-targets", "1024", "info", targets1024}).exitCode, 0);
+    expectOneErrorLine(run({"--max-vertices", "3", "info", targets1024}),
+                       "vertices, more than the limit of 3");
+    // Raised to their largest values the limits, and those derived from them, still admit a
+    // normal file: no product wraps around to a small number.
+    const RunResult raised = run({"--max-file-mib", "1048576", "--max-vertices", "4294967293",
+                                  "--max-targets", "1048576", "info", targets1024});
+    EXPECT_EQ(raised.exitCode, 0) << raised.err;
+    EXPECT_EQ(raised.err, "");
+
+    for (const std::vector<std::string>& flags : {std::vector<std::string>{"--max-vertices", "0"},
+                                                  {"--max-vertices", "4294967294"},
+                                                  {"--max-targets", "-1"},
+                                                  {"--max-targets", "2000000"},
+                                                  {"--max-file-mib", "1.5"},
+                                                  {"--max-file-mib", "0"}}) {
+        SCOPED_TRACE(flags[0] + " " + flags[1]);
+        std::vector<std::string> args = flags;
+        args.insert(args.end(), {"info", targets1024});
+        expectOneErrorLine(run(args), flags[0]);
+    }
+}
+
 TEST_F(CliTest, sceneCommandErrorsExitTwoWithOneLine) {
     const std::string scene = asset("bounce.json");
     const fs::path bad = mDir / "bad.json";
