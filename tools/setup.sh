@@ -19,7 +19,10 @@ vkmorph_setup_main() {
         libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
         glslang-tools spirv-tools
         libglm-dev libstb-dev libcli11-dev nlohmann-json3-dev libtinygltf-dev libgtest-dev libbenchmark-dev
-        clang libclang-rt-14-dev valgrind
+        # The sanitizer and fuzz stages: clang with its sanitizer and libFuzzer runtimes, and
+        # llvm for llvm-symbolizer, which turns the addresses in their reports into names.
+        clang libclang-rt-14-dev llvm
+        valgrind  # the memcheck test (tests/valgrind)
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
         echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2
