@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/gltf_loader.h"
 
 namespace {
 
@@ -47,19 +48,6 @@ constexpr int kElementArrayBuffer = 34963;
 constexpr int kModePoints = 0;
 constexpr int kModeTriangleStrip = 5;
 constexpr int kModeTriangleFan = 6;
-
-int componentSize(int componentType) {
-    switch (componentType) {
-        case kByte:
-        case kUnsignedByte:
-            return 1;
-        case kShort:
-        case kUnsignedShort:
-            return 2;
-        default:
-            return 4;  // FLOAT, UNSIGNED_INT
-    }
-}
 
 int typeComponents(std::string_view type) {
     if (type == "SCALAR") {
@@ -93,14 +81,16 @@ void appendValue(Bytes& out, int componentType, double value) {
     }
     // Two's complement of the integer, truncated to the component size.
     const auto integer = static_cast<int64_t>(value);
-    appendLittleEndian(out, static_cast<uint64_t>(integer), componentSize(componentType));
+    appendLittleEndian(out, static_cast<uint64_t>(integer),
+                       static_cast<int>(morph::io::gltfComponentSize(componentType)));
 }
 
 // `values` as elements of `components` components each, each element padded to `stride` bytes
 // (0: tightly packed). Padding exists because vertex attributes must start on 4-byte
 // boundaries, which a SHORT or BYTE VEC3 alone does not give.
 Bytes encode(const std::vector<double>& values, int componentType, int components, int stride) {
-    const int elementSize = componentSize(componentType) * components;
+    const int elementSize =
+        static_cast<int>(morph::io::gltfComponentSize(componentType)) * components;
     const int step = stride == 0 ? elementSize : stride;
     Bytes out;
     for (size_t i = 0; i < values.size(); i += static_cast<size_t>(components)) {

@@ -32,6 +32,26 @@ constexpr int kUnsignedShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
 constexpr int kUnsignedInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
 constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 
+}  // namespace
+
+uint32_t gltfComponentSize(int componentType) {
+    switch (componentType) {
+        case kByte:
+        case kUnsignedByte:
+            return 1;
+        case kShort:
+        case kUnsignedShort:
+            return 2;
+        case kUnsignedInt:
+        case kFloat:
+            return 4;
+        default:
+            return 0;  // INT (5124) and DOUBLE are not glTF 2.0 component types
+    }
+}
+
+namespace {
+
 constexpr uint64_t kMaxU64 = std::numeric_limits<uint64_t>::max();
 
 // MorphMesh indexes vertices with uint32_t, whatever GltfLimits says.
@@ -351,22 +371,6 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
 // ---------------------------------------------------------------------------------------------
 // Accessor decoding (glTF 2.0 spec §3.6.2 "Accessors").
 
-uint32_t componentSize(int componentType) {
-    switch (componentType) {
-        case kByte:
-        case kUnsignedByte:
-            return 1;
-        case kShort:
-        case kUnsignedShort:
-            return 2;
-        case kUnsignedInt:
-        case kFloat:
-            return 4;
-        default:
-            return 0;  // INT (5124) and DOUBLE are not glTF 2.0 component types
-    }
-}
-
 const char* componentName(int componentType) {
     switch (componentType) {
         case kByte:
@@ -435,7 +439,7 @@ uint32_t readLittleEndian(const uint8_t* p, uint32_t size) {
 }
 
 uint32_t readUnsigned(const uint8_t* p, int componentType) {
-    return readLittleEndian(p, componentSize(componentType));
+    return readLittleEndian(p, gltfComponentSize(componentType));
 }
 
 // One component as float. Normalized integers follow the spec's table (§3.11 "Animations",
@@ -497,7 +501,7 @@ void readAccessor(const AccessorLayout& layout, Convert convert, std::vector<T>*
             }
         }
     }
-    const uint32_t indexSize = componentSize(layout.sparseIndexType);
+    const uint32_t indexSize = gltfComponentSize(layout.sparseIndexType);
     const uint64_t elementSize = uint64_t{components} * layout.componentSize;
     for (uint64_t s = 0; s < layout.sparseCount; ++s) {
         const uint64_t target =
@@ -632,7 +636,7 @@ private:
                         " is not vertex or animation data");
         }
         layout->componentType = accessor.componentType;
-        layout->componentSize = componentSize(accessor.componentType);
+        layout->componentSize = gltfComponentSize(accessor.componentType);
         if (layout->componentSize == 0) {
             return fail(name + ": component type " + std::to_string(accessor.componentType) +
                         " is not a glTF 2.0 component type");
@@ -718,7 +722,7 @@ private:
         if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
             return fail(name + ": negative sparse byteOffset");
         }
-        const uint32_t indexSize = componentSize(indexType);
+        const uint32_t indexSize = gltfComponentSize(indexType);
 
         // Sparse index and value views are tightly packed (§3.6.2.3).
         const uint8_t* indexData = nullptr;

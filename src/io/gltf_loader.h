@@ -15,10 +15,14 @@ namespace morph::io {
 
 struct GltfLimits {
     uint64_t maxFileBytes = uint64_t{1} << 30;
-    uint64_t maxVertices = uint64_t{1} << 24;   // per primitive
-    uint64_t maxTargets = 4096;                 // per mesh
+    uint64_t maxVertices = uint64_t{1} << 24;       // per primitive
+    uint64_t maxTargets = 4096;                     // per mesh
     uint64_t maxVertexTargets = uint64_t{1} << 26;  // vertices x targets, per primitive
 };
+
+// The size in bytes of one component of a glTF accessor's componentType (glTF 2.0 spec
+// §3.6.2.2): 1, 2 or 4; 0 for a number that is not a glTF 2.0 component type.
+uint32_t gltfComponentSize(int componentType);
 
 // On failure returns nullopt and sets *error to one line naming the file, the object (e.g.
 // "accessor 7") and the problem. Unsupported but ignorable features (skins, cameras, points and
