@@ -56,6 +56,16 @@ void addGltfSelection(CLI::App* command, GltfSelection& selection) {
                       "Wrap time by the animation's duration instead of clamping (glTF)");
 }
 
+// --path, for render and export: the names are render's own, so the list cannot drift.
+void addPathOption(CLI::App* command, std::string& pathText, const std::string& help) {
+    using render::MorphPath;
+    command->add_option("--path", pathText, help)
+        ->check(
+            CLI::IsMember({render::toString(MorphPath::Vertex),
+                           render::toString(MorphPath::Compute), render::toString(MorphPath::Cpu)}))
+        ->capture_default_str();
+}
+
 }  // namespace
 
 bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
@@ -176,12 +186,8 @@ int runCommandLine(int argc, char** argv) {
         renderApp->add_option("--period", period, "Animation period in seconds (OBJ input)")
             ->check(CLI::Range(1e-3, 1e6))
             ->capture_default_str();
-    renderApp
-        ->add_option("--path", pathText,
-                     "Morph on the GPU in the vertex shader, in a "
-                     "compute shader, or on the CPU")
-        ->check(CLI::IsMember({"vertex", "compute", "cpu"}))
-        ->capture_default_str();
+    addPathOption(renderApp, pathText,
+                  "Morph on the GPU in the vertex shader, in a compute shader, or on the CPU");
     renderApp->add_option("--size", sizeText, "Image size")
         ->type_name("WxH")
         ->capture_default_str();
@@ -209,9 +215,7 @@ int runCommandLine(int argc, char** argv) {
             ->check(CLI::Range(-1e9, 1e9))
             ->type_name("T");
     addGltfSelection(exportApp, exportCommand.gltf);
-    exportApp->add_option("--path", pathText, "Which morph path computes the result")
-        ->check(CLI::IsMember({"vertex", "compute", "cpu"}))
-        ->capture_default_str();
+    addPathOption(exportApp, pathText, "Which morph path computes the result");
     exportApp->add_option("--out", exportCommand.out, "Output mesh")
         ->required()
         ->type_name("MESH.obj");
