@@ -23,5 +23,5 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0${ASAN_OPTIONS:+:$ASAN_OPTIO
 export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 echo "vkmorph sanitize: running ctest in $root/build-san"
-# --timeout: a hang (the soak test takes 35 s here, the rest far less) fails instead of stalling.
+# --timeout: a hang (the soak test takes about 30 s here, the rest far less) fails instead of stalling.
 ctest --test-dir "$root/build-san" --output-on-failure -j2 --timeout 300 "$@"
