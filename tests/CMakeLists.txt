@@ -1,4 +1,15 @@
 find_package(GTest REQUIRED)
+
+# Sanitizer builds (tools/sanitized_build.sh set the flags): the corpus bounds memory with ASan's
+# limits instead of `ulimit -v`, the leak canary is built, and the valgrind test is left out.
+set(VKMORPH_SANITIZED OFF)
+set(VKMORPH_ADDRESS_SANITIZED OFF)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    set(VKMORPH_SANITIZED ON)
+endif()
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
+    set(VKMORPH_ADDRESS_SANITIZED ON)
+endif()
 include(GoogleTest)
 
 function(vkmorph_test name)

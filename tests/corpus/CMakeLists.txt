@@ -9,7 +9,7 @@ find_program(VKMORPH_BASH bash REQUIRED)
 # How run_case.sh bounds memory: `ulimit -v` normally; in an AddressSanitizer build (whose shadow
 # memory needs terabytes of address space) ASan's own limits on resident memory and on any
 # single allocation instead.
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
+if(VKMORPH_ADDRESS_SANITIZED)
     set(vkmorph_corpus_memory asan)
 else()
     set(vkmorph_corpus_memory ulimit)

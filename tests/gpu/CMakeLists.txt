@@ -5,7 +5,7 @@ vkmorph_test(gpu_tests
 
 # In AddressSanitizer builds only: passes when LeakSanitizer reports the canary's own leak, with
 # a stack that names the function that leaked it.
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
+if(VKMORPH_ADDRESS_SANITIZED)
     add_executable(leak_canary leak_canary.cpp)
     target_compile_options(leak_canary PRIVATE ${VKMORPH_WARNINGS})
     target_include_directories(leak_canary PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -1,6 +1,6 @@
 # A short render under valgrind's memcheck (tests/valgrind/run_valgrind.sh). Not in sanitizer
 # builds: ASan and memcheck cannot share a process, and ASan covers that build itself.
-if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+if(VKMORPH_SANITIZED)
     return()
 endif()
 find_program(VKMORPH_BASH bash REQUIRED)
