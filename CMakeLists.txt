@@ -136,9 +136,17 @@ target_link_libraries(morph_render PUBLIC morph_vk morph_core)
 
 vkmorph_library(morph_app
     src/app/cli.cpp
-    src/app/commands.cpp
+    src/app/input_limits.cpp
+    src/app/morph_source.cpp
+    src/app/obj_source.cpp
+    src/app/scene_source.cpp
+    src/app/gltf_source.cpp
+    src/app/source_options.cpp
     src/app/command_support.cpp
-    src/app/gltf_commands.cpp)
+    src/app/render_command.cpp
+    src/app/export_command.cpp
+    src/app/plan_command.cpp
+    src/app/info_command.cpp)
 target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
 
 add_executable(vkmorph src/app/main.cpp)

@@ -9,7 +9,6 @@
 #include "core/morph.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
-#include "io/obj_loader.h"
 
 namespace morph::app {
 
@@ -170,12 +169,6 @@ std::optional<Session> openSession(const DeviceOptions& device,
     return session;
 }
 
-std::optional<Session> openSession(const DeviceOptions& device, const MorphMesh& mesh,
-                                   const render::RendererOptions& options, int* exitCode) {
-    const MorphMesh* const instances[] = {&mesh};
-    return openSession(device, instances, options, exitCode);
-}
-
 int validationVerdict(const Session& session) {
     if (session.context->validationMessageCount() > 0) {
         printError(std::to_string(session.context->validationMessageCount()) +
@@ -185,25 +178,33 @@ int validationVerdict(const Session& session) {
     return kExitOk;
 }
 
-// --weights must give exactly one weight per target: a miscount is almost always a mistake.
-bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
-    if (weightCount == targetCount) {
-        return true;
+bool requireDrawable(const MorphSource& source) {
+    if (source.instances().empty()) {
+        printError(source.path() + ": the " + describe(source.kind()) +
+                   " has no triangle meshes to draw");
+        return false;
     }
-    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
-               std::to_string(targetCount) + " target(s)");
-    return false;
+    return true;
 }
 
-void addWorldSphere(const MorphMesh& mesh, const glm::mat4& model, std::vector<glm::vec3>& centers,
-                    std::vector<float>& radii) {
-    const glm::vec3 meshCenter = morphBounds(mesh).center();
-    float scale = 0.0f;
-    for (int c = 0; c < 3; ++c) {
-        scale = std::max(scale, glm::length(glm::vec3(model[c])));
+int listGpus() {
+    std::string error;
+    const std::optional<std::vector<vk::GpuInfo>> gpus = vk::Context::listGpus(&error);
+    if (!gpus) {
+        printError(error);
+        return kExitFailure;
     }
-    centers.push_back(glm::vec3(model * glm::vec4(meshCenter, 1.0f)));
-    radii.push_back(morphRadius(mesh, meshCenter) * scale);
+    if (gpus->empty()) {
+        printError("no Vulkan device found");
+        return kExitFailure;
+    }
+    for (const vk::GpuInfo& gpu : *gpus) {
+        std::printf("%u: %s (%s, Vulkan %s, driver 0x%x, vendor 0x%04x, device 0x%04x)\n",
+                    gpu.index, gpu.name.c_str(), gpu.type.c_str(),
+                    vk::formatVersion(gpu.apiVersion).c_str(), gpu.driverVersion, gpu.vendorId,
+                    gpu.deviceId);
+    }
+    return kExitOk;
 }
 
 bool isPngPath(const std::string& path) {
@@ -212,22 +213,22 @@ bool isPngPath(const std::string& path) {
 }
 
 // Prepares --out: a directory for animations (created), a .png file for stills.
-bool prepareOutput(const RenderCommand& command, bool animation) {
-    const bool singleFile = isPngPath(command.out);
+bool prepareOutput(const std::string& out, bool animation) {
+    const bool singleFile = isPngPath(out);
     if (animation && singleFile) {
-        printError("--out " + command.out +
+        printError("--out " + out +
                    ": --frames writes one PNG per frame, so --out must be a directory");
         return false;
     }
     if (!animation && !singleFile) {
-        printError("--out " + command.out + ": a still image needs a FILE.png");
+        printError("--out " + out + ": a still image needs a FILE.png");
         return false;
     }
     if (animation) {
         std::error_code ec;
-        fs::create_directories(command.out, ec);
-        if (ec || !fs::is_directory(command.out)) {
-            printError("--out " + command.out + ": cannot create directory" +
+        fs::create_directories(out, ec);
+        if (ec || !fs::is_directory(out)) {
+            printError("--out " + out + ": cannot create directory" +
                        (ec ? ": " + ec.message() : std::string()));
             return false;
         }
@@ -253,24 +254,6 @@ render::RendererOptions exportRendererOptions(render::MorphPath path) {
     return options;
 }
 
-std::optional<Session> openRenderSession(const DeviceOptions& device,
-                                         std::span<const MorphMesh* const> instances,
-                                         const RenderCommand& command, int* exitCode) {
-    if (!prepareOutput(command, command.frameCount.has_value())) {
-        *exitCode = kExitUsage;
-        return std::nullopt;
-    }
-    return openSession(device, instances, rendererOptions(command), exitCode);
-}
-
-FrameInput singleInstanceFrame(double time, std::vector<float> weights, const glm::mat4& model) {
-    FrameInput input;
-    input.time = time;
-    input.weights.push_back(std::move(weights));
-    input.models.push_back(model);
-    return input;
-}
-
 Image renderInput(const Session& session, const FrameInput& input) {
     std::vector<render::InstanceFrame> frames(input.models.size());
     for (size_t i = 0; i < frames.size(); ++i) {
@@ -280,13 +263,13 @@ Image renderInput(const Session& session, const FrameInput& input) {
 }
 
 // Renders frameCount frames into command.out (frames, contact sheet, push log).
-int renderAnimation(const Session& session, const RenderCommand& command, uint32_t frameCount,
-                    const std::function<FrameInput(uint32_t)>& frameInput) {
+int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
+                    uint32_t frameCount) {
     std::string error;
     AnimationWriter writer(command.out, frameCount, command.width);
     PushLog pushLog(command.pushLog);
     for (uint32_t frame = 0; frame < frameCount; ++frame) {
-        const FrameInput input = frameInput(frame);
+        const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
         const Image image = renderInput(session, input);
         pushLog.add(frame, input.time, session.renderer->lastPushConstants());
         if (!writer.addFrame(frame, image, &error)) {

@@ -1,5 +1,9 @@
-// The vkmorph subcommands, as plain functions of parsed options, so the CLI stays a thin parser.
-// Each returns the process exit status: 0 success, 1 runtime failure (Vulkan, I/O), 2 bad input.
+// The vkmorph subcommands. Each is a struct of its parsed options, declared with the function
+// that adds those options to the command line, and a run function written against the one input
+// model (app/morph_source.h). Every command takes the same input options (SourceOptions), so an
+// option means the same thing everywhere and is rejected, with the reason, only where the input
+// kind has no use for it. Each run function returns the process exit status: 0 success,
+// 1 runtime failure (Vulkan, I/O), 2 bad input or usage.
 #pragma once
 
 #include <cstdint>
@@ -7,10 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/scene.h"
-#include "io/gltf_loader.h"
-#include "io/obj_loader.h"
+#include "app/morph_source.h"
 #include "render/morph_renderer.h"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace morph::app {
 
@@ -18,100 +25,104 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitUsage = 2;
 
+// Beyond this a render is a soak test, not an animation; it keeps a typo from running for days.
+inline constexpr uint32_t kMaxFrames = 100000;
+
 struct DeviceOptions {
     bool validation = false;
     int gpuIndex = -1;
 };
 
-// Limits on what an input file may ask for, checked before anything of that size is allocated:
-// the loaders' defaults, or what the global flags --max-file-mib, --max-vertices and
-// --max-targets set (see inputLimits).
-struct InputLimits {
-    io::ObjLimits obj;
-    io::GltfLimits gltf;
+// The input and its timing, as every command takes them: INPUT, --target, --scene,
+// --animation, --loop, --weights, --ping-pong, --period, and --time and/or --frames where the
+// command has a use for them.
+struct SourceOptions {
+    SourceArgs args;
+
+    enum class Timing { TimeOnly, FramesOnly, TimeOrFrames };
+    void add(CLI::App* command, Timing timing);
+    // Moves the parsed values into args (weights parsed and bounded). False with *error set
+    // on a bad value.
+    bool finish(std::string* error);
+
+private:
+    std::string mWeightsText;
+    double mTime = 0.0;
+    uint32_t mFrameCount = 0;
+    double mPeriodSeconds = 0.0;
+    CLI::Option* mWeights = nullptr;
+    CLI::Option* mTimeOption = nullptr;
+    CLI::Option* mFrames = nullptr;
+    CLI::Option* mPeriod = nullptr;
 };
 
-// The flags' values (0: not given) applied to the defaults. Limits derived from them (an OBJ's
-// face corners, a glTF primitive's vertices x targets) grow by the same factor when a flag
-// raises a limit above its default, and keep their default otherwise, so raising one limit is
-// never defeated by another.
-InputLimits inputLimits(uint64_t maxFileMiB, uint64_t maxVertices, uint64_t maxTargets);
-
-struct MorphInputs {
-    std::string neutralPath;  // NEUTRAL.obj, or SCENE.json for render/plan
-    std::vector<std::string> targetPaths;
-    InputLimits limits;
-};
-
-// Which part of a glTF asset to pose (glTF input only).
-struct GltfSelection {
-    int scene = -1;         // --scene N; -1: the asset's default scene
-    std::string animation;  // --animation N|NAME; empty: the first animation, if any
-    bool loop = false;      // --loop: wrap time by the animation's duration instead of clamping
-};
-
+// `vkmorph render`: a still (--time or --weights) as FILE.png, or an animation (--frames) as a
+// folder of frames with a contact sheet.
 struct RenderCommand {
-    MorphInputs inputs;
-    std::optional<std::vector<float>> weights;  // one still frame (OBJ input)
-    std::optional<double> time;                 // one still frame at time T (scene input)
-    std::optional<uint32_t> frameCount;         // or an animation
-    bool pingPong = false;
-    std::optional<double> periodSeconds;  // OBJ animations; default 2
+    SourceOptions source;
     render::MorphPath path = render::MorphPath::Vertex;
     uint32_t width = 512;
     uint32_t height = 512;
     bool multisample = true;
     std::string out;      // FILE.png for a still, a directory for --frames
     std::string pushLog;  // optional CSV of the push constants of every frame
-    GltfSelection gltf;   // glTF input only
-};
 
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+
+private:
+    std::string mSizeText = "512x512";
+    std::string mPathText = "vertex";
+    bool mNoMsaa = false;
+};
+int runRender(const DeviceOptions& device, const RenderCommand& command);
+
+// `vkmorph export`: the morphed pose at --time (and/or --weights) as computed on the device and
+// read back, in world space, as OBJ.
 struct ExportCommand {
-    MorphInputs inputs;
-    std::optional<std::vector<float>> weights;  // required for OBJ input; overrides for glTF
-    std::optional<double> time;                 // glTF input: the pose at time T
+    SourceOptions source;
     render::MorphPath path = render::MorphPath::Vertex;
     std::string out;
-    GltfSelection gltf;
-};
 
-struct InfoCommand {
-    std::string path;
-    int scene = -1;
-    InputLimits limits;
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+
+private:
+    std::string mPathText = "vertex";
 };
+int runExport(const DeviceOptions& device, const ExportCommand& command);
 
 enum class PlanFormat { Csv, Json };
 
+// `vkmorph plan`: the per-frame timing of --frames frames, as CSV or JSON, optionally plotted.
 struct PlanCommand {
-    std::string scenePath;
-    uint32_t frameCount = 0;
+    SourceOptions source;
     PlanFormat format = PlanFormat::Csv;
     std::string plotPath;  // optional PNG
-};
 
-// One row of `vkmorph plan`: the state of frame `frame`, as render pushes it.
-struct PlanRow {
-    uint32_t frame = 0;
-    FrameState state;
-};
-std::vector<PlanRow> planScene(const SceneAnimation& scene, uint32_t targetCount,
-                               uint32_t frameCount);
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
 
-int listGpus();
-int runRender(const DeviceOptions& device, const RenderCommand& command);
-int runExport(const DeviceOptions& device, const ExportCommand& command);
+private:
+    std::string mFormatText = "csv";
+};
 int runPlan(const PlanCommand& command);
+
+// `vkmorph info`: what the input holds, and with --time the weights and transforms at T.
+struct InfoCommand {
+    SourceOptions source;
+
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+};
 int runInfo(const InfoCommand& command);
 
-// glTF input (src/app/gltf_commands.cpp).
-int runRenderGltf(const DeviceOptions& device, const RenderCommand& command);
-int runExportGltf(const DeviceOptions& device, const ExportCommand& command);
+int listGpus();
 
 // Prints "vkmorph: error: <message>" on stderr: the one line every failure ends with.
 void printError(const std::string& message);
 
-bool isScenePath(const std::string& path);
-bool isGltfPath(const std::string& path);
+// --weights must give exactly one weight per target; prints the error otherwise.
+bool checkWeightCount(size_t weightCount, uint32_t targetCount);
 
 }  // namespace morph::app

@@ -1,6 +1,7 @@
 // The parts of the keyframe layer that the tracks share: shortest-arc slerp, the interval lookup,
 // squash and stretch, and blend-weight tracks. TransformTrack lives in transform_track.cpp.
 #include "core/animation.h"
+#include "core/timing.h"
 
 #include <algorithm>
 #include <cassert>
@@ -222,16 +223,7 @@ double WeightTrack::weightAt(double t) const {
     const double start = startTime();
     const double end = endTime();
     if (mLoop) {
-        const double period = end - start;
-        double wrapped = std::fmod(t - start, period);
-        if (wrapped < 0.0) {
-            wrapped += period;
-        }
-        t = start + wrapped;
-        // Adding the period back to a tiny negative remainder can round up to exactly `end`.
-        if (t >= end) {
-            t = start;
-        }
+        t = wrapLoopTime(t, start, end - start);
     }
     // Without loop, findInterval clamps: the first key's weight before it, the last's after.
     const IntervalLookup lookup = findInterval(mTimes, t);

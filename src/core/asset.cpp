@@ -29,6 +29,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/animation.h"
+#include "core/timing.h"
 #include "core/morph.h"
 
 namespace morph {
@@ -118,15 +119,9 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
     const double end = animation.endTime();
     const double duration = end - start;
     if (pose.loop && duration > 0.0) {
-        // The same wrap as TransformTrack: t and t + duration are the same instant, so the last
-        // key's value and the first key's meet without a jump when the file repeats them.
-        double wrapped = start + std::fmod(t - start, duration);
-        if (wrapped < start) {
-            wrapped += duration;
-        }
-        // fmod is exact, but the additions can round onto the end, which is the start again;
-        // a non-finite time has no phase, so it starts from the beginning too.
-        t = wrapped >= end || !std::isfinite(wrapped) ? start : wrapped;
+        // t and t + duration are the same instant, so the last key's value and the first key's
+        // meet without a jump when the file repeats them (core/timing.h).
+        t = wrapLoopTime(t, start, duration);
     }
     const std::string prefix = "animation " + std::to_string(animationIndex);
     std::vector<float> values;

@@ -1,35 +1,21 @@
 #include "core/scene.h"
 
-#include <cmath>
+#include "core/timing.h"
 
 namespace morph {
 namespace {
 
-// Where the scene's time axis starts: the transform track's first key, so that frame 0 shows
-// the first keyframe even when the keys do not start at t = 0.
-double sceneStart(const SceneAnimation& scene) {
-    return scene.transform ? scene.transform->startTime() : 0.0;
-}
-
 // t wrapped into [start, start + duration) for a looping scene, so weight tracks repeat with the
 // same period as the transform track (the loader makes both cover exactly one period).
 double wrapSceneTime(const SceneAnimation& scene, double t) {
-    if (!scene.loop || !(scene.duration > 0.0) || !std::isfinite(t)) {
-        return t;
-    }
-    const double start = sceneStart(scene);
-    double local = std::fmod(t - start, scene.duration);
-    if (local < 0.0) {
-        local += scene.duration;
-    }
-    // fmod of a value just below a multiple of the period can round up to the period itself.
-    if (local >= scene.duration) {
-        local = 0.0;
-    }
-    return start + local;
+    return scene.loop ? wrapLoopTime(t, sceneStartTime(scene), scene.duration) : t;
 }
 
 }  // namespace
+
+double sceneStartTime(const SceneAnimation& scene) {
+    return scene.transform ? scene.transform->startTime() : 0.0;
+}
 
 FrameState evaluateScene(const SceneAnimation& scene, uint32_t targetCount, double t) {
     FrameState state;
@@ -56,15 +42,7 @@ FrameState evaluateScene(const SceneAnimation& scene, uint32_t targetCount, doub
 }
 
 double sceneFrameTime(const SceneAnimation& scene, uint32_t frame, uint32_t frameCount) {
-    const double start = sceneStart(scene);
-    if (frameCount <= 1) {
-        return start;
-    }
-    // A loop's frame N would be frame 0 of the next period, so it is left out; an open scene
-    // shows both its first and its last moment.
-    const double divisions =
-        scene.loop ? static_cast<double>(frameCount) : static_cast<double>(frameCount - 1);
-    return start + static_cast<double>(frame) * scene.duration / divisions;
+    return sequenceFrameTime(frame, frameCount, sceneStartTime(scene), scene.duration, scene.loop);
 }
 
 }  // namespace morph

@@ -14,10 +14,10 @@
 namespace morph {
 
 struct SceneAnimation {
-    double duration = 1.0;   // seconds; one loop when `loop`
+    double duration = 1.0;  // seconds; one loop when `loop`
     double frameRate = 30.0;
     bool loop = false;
-    std::optional<TransformTrack> transform;     // none: the body stays at the origin
+    std::optional<TransformTrack> transform;          // none: the body stays at the origin
     std::vector<std::optional<WeightTrack>> weights;  // per target; see frameState
 };
 
@@ -32,6 +32,10 @@ struct FrameState {
 // The state at time t. A target without a weight track follows the lecture: target 0 takes
 // the transform track's eased in-interval fraction f, the others stay at 0.
 FrameState evaluateScene(const SceneAnimation& scene, uint32_t targetCount, double t);
+
+// Where the scene's time axis starts: the transform track's first key (or 0), so that frame 0
+// shows the first keyframe even when the keys do not start at t = 0.
+double sceneStartTime(const SceneAnimation& scene);
 
 // The time of frame j of frameCount: a looping scene spreads the frames over one period
 // without repeating the first (t_j = j·duration/N), an open one includes both ends

@@ -15,6 +15,29 @@ IntervalFraction intervalFraction(double timeSeconds, double intervalSeconds) {
     return {static_cast<int64_t>(interval), fraction};
 }
 
+double wrapLoopTime(double timeSeconds, double startSeconds, double durationSeconds) {
+    if (!std::isfinite(timeSeconds) || !(durationSeconds > 0.0) ||
+        !std::isfinite(durationSeconds)) {
+        return startSeconds;
+    }
+    double wrapped = startSeconds + std::fmod(timeSeconds - startSeconds, durationSeconds);
+    if (wrapped < startSeconds) {
+        wrapped += durationSeconds;
+    }
+    // fmod is exact, but the additions can round up onto the end: that is the start again.
+    return wrapped >= startSeconds + durationSeconds ? startSeconds : wrapped;
+}
+
+double sequenceFrameTime(uint32_t frame, uint32_t frameCount, double startSeconds,
+                         double durationSeconds, bool loop) {
+    if (frameCount <= 1 || !(durationSeconds > 0.0)) {
+        return startSeconds;
+    }
+    const double divisions =
+        loop ? static_cast<double>(frameCount) : static_cast<double>(frameCount - 1);
+    return startSeconds + durationSeconds * static_cast<double>(frame) / divisions;
+}
+
 double pingPong(double u) {
     return 1.0 - std::abs(2.0 * u - 1.0);
 }

@@ -31,10 +31,22 @@ double pingPong(double u);
 // (from the neutral mesh when i = 0). For K = 1 this is simply w_0 = u: the lecture's f.
 std::vector<float> sequenceWeights(double u, uint32_t targetCount);
 
-// The time of frame j of frameCount frames spread over one period: t_j = j * T / frameCount,
-// so frame frameCount would be the first frame of the next loop and is not repeated.
+// The loop rule every track shares (scene transform and weight tracks, glTF animations, OBJ
+// pose sequences): t wrapped into [start, start + duration), so t and t + duration are the same
+// instant. A non-finite t has no phase and maps to start; so does every t when duration is not
+// positive and finite.
+double wrapLoopTime(double timeSeconds, double startSeconds, double durationSeconds);
+
+// The time of frame j of frameCount over [start, start + duration]. A loop spreads the frames
+// over one period without repeating the first, t_j = start + j * duration / N (frame N would be
+// frame 0 of the next period); an open sequence shows both ends,
+// t_j = start + j * duration / (N - 1). One frame, or no duration, is the start.
+double sequenceFrameTime(uint32_t frame, uint32_t frameCount, double startSeconds,
+                         double durationSeconds, bool loop);
+
+// The looping form from time 0: t_j = j * T / frameCount.
 inline double frameTime(uint32_t frame, uint32_t frameCount, double periodSeconds) {
-    return periodSeconds * static_cast<double>(frame) / static_cast<double>(frameCount);
+    return sequenceFrameTime(frame, frameCount, 0.0, periodSeconds, true);
 }
 
 }  // namespace morph

@@ -32,6 +32,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "core/animation.h"
+#include "core/timing.h"
 
 namespace morph {
 
@@ -226,12 +227,7 @@ TransformSample TransformTrack::sample(double t) const {
         if (!mSettings.loop) {
             return std::clamp(time, start, end);
         }
-        double wrapped = start + std::fmod(time - start, duration);
-        if (wrapped < start) {
-            wrapped += duration;
-        }
-        // fmod is exact, but the additions can round up onto the end: that is the start again.
-        return wrapped >= end ? start : wrapped;
+        return wrapLoopTime(time, start, duration);
     };
     const auto positionAt = [&](double time) {
         TransformSample at;

@@ -1,4 +1,6 @@
 #include "io/scene_loader.h"
+
+#include "core/morph.h"
 #include "io/file_read.h"
 
 #include <algorithm>
@@ -37,8 +39,8 @@ constexpr double kMaxAbsTime = 1e6;
 // Far beyond any scene (the bundled body has radius 1), and small enough that squared lengths,
 // arc lengths and finite differences cannot overflow.
 constexpr double kMaxAbsCoordinate = 1e6;
-// As the CLI's --weights: far outside [0, 1] a morph extrapolates into nonsense.
-constexpr double kMaxAbsWeight = 1000.0;
+// Weights are bounded as the CLI's --weights are (core/morph.h).
+constexpr double kMaxAbsWeight = morph::kMaxAbsWeight;
 // Longest part of a user's text (a key, a token) that a one-line message repeats.
 constexpr size_t kMaxQuoted = 40;
 constexpr size_t kMaxJsonMessage = 200;

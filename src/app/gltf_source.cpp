@@ -1,0 +1,273 @@
+// glTF and GLB input: the asset is posed by core's evaluateAsset (the chosen animation, weight
+// precedence, node hierarchy), and every triangle primitive of the chosen scene is one instance,
+// drawn with its node's world matrix and its mesh's weights.
+#include <cassert>
+#include <charconv>
+#include <cstdio>
+
+#include "app/commands.h"
+#include "app/morph_source.h"
+#include "core/asset.h"
+#include "io/gltf_loader.h"
+
+namespace morph::app {
+
+namespace {
+
+// Resolves --animation N|NAME; empty picks the first animation (what viewers play), or none.
+bool resolveAnimation(const Asset& asset, const std::string& path, const std::string& spec,
+                      int* index) {
+    if (spec.empty()) {
+        *index = asset.animations.empty() ? -1 : 0;
+        return true;
+    }
+    int number = 0;
+    const auto [ptr, ec] = std::from_chars(spec.data(), spec.data() + spec.size(), number);
+    if (ec == std::errc() && ptr == spec.data() + spec.size()) {
+        if (number < 0 || static_cast<size_t>(number) >= asset.animations.size()) {
+            printError(path + ": --animation " + spec + " is out of range (the asset has " +
+                       std::to_string(asset.animations.size()) + " animations)");
+            return false;
+        }
+        *index = number;
+        return true;
+    }
+    for (size_t i = 0; i < asset.animations.size(); ++i) {
+        if (asset.animations[i].name == spec) {
+            *index = static_cast<int>(i);
+            return true;
+        }
+    }
+    printError(path + ": no animation named '" + spec + "'");
+    return false;
+}
+
+std::string sanitizedName(const std::string& name, const std::string& fallback) {
+    std::string out = name.empty() ? fallback : name;
+    for (char& c : out) {
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+            c = '_';
+        }
+    }
+    return out;
+}
+
+const char* interpolationName(Interpolation interpolation) {
+    switch (interpolation) {
+        case Interpolation::Step:
+            return "STEP";
+        case Interpolation::Linear:
+            return "LINEAR";
+        case Interpolation::CubicSpline:
+            return "CUBICSPLINE";
+    }
+    return "?";
+}
+
+const char* pathName(AnimationPath path) {
+    switch (path) {
+        case AnimationPath::Translation:
+            return "translation";
+        case AnimationPath::Rotation:
+            return "rotation";
+        case AnimationPath::Scale:
+            return "scale";
+        case AnimationPath::Weights:
+            return "weights";
+    }
+    return "?";
+}
+
+std::string joined(const std::vector<std::string>& items, const char* separator) {
+    std::string out;
+    for (size_t i = 0; i < items.size(); ++i) {
+        out += (i ? separator : "") + items[i];
+    }
+    return out;
+}
+
+std::string formatted(const char* format, double a, double b, double c) {
+    char text[160];
+    std::snprintf(text, sizeof(text), format, a, b, c);
+    return text;
+}
+
+class GltfSource final : public MorphSource {
+public:
+    GltfSource(const std::string& path, Asset asset, AssetPose pose, std::vector<DrawItem> items)
+        : MorphSource(InputKind::Gltf, path),
+          mAsset(std::move(asset)),
+          mPose(std::move(pose)),
+          mItems(std::move(items)) {
+        for (const DrawItem& item : mItems) {
+            mInstances.push_back(&meshOf(item));
+            const AssetNode& node = mAsset.nodes[item.node];
+            const AssetMesh& mesh = mAsset.meshes[item.mesh];
+            mInstanceNames.push_back(sanitizedName(node.name, "node" + std::to_string(item.node)) +
+                                     "." +
+                                     sanitizedName(mesh.name, "mesh" + std::to_string(item.mesh)) +
+                                     "." + std::to_string(item.primitive));
+        }
+        if (!mItems.empty()) {
+            mTargetNames = mAsset.meshes[mItems.front().mesh].targetNames;
+        }
+        if (mPose.animation >= 0) {
+            const AssetAnimation& animation = mAsset.animations[mPose.animation];
+            mStartTime = animation.startTime();
+            mDuration = animation.endTime() - animation.startTime();
+        }
+        mLoop = mPose.loop;
+        finishInstances();
+    }
+
+    std::vector<std::string> describeLines() const override;
+
+protected:
+    FrameInput evaluate(double t) const override {
+        AssetPose pose = mPose;
+        pose.time = t;
+        std::string error;
+        const std::optional<std::vector<DrawItem>> items = evaluateAsset(mAsset, pose, &error);
+        // openGltfSource evaluated this pose once already; only the time differs, and no check
+        // of evaluateAsset depends on the time.
+        assert(items && items->size() == mItems.size());
+        FrameInput input;
+        input.time = t;
+        for (const DrawItem& item : *items) {
+            input.weights.push_back(item.weights);
+            input.models.push_back(glm::mat4(item.world));
+        }
+        return input;
+    }
+
+private:
+    const MorphMesh& meshOf(const DrawItem& item) const {
+        return mAsset.meshes[item.mesh].primitives[item.primitive].mesh;
+    }
+
+    Asset mAsset;
+    AssetPose mPose;
+    std::vector<DrawItem> mItems;  // at the first evaluation; the list is the same at any time
+};
+
+std::vector<std::string> GltfSource::describeLines() const {
+    const Asset& asset = mAsset;
+    std::vector<std::string> lines;
+    lines.push_back("kind: " + std::string(describe(kind())));
+    lines.push_back("extensions used: " +
+                    (asset.extensionsUsed.empty() ? "none" : joined(asset.extensionsUsed, ", ")));
+    lines.push_back("extensions required: " + (asset.extensionsRequired.empty()
+                                                   ? "none"
+                                                   : joined(asset.extensionsRequired, ", ")));
+    for (size_t s = 0; s < asset.scenes.size(); ++s) {
+        std::vector<std::string> roots;
+        for (int root : asset.scenes[s]) {
+            roots.push_back(std::to_string(root));
+        }
+        lines.push_back("scene " + std::to_string(s) +
+                        (static_cast<int>(s) == asset.defaultScene ? " (default)" : "") +
+                        ": root nodes " + joined(roots, ", "));
+    }
+    lines.push_back("nodes: " + std::to_string(asset.nodes.size()));
+    for (size_t n = 0; n < asset.nodes.size(); ++n) {
+        const AssetNode& node = asset.nodes[n];
+        if (!node.name.empty() || node.mesh >= 0) {
+            lines.push_back("  node " + std::to_string(n) + " '" + node.name + "'" +
+                            (node.mesh >= 0 ? ": mesh " + std::to_string(node.mesh) : ""));
+        }
+    }
+    for (size_t m = 0; m < asset.meshes.size(); ++m) {
+        const AssetMesh& mesh = asset.meshes[m];
+        lines.push_back("mesh " + std::to_string(m) + " '" + mesh.name +
+                        "': " + std::to_string(mesh.primitives.size()) + " primitive(s), " +
+                        std::to_string(mesh.targetCount) + " target(s)");
+        for (uint32_t k = 0; k < mesh.targetCount; ++k) {
+            const std::string name =
+                k < mesh.targetNames.size() ? mesh.targetNames[k] : std::string("(unnamed)");
+            const std::string weight =
+                k < mesh.weights.size() ? std::to_string(mesh.weights[k]) : std::string("0");
+            lines.push_back("  target " + std::to_string(k) + " '" + name + "' (mesh weight " +
+                            weight + ")");
+        }
+        for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const AssetPrimitive& primitive = mesh.primitives[p];
+            lines.push_back("  primitive " + std::to_string(p) + ": " +
+                            std::to_string(primitive.mesh.vertexCount()) + " vertices, " +
+                            std::to_string(primitive.mesh.triangleIndices.size() / 3) +
+                            " triangles" + (primitive.flatNormals ? ", generated normals" : ""));
+            for (size_t k = 0; k < primitive.movedAttributes.size(); ++k) {
+                lines.push_back("    target " + std::to_string(k) + " moves " +
+                                (primitive.movedAttributes[k].empty()
+                                     ? std::string("nothing")
+                                     : joined(primitive.movedAttributes[k], ", ")));
+            }
+        }
+    }
+    for (size_t a = 0; a < asset.animations.size(); ++a) {
+        const AssetAnimation& animation = asset.animations[a];
+        lines.push_back("animation " + std::to_string(a) + " '" + animation.name + "': " +
+                        formatted("%.6g s to %.6g s (%.6g s), ", animation.startTime(),
+                                  animation.endTime(),
+                                  animation.endTime() - animation.startTime()) +
+                        std::to_string(animation.channels.size()) + " channel(s)" +
+                        (static_cast<int>(a) == mPose.animation ? " (selected)" : ""));
+        for (const AnimationChannel& channel : animation.channels) {
+            const AnimationSampler& sampler = animation.samplers[channel.sampler];
+            lines.push_back("  node " + std::to_string(channel.node) + " " +
+                            pathName(channel.path) + ", " +
+                            interpolationName(sampler.interpolation) + ", " +
+                            std::to_string(sampler.input.size()) + " keys");
+        }
+    }
+    for (const std::string& warning : asset.warnings) {
+        lines.push_back("warning: " + warning);
+    }
+    return lines;
+}
+
+// Loads the asset and evaluates the pose once, which checks the scene, the animation and
+// --weights against every mesh.
+std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation) {
+    std::string error;
+    std::optional<Asset> asset = io::loadGltf(args.path, &error, args.limits.gltf);
+    if (!asset) {
+        printError(error);
+        return nullptr;
+    }
+    for (const std::string& warning : asset->warnings) {
+        std::fprintf(stderr, "vkmorph: warning: %s: %s\n", args.path.c_str(), warning.c_str());
+    }
+    AssetPose pose;
+    pose.scene = args.gltfScene;
+    pose.loop = args.loop;
+    pose.weightsOverride = args.weights;
+    if (withAnimation && !resolveAnimation(*asset, args.path, args.animation, &pose.animation)) {
+        return nullptr;
+    }
+    if (pose.animation >= 0) {
+        pose.time = asset->animations[pose.animation].startTime();
+    }
+    std::optional<std::vector<DrawItem>> items = evaluateAsset(*asset, pose, &error);
+    if (!items) {
+        printError(args.path + ": " + error);
+        return nullptr;
+    }
+    return std::make_unique<GltfSource>(args.path, std::move(*asset), std::move(pose),
+                                        std::move(*items));
+}
+
+}  // namespace
+
+std::unique_ptr<MorphSource> openGltfSource(const SourceArgs& args) {
+    return openGltf(args, true);
+}
+
+std::unique_ptr<MorphSource> openGltfMeshSource(const std::string& path,
+                                                const InputLimits& limits) {
+    SourceArgs args;
+    args.path = path;
+    args.limits = limits;
+    return openGltf(args, false);
+}
+
+}  // namespace morph::app

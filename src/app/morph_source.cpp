@@ -1,0 +1,271 @@
+#include "app/morph_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <glm/geometric.hpp>
+
+#include "app/commands.h"
+#include "core/morph.h"
+#include "core/timing.h"
+
+namespace morph::app {
+
+namespace fs = std::filesystem;
+
+const char* describe(InputKind kind) {
+    switch (kind) {
+        case InputKind::Obj:
+            return "OBJ pose set";
+        case InputKind::Scene:
+            return "scene file";
+        case InputKind::Gltf:
+            return "glTF asset";
+    }
+    return "input";
+}
+
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+enum class Content { Unknown, Glb, GltfJson, OtherJson, Text };
+
+// Reads the file as a stream and stops as soon as the content is decided: the GLB magic, or,
+// for JSON, a top-level key "asset" (glTF 2.0 §5.1 makes it required) or the end of the
+// top-level object. The scan keeps only a depth counter and a short key buffer, so neither a
+// huge file nor deep nesting costs more than one pass over the bytes it reads.
+Content sniffContent(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return Content::Unknown;
+    }
+    char buffer[1 << 16];
+    bool first = true;
+    bool json = false;
+    size_t depth = 0;
+    bool inString = false;
+    bool escaped = false;
+    std::string key;           // the string being read at depth 1
+    bool keyComplete = false;  // a depth-1 string just ended; a ':' makes it a key
+    while (in) {
+        in.read(buffer, sizeof(buffer));
+        const std::streamsize count = in.gcount();
+        if (count <= 0) {
+            break;
+        }
+        std::streamsize i = 0;
+        if (first) {
+            first = false;
+            if (count >= 4 && std::memcmp(buffer, "glTF", 4) == 0) {
+                return Content::Glb;
+            }
+            // A UTF-8 byte order mark may precede JSON text.
+            if (count >= 3 && std::memcmp(buffer, "\xEF\xBB\xBF", 3) == 0) {
+                i = 3;
+            }
+            while (i < count && std::isspace(static_cast<unsigned char>(buffer[i]))) {
+                ++i;
+            }
+            if (i == count || buffer[i] != '{') {
+                return i == count ? Content::Unknown : Content::Text;
+            }
+            json = true;
+        }
+        for (; i < count; ++i) {
+            const char c = buffer[i];
+            if (inString) {
+                if (escaped) {
+                    escaped = false;
+                } else if (c == '\\') {
+                    escaped = true;
+                } else if (c == '"') {
+                    inString = false;
+                    keyComplete = depth == 1;
+                    continue;
+                } else if (depth == 1 && key.size() < 16) {
+                    key += c;
+                }
+                continue;
+            }
+            if (std::isspace(static_cast<unsigned char>(c))) {
+                continue;
+            }
+            if (c == ':' && keyComplete && key == "asset") {
+                return Content::GltfJson;
+            }
+            keyComplete = false;
+            if (c == '"') {
+                inString = true;
+                key.clear();
+            } else if (c == '{' || c == '[') {
+                ++depth;
+            } else if (c == '}' || c == ']') {
+                if (depth <= 1) {
+                    return Content::OtherJson;  // the top-level object closed without "asset"
+                }
+                --depth;
+            }
+        }
+    }
+    return json ? Content::OtherJson : Content::Unknown;
+}
+
+}  // namespace
+
+InputKind detectInputKind(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    switch (sniffContent(path)) {
+        case Content::Glb:
+        case Content::GltfJson:
+            return InputKind::Gltf;
+        case Content::OtherJson:
+            // JSON without "asset" named .gltf is a broken glTF file: its loader says what is
+            // missing.
+            return ext == ".gltf" ? InputKind::Gltf : InputKind::Scene;
+        case Content::Text:
+            return ext == ".gltf" || ext == ".glb" ? InputKind::Gltf
+                   : ext == ".json"                ? InputKind::Scene
+                                                   : InputKind::Obj;
+        case Content::Unknown:
+            break;
+    }
+    if (ext == ".gltf" || ext == ".glb") {
+        return InputKind::Gltf;
+    }
+    return ext == ".json" ? InputKind::Scene : InputKind::Obj;
+}
+
+double MorphSource::frameTime(uint32_t frame, uint32_t frameCount) const {
+    return sequenceFrameTime(frame, frameCount, mStartTime, mDuration, mLoop);
+}
+
+FrameInput MorphSource::frameAt(double t) const {
+    FrameInput input = evaluate(t);
+    if (mWeightsOverride) {
+        // Every instance takes the override, as many weights as its mesh has targets (openSource
+        // checked the count against every morphed mesh).
+        for (size_t i = 0; i < input.weights.size() && i < mInstances.size(); ++i) {
+            const size_t count =
+                std::min<size_t>(mWeightsOverride->size(), mInstances[i]->targetCount());
+            input.weights[i].assign(mWeightsOverride->begin(),
+                                    mWeightsOverride->begin() + static_cast<ptrdiff_t>(count));
+        }
+    }
+    return input;
+}
+
+void MorphSource::finishInstances() {
+    mSpheres.clear();
+    std::vector<std::pair<const MorphMesh*, Sphere>> known;
+    for (const MorphMesh* mesh : mInstances) {
+        auto found = std::find_if(known.begin(), known.end(),
+                                  [&](const auto& entry) { return entry.first == mesh; });
+        if (found == known.end()) {
+            Sphere sphere;
+            sphere.center = morphBounds(*mesh).center();
+            sphere.radius = morphRadius(*mesh, sphere.center);
+            known.emplace_back(mesh, sphere);
+            found = known.end() - 1;
+        }
+        mSpheres.push_back(found->second);
+    }
+}
+
+Camera MorphSource::frameCamera(std::span<const double> times, float aspectRatio) const {
+    std::vector<glm::vec3> centers;
+    std::vector<float> radii;
+    for (double t : times) {
+        const FrameInput input = evaluate(t);
+        for (size_t i = 0; i < input.models.size() && i < mSpheres.size(); ++i) {
+            const glm::mat4& model = input.models[i];
+            // The largest axis scale carries the radius through squash and stretch and node
+            // scales.
+            float scale = 0.0f;
+            for (int c = 0; c < 3; ++c) {
+                scale = std::max(scale, glm::length(glm::vec3(model[c])));
+            }
+            centers.push_back(glm::vec3(model * glm::vec4(mSpheres[i].center, 1.0f)));
+            radii.push_back(mSpheres[i].radius * scale);
+        }
+    }
+    return frameSpheres(centers, radii, aspectRatio);
+}
+
+Camera MorphSource::sequenceCamera(std::optional<double> stillTime, float aspectRatio) const {
+    if (stillTime) {
+        const double times[] = {*stillTime};
+        return frameCamera(times, aspectRatio);
+    }
+    constexpr uint32_t kCameraSamples = 64;
+    std::vector<double> times;
+    for (uint32_t i = 0; i < kCameraSamples; ++i) {
+        times.push_back(frameTime(i, kCameraSamples));
+    }
+    return frameCamera(times, aspectRatio);
+}
+
+namespace {
+
+// An option given that the kind has no use for: a usage error that names the kind and says
+// what the option is for.
+bool rejectOption(const SourceArgs& args, InputKind kind, bool given, const char* option,
+                  const char* appliesTo) {
+    if (given) {
+        printError(args.path + " is a " + describe(kind) + ": " + option + " applies to " +
+                   appliesTo);
+    }
+    return given;
+}
+
+bool rejectOptionsForKind(const SourceArgs& args, InputKind kind) {
+    const bool gltf = kind == InputKind::Gltf;
+    const bool obj = kind == InputKind::Obj;
+    const char* sceneMesh = kind == InputKind::Scene ? "OBJ input (a scene names its own mesh)"
+                                                     : "OBJ input (a glTF file holds its targets)";
+    return (!obj && rejectOption(args, kind, !args.targetPaths.empty(), "--target", sceneMesh)) ||
+           (!gltf && rejectOption(args, kind, args.gltfScene >= 0, "--scene", "glTF input")) ||
+           (!gltf &&
+            rejectOption(args, kind, !args.animation.empty(), "--animation", "glTF input")) ||
+           (!gltf && rejectOption(args, kind, args.loop, "--loop",
+                                  obj ? "glTF input (an OBJ pose sequence always loops)"
+                                      : "glTF input (a scene file says whether it loops)")) ||
+           (!obj && rejectOption(args, kind, args.pingPong, "--ping-pong",
+                                 gltf ? "OBJ input; glTF animations are timed by the file "
+                                        "(use --loop to wrap)"
+                                      : "OBJ input; a scene times its own weights")) ||
+           (!obj && rejectOption(args, kind, args.periodSeconds.has_value(), "--period",
+                                 "OBJ input; this input is timed by the file")) ||
+           // An OBJ pose set moves only by its weights: fixed weights leave nothing to animate.
+           (obj && rejectOption(args, kind, args.weights && args.frameCount, "--weights",
+                                "a still; --frames animates the weights, so give one of "
+                                "--weights and --frames, not both"));
+}
+
+}  // namespace
+
+std::unique_ptr<MorphSource> openSource(const SourceArgs& args) {
+    const InputKind kind = detectInputKind(args.path);
+    if (rejectOptionsForKind(args, kind)) {
+        return nullptr;
+    }
+    switch (kind) {
+        case InputKind::Obj:
+            return openObjSource(args);
+        case InputKind::Scene:
+            return openSceneSource(args);
+        case InputKind::Gltf:
+            return openGltfSource(args);
+    }
+    return nullptr;
+}
+
+}  // namespace morph::app

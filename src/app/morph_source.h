@@ -1,0 +1,140 @@
+// The one input model every command is written against. Whatever the user names (OBJ poses, a
+// scene file, a glTF or GLB asset), it becomes a MorphSource: the meshes to upload, the
+// instances drawn each frame, the time range and whether it loops, and frameAt(t), which gives
+// every instance its weights and model matrix at time t. `render`, `export`, `plan` and `info`
+// only ever see this type, so an option means the same thing for every input kind, and one that
+// does not apply is rejected here, once, with the kind named.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "app/input_limits.h"
+#include "core/animation.h"
+#include "core/camera.h"
+#include "core/mesh.h"
+
+namespace morph::app {
+
+enum class InputKind { Obj, Scene, Gltf };
+
+// "OBJ pose set", "scene file", "glTF asset": how messages name a kind.
+const char* describe(InputKind kind);
+
+// The kind of the file at `path`, by content: the GLB magic, or JSON with a top-level "asset"
+// object, is glTF; other JSON is a scene; anything else is OBJ text. Where the content decides
+// nothing (an unreadable, empty or malformed file), the extension does (.gltf/.glb, .json), so
+// the loader that reports the problem is the one the user meant.
+InputKind detectInputKind(const std::string& path);
+
+// What the command line says about the input and its timing, for every command alike. Which of
+// these apply depends on the kind (see openSource); the command decides between --time and
+// --frames.
+struct SourceArgs {
+    std::string path;                           // the input file
+    std::vector<std::string> targetPaths;       // --target POSE.obj (OBJ)
+    int gltfScene = -1;                         // --scene N (glTF); -1: the asset's default
+    std::string animation;                      // --animation N|NAME (glTF); empty: the first
+    bool loop = false;                          // --loop (glTF): wrap time instead of clamping
+    std::optional<std::vector<float>> weights;  // --weights: every instance, every frame
+    bool pingPong = false;                      // --ping-pong (OBJ): 0 -> 1 -> 0 per period
+    std::optional<double> periodSeconds;        // --period (OBJ); default 2
+    std::optional<double> time;                 // --time T
+    std::optional<uint32_t> frameCount;         // --frames N
+    InputLimits limits;
+};
+
+// What one frame draws: per instance, its weights and its object -> world transform.
+struct FrameInput {
+    double time = 0.0;
+    std::vector<std::vector<float>> weights;
+    std::vector<glm::mat4> models;
+    // The keyframe state behind instance 0's transform where the input has keyframes (scenes):
+    // the eased fraction, the path's velocity and the squash and stretch, for `plan`.
+    std::optional<TransformSample> motion;
+};
+
+class MorphSource {
+public:
+    virtual ~MorphSource() = default;
+    MorphSource(const MorphSource&) = delete;
+    MorphSource& operator=(const MorphSource&) = delete;
+
+    InputKind kind() const { return mKind; }
+    const std::string& path() const { return mPath; }
+
+    // The mesh of each drawn instance, in draw order; instances may share a mesh (glTF nodes
+    // that use one mesh), which the renderer uploads once. The source owns the meshes.
+    std::span<const MorphMesh* const> instances() const { return mInstances; }
+    // Per instance, a name for export groups ("node.mesh.primitive"); empty when the input is
+    // one anonymous mesh (OBJ poses, scenes on OBJ), which is exported without groups.
+    const std::vector<std::string>& instanceNames() const { return mInstanceNames; }
+    // Names of the targets where the input has them (OBJ file names, glTF targetNames).
+    const std::vector<std::string>& targetNames() const { return mTargetNames; }
+
+    // The time range: an animation covers [start, start + duration]; a loop repeats it.
+    bool animated() const { return mDuration > 0.0; }
+    double startTime() const { return mStartTime; }
+    double duration() const { return mDuration; }
+    bool loops() const { return mLoop; }
+    // Frame j of frameCount over the range (core/timing.h's sequenceFrameTime).
+    double frameTime(uint32_t frame, uint32_t frameCount) const;
+
+    // Every instance's weights and model matrix at time t, with --weights applied.
+    FrameInput frameAt(double t) const;
+
+    // A camera that holds every instance at each of the given times: each mesh's bounding sphere
+    // over all its poses (computed once per mesh), carried by the instance's transform.
+    Camera frameCamera(std::span<const double> times, float aspectRatio) const;
+    // The camera for the whole sequence: the still's time, or 64 samples over the range.
+    Camera sequenceCamera(std::optional<double> stillTime, float aspectRatio) const;
+
+    // A human-readable description of the input for `info`, one line per fact.
+    virtual std::vector<std::string> describeLines() const = 0;
+
+protected:
+    MorphSource(InputKind kind, std::string path) : mKind(kind), mPath(std::move(path)) {}
+    // Weights and transforms at t, before --weights is applied.
+    virtual FrameInput evaluate(double t) const = 0;
+    // Called once after the instances are set: caches each mesh's bounding sphere.
+    void finishInstances();
+
+    std::vector<const MorphMesh*> mInstances;
+    std::vector<std::string> mInstanceNames;
+    std::vector<std::string> mTargetNames;
+    double mStartTime = 0.0;
+    double mDuration = 0.0;
+    bool mLoop = false;
+    std::optional<std::vector<float>> mWeightsOverride;
+
+private:
+    struct Sphere {
+        glm::vec3 center{0.0f};
+        float radius = 0.0f;
+    };
+
+    InputKind mKind;
+    std::string mPath;
+    std::vector<Sphere> mSpheres;  // per instance, in object space
+};
+
+// Loads the input named by args.path, detected by content, and checks every option against the
+// kind: one that does not apply is a usage error naming the kind, and --weights must give one
+// weight per target. On failure prints one error line and returns nullptr (always exit 2).
+std::unique_ptr<MorphSource> openSource(const SourceArgs& args);
+
+// The builders openSource picks from, one per kind (src/app/*_source.cpp).
+std::unique_ptr<MorphSource> openObjSource(const SourceArgs& args);
+std::unique_ptr<MorphSource> openSceneSource(const SourceArgs& args);
+std::unique_ptr<MorphSource> openGltfSource(const SourceArgs& args);
+// A glTF file as a scene's mesh: its default scene at rest (no animation of its own), which the
+// scene then moves and morphs.
+std::unique_ptr<MorphSource> openGltfMeshSource(const std::string& path, const InputLimits& limits);
+
+}  // namespace morph::app

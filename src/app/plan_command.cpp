@@ -1,0 +1,191 @@
+// `vkmorph plan`: the per-frame timing of an input, as render pushes it: time, position and
+// orientation of the first drawn instance, its blend value f (target 0's weight), speed and
+// stretch. Scenes carry their keyframe state (eased fraction, the path's velocity, squash and
+// stretch); other inputs are read off the model matrix.
+#include <cstdio>
+#include <filesystem>
+
+#include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat3x3.hpp>
+
+#include "app/commands.h"
+#include "io/image_io.h"
+#include "io/plot.h"
+
+namespace morph::app {
+
+namespace {
+
+struct PlanRow {
+    uint32_t frame = 0;
+    double time = 0.0;
+    TransformSample transform;
+    double f = 0.0;
+};
+
+glm::dvec3 translationOf(const glm::mat4& model) {
+    return glm::dvec3(model[3]);
+}
+
+// The rotation of a model matrix with its axis scales divided out.
+glm::dquat rotationOf(const glm::mat4& model) {
+    glm::dmat3 axes(model);
+    for (int c = 0; c < 3; ++c) {
+        const double length = glm::length(axes[c]);
+        axes[c] = length > 0.0 ? axes[c] / length : axes[c];
+    }
+    return glm::normalize(glm::quat_cast(axes));
+}
+
+PlanRow planRow(const MorphSource& source, uint32_t frame, double t) {
+    const FrameInput input = source.frameAt(t);
+    PlanRow row;
+    row.frame = frame;
+    row.time = t;
+    if (input.motion) {
+        row.transform = *input.motion;
+    } else if (!input.models.empty()) {
+        row.transform.position = translationOf(input.models.front());
+        row.transform.orientation = rotationOf(input.models.front());
+        // No keyframe track to differentiate: the velocity is a one-sided difference over a
+        // step far below a frame, forward inside the range and backward at its end.
+        const double h = 1e-6 * std::max(1.0, source.duration());
+        const bool atEnd = source.animated() && t + h > source.startTime() + source.duration();
+        const double other = atEnd ? t - h : t + h;
+        const FrameInput next = source.frameAt(other);
+        const glm::dvec3 delta = translationOf(next.models.front()) - row.transform.position;
+        row.transform.velocity = (atEnd ? -delta : delta) / h;
+    }
+    const bool hasWeight = !input.weights.empty() && !input.weights.front().empty();
+    row.f = hasWeight ? static_cast<double>(input.weights.front().front()) : row.transform.fraction;
+    return row;
+}
+
+// The plan's columns, in order: a contract for scripts (extend at the end, never rename).
+constexpr const char* kPlanColumns[] = {"frame", "time", "x",  "y", "z",     "qx",
+                                        "qy",    "qz",   "qw", "f", "speed", "stretch"};
+
+std::vector<double> planValues(const PlanRow& row) {
+    const TransformSample& t = row.transform;
+    return {static_cast<double>(row.frame),
+            row.time,
+            t.position.x,
+            t.position.y,
+            t.position.z,
+            t.orientation.x,
+            t.orientation.y,
+            t.orientation.z,
+            t.orientation.w,
+            row.f,
+            glm::length(t.velocity),
+            t.squashStretch.stretch};
+}
+
+std::string formatPlan(const std::vector<PlanRow>& rows, PlanFormat format) {
+    std::string text;
+    char buffer[64];
+    const size_t columnCount = std::size(kPlanColumns);
+    if (format == PlanFormat::Csv) {
+        for (size_t c = 0; c < columnCount; ++c) {
+            text += std::string(c ? "," : "") + kPlanColumns[c];
+        }
+        text += "\n";
+        for (const PlanRow& row : rows) {
+            const std::vector<double> values = planValues(row);
+            for (size_t c = 0; c < columnCount; ++c) {
+                std::snprintf(buffer, sizeof(buffer), c == 0 ? "%.0f" : ",%.9g", values[c]);
+                text += buffer;
+            }
+            text += "\n";
+        }
+        return text;
+    }
+    text = "{\"frames\": [\n";
+    for (size_t r = 0; r < rows.size(); ++r) {
+        const std::vector<double> values = planValues(rows[r]);
+        text += "  {";
+        for (size_t c = 0; c < columnCount; ++c) {
+            std::snprintf(buffer, sizeof(buffer), c == 0 ? "\"%s\": %.0f" : ", \"%s\": %.9g",
+                          kPlanColumns[c], values[c]);
+            text += buffer;
+        }
+        text += r + 1 < rows.size() ? "},\n" : "}\n";
+    }
+    text += "]}\n";
+    return text;
+}
+
+// Position, speed and blend value against time: easing shows as curved position, constant
+// speed as a flat speed line, squash and stretch as the stretch line leaving 1.
+Image plotPlan(const std::vector<PlanRow>& rows) {
+    std::vector<double> times;
+    io::PlotPanel position{
+        "position", {{"x", {}, 214, 39, 40}, {"y", {}, 44, 160, 44}, {"z", {}, 31, 119, 180}}};
+    io::PlotPanel speed{"speed (units/s)", {{"speed", {}, 148, 103, 189}}, true};
+    io::PlotPanel blend{"blend value f and stretch",
+                        {{"f", {}, 255, 127, 14}, {"stretch", {}, 23, 190, 207}}};
+    for (const PlanRow& row : rows) {
+        const TransformSample& t = row.transform;
+        times.push_back(row.time);
+        position.series[0].values.push_back(t.position.x);
+        position.series[1].values.push_back(t.position.y);
+        position.series[2].values.push_back(t.position.z);
+        speed.series[0].values.push_back(glm::length(t.velocity));
+        blend.series[0].values.push_back(row.f);
+        blend.series[1].values.push_back(t.squashStretch.stretch);
+    }
+    const io::PlotPanel panels[] = {position, speed, blend};
+    return io::plotPanels(times, "time (s)", panels, 900, 260);
+}
+
+}  // namespace
+
+void PlanCommand::addOptions(CLI::App* command) {
+    source.add(command, SourceOptions::Timing::FramesOnly);
+    command->add_option("--format", mFormatText, "Output format")
+        ->check(CLI::IsMember({"csv", "json"}))
+        ->capture_default_str();
+    command->add_option("--plot", plotPath, "Also draw position, speed, f and stretch against time")
+        ->type_name("FILE.png");
+}
+
+bool PlanCommand::finish(std::string* error) {
+    if (!source.finish(error)) {
+        return false;
+    }
+    format = mFormatText == "json" ? PlanFormat::Json : PlanFormat::Csv;
+    if (!plotPath.empty() && std::filesystem::path(plotPath).extension() != ".png") {
+        *error = "--plot " + plotPath + ": the plot is written as PNG; name it .png";
+        return false;
+    }
+    return true;
+}
+
+int runPlan(const PlanCommand& command) {
+    const SourceArgs& args = command.source.args;
+    const std::unique_ptr<MorphSource> source = openSource(args);
+    if (!source) {
+        return kExitUsage;
+    }
+    if (source->instances().empty()) {
+        printError(args.path + ": the " + std::string(describe(source->kind())) +
+                   " has nothing to plan: no triangle mesh is drawn");
+        return kExitUsage;
+    }
+    std::vector<PlanRow> rows;
+    const uint32_t frameCount = *args.frameCount;
+    for (uint32_t frame = 0; frame < frameCount; ++frame) {
+        rows.push_back(planRow(*source, frame, source->frameTime(frame, frameCount)));
+    }
+    std::string error;
+    if (!command.plotPath.empty() && !io::writePng(command.plotPath, plotPlan(rows), &error)) {
+        printError(error);
+        return kExitFailure;
+    }
+    std::fputs(formatPlan(rows, command.format).c_str(), stdout);
+    return kExitOk;
+}
+
+}  // namespace morph::app
