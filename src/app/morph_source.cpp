@@ -257,15 +257,41 @@ std::unique_ptr<MorphSource> openSource(const SourceArgs& args) {
     if (rejectOptionsForKind(args, kind)) {
         return nullptr;
     }
+    std::unique_ptr<MorphSource> source;
     switch (kind) {
         case InputKind::Obj:
-            return openObjSource(args);
+            source = openObjSource(args);
+            break;
         case InputKind::Scene:
-            return openSceneSource(args);
+            source = openSceneSource(args);
+            break;
         case InputKind::Gltf:
-            return openGltfSource(args);
+            source = openGltfSource(args);
+            break;
     }
-    return nullptr;
+    if (!source) {
+        return nullptr;
+    }
+    // Options that apply to the kind but find nothing to act on in this file.
+    const std::span<const MorphMesh* const> instances = source->instances();
+    const bool morphed = std::any_of(instances.begin(), instances.end(),
+                                     [](const MorphMesh* mesh) { return mesh->targetCount() > 0; });
+    if (args.weights && !morphed) {
+        printError(args.path + ": --weights needs morph targets, and the " + describe(kind) +
+                   " has none" + (kind == InputKind::Obj ? " (give each pose with --target)" : ""));
+        return nullptr;
+    }
+    if (args.frameCount && !source->animated()) {
+        printError(args.path + ": --frames needs an animation, and the " + describe(kind) +
+                   " has none (render a still with --time or --weights)");
+        return nullptr;
+    }
+    if (args.loop && !source->animated()) {
+        printError(args.path + ": --loop needs an animation, and the " + describe(kind) +
+                   " has none");
+        return nullptr;
+    }
+    return source;
 }
 
 }  // namespace morph::app

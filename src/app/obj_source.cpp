@@ -76,13 +76,8 @@ std::unique_ptr<MorphSource> openObjSource(const SourceArgs& args) {
         printError(error);
         return nullptr;
     }
-    if (args.weights && mesh->targetCount() == 0) {
-        printError(args.path +
-                   ": --weights needs morph targets; give each pose with --target "
-                   "POSE.obj");
-        return nullptr;
-    }
-    if (args.weights && !checkWeightCount(args.weights->size(), mesh->targetCount())) {
+    if (args.weights && mesh->targetCount() > 0 &&
+        !checkWeightCount(args.weights->size(), mesh->targetCount())) {
         return nullptr;
     }
     return std::make_unique<ObjSource>(args, std::move(*mesh));

@@ -82,12 +82,6 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
-    if (animation && !source->animated()) {
-        printError(args.path + ": --frames needs an animation, and the " +
-                   describe(source->kind()) +
-                   " has none (render a still with --time or --weights)");
-        return kExitUsage;
-    }
     if (!prepareOutput(command.out, animation)) {
         return kExitUsage;
     }

@@ -7,28 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/cli_support.h"
+#include "cli/cli_gpu_support.h"
 #include "gpu/gpu_test_support.h"
 #include "io/image_io.h"
 
 namespace morph::test {
 namespace {
 
-class CliGltfTest : public CliTest {
-protected:
-    void SetUp() override {
-        CliTest::SetUp();
-        std::string reason;
-        mContext = createValidatedContext(&reason);
-        if (!mContext) {
-            if (gpuRequired()) {
-                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
-            }
-            GTEST_SKIP() << "no validated Vulkan device: " << reason;
-        }
-    }
-    std::unique_ptr<vk::Context> mContext;
-};
+using CliGltfTest = CliGpuTest;
 
 std::string generated(const char* name) {
     return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();

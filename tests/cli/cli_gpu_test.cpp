@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/cli_support.h"
+#include "cli/cli_gpu_support.h"
 #include "core/morph.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/random_mesh.h"
@@ -18,20 +18,6 @@
 
 namespace morph::test {
 namespace {
-
-class CliGpuTest : public CliTest {
-protected:
-    void SetUp() override {
-        CliTest::SetUp();
-        std::string reason;
-        if (!createValidatedContext(&reason)) {
-            if (gpuRequired()) {
-                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
-            }
-            GTEST_SKIP() << "no validated Vulkan device: " << reason;
-        }
-    }
-};
 
 TEST_F(CliGpuTest, listGpusNamesADevice) {
     const RunResult r = run({"--list-gpus"});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace morph {
@@ -188,6 +189,42 @@ TEST(FrameTime, lastFrameStopsShortOfTheLoopStart) {
     EXPECT_LT(loopFraction(frameTime(frames - 1, frames, period), period), 1.0);
     EXPECT_NEAR(loopFraction(frameTime(frames - 1, frames, period), period), 59.0 / 60.0, 1e-12);
     EXPECT_NEAR(loopFraction(frameTime(frames, frames, period), period), 0.0, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// sequenceFrameTime: loops leave out frame N, open sequences include both ends
+
+TEST(SequenceFrameTime, loopAndOpenSequencesSpaceFramesDifferently) {
+    EXPECT_EQ(sequenceFrameTime(0, 4, 1.0, 2.0, true), 1.0);
+    EXPECT_EQ(sequenceFrameTime(3, 4, 1.0, 2.0, true), 2.5);   // 1 + 3 * 2 / 4
+    EXPECT_EQ(sequenceFrameTime(3, 4, 1.0, 2.0, false), 3.0);  // the last frame is the end
+    EXPECT_EQ(sequenceFrameTime(1, 3, 0.0, 2.0, false), 1.0);
+    EXPECT_EQ(sequenceFrameTime(5, 1, 0.5, 2.0, false), 0.5);  // one frame: the start
+    EXPECT_EQ(sequenceFrameTime(2, 4, 0.5, 0.0, true), 0.5);   // no duration: the start
+}
+
+// ---------------------------------------------------------------------------------------------
+// wrapLoopTime: the one loop rule of every track
+
+TEST(WrapLoopTime, wrapsIntoTheHalfOpenPeriod) {
+    EXPECT_EQ(wrapLoopTime(1.5, 1.0, 2.0), 1.5);
+    EXPECT_EQ(wrapLoopTime(3.0, 1.0, 2.0), 1.0);  // the end is the start again
+    EXPECT_EQ(wrapLoopTime(3.5, 1.0, 2.0), 1.5);
+    EXPECT_EQ(wrapLoopTime(0.5, 1.0, 2.0), 2.5);  // before the start wraps from the end
+    EXPECT_NEAR(wrapLoopTime(-100.25, 0.0, 2.0), 1.75, 1e-12);
+    // Just below a multiple of the period, fmod plus the start may round onto the end.
+    const double justBelow = std::nextafter(1.0 + 2.0 * 3, 0.0);
+    const double wrapped = wrapLoopTime(justBelow, 1.0, 2.0);
+    EXPECT_GE(wrapped, 1.0);
+    EXPECT_LT(wrapped, 3.0);
+}
+
+TEST(WrapLoopTime, nonFiniteTimesAndEmptyPeriodsMapToTheStart) {
+    EXPECT_EQ(wrapLoopTime(std::numeric_limits<double>::infinity(), 1.0, 2.0), 1.0);
+    EXPECT_EQ(wrapLoopTime(-std::numeric_limits<double>::infinity(), 1.0, 2.0), 1.0);
+    EXPECT_EQ(wrapLoopTime(std::nan(""), 1.0, 2.0), 1.0);
+    EXPECT_EQ(wrapLoopTime(5.0, 1.0, 0.0), 1.0);
+    EXPECT_EQ(wrapLoopTime(5.0, 1.0, std::numeric_limits<double>::infinity()), 1.0);
 }
 
 }  // namespace

@@ -1,0 +1,245 @@
+// Every command x every input kind x every input option, through the real binary with
+// --validation. Where an option applies (the command takes it and the input kind has a use for
+// it), the command succeeds and its output differs from the same command without the option, so
+// an option that parses but is never wired into a command fails here. Where it does not apply,
+// the command exits 2 with one error line that names the option, and writes nothing.
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "cli/cli_gpu_support.h"
+
+namespace morph::test {
+namespace {
+
+enum class Kind { Obj, Scene, SceneOnGltf, Gltf, Glb };
+
+struct Input {
+    const char* name;
+    Kind kind;
+    bool animated;        // glTF: has an animation (the others always have a time range)
+    const char* weights;  // one weight per target, different from any pose the base shows
+};
+
+// weights_animation.gltf: 3 targets, animations 'cubic' and 'step' over [0, 2] s.
+// hierarchy.glb: three meshes of 1 target each, no animation.
+const Input kInputs[] = {
+    {"obj", Kind::Obj, true, "0.37"},
+    {"scene", Kind::Scene, true, "0.37,0.21,0.6"},
+    {"scene_on_gltf", Kind::SceneOnGltf, true, "0.37,0.21,0.6"},
+    {"gltf", Kind::Gltf, true, "0.37,0.21,0.6"},
+    {"glb", Kind::Glb, false, "0.37"},
+};
+
+const char* const kCommands[] = {"render", "export", "plan", "info"};
+
+struct Option {
+    const char* name;
+    std::vector<std::string> args;
+    // Which kinds take it; commands that do not declare it reject it at parse time.
+    std::set<Kind> kinds;
+    std::set<std::string> commands;
+    // Whether the output must change. --scene 0 names the default scene, and --time moves
+    // nothing in an asset without animation (but `info` prints the pose it asks for).
+    bool changesOutput = true;
+};
+
+const std::set<Kind> kAllKinds = {Kind::Obj, Kind::Scene, Kind::SceneOnGltf, Kind::Gltf, Kind::Glb};
+const std::set<Kind> kGltfKinds = {Kind::Gltf, Kind::Glb};
+const std::set<std::string> kAllCommands = {"render", "export", "plan", "info"};
+
+// The base pose is at t = 100.25 s, past the end of every time range: loops wrap it (OBJ to
+// 0.25 s of its 2 s period), open glTF animations clamp it to their end, so --loop, --time,
+// --period and --ping-pong each move the pose.
+const char* const kBaseTime = "100.25";
+
+std::vector<Option> options(const Input& input) {
+    return {
+        {"--target", {"--target", ""}, {Kind::Obj}, kAllCommands},
+        {"--scene", {"--scene", "0"}, kGltfKinds, kAllCommands, false},
+        {"--animation", {"--animation", "1"}, {Kind::Gltf}, kAllCommands},
+        {"--loop", {"--loop"}, {Kind::Gltf}, kAllCommands},
+        {"--weights", {"--weights", input.weights}, kAllKinds, kAllCommands},
+        {"--ping-pong", {"--ping-pong"}, {Kind::Obj}, kAllCommands},
+        {"--period", {"--period", "1.5"}, {Kind::Obj}, kAllCommands},
+        {"--time", {"--time", "0.7"}, kAllKinds, {"render", "export", "info"}, input.animated},
+        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan"}},
+    };
+}
+
+class CliMatrixTest : public CliGpuTest,
+                      public ::testing::WithParamInterface<std::tuple<const char*, Input>> {
+protected:
+    void SetUp() override {
+        CliGpuTest::SetUp();
+        if (IsSkipped() || HasFailure()) {
+            return;
+        }
+        // A scene that moves and morphs a glTF mesh: the asset is copied beside it, because a
+        // scene names only files in its own folder.
+        fs::copy_file(gltf("weights_animation.gltf"), mDir / "body.gltf");
+        std::ofstream(mDir / "on_gltf.json") << R"({
+    "mesh": {"gltf": "body.gltf"},
+    "duration": 2.0, "loop": true, "path": "linear",
+    "keyframes": [{"t": 0, "position": [0, 0, 0]}, {"t": 1, "position": [1, 0.5, 0]},
+                  {"t": 2, "position": [0, 0, 0]}],
+    "weights": [{"target": 1, "keyframes": [{"t": 0, "w": 0}, {"t": 1, "w": 1}, {"t": 2, "w": 0}]}]
+})";
+    }
+
+    static std::string gltf(const char* name) {
+        return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();
+    }
+
+    std::vector<std::string> inputArgs(Kind kind) const {
+        switch (kind) {
+            case Kind::Obj:
+                return {asset("blob_neutral.obj"), "--target", asset("blob_cube.obj")};
+            case Kind::Scene:
+                return {asset("default.json")};
+            case Kind::SceneOnGltf:
+                return {(mDir / "on_gltf.json").string()};
+            case Kind::Gltf:
+                return {gltf("weights_animation.gltf")};
+            case Kind::Glb:
+                return {gltf("hierarchy.glb")};
+        }
+        return {};
+    }
+
+    // The command's base arguments: the pose or frame count it needs, and where it writes.
+    std::vector<std::string> baseArgs(const std::string& command, const std::string& option,
+                                      const fs::path& out) const {
+        std::vector<std::string> args;
+        const bool timing = option == "--time" || option == "--frames";
+        if ((command == "render" || command == "export") && !timing) {
+            args = {"--time", kBaseTime};
+        }
+        if (command == "plan" && option != "--frames") {
+            args = {"--frames", "3"};
+        }
+        if (command == "render") {
+            args.insert(args.end(), {"--size", "24x24", "--no-msaa", "--out",
+                                     option == "--frames" ? out.string() : out.string() + ".png"});
+        }
+        if (command == "export") {
+            args.insert(args.end(), {"--out", out.string() + ".obj"});
+        }
+        return args;
+    }
+
+    // What the command produced: the files it wrote (in name order) and its stdout, with the
+    // export comment lines left out (they name the time and weights even when the mesh is the
+    // same).
+    static std::string outputOf(const fs::path& out, const RunResult& r) {
+        std::string text = r.out;
+        std::vector<fs::path> files;
+        if (fs::is_directory(out)) {
+            for (const auto& entry : fs::directory_iterator(out)) {
+                files.push_back(entry.path());
+            }
+        }
+        for (const char* ext : {".png", ".obj"}) {
+            if (fs::exists(out.string() + ext)) {
+                files.push_back(out.string() + ext);
+            }
+        }
+        std::sort(files.begin(), files.end());
+        for (const fs::path& file : files) {
+            std::istringstream lines(readFile(file));
+            // Frames by name; the single output file by its role, since each run names its own.
+            text += "\n== " + (fs::is_directory(out) ? file.filename().string() : "file") + "\n";
+            for (std::string line; std::getline(lines, line);) {
+                if (line.rfind("#", 0) != 0) {
+                    text += line + "\n";
+                }
+            }
+        }
+        // The paths of this run's outputs appear in "wrote ..." lines; compare content only.
+        for (std::string stem : {out.string() + ".png", out.string() + ".obj", out.string()}) {
+            for (size_t at; (at = text.find(stem)) != std::string::npos;) {
+                text.replace(at, stem.size(), "OUT");
+            }
+        }
+        return text;
+    }
+};
+
+TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
+    const std::string command = std::get<0>(GetParam());
+    const Input input = std::get<1>(GetParam());
+    const std::vector<std::string> inputArguments = inputArgs(input.kind);
+
+    auto runWith = [&](const std::vector<std::string>& extra, const std::string& option,
+                       const fs::path& out) {
+        std::vector<std::string> args = {"--validation", command};
+        args.insert(args.end(), inputArguments.begin(), inputArguments.end());
+        args.insert(args.end(), extra.begin(), extra.end());
+        const std::vector<std::string> base = baseArgs(command, option, out);
+        args.insert(args.end(), base.begin(), base.end());
+        return run(args);
+    };
+
+    const fs::path baseOut = mDir / "base";
+    const RunResult base = runWith({}, "", baseOut);
+    if (command == std::string("plan") && !input.animated) {
+        // `plan` always has --frames, and an input without a time range has no frames.
+        expectOneErrorLine(base, "--frames needs an animation");
+        return;
+    }
+    ASSERT_EQ(base.exitCode, 0) << base.err;
+    const std::string baseOutput = outputOf(baseOut, base);
+
+    size_t applied = 0;
+    for (Option option : options(input)) {
+        SCOPED_TRACE(command + " " + input.name + " " + option.name);
+        if (option.args[0] == "--target") {
+            option.args[1] = asset("blob_star.obj");
+        }
+        const fs::path out = mDir / (std::string("with") + option.name);
+        const RunResult r = runWith(option.args, option.name, out);
+        const bool applies =
+            option.commands.count(command) > 0 && option.kinds.count(input.kind) > 0 &&
+            // Only an animated asset has something for --animation and --loop to act on.
+            (input.animated || (option.args[0] != "--loop" && option.args[0] != "--frames")) &&
+            // An OBJ pose set moves only by its weights, so fixed --weights and frames (which
+            // `plan` always has) exclude each other.
+            !(input.kind == Kind::Obj && option.args[0] == "--weights" && command == "plan");
+        if (!applies) {
+            expectOneErrorLine(r, option.name);
+            EXPECT_FALSE(fs::exists(out)) << out;
+            EXPECT_FALSE(fs::exists(out.string() + ".png"));
+            EXPECT_FALSE(fs::exists(out.string() + ".obj"));
+            continue;
+        }
+        ++applied;
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const std::string output = outputOf(out, r);
+        // `info` shows the pose only when asked for one, so --time always adds to its output.
+        if (option.changesOutput || (option.args[0] == "--time" && command == "info")) {
+            EXPECT_NE(output, baseOutput) << "the option left the output unchanged";
+        } else {
+            EXPECT_EQ(output, baseOutput);
+        }
+        if (option.args[0] == "--frames" && command == "render") {
+            EXPECT_TRUE(fs::exists(out / "frame_0004.png"));
+            EXPECT_FALSE(fs::exists(out / "frame_0005.png"));
+        }
+    }
+    EXPECT_GT(applied, 0u) << "no option applied: the matrix checked nothing";
+}
+
+std::string caseName(const ::testing::TestParamInfo<CliMatrixTest::ParamType>& info) {
+    return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param).name;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCommandsAllInputs, CliMatrixTest,
+                         ::testing::Combine(::testing::ValuesIn(kCommands),
+                                            ::testing::ValuesIn(kInputs)),
+                         caseName);
+
+}  // namespace
+}  // namespace morph::test
