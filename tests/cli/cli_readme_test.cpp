@@ -1,0 +1,66 @@
+// Every `build/vkmorph ...` example in README.md runs, as written, on the bundled assets: each
+// in a fresh folder that holds `assets` (a link to the repository's), with `build/vkmorph`
+// replaced by the binary under test and --validation added, so a validation message fails it.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "cli/cli_gpu_support.h"
+
+namespace morph::test {
+namespace {
+
+// The README's shell commands that start with `build/vkmorph `, with backslash continuations
+// joined, from its ```sh blocks.
+std::vector<std::string> readmeCommands() {
+    std::ifstream in(fs::path(VKMORPH_SOURCE_DIR) / "README.md");
+    std::vector<std::string> commands;
+    bool inShell = false;
+    std::string pending;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("```", 0) == 0) {
+            inShell = !inShell && line == "```sh";
+            continue;
+        }
+        if (!inShell) {
+            continue;
+        }
+        if (pending.empty() && line.rfind("build/vkmorph ", 0) != 0) {
+            continue;
+        }
+        const bool continues = !line.empty() && line.back() == '\\';
+        pending += continues ? line.substr(0, line.size() - 1) : line;
+        if (!continues) {
+            commands.push_back(pending);
+            pending.clear();
+        }
+    }
+    return commands;
+}
+
+using CliReadmeTest = CliGpuTest;
+
+TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
+    const std::vector<std::string> commands = readmeCommands();
+    // README has examples for OBJ poses, scenes and glTF; fewer means the extraction broke.
+    ASSERT_GE(commands.size(), 15u);
+    size_t index = 0;
+    for (const std::string& command : commands) {
+        SCOPED_TRACE(command);
+        const fs::path dir = mDir / ("example" + std::to_string(index++));
+        fs::create_directories(dir);
+        fs::create_directory_symlink(fs::path(VKMORPH_SOURCE_DIR) / "assets", dir / "assets");
+        const std::string rest = command.substr(std::string("build/vkmorph").size());
+        const std::string shell = "cd " + quote(dir.string()) + " && " + quote(VKMORPH_EXE) +
+                                  " --validation" + rest + " >stdout.txt 2>stderr.txt";
+        const int status = std::system(shell.c_str());
+        const std::string err = readFile(dir / "stderr.txt");
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;
+        EXPECT_EQ(err.find("error"), std::string::npos) << err;
+        EXPECT_EQ(err.find("Validation"), std::string::npos) << err;
+    }
+}
+
+}  // namespace
+}  // namespace morph::test
