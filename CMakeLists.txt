@@ -35,11 +35,14 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # ---------------------------------------------------------------------------------------------
-# Shaders: compiled to SPIR-V at build time and embedded as uint32_t arrays, so the binary never
-# looks up shader files at run time.
+# Shaders: each is compiled once to SPIR-V at build time, that binary is checked by spirv-val
+# (the Khronos SPIR-V validator; the build fails on an invalid module), and the same binary is
+# embedded as a uint32_t array (cmake/embed_spirv.cmake), so the program never looks up shader
+# files at run time and what was validated is what runs.
 set(VKMORPH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${VKMORPH_GENERATED_DIR}/shaders)
 file(GLOB VKMORPH_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/shared/*)
+find_program(SPIRV_VAL spirv-val REQUIRED)
 # Each entry: symbol, source, extra glslang flags (';'-free). morph_capture_vert is morph.vert
 # with MORPH_CAPTURE defined: the same code, plus a store of what it computed.
 set(VKMORPH_SHADERS
@@ -68,14 +71,19 @@ foreach(entry ${VKMORPH_SHADERS})
     set(header ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.h)
     set(spv ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.spv)
     add_custom_command(
-        OUTPUT ${header} ${spv}
+        OUTPUT ${spv}
         COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${VKMORPH_SHADER_DEBUG} ${defines}
-                -I${CMAKE_SOURCE_DIR}/shaders/shared --vn ${symbol}_spv
-                -o ${header} ${CMAKE_SOURCE_DIR}/shaders/${source}
-        COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.1 ${defines}
                 -I${CMAKE_SOURCE_DIR}/shaders/shared -o ${spv} ${CMAKE_SOURCE_DIR}/shaders/${source}
+        COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${spv}
         DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${source} ${VKMORPH_SHADER_INCLUDES}
-        COMMENT "Compiling shader ${symbol}"
+        COMMENT "Compiling and validating shader ${symbol}"
+        VERBATIM)
+    add_custom_command(
+        OUTPUT ${header}
+        COMMAND ${CMAKE_COMMAND} -DSPV=${spv} -DHEADER=${header} -DSYMBOL=${symbol}_spv
+                -P ${CMAKE_SOURCE_DIR}/cmake/embed_spirv.cmake
+        DEPENDS ${spv} ${CMAKE_SOURCE_DIR}/cmake/embed_spirv.cmake
+        COMMENT "Embedding shader ${symbol}"
         VERBATIM)
     list(APPEND VKMORPH_SHADER_HEADERS ${header})
     list(APPEND VKMORPH_SHADER_SPVS ${spv})

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # vkmorph set-up, shared by tools/demo.sh and tools/test.sh (Debian 12, as root or with sudo):
 #   1. installs the Debian packages below that are missing (apt-get, only when something is missing),
-#   2. configures build/ with CMake + Ninja (only when build/build.ninja does not exist yet),
+#   2. configures build/ with CMake + Ninja (only when build/build.ninja does not exist yet, or
+#      when VKMORPH_WERROR=ON|OFF differs from how build/ was configured),
 #   3. builds everything (a no-op when nothing changed).
 # Run it (`bash tools/setup.sh`) or source it; it works from any current directory. Sourcing runs
 # it in a subshell, so the caller's shell options are left alone; a failure still returns non-zero.
@@ -54,10 +55,20 @@ vkmorph_setup_main() {
         echo "vkmorph setup: all ${#packages[@]} required packages are installed"
     fi
 
-    # -- 2. configure (once) ----------------------------------------------------------------------
-    if [[ ! -f "$build/build.ninja" ]]; then
-        echo "vkmorph setup: configuring $build (Ninja, RelWithDebInfo)"
-        if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo; then
+    # -- 2. configure (once; again when VKMORPH_WERROR asks for a different setting) -------------
+    # tools/test.sh sets VKMORPH_WERROR=ON, so the suite builds with warnings as errors.
+    local werror=()
+    if [[ -n "${VKMORPH_WERROR:-}" ]]; then
+        werror=(-DVKMORPH_WERROR="$VKMORPH_WERROR")
+    fi
+    local configured_werror=""
+    if [[ -f "$build/CMakeCache.txt" ]]; then
+        configured_werror="$(sed -n 's/^VKMORPH_WERROR:BOOL=//p' "$build/CMakeCache.txt")"
+    fi
+    if [[ ! -f "$build/build.ninja" ]] ||
+        { [[ -n "${VKMORPH_WERROR:-}" ]] && [[ "$configured_werror" != "$VKMORPH_WERROR" ]]; }; then
+        echo "vkmorph setup: configuring $build (Ninja, RelWithDebInfo${werror:+, ${werror[*]}})"
+        if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${werror[@]}"; then
             echo "vkmorph setup: error: CMake configure failed" >&2
             if [[ -f "$build/CMakeCache.txt" ]]; then
                 echo "vkmorph setup: (if $build was configured differently before, remove it" \

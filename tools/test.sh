@@ -14,7 +14,8 @@
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/tools/setup.sh"
+# Warnings are errors in the suite's build (VKMORPH_WERROR), so a warning cannot land unseen.
+VKMORPH_WERROR=ON bash "$root/tools/setup.sh"
 
 # shellcheck source=lavapipe_env.sh
 source "$root/tools/lavapipe_env.sh"

@@ -11,14 +11,7 @@ class CliGpuTest : public CliTest {
 protected:
     void SetUp() override {
         CliTest::SetUp();
-        std::string reason;
-        mContext = createValidatedContext(&reason);
-        if (!mContext) {
-            if (gpuRequired()) {
-                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
-            }
-            GTEST_SKIP() << "no validated Vulkan device: " << reason;
-        }
+        openContextOrSkip(&mContext);
     }
     std::unique_ptr<vk::Context> mContext;
 };

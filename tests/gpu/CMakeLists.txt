@@ -16,12 +16,11 @@ if(VKMORPH_ADDRESS_SANITIZED)
         SKIP_RETURN_CODE 77)
 endif()
 
-# Every shader the build embeds must pass spirv-val, the Khronos SPIR-V validator.
-find_program(SPIRV_VAL spirv-val)
-if(SPIRV_VAL)
-    foreach(spv ${VKMORPH_SHADER_SPVS})
-        get_filename_component(name ${spv} NAME)
-        add_test(NAME spirv_val.${name} COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${spv})
-        set_tests_properties(spirv_val.${name} PROPERTIES LABELS shaders)
-    endforeach()
-endif()
+# Every shader the build embeds passes spirv-val, the Khronos SPIR-V validator: the build checks
+# each binary before embedding it, and these tests check the same files again, so a report names
+# them.
+foreach(spv ${VKMORPH_SHADER_SPVS})
+    get_filename_component(name ${spv} NAME)
+    add_test(NAME spirv_val.${name} COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${spv})
+    set_tests_properties(spirv_val.${name} PROPERTIES LABELS shaders)
+endforeach()

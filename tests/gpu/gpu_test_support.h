@@ -26,20 +26,24 @@ inline std::unique_ptr<vk::Context> createValidatedContext(std::string* reason) 
     return vk::Context::createHeadless(options, reason);
 }
 
+// For a fixture's SetUp: the validated context in *context, or, without a device, the test
+// skipped with the reason (failed under VKMORPH_REQUIRE_GPU=1) and *context left empty.
+inline void openContextOrSkip(std::unique_ptr<vk::Context>* context) {
+    std::string reason;
+    *context = createValidatedContext(&reason);
+    if (!*context) {
+        if (gpuRequired()) {
+            FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
+        }
+        GTEST_SKIP() << "no validated Vulkan device: " << reason;
+    }
+}
+
 // Fixture: SetUp creates the context (skipping or failing as above), TearDown asserts that the
 // validation layer stayed silent.
 class GpuTest : public ::testing::Test {
 protected:
-    void SetUp() override {
-        std::string reason;
-        mContext = createValidatedContext(&reason);
-        if (!mContext) {
-            if (gpuRequired()) {
-                FAIL() << "VKMORPH_REQUIRE_GPU=1 but no validated Vulkan device: " << reason;
-            }
-            GTEST_SKIP() << "no validated Vulkan device: " << reason;
-        }
-    }
+    void SetUp() override { openContextOrSkip(&mContext); }
     void TearDown() override {
         if (mContext) {
             EXPECT_EQ(mContext->validationMessageCount(), 0u)
