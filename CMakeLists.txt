@@ -110,6 +110,9 @@ vkmorph_library(morph_io
     src/io/file_read.cpp
     src/io/scene_loader.cpp
     src/io/plot.cpp
+    src/io/json_depth.cpp
+    src/io/glb_container.cpp
+    src/io/gltf_schema.cpp
     src/io/gltf_loader.cpp
     src/io/tinygltf_impl.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)

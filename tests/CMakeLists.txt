@@ -32,6 +32,7 @@ vkmorph_test(core_tests
 
 vkmorph_test(io_tests
     SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp io/scene_loader_test.cpp io/gltf_loader_test.cpp io/gltf_assets_test.cpp
+        io/gltf_validation_test.cpp
     LIBS morph_io LABELS io)
 
 add_subdirectory(gpu)

@@ -18,6 +18,9 @@
 
 #include "core/morph.h"
 #include "io/file_read.h"
+#include "io/glb_container.h"
+#include "io/gltf_schema.h"
+#include "io/json_depth.h"
 
 namespace morph::io {
 namespace {
@@ -90,12 +93,26 @@ std::string oneLine(std::string_view text) {
 std::string tinygltfError(std::string_view err) {
     std::string text = oneLine(err);
     if (text.find("\"asset\" object not found") != std::string::npos) {
-        return "the required 'asset' object or its 'version' is missing (glTF 2.0 5.2)";
+        return "asset: UNDEFINED_PROPERTY: the required 'asset' object or its 'version' is "
+               "missing (glTF 2.0 5.2)";
     }
     const size_t decode = text.find("Failed to decode 'uri'");
     if (decode != std::string::npos) {
-        return "a buffer's data: URI is not valid base64 or does not decode to its declared "
-               "byteLength";
+        return "buffers: BUFFER_BYTE_LENGTH_MISMATCH: a buffer's data: URI is not valid base64 "
+               "or does not decode to its declared byteLength";
+    }
+    if (text.find("Must be equal or less than binary size") != std::string::npos) {
+        return "buffers[0].byteLength: BUFFER_BYTE_LENGTH_MISMATCH: " + text;
+    }
+    if (text.find("GLB with empty BIN chunk") != std::string::npos) {
+        return "buffers[0]: BUFFER_MISSING_GLB_DATA: the buffer has no uri, and the GLB has no "
+               "BIN chunk";
+    }
+    // nlohmann's exceptions, which tinygltf passes on, and tinygltf's own checks of the root.
+    if (text.find("[json.exception.") != std::string::npos ||
+        text.find("Root element is not a JSON object") != std::string::npos ||
+        text.find("JSON string too short") != std::string::npos) {
+        text = "INVALID_JSON: " + text;
     }
     constexpr size_t kMaxLength = 400;
     for (size_t at = text.find("data:"); at != std::string::npos; at = text.find("data:", at + 1)) {
@@ -1650,23 +1667,49 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
     gltf.SetImageLoader(&skipImage, nullptr);
 
     // The file is read once (size-checked above) and handed to tinygltf from memory, instead of
-    // through LoadBinaryFromFile / LoadASCIIFromFile: the GLB magic decides the format (§4.3.2),
-    // which is more robust than the extension.
+    // through LoadBinaryFromFile / LoadASCIIFromFile: the GLB magic decides the format (§4.4),
+    // which is more robust than the extension. A GLB's container is checked first, and tinygltf
+    // gets it in the canonical layout (header, JSON, BIN) that it understands.
     tinygltf::Model model;
     std::string err;
     std::string warn;
     const bool binary = size >= 4 && std::memcmp(bytes, "glTF", 4) == 0;
-    if (binary && size >= 8) {
-        // tinygltf does not look at the container version; 1 was glTF 1.0's KHR_binary_glTF,
-        // with a different layout.
-        const uint32_t version = readLittleEndian(bytes + 4, 4);
-        if (version != 2) {
-            return fail("GLB container version " + str(version) + " is not 2");
+    std::string_view json = text;
+    size_t jsonOffset = 0;
+    std::optional<GlbChunks> chunks;
+    std::string repacked;
+    if (binary) {
+        std::string problem;
+        chunks = readGlbContainer(text, &problem);
+        if (!chunks) {
+            return fail(problem);
+        }
+        for (const std::string& line : chunks->warnings) {
+            asset->warnings.push_back(line);
+        }
+        json = chunks->json;
+        jsonOffset = chunks->jsonOffset;
+        if (!chunks->canonical) {
+            repacked = packGlb(chunks->json, chunks->bin);
         }
     }
-    const auto length = static_cast<unsigned int>(size);
+    // Before tinygltf, whose JSON reader recurses once per nesting level.
+    if (const auto deep = findJsonTooDeep(json, limits.maxJsonDepth)) {
+        return fail((deep->location.empty() ? std::string("top level") : deep->location) +
+                    ": INVALID_JSON: nested more than " + str(limits.maxJsonDepth) +
+                    " levels deep (at byte " + str(jsonOffset + deep->byteOffset) + ")");
+    }
+    // What tinygltf reads without a word: negative or fractional offsets, counts and indices
+    // (it keeps the default instead).
+    if (const auto bad = findGltfSchemaProblem(json)) {
+        return fail(*bad);
+    }
+    const std::string_view container = repacked.empty() ? text : std::string_view(repacked);
+    const auto length = static_cast<unsigned int>(binary ? container.size() : size);
     const bool ok =
-        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes, length, baseDir)
+        binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn,
+                                           reinterpret_cast<const unsigned char*>(container.data()),
+                                           length, baseDir)
                : gltf.LoadASCIIFromString(&model, &err, &warn, text.data(), length, baseDir);
     if (!guard.rejection.empty()) {
         return fail(guard.rejection);

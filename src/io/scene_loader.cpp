@@ -1,5 +1,6 @@
 #include "io/scene_loader.h"
 #include "io/file_read.h"
+#include "io/json_depth.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -116,8 +117,8 @@ std::string jsonMessage(const char* what) {
 
 // Builds the document like nlohmann's own parser, and also knows where it is: so an error names
 // the JSON location (an overflowing number is reported at keyframes[2].position[0], not just
-// "number overflow"), a duplicate key is an error instead of silently replacing the first, and
-// nesting is bounded.
+// "number overflow") and a duplicate key is an error instead of silently replacing the first.
+// Nesting is bounded before it runs (findJsonTooDeep).
 class DocumentBuilder final : public Json::json_sax_t {
 public:
     Json root;
@@ -209,10 +210,6 @@ private:
 
     bool open(Json container) {
         std::string path = nextPath();
-        if (mStack.size() >= kMaxDepth) {
-            return fail(shown(path),
-                        "nested more than " + std::to_string(kMaxDepth) + " levels deep");
-        }
         Json* value = insert(std::move(container));
         mStack.push_back(Frame{value, std::move(path), 0, {}, {}});
         return true;
@@ -249,6 +246,13 @@ public:
         : mPath(path), mFileName(path.string()), mFolder(path.parent_path()), mError(error) {}
 
     std::optional<SceneFile> parse(std::string_view text) {
+        // The depth first, by the check every JSON reader shares, so that the builder's stack
+        // and the document it builds stay small.
+        if (const auto deep = findJsonTooDeep(text, kMaxDepth)) {
+            fileFail(shown(deep->location) + ": nested more than " + std::to_string(kMaxDepth) +
+                     " levels deep");
+            return std::nullopt;
+        }
         DocumentBuilder builder;
         bool parsed = false;
         try {

@@ -721,6 +721,10 @@ TEST(SceneLoaderError, tooDeeplyNested) {
         location += "[0]";
     }
     expectError(json, location, "nested more than 32 levels deep");
+    // 100,000 levels: the check is iterative and stops at the first level too many.
+    json = withMesh(std::string(R"("duration": )") + std::string(100000, '[') +
+                    std::string(100000, ']') + ", " + kTwoKeys);
+    expectError(json, location, "nested more than 32 levels deep");
 }
 
 TEST(SceneLoaderError, tooManyKeyframes) {
