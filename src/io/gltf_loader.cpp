@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <new>
 #include <string_view>
 #include <system_error>
@@ -548,15 +550,34 @@ struct FloatData {
 
 // ---------------------------------------------------------------------------------------------
 
+// True when `value` survives the cast to float: finite, and within float32's range (a double
+// such as 3.5e38 is finite but becomes infinity as a float).
+bool fitsFloat(double value) {
+    return std::isfinite(value) && std::abs(value) <= std::numeric_limits<float>::max();
+}
+
+// Shortest round-trip form of a double for messages: "3.5e+38", "0.25".
+std::string number(double value) {
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+    return std::string(buffer, result.ec == std::errc() ? result.ptr : buffer);
+}
+
+// How far a quaternion's length may be from 1 before it is a validator error: well above the
+// rounding of a float quaternion written with 6 or more digits, well below any real mistake.
+constexpr double kUnitLengthTolerance = 0.005;
+
 class Converter {
 public:
-    Converter(const tinygltf::Model& model, const GltfLimits& limits, Asset* asset)
-        : mModel(model), mLimits(limits), mAsset(*asset) {}
+    // glbBinBytes: the GLB's BIN chunk length (0 without one), or nullopt for a .gltf file.
+    Converter(const tinygltf::Model& model, const GltfLimits& limits,
+              std::optional<uint64_t> glbBinBytes, Asset* asset)
+        : mModel(model), mLimits(limits), mGlbBinBytes(glbBinBytes), mAsset(*asset) {}
 
     // Fills the asset; on failure returns false with problem() naming the object.
     bool run() {
-        return checkExtensions() && convertMeshes() && convertNodes() && convertScenes() &&
-               convertAnimations();
+        return checkAsset() && checkExtensions() && checkBuffers() && convertMeshes() &&
+               convertNodes() && convertScenes() && convertAnimations();
     }
 
     const std::string& problem() const { return mProblem; }
@@ -568,6 +589,70 @@ private:
     }
 
     void warn(std::string warning) { mAsset.warnings.push_back(std::move(warning)); }
+
+    // A validator error that still leaves exactly one reading of the file (docs/GLTF.md,
+    // "recoverable"): a warning naming the code, or with GltfLimits::strict a fatal error.
+    // Returns false when it failed.
+    bool recoverable(const std::string& where, const char* code, const std::string& problem) {
+        std::string text = where + ": " + code + ": " + problem;
+        if (mLimits.strict) {
+            return fail(std::move(text) + " (an error with strict)");
+        }
+        warn(std::move(text));
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Asset (§5.2): a minVersion above version contradicts itself, but version decides.
+    bool checkAsset() {
+        const std::string& version = mModel.asset.version;
+        const std::string& minVersion = mModel.asset.minVersion;
+        const auto minor = [](const std::string& v) {
+            const size_t dot = v.find('.');
+            return dot == std::string::npos ? std::string() : v.substr(dot + 1);
+        };
+        if (!minVersion.empty() && minVersion.rfind("2.", 0) == 0 && version.rfind("2.", 0) == 0) {
+            const std::string a = minor(minVersion);
+            const std::string b = minor(version);
+            const bool greater = a.size() != b.size() ? a.size() > b.size() : a > b;
+            if (greater &&
+                !recoverable(
+                    "asset.minVersion", "ASSET_MIN_VERSION_GREATER_THAN_VERSION",
+                    quoteUri(minVersion) + " is greater than version " + quoteUri(version))) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Buffers in a GLB (§4.4.3.3): only buffers[0] may be the BIN chunk, which may be longer than
+    // its byteLength by the padding to 4 bytes and no more.
+    bool checkBuffers() {
+        if (!mGlbBinBytes) {
+            return true;
+        }
+        for (size_t b = 0; b < mModel.buffers.size(); ++b) {
+            const tinygltf::Buffer& buffer = mModel.buffers[b];
+            if (!buffer.uri.empty()) {
+                continue;
+            }
+            const std::string name = "buffers[" + str(b) + "]";
+            if (b > 0) {
+                return fail(name +
+                            ": BUFFER_MISSING_GLB_DATA: has no uri, but only buffers[0] can "
+                            "refer to the GLB's BIN chunk");
+            }
+            if (*mGlbBinBytes > buffer.data.size() + 3 &&
+                !recoverable(name, "BUFFER_GLB_CHUNK_TOO_BIG",
+                             "the BIN chunk is " + str(*mGlbBinBytes) +
+                                 " bytes, more than byteLength " + str(buffer.data.size()) +
+                                 " and up to 3 bytes of padding")) {
+                return false;
+            }
+        }
+        return true;
+    }
 
     // -----------------------------------------------------------------------------------------
     // Extensions (§3.12): a required one that vkmorph cannot honour makes the file unreadable,
@@ -585,6 +670,14 @@ private:
                 continue;
             }
             return fail("requires extension " + name + ", which vkmorph cannot decode");
+        }
+        for (const std::string& name : mModel.extensionsRequired) {
+            if (std::find(mModel.extensionsUsed.begin(), mModel.extensionsUsed.end(), name) ==
+                    mModel.extensionsUsed.end() &&
+                !recoverable("extensionsRequired", "UNUSED_EXTENSION_REQUIRED",
+                             name + " is required but not in extensionsUsed")) {
+                return false;
+            }
         }
         for (const std::string& name : mModel.extensionsUsed) {
             const bool required =
@@ -610,8 +703,9 @@ private:
 
     bool checkAccessorIndex(int index, const std::string& user) {
         if (index < 0 || static_cast<size_t>(index) >= mModel.accessors.size()) {
-            return fail(user + " refers to accessor " + std::to_string(index) +
-                        ", but the file has " + str(mModel.accessors.size()) + " accessors");
+            return fail(user + ": UNRESOLVED_REFERENCE: refers to accessor " +
+                        std::to_string(index) + ", but the file has " +
+                        str(mModel.accessors.size()) + " accessors");
         }
         return true;
     }
@@ -620,21 +714,21 @@ private:
     bool viewBytes(int viewIndex, const std::string& user, const uint8_t** data, uint64_t* length,
                    uint64_t* stride) {
         if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= mModel.bufferViews.size()) {
-            return fail(user + ": bufferView " + std::to_string(viewIndex) +
+            return fail(user + ": UNRESOLVED_REFERENCE: bufferView " + std::to_string(viewIndex) +
                         " does not exist (the file has " + str(mModel.bufferViews.size()) + ")");
         }
         const tinygltf::BufferView& view = mModel.bufferViews[static_cast<size_t>(viewIndex)];
         const std::string name = "bufferView " + std::to_string(viewIndex);
         if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= mModel.buffers.size()) {
-            return fail(name + ": buffer " + std::to_string(view.buffer) +
+            return fail(name + ": UNRESOLVED_REFERENCE: buffer " + std::to_string(view.buffer) +
                         " does not exist (the file has " + str(mModel.buffers.size()) + ")");
         }
         const tinygltf::Buffer& buffer = mModel.buffers[static_cast<size_t>(view.buffer)];
         uint64_t end = 0;
         if (!checkedAdd(view.byteOffset, view.byteLength, &end) || end > buffer.data.size()) {
-            return fail(name + ": bytes " + str(view.byteOffset) + " + " + str(view.byteLength) +
-                        " do not fit in buffer " + std::to_string(view.buffer) + " (" +
-                        str(buffer.data.size()) + " bytes)");
+            return fail(name + ": BUFFER_VIEW_TOO_LONG: bytes " + str(view.byteOffset) + " + " +
+                        str(view.byteLength) + " do not fit in buffer " +
+                        std::to_string(view.buffer) + " (" + str(buffer.data.size()) + " bytes)");
         }
         *data = buffer.data.data() + view.byteOffset;
         *length = view.byteLength;
@@ -649,24 +743,25 @@ private:
         const std::string name = "accessor " + std::to_string(index);
         layout->components = typeComponents(accessor.type);
         if (layout->components == 0) {
-            return fail(name + ": type " + typeName(accessor.type) +
+            return fail(name + ": VALUE_NOT_IN_LIST: type " + typeName(accessor.type) +
                         " is not vertex or animation data");
         }
         layout->componentType = accessor.componentType;
         layout->componentSize = gltfComponentSize(accessor.componentType);
         if (layout->componentSize == 0) {
-            return fail(name + ": component type " + std::to_string(accessor.componentType) +
+            return fail(name + ": VALUE_NOT_IN_LIST: component type " +
+                        std::to_string(accessor.componentType) +
                         " is not a glTF 2.0 component type");
         }
         // §5.1 accessor.normalized: MUST NOT be true for FLOAT or UNSIGNED_INT.
         if (accessor.normalized &&
             (accessor.componentType == kFloat || accessor.componentType == kUnsignedInt)) {
-            return fail(name + ": " + componentName(accessor.componentType) +
-                        " components cannot be normalized");
+            return fail(name + ": ACCESSOR_NORMALIZED_INVALID: " +
+                        componentName(accessor.componentType) + " components cannot be normalized");
         }
         layout->normalized = accessor.normalized;
         if (accessor.count == 0) {
-            return fail(name + ": count is 0 (glTF requires at least 1)");
+            return fail(name + ": VALUE_NOT_IN_RANGE: count is 0 (glTF requires at least 1)");
         }
         if (accessor.count > maxCount) {
             return fail(name + ": " + str(accessor.count) + " elements, more than the limit of " +
@@ -687,12 +782,29 @@ private:
             layout->stride = viewStride == 0 ? elementSize : viewStride;
             if (viewStride != 0 &&
                 (viewStride < elementSize || viewStride % layout->componentSize != 0)) {
-                return fail(name + ": bufferView " + std::to_string(accessor.bufferView) +
-                            " has byteStride " + str(viewStride) + ", but " +
-                            typeName(accessor.type) + " of " +
+                return fail(name + ": ACCESSOR_SMALL_BYTESTRIDE: bufferView " +
+                            std::to_string(accessor.bufferView) + " has byteStride " +
+                            str(viewStride) + ", but " + typeName(accessor.type) + " of " +
                             componentName(accessor.componentType) + " needs a stride of at least " +
                             str(elementSize) + " that is a multiple of " +
                             str(layout->componentSize));
+            }
+            // §3.6.2.4: the accessor's offset, and its offset within the buffer, MUST be
+            // multiples of the component size.
+            const std::string accessorName = "accessors[" + std::to_string(index) + "]";
+            if (accessor.byteOffset % layout->componentSize != 0) {
+                return fail(accessorName +
+                            ".byteOffset: ACCESSOR_OFFSET_ALIGNMENT: " + str(accessor.byteOffset) +
+                            " is not a multiple of " + str(layout->componentSize) +
+                            " (the size of " + componentName(accessor.componentType) + ")");
+            }
+            const uint64_t viewOffset =
+                mModel.bufferViews[static_cast<size_t>(accessor.bufferView)].byteOffset;
+            if ((viewOffset + accessor.byteOffset) % layout->componentSize != 0) {
+                return fail(accessorName + ": ACCESSOR_TOTAL_OFFSET_ALIGNMENT: bufferView " +
+                            std::to_string(accessor.bufferView) + " byteOffset " + str(viewOffset) +
+                            " + accessor byteOffset " + str(accessor.byteOffset) +
+                            " is not a multiple of " + str(layout->componentSize));
             }
             // byteOffset + (count - 1) * stride + elementSize <= byteLength, without wrapping.
             uint64_t elementsEnd = 0;
@@ -701,8 +813,9 @@ private:
                 checkedMulAdd(accessor.count - 1, layout->stride, elementSize, &elementsEnd) &&
                 checkedAdd(elementsEnd, accessor.byteOffset, &needed);
             if (!fits || needed > viewLength) {
-                return fail(name + ": bufferView " + std::to_string(accessor.bufferView) + " is " +
-                            str(viewLength) + " bytes but the accessor needs " +
+                return fail(name + ": ACCESSOR_TOO_LONG: bufferView " +
+                            std::to_string(accessor.bufferView) + " is " + str(viewLength) +
+                            " bytes but the accessor needs " +
                             (fits ? str(needed) : std::string("more than 2^64")));
             }
             layout->data = data + accessor.byteOffset;
@@ -724,22 +837,50 @@ private:
         const std::string name = "accessor " + std::to_string(index);
         const auto& sparse = accessor.sparse;
         if (sparse.count < 1 || static_cast<uint64_t>(sparse.count) > accessor.count) {
-            return fail(name + ": sparse count " + std::to_string(sparse.count) +
+            return fail(name + ": ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE: sparse count " +
+                        std::to_string(sparse.count) +
                         " must be between 1 and the accessor's count " + str(accessor.count));
         }
         const auto sparseCount = static_cast<uint64_t>(sparse.count);
         const int indexType = sparse.indices.componentType;
         if (indexType != kUnsignedByte && indexType != kUnsignedShort &&
             indexType != kUnsignedInt) {
-            return fail(name +
-                        ": sparse indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or "
-                        "UNSIGNED_INT, not " +
-                        std::string(componentName(indexType)));
+            return fail(
+                name +
+                ": VALUE_NOT_IN_LIST: sparse indices must be UNSIGNED_BYTE, UNSIGNED_SHORT or "
+                "UNSIGNED_INT, not " +
+                std::string(componentName(indexType)));
         }
         if (sparse.indices.byteOffset < 0 || sparse.values.byteOffset < 0) {
             return fail(name + ": negative sparse byteOffset");
         }
         const uint32_t indexSize = gltfComponentSize(indexType);
+        const uint32_t valueSize = gltfComponentSize(accessor.componentType);
+        const std::string sparseName = "accessors[" + std::to_string(index) + "].sparse";
+        const auto aligned = [&](const char* part, int viewIndex, int byteOffset,
+                                 uint32_t componentSize) {
+            const std::string where = sparseName + "." + part;
+            if (byteOffset % componentSize != 0) {
+                return fail(where + ".byteOffset: ACCESSOR_OFFSET_ALIGNMENT: " +
+                            std::to_string(byteOffset) + " is not a multiple of " +
+                            str(componentSize));
+            }
+            if (viewIndex >= 0 && static_cast<size_t>(viewIndex) < mModel.bufferViews.size() &&
+                (mModel.bufferViews[static_cast<size_t>(viewIndex)].byteOffset +
+                 static_cast<uint64_t>(byteOffset)) %
+                        componentSize !=
+                    0) {
+                return fail(where + ": ACCESSOR_TOTAL_OFFSET_ALIGNMENT: bufferView " +
+                            std::to_string(viewIndex) + " byteOffset + byteOffset " +
+                            std::to_string(byteOffset) + " is not a multiple of " +
+                            str(componentSize));
+            }
+            return true;
+        };
+        if (!aligned("indices", sparse.indices.bufferView, sparse.indices.byteOffset, indexSize) ||
+            !aligned("values", sparse.values.bufferView, sparse.values.byteOffset, valueSize)) {
+            return false;
+        }
 
         // Sparse index and value views are tightly packed (§3.6.2.3).
         const uint8_t* indexData = nullptr;
@@ -753,7 +894,7 @@ private:
         if (!checkedMulAdd(sparseCount, indexSize, static_cast<uint64_t>(sparse.indices.byteOffset),
                            &needed) ||
             needed > indexLength) {
-            return fail(name + ": sparse indices bufferView " +
+            return fail(name + ": ACCESSOR_TOO_LONG: sparse indices bufferView " +
                         std::to_string(sparse.indices.bufferView) + " is " + str(indexLength) +
                         " bytes but the indices need " + str(needed));
         }
@@ -768,7 +909,7 @@ private:
         if (!checkedMulAdd(sparseCount, elementSize,
                            static_cast<uint64_t>(sparse.values.byteOffset), &needed) ||
             needed > valueLength) {
-            return fail(name + ": sparse values bufferView " +
+            return fail(name + ": ACCESSOR_TOO_LONG: sparse values bufferView " +
                         std::to_string(sparse.values.bufferView) + " is " + str(valueLength) +
                         " bytes but the values need " + str(needed));
         }
@@ -779,12 +920,15 @@ private:
         for (uint64_t s = 0; s < sparseCount; ++s) {
             const uint64_t value = readUnsigned(indexData + s * indexSize, indexType);
             if (value >= accessor.count) {
-                return fail(name + ": sparse index " + str(s) + " is " + str(value) +
-                            ", but the accessor has " + str(accessor.count) + " elements");
+                return fail(name + ": ACCESSOR_SPARSE_INDEX_OOB: sparse index " + str(s) + " is " +
+                            str(value) + ", but the accessor has " + str(accessor.count) +
+                            " elements");
             }
             if (s > 0 && value <= previous) {
-                return fail(name + ": sparse indices must strictly increase, but index " + str(s) +
-                            " is " + str(value) + " after " + str(previous));
+                return fail(name +
+                            ": ACCESSOR_SPARSE_INDICES_NON_INCREASING: sparse indices must "
+                            "strictly increase, but index " +
+                            str(s) + " is " + str(value) + " after " + str(previous));
             }
             previous = value;
         }
@@ -813,11 +957,101 @@ private:
         // validator reports them as errors too.
         for (size_t i = 0; i < out->values.size(); ++i) {
             if (!std::isfinite(out->values[i])) {
-                return fail("accessor " + std::to_string(index) + ": element " +
-                            str(i / layout.components) + " is not a finite number");
+                return fail("accessor " + std::to_string(index) +
+                            ": ACCESSOR_INVALID_FLOAT: element " + str(i / layout.components) +
+                            " is not a finite number");
+            }
+        }
+        return checkBounds(index, layout, out->values);
+    }
+
+    // accessor.min / max (§5.1) against the data, once per accessor. vkmorph computes its own
+    // bounds, so a wrong declaration changes nothing it reads. Normalized accessors declare raw
+    // integers, which the decoded floats no longer are; they are not compared.
+    bool checkBounds(int index, const AccessorLayout& layout, const std::vector<float>& values) {
+        const auto a = static_cast<size_t>(index);
+        mBoundsChecked.resize(mModel.accessors.size(), 0);
+        if (mBoundsChecked[a] != 0 || layout.normalized) {
+            return true;
+        }
+        mBoundsChecked[a] = 1;
+        const tinygltf::Accessor& accessor = mModel.accessors[a];
+        const std::string name = "accessors[" + std::to_string(index) + "]";
+        const uint32_t components = layout.components;
+        for (const auto* declared : {&accessor.minValues, &accessor.maxValues}) {
+            const bool isMin = declared == &accessor.minValues;
+            const char* key = isMin ? ".min" : ".max";
+            if (declared->empty()) {
+                continue;
+            }
+            if (declared->size() != components) {
+                if (!recoverable(name + key, "ARRAY_LENGTH_NOT_IN_LIST",
+                                 "has " + str(declared->size()) + " numbers for " +
+                                     str(components) + " components")) {
+                    return false;
+                }
+                continue;
+            }
+            for (uint32_t c = 0; c < components; ++c) {
+                float actual = values[c];
+                uint64_t beyond = 0;
+                const auto bound = static_cast<float>((*declared)[c]);
+                for (size_t i = c; i < values.size(); i += components) {
+                    actual = isMin ? std::min(actual, values[i]) : std::max(actual, values[i]);
+                    beyond += isMin ? values[i] < bound : values[i] > bound;
+                }
+                const std::string where = name + key + "[" + str(c) + "]";
+                if (beyond > 0) {
+                    if (!recoverable(where,
+                                     isMin ? "ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND"
+                                           : "ACCESSOR_ELEMENT_OUT_OF_MAX_BOUND",
+                                     str(beyond) + " element(s) lie beyond the declared " +
+                                         number((*declared)[c]))) {
+                        return false;
+                    }
+                } else if (actual != bound &&
+                           !recoverable(where,
+                                        isMin ? "ACCESSOR_MIN_MISMATCH" : "ACCESSOR_MAX_MISMATCH",
+                                        "declared " + number((*declared)[c]) +
+                                            ", but the data's is " + number(actual))) {
+                    return false;
+                }
             }
         }
         return true;
+    }
+
+    // §3.6.2.4 requires 4-byte aligned vertex attributes; bytes are read one at a time here, so
+    // a misaligned one is still read exactly.
+    bool checkVertexAlignment(int index) {
+        const tinygltf::Accessor& accessor = mModel.accessors[static_cast<size_t>(index)];
+        if (accessor.bufferView < 0) {
+            return true;
+        }
+        const tinygltf::BufferView& view =
+            mModel.bufferViews[static_cast<size_t>(accessor.bufferView)];
+        const uint64_t offset = view.byteOffset + accessor.byteOffset;
+        if (offset % 4 == 0 && view.byteStride % 4 == 0) {
+            return true;
+        }
+        return recoverable("accessors[" + std::to_string(index) + "]",
+                           "MESH_PRIMITIVE_ACCESSOR_UNALIGNED",
+                           "vertex data at buffer offset " + str(offset) + " with byteStride " +
+                               str(view.byteStride) + " is not 4-byte aligned");
+    }
+
+    // Buffer views of indices and of animation data MUST NOT have a byteStride (§5.11). The
+    // stride is honoured as written, so the data still has one reading.
+    bool checkNoStride(int index, const char* code) {
+        const tinygltf::Accessor& accessor = mModel.accessors[static_cast<size_t>(index)];
+        if (accessor.bufferView < 0 ||
+            mModel.bufferViews[static_cast<size_t>(accessor.bufferView)].byteStride == 0) {
+            return true;
+        }
+        return recoverable("bufferViews[" + std::to_string(accessor.bufferView) + "].byteStride",
+                           code,
+                           "accessor " + std::to_string(index) +
+                               " may not use a buffer view with byteStride; the stride is used");
     }
 
     // Decodes an index accessor exactly (floats cannot hold every uint32).
@@ -831,13 +1065,16 @@ private:
             (accessor.componentType != kUnsignedByte && accessor.componentType != kUnsignedShort &&
              accessor.componentType != kUnsignedInt) ||
             accessor.normalized) {
-            return fail(user + ": indices accessor " + std::to_string(index) + " is " +
-                        typeName(accessor.type) + " of " + componentName(accessor.componentType) +
+            return fail(user +
+                        ": MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT: indices accessor " +
+                        std::to_string(index) + " is " + typeName(accessor.type) + " of " +
+                        componentName(accessor.componentType) +
                         (accessor.normalized ? " (normalized)" : "") +
                         "; expected SCALAR UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT");
         }
         AccessorLayout layout;
-        if (!layoutAccessor(index, kMaxU64, &layout)) {
+        if (!layoutAccessor(index, kMaxU64, &layout) ||
+            !checkNoStride(index, "MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE")) {
             return false;
         }
         const int type = layout.componentType;
@@ -851,7 +1088,7 @@ private:
     // allows FLOAT and some normalized types, KHR_mesh_quantization the rest, and decoding each
     // exactly as stored is never wrong, only more lenient than a validator.
     bool decodeAttribute(int index, const std::string& user, VectorShape shape,
-                         uint64_t vertexCount, FloatData* out) {
+                         uint64_t vertexCount, FloatData* out, bool isTargetDelta = false) {
         if (!checkAccessorIndex(index, user)) {
             return false;
         }
@@ -861,14 +1098,18 @@ private:
             if (shape.otherType != shape.type) {
                 expected += std::string(" or ") + typeName(shape.otherType);
             }
-            return fail(user + ": accessor " + std::to_string(index) + " is " +
-                        typeName(accessor.type) + "; expected " + expected);
+            return fail(user + ": MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT: accessor " +
+                        std::to_string(index) + " is " + typeName(accessor.type) + "; expected " +
+                        expected);
         }
         if (accessor.count != vertexCount) {
-            return fail(user + ": accessor " + std::to_string(index) + " has " +
-                        str(accessor.count) + " elements, but POSITION has " + str(vertexCount));
+            return fail(user + ": " +
+                        (isTargetDelta ? "MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT"
+                                       : "MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT") +
+                        ": accessor " + std::to_string(index) + " has " + str(accessor.count) +
+                        " elements, but POSITION has " + str(vertexCount));
         }
-        return decodeFloats(index, vertexCount, out);
+        return checkVertexAlignment(index) && decodeFloats(index, vertexCount, out);
     }
 
     // -----------------------------------------------------------------------------------------
@@ -894,8 +1135,8 @@ private:
         const size_t targetCount = mesh.primitives.empty() ? 0 : mesh.primitives[0].targets.size();
         for (size_t p = 1; p < mesh.primitives.size(); ++p) {
             if (mesh.primitives[p].targets.size() != targetCount) {
-                return fail(name + ": primitive " + str(p) + " has " +
-                            str(mesh.primitives[p].targets.size()) +
+                return fail(name + ": MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT: primitive " + str(p) +
+                            " has " + str(mesh.primitives[p].targets.size()) +
                             " morph targets but primitive 0 has " + str(targetCount) +
                             "; every primitive of a mesh must have the same count");
             }
@@ -907,10 +1148,10 @@ private:
         out->targetCount = static_cast<uint32_t>(targetCount);
 
         if (!mesh.weights.empty() && mesh.weights.size() != targetCount) {
-            return fail(name + ": " + str(mesh.weights.size()) + " weights but " +
-                        str(targetCount) + " morph targets");
+            return fail(name + ": MESH_INVALID_WEIGHTS_COUNT: " + str(mesh.weights.size()) +
+                        " weights but " + str(targetCount) + " morph targets");
         }
-        if (!toFloats(mesh.weights, name + " weights", &out->weights)) {
+        if (!toFloats(mesh.weights, "meshes[" + str(meshIndex) + "].weights", &out->weights)) {
             return false;
         }
         readTargetNames(mesh, name, targetCount, &out->targetNames);
@@ -937,7 +1178,7 @@ private:
                 case TINYGLTF_MODE_TRIANGLE_FAN:
                     break;
                 default:
-                    return fail(where + ": mode " + std::to_string(mode) +
+                    return fail(where + ": VALUE_NOT_IN_LIST: mode " + std::to_string(mode) +
                                 " is not a glTF primitive mode");
             }
             if (skipped != nullptr) {
@@ -953,15 +1194,18 @@ private:
         return true;
     }
 
+    // JSON numbers that vkmorph keeps as floats: each must fit float32 (§3.6.2.2 leaves no
+    // doubt that vertex data is float; 1e39 would become infinity).
     bool toFloats(const std::vector<double>& values, const std::string& what,
                   std::vector<float>* out) {
         out->clear();
         out->reserve(values.size());
-        for (double value : values) {
-            if (!std::isfinite(value)) {
-                return fail(what + ": not a finite number");
+        for (size_t i = 0; i < values.size(); ++i) {
+            if (!fitsFloat(values[i])) {
+                return fail(what + "[" + str(i) + "]: VALUE_NOT_IN_RANGE: " + number(values[i]) +
+                            " does not fit a float32");
             }
-            out->push_back(static_cast<float>(value));
+            out->push_back(static_cast<float>(values[i]));
         }
         return true;
     }
@@ -1049,8 +1293,9 @@ private:
         }
         const auto it = primitive.attributes.find(semantic);
         if (it == primitive.attributes.end()) {
-            warn(where + ": target " + str(target) + " moves " + semantic +
-                 ", which the primitive does not have; ignored");
+            *failed = !recoverable(where, "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR",
+                                   "target " + str(target) + " moves " + semantic +
+                                       ", which the primitive does not have; ignored");
             return nullptr;
         }
         VectorShape shape = kVec4;
@@ -1077,7 +1322,9 @@ private:
                           const std::vector<std::string>& targetNames, AssetPrimitive* out) {
         const auto positionIt = primitive.attributes.find("POSITION");
         if (positionIt == primitive.attributes.end()) {
-            return fail(where + ": no POSITION attribute");
+            return fail(
+                where +
+                ": MESH_PRIMITIVE_NO_POSITION: no POSITION attribute (vkmorph draws triangles)");
         }
         if (!checkAccessorIndex(positionIt->second, where + " POSITION")) {
             return false;
@@ -1116,10 +1363,27 @@ private:
             if (!decodeIndices(primitive.indices, where, &indices)) {
                 return false;
             }
+            // §3.7.2.1: the largest value of the component type is the primitive restart value,
+            // which indices MUST NOT contain; vkmorph draws lists, so it would be a vertex.
+            const int indexType =
+                mModel.accessors[static_cast<size_t>(primitive.indices)].componentType;
+            const uint32_t restart = indexType == kUnsignedByte    ? 0xffu
+                                     : indexType == kUnsignedShort ? 0xffffu
+                                                                   : 0xffffffffu;
+            bool restartReported = false;
             for (size_t i = 0; i < indices.size(); ++i) {
+                if (indices[i] == restart && indices[i] < vertexCount && !restartReported) {
+                    restartReported = true;
+                    if (!recoverable(where, "ACCESSOR_INDEX_PRIMITIVE_RESTART",
+                                     "index " + str(i) + " is the restart value " + str(restart) +
+                                         "; drawn as a vertex")) {
+                        return false;
+                    }
+                }
                 if (indices[i] >= vertexCount) {
-                    return fail(where + ": index " + str(i) + " is " + str(indices[i]) +
-                                ", but the primitive has " + str(vertexCount) + " vertices");
+                    return fail(where + ": ACCESSOR_INDEX_OOB: index " + str(i) + " is " +
+                                str(indices[i]) + ", but the primitive has " + str(vertexCount) +
+                                " vertices");
                 }
             }
         } else {
@@ -1180,13 +1444,16 @@ private:
                 const std::string user = targetWhere + " " + semantic;
                 if (semantic == "POSITION" || semantic == "NORMAL") {
                     if (semantic == "NORMAL" && !hasNormals) {
-                        warn(where + ": target " + str(k) +
-                             " moves NORMAL, which the primitive does not have (its normals are "
-                             "generated); ignored");
+                        if (!recoverable(where, "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR",
+                                         "target " + str(k) +
+                                             " moves NORMAL, which the primitive does not have "
+                                             "(its normals are generated); ignored")) {
+                            return false;
+                        }
                         continue;
                     }
                     FloatData deltas;
-                    if (!decodeAttribute(accessorIndex, user, kVec3, vertexCount, &deltas)) {
+                    if (!decodeAttribute(accessorIndex, user, kVec3, vertexCount, &deltas, true)) {
                         return false;
                     }
                     for (size_t v = 0; v < target.deltas.size(); ++v) {
@@ -1227,7 +1494,7 @@ private:
                     shape = kVec3Or4;
                 }
                 FloatData deltas;
-                if (!decodeAttribute(accessorIndex, user, shape, vertexCount, &deltas)) {
+                if (!decodeAttribute(accessorIndex, user, shape, vertexCount, &deltas, true)) {
                     return false;
                 }
                 std::vector<float>& stored = extra->targetDeltas[k];
@@ -1263,44 +1530,82 @@ private:
             const tinygltf::Node& node = mModel.nodes[i];
             AssetNode& out = mAsset.nodes[i];
             const std::string name = "node " + str(i);
+            const std::string json = "nodes[" + str(i) + "]";
             out.name = node.name;
+            // §5.25: a node has a matrix or TRS, not both; which one was meant is unknowable.
+            if (!node.matrix.empty() &&
+                (!node.translation.empty() || !node.rotation.empty() || !node.scale.empty())) {
+                return fail(json + ": NODE_MATRIX_TRS: has both a matrix and " +
+                            (!node.translation.empty() ? "a translation"
+                             : !node.rotation.empty()  ? "a rotation"
+                                                       : "a scale"));
+            }
             if (!node.matrix.empty()) {
                 if (node.matrix.size() != 16) {
-                    return fail(name + ": matrix has " + str(node.matrix.size()) +
-                                " numbers; expected 16");
+                    return fail(name + ": ARRAY_LENGTH_NOT_IN_LIST: matrix has " +
+                                str(node.matrix.size()) + " numbers; expected 16");
                 }
                 // Column-major (§3.5.3), as glm stores it: element c*4+r is column c, row r.
                 out.hasMatrix = true;
                 for (int c = 0; c < 4; ++c) {
                     for (int r = 0; r < 4; ++r) {
-                        const double value = node.matrix[static_cast<size_t>(c * 4 + r)];
-                        if (!std::isfinite(value)) {
-                            return fail(name + ": matrix is not finite");
+                        const size_t k = static_cast<size_t>(c * 4 + r);
+                        const double value = node.matrix[k];
+                        if (!fitsFloat(value)) {
+                            return fail(json + ".matrix[" + str(k) + "]: VALUE_NOT_IN_RANGE: " +
+                                        number(value) + " does not fit a float32");
                         }
                         out.matrix[c][r] = value;
                     }
                 }
+                // The last row of a TRS matrix is 0 0 0 1 (§3.5.3); anything else is applied as
+                // it is, a projective transform.
+                if (out.matrix[0][3] != 0.0 || out.matrix[1][3] != 0.0 || out.matrix[2][3] != 0.0 ||
+                    out.matrix[3][3] != 1.0) {
+                    if (!recoverable(json + ".matrix", "NODE_MATRIX_NON_TRS",
+                                     "the last row is not 0, 0, 0, 1; used as written")) {
+                        return false;
+                    }
+                }
             }
-            if (!readVector(node.translation, 3, name + " translation", &out.translation[0]) ||
-                !readVector(node.scale, 3, name + " scale", &out.scale[0])) {
+            if (!readVector(node.translation, 3, json + ".translation", &out.translation[0]) ||
+                !readVector(node.scale, 3, json + ".scale", &out.scale[0])) {
                 return false;
             }
             if (!node.rotation.empty()) {
                 double xyzw[4] = {0.0, 0.0, 0.0, 1.0};
-                if (!readVector(node.rotation, 4, name + " rotation", xyzw)) {
+                if (!readVector(node.rotation, 4, json + ".rotation", xyzw)) {
                     return false;
+                }
+                // §5.25: a unit quaternion. A zero one has no direction to normalize to; one
+                // slightly off is the rotation it points at, so it is normalized.
+                const double length = std::sqrt(xyzw[0] * xyzw[0] + xyzw[1] * xyzw[1] +
+                                                xyzw[2] * xyzw[2] + xyzw[3] * xyzw[3]);
+                if (!(length > 0.0) || !std::isfinite(length)) {
+                    return fail(json + ".rotation: ROTATION_NON_UNIT: the quaternion has length " +
+                                number(length) + " and cannot be normalized");
+                }
+                if (std::abs(length - 1.0) > kUnitLengthTolerance) {
+                    if (!recoverable(
+                            json + ".rotation", "ROTATION_NON_UNIT",
+                            "the quaternion has length " + number(length) + "; normalized")) {
+                        return false;
+                    }
+                    for (double& component : xyzw) {
+                        component /= length;
+                    }
                 }
                 // glTF stores x, y, z, w; glm's constructor takes w first.
                 out.rotation = glm::dquat(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
             }
             if (node.mesh >= 0 && static_cast<size_t>(node.mesh) >= mAsset.meshes.size()) {
-                return fail(name + ": mesh " + std::to_string(node.mesh) +
+                return fail(name + ": UNRESOLVED_REFERENCE: mesh " + std::to_string(node.mesh) +
                             " does not exist (the file has " + str(mAsset.meshes.size()) + ")");
             }
             out.mesh = node.mesh < 0 ? -1 : node.mesh;
             for (int child : node.children) {
                 if (child < 0 || static_cast<size_t>(child) >= nodeCount) {
-                    return fail(name + ": child " + std::to_string(child) +
+                    return fail(name + ": UNRESOLVED_REFERENCE: child " + std::to_string(child) +
                                 " does not exist (the file has " + str(nodeCount) + " nodes)");
                 }
             }
@@ -1308,15 +1613,15 @@ private:
             if (!node.weights.empty()) {
                 // §3.7.2.2: node.weights override mesh.weights, one per target.
                 if (out.mesh < 0) {
-                    return fail(name + ": has weights but no mesh");
+                    return fail(name + ": NODE_WEIGHTS_INVALID: has weights but no mesh");
                 }
                 const uint32_t targets = mAsset.meshes[static_cast<size_t>(out.mesh)].targetCount;
                 if (node.weights.size() != targets) {
-                    return fail(name + ": " + str(node.weights.size()) + " weights but mesh " +
-                                std::to_string(out.mesh) + " has " + str(targets) +
-                                " morph targets");
+                    return fail(name + ": NODE_WEIGHTS_INVALID: " + str(node.weights.size()) +
+                                " weights but mesh " + std::to_string(out.mesh) + " has " +
+                                str(targets) + " morph targets");
                 }
-                if (!toFloats(node.weights, name + " weights", &out.weights)) {
+                if (!toFloats(node.weights, json + ".weights", &out.weights)) {
                     return false;
                 }
             }
@@ -1330,11 +1635,13 @@ private:
             return true;  // the default stays
         }
         if (values.size() != size) {
-            return fail(what + " has " + str(values.size()) + " numbers; expected " + str(size));
+            return fail(what + ": ARRAY_LENGTH_NOT_IN_LIST: has " + str(values.size()) +
+                        " numbers; expected " + str(size));
         }
         for (size_t i = 0; i < size; ++i) {
-            if (!std::isfinite(values[i])) {
-                return fail(what + " is not finite");
+            if (!fitsFloat(values[i])) {
+                return fail(what + "[" + str(i) + "]: VALUE_NOT_IN_RANGE: " + number(values[i]) +
+                            " does not fit a float32");
             }
             out[i] = values[i];
         }
@@ -1350,9 +1657,14 @@ private:
         for (size_t i = 0; i < nodeCount; ++i) {
             for (int child : mAsset.nodes[i].children) {
                 const auto c = static_cast<size_t>(child);
-                if (parent[c] >= 0 || child == static_cast<int>(i)) {
-                    return fail("node " + str(c) +
-                                " is a child of more than one parent / part of a cycle");
+                if (child == static_cast<int>(i)) {
+                    return fail("nodes[" + str(i) + "].children: NODE_LOOP: node " + str(i) +
+                                " is its own child");
+                }
+                if (parent[c] >= 0) {
+                    return fail("nodes[" + str(i) + "].children: NODE_PARENT_OVERRIDE: node " +
+                                str(c) + " is a child of more than one parent (node " +
+                                std::to_string(parent[c]) + " and node " + str(i) + ")");
                 }
                 parent[c] = static_cast<int>(i);
             }
@@ -1374,7 +1686,8 @@ private:
         }
         for (size_t i = 0; i < nodeCount; ++i) {
             if (!reached[i]) {
-                return fail("node " + str(i) + " is part of a cycle");
+                return fail("nodes[" + str(i) + "]: NODE_LOOP: node " + str(i) +
+                            " is part of a cycle");
             }
         }
         return true;
@@ -1384,12 +1697,34 @@ private:
     // Scenes (§3.5.1).
 
     bool convertScenes() {
+        std::vector<char> hasParent(mAsset.nodes.size(), 0);
+        for (const AssetNode& node : mAsset.nodes) {
+            for (int child : node.children) {
+                hasParent[static_cast<size_t>(child)] = 1;
+            }
+        }
         for (size_t s = 0; s < mModel.scenes.size(); ++s) {
-            for (int root : mModel.scenes[s].nodes) {
+            const std::vector<int>& roots = mModel.scenes[s].nodes;
+            for (size_t r = 0; r < roots.size(); ++r) {
+                const int root = roots[r];
+                const std::string where = "scenes[" + str(s) + "].nodes[" + str(r) + "]";
+                if (root >= 0 && static_cast<size_t>(root) < mAsset.nodes.size()) {
+                    // A child listed as a root would be drawn twice, once without its parent's
+                    // transform (glTF 2.0 §3.5.1: scene nodes MUST be root nodes).
+                    if (hasParent[static_cast<size_t>(root)] != 0) {
+                        return fail(where + ": SCENE_NON_ROOT_NODE: node " + std::to_string(root) +
+                                    " has a parent");
+                    }
+                    if (std::find(roots.begin(), roots.begin() + static_cast<ptrdiff_t>(r), root) !=
+                        roots.begin() + static_cast<ptrdiff_t>(r)) {
+                        return fail(where + ": DUPLICATE_ELEMENTS: node " + std::to_string(root) +
+                                    " is listed twice");
+                    }
+                }
                 if (root < 0 || static_cast<size_t>(root) >= mAsset.nodes.size()) {
-                    return fail("scene " + str(s) + ": node " + std::to_string(root) +
-                                " does not exist (the file has " + str(mAsset.nodes.size()) +
-                                " nodes)");
+                    return fail("scene " + str(s) + ": UNRESOLVED_REFERENCE: node " +
+                                std::to_string(root) + " does not exist (the file has " +
+                                str(mAsset.nodes.size()) + " nodes)");
                 }
             }
             mAsset.scenes.push_back(mModel.scenes[s].nodes);
@@ -1415,7 +1750,8 @@ private:
         }
         if (mModel.defaultScene >= 0) {
             if (static_cast<size_t>(mModel.defaultScene) >= mAsset.scenes.size()) {
-                return fail("scene " + std::to_string(mModel.defaultScene) +
+                return fail("scene: UNRESOLVED_REFERENCE: scene " +
+                            std::to_string(mModel.defaultScene) +
                             " (the default) does not exist (the file has " +
                             str(mAsset.scenes.size()) + " scenes)");
             }
@@ -1450,9 +1786,15 @@ private:
         constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
         std::vector<uint32_t> components(samplerCount, kUnused);
         std::vector<AnimationPath> paths(samplerCount, AnimationPath::Translation);
+        const bool pointerUsed =
+            std::find(mModel.extensionsUsed.begin(), mModel.extensionsUsed.end(),
+                      "KHR_animation_pointer") != mModel.extensionsUsed.end();
+        std::map<std::pair<int, AnimationPath>, size_t> targets;  // (node, path) -> channel
         for (size_t c = 0; c < animation.channels.size(); ++c) {
             const tinygltf::AnimationChannel& channel = animation.channels[c];
             const std::string where = name + " channel " + str(c);
+            const std::string json =
+                "animations[" + str(animationIndex) + "].channels[" + str(c) + "].target";
             AnimationPath path = AnimationPath::Translation;
             uint32_t needed = 3;
             if (channel.target_path == "translation") {
@@ -1464,35 +1806,53 @@ private:
                 path = AnimationPath::Scale;
             } else if (channel.target_path == "weights") {
                 path = AnimationPath::Weights;
-            } else {
-                // "pointer" (KHR_animation_pointer) and unknown paths animate things vkmorph
-                // has no model of.
-                warn(where + ": path '" + channel.target_path + "' is not supported; skipped");
+            } else if (channel.target_path == "pointer" && pointerUsed) {
+                // KHR_animation_pointer, used but not required (checkExtensions refuses it
+                // required): its channels animate properties vkmorph has no model of, and a
+                // client without the extension ignores them.
+                warn(where + ": path 'pointer' (KHR_animation_pointer) is not supported; skipped");
                 continue;
+            } else {
+                // An unknown path: the file means something that no reading can honour.
+                return fail(json + ".path: VALUE_NOT_IN_LIST: " + quoteUri(channel.target_path) +
+                            " is not translation, rotation, scale or weights");
             }
             if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= samplerCount) {
-                return fail(where + ": sampler " + std::to_string(channel.sampler) +
+                return fail(where + ": UNRESOLVED_REFERENCE: sampler " +
+                            std::to_string(channel.sampler) +
                             " does not exist (the animation has " + str(samplerCount) + ")");
             }
             if (channel.target_node < 0 ||
                 static_cast<size_t>(channel.target_node) >= mAsset.nodes.size()) {
-                return fail(where + ": node " + std::to_string(channel.target_node) +
-                            " does not exist (the file has " + str(mAsset.nodes.size()) +
-                            " nodes)");
+                return fail(where + ": UNRESOLVED_REFERENCE: node " +
+                            std::to_string(channel.target_node) + " does not exist (the file has " +
+                            str(mAsset.nodes.size()) + " nodes)");
             }
+            const AssetNode& node = mAsset.nodes[static_cast<size_t>(channel.target_node)];
             if (path == AnimationPath::Weights) {
-                const int mesh = mAsset.nodes[static_cast<size_t>(channel.target_node)].mesh;
-                if (mesh < 0) {
-                    warn(where + ": animates the weights of node " +
-                         std::to_string(channel.target_node) + ", which has no mesh; skipped");
-                    continue;
-                }
-                needed = mAsset.meshes[static_cast<size_t>(mesh)].targetCount;
+                const int mesh = node.mesh;
+                needed = mesh < 0 ? 0 : mAsset.meshes[static_cast<size_t>(mesh)].targetCount;
                 if (needed == 0) {
-                    return fail(where + ": animates the weights of node " +
-                                std::to_string(channel.target_node) + ", whose mesh " +
-                                std::to_string(mesh) + " has no morph targets");
+                    return fail(
+                        json + ": ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS: " +
+                        "animates the weights of node " + std::to_string(channel.target_node) +
+                        (mesh < 0
+                             ? ", which has no mesh"
+                             : ", whose mesh " + std::to_string(mesh) + " has no morph targets"));
                 }
+            } else if (node.hasMatrix) {
+                // §3.11: TRS channels MUST NOT target a node with a matrix; neither replacing
+                // the matrix nor ignoring the channel is what the file says.
+                return fail(json + ": ANIMATION_CHANNEL_TARGET_NODE_MATRIX: animates the " +
+                            channel.target_path + " of node " +
+                            std::to_string(channel.target_node) + ", which has a matrix");
+            }
+            const auto [previous, fresh] =
+                targets.emplace(std::make_pair(channel.target_node, path), c);
+            if (!fresh) {
+                return fail(json + ": ANIMATION_DUPLICATE_TARGETS: channel " +
+                            str(previous->second) + " already animates the " + channel.target_path +
+                            " of node " + std::to_string(channel.target_node));
             }
             const auto s = static_cast<size_t>(channel.sampler);
             if (components[s] != kUnused && (components[s] != needed || paths[s] != path)) {
@@ -1524,7 +1884,7 @@ private:
         } else if (sampler.interpolation == "CUBICSPLINE") {
             out->interpolation = Interpolation::CubicSpline;
         } else {
-            return fail(where + ": interpolation '" + sampler.interpolation +
+            return fail(where + ": VALUE_NOT_IN_LIST: interpolation '" + sampler.interpolation +
                         "' is not LINEAR, STEP or CUBICSPLINE");
         }
         const uint64_t maxCount = std::min(mLimits.maxVertexTargets, kMaxMorphVertexTargets);
@@ -1535,18 +1895,28 @@ private:
         }
         const tinygltf::Accessor& input = mModel.accessors[static_cast<size_t>(sampler.input)];
         if (input.type != TINYGLTF_TYPE_SCALAR || input.componentType != kFloat) {
-            return fail(where + ": input accessor " + std::to_string(sampler.input) + " is " +
-                        typeName(input.type) + " of " + componentName(input.componentType) +
-                        "; expected SCALAR FLOAT");
+            return fail(where +
+                        ": ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT: input accessor " +
+                        std::to_string(sampler.input) + " is " + typeName(input.type) + " of " +
+                        componentName(input.componentType) + "; expected SCALAR FLOAT");
         }
         FloatData times;
-        if (!decodeFloats(sampler.input, maxCount, &times)) {
+        if (!decodeFloats(sampler.input, maxCount, &times) ||
+            !checkNoStride(sampler.input, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE")) {
+            return false;
+        }
+        if (times.values[0] < 0.0f &&
+            !recoverable(where, "ACCESSOR_ANIMATION_INPUT_NEGATIVE",
+                         "the first key time is " + number(times.values[0]) +
+                             "; the animation starts there")) {
             return false;
         }
         for (size_t i = 1; i < times.values.size(); ++i) {
             if (!(times.values[i] > times.values[i - 1])) {
-                return fail(where + ": input times must strictly increase, but key " + str(i) +
-                            " (" + std::to_string(times.values[i]) + ") follows " +
+                return fail(where +
+                            ": ACCESSOR_ANIMATION_INPUT_NON_INCREASING: input times must strictly "
+                            "increase, but key " +
+                            str(i) + " (" + std::to_string(times.values[i]) + ") follows " +
                             std::to_string(times.values[i - 1]));
             }
         }
@@ -1578,15 +1948,18 @@ private:
                                    output.componentType != kUnsignedInt &&
                                    output.componentType != kFloat;
             if (output.type != expectedType || (output.componentType != kFloat && !integerOk)) {
-                return fail(where + ": output accessor " + std::to_string(sampler.output) + " is " +
-                            typeName(output.type) + " of " + componentName(output.componentType) +
+                return fail(where +
+                            ": ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT: output accessor " +
+                            std::to_string(sampler.output) + " is " + typeName(output.type) +
+                            " of " + componentName(output.componentType) +
                             (output.normalized ? " (normalized)" : "") + "; expected " +
                             typeName(expectedType) + " of FLOAT" +
                             (integersAllowed ? " or a normalized integer type" : ""));
             }
         }
         FloatData values;
-        if (!decodeFloats(sampler.output, maxCount, &values)) {
+        if (!decodeFloats(sampler.output, maxCount, &values) ||
+            !checkNoStride(sampler.output, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE")) {
             return false;
         }
         if (path == nullptr) {
@@ -1601,20 +1974,55 @@ private:
         const uint64_t expected = out->input.size() * perKey * elementsPerValue;
         if (values.count != expected) {
             return fail(
-                where + ": output accessor " + std::to_string(sampler.output) + " has " +
-                str(values.count) + " elements, but " + str(out->input.size()) + " keys need " +
-                str(expected) +
+                where + ": ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT: output accessor " +
+                std::to_string(sampler.output) + " has " + str(values.count) + " elements, but " +
+                str(out->input.size()) + " keys need " + str(expected) +
                 (perKey == 3 ? " (CUBICSPLINE stores in-tangent, value, out-tangent)" : ""));
+        }
+        if (*path == AnimationPath::Rotation &&
+            !checkQuaternions(where, out->interpolation, values.values)) {
+            return false;
         }
         out->components = components;
         out->output = std::move(values.values);
         return true;
     }
 
+    // Rotation keys are unit quaternions (§3.11). The sampler renormalizes what it interpolates,
+    // so a key slightly off unit has one reading; a zero key has none (normalizing it is 0/0).
+    // CUBICSPLINE tangents (elements 0 and 2 of each key) are not rotations.
+    bool checkQuaternions(const std::string& where, Interpolation interpolation,
+                          const std::vector<float>& values) {
+        const size_t step = interpolation == Interpolation::CubicSpline ? 3 : 1;
+        const size_t first = interpolation == Interpolation::CubicSpline ? 1 : 0;
+        bool reported = false;
+        for (size_t e = first; 4 * e + 3 < values.size(); e += step) {
+            const float* q = &values[4 * e];
+            const double length = std::sqrt(double{q[0]} * q[0] + double{q[1]} * q[1] +
+                                            double{q[2]} * q[2] + double{q[3]} * q[3]);
+            if (!(length > 0.0)) {
+                return fail(where + ": ROTATION_NON_UNIT: key " + str(e / step) +
+                            " is a zero quaternion, which is no rotation");
+            }
+            if (!reported && std::abs(length - 1.0) > kUnitLengthTolerance) {
+                reported = true;
+                if (!recoverable(where,
+                                 "ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION",
+                                 "key " + str(e / step) + " has length " + number(length) +
+                                     "; normalized when sampled")) {
+                    return false;
+                }
+            }
+        }
+        return true;
+    }
+
     const tinygltf::Model& mModel;
     const GltfLimits& mLimits;
+    std::optional<uint64_t> mGlbBinBytes;
     Asset& mAsset;
     std::string mProblem;
+    std::vector<char> mBoundsChecked;  // per accessor: min/max compared already
 };
 
 // tinygltf takes 32-bit lengths (and GLB's length field is 32 bits, §4.3.2), hence the second
@@ -1723,9 +2131,9 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
     const std::string& version =
         model.asset.minVersion.empty() ? model.asset.version : model.asset.minVersion;
     if (version.rfind("2.", 0) != 0) {
-        return fail("asset." +
-                    std::string(model.asset.minVersion.empty() ? "version" : "minVersion") +
-                    " is " + quoteUri(version) + "; vkmorph reads glTF 2.x");
+        return fail(
+            "asset." + std::string(model.asset.minVersion.empty() ? "version" : "minVersion") +
+            ": UNKNOWN_ASSET_MAJOR_VERSION: " + quoteUri(version) + "; vkmorph reads glTF 2.x");
     }
     // tinygltf reports what it dropped while still succeeding (a channel without a target
     // node, a primitive without attributes) in err; those become warnings.
@@ -1736,7 +2144,11 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
         asset->warnings.push_back("tinygltf: " + line);
     }
 
-    Converter converter(model, limits, asset);
+    std::optional<uint64_t> glbBinBytes;
+    if (chunks) {
+        glbBinBytes = chunks->bin ? chunks->bin->size() : 0;
+    }
+    Converter converter(model, limits, glbBinBytes, asset);
     if (!converter.run()) {
         return fail(converter.problem());
     }

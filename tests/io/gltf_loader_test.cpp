@@ -160,7 +160,8 @@ TEST(GltfAccessor, RejectsBadByteStride) {
     doc.bufferViews = R"([{"buffer": 0, "byteLength": 48, "byteStride": 8}])";
     std::string error;
     EXPECT_FALSE(loadDoc("bad_stride", doc, blob, &error));
-    EXPECT_NE(error.find("accessor 0: bufferView 0 has byteStride 8, but VEC3 of FLOAT needs a "
+    EXPECT_NE(error.find("accessor 0: ACCESSOR_SMALL_BYTESTRIDE: bufferView 0 has byteStride 8, "
+                         "but VEC3 of FLOAT needs a "
                          "stride of at least 12 that is a multiple of 4"),
               std::string::npos)
         << error;
@@ -169,7 +170,9 @@ TEST(GltfAccessor, RejectsBadByteStride) {
     doc.accessors = R"([{"bufferView": 0, "componentType": 5123, "count": 3, "type": "VEC3"}])";
     doc.bufferViews = R"([{"buffer": 0, "byteLength": 48, "byteStride": 4}])";
     EXPECT_FALSE(loadDoc("bad_stride", doc, blob, &error));
-    EXPECT_NE(error.find("accessor 0: bufferView 0 has byteStride 4"), std::string::npos) << error;
+    EXPECT_NE(error.find("accessor 0: ACCESSOR_SMALL_BYTESTRIDE: bufferView 0 has byteStride 4"),
+              std::string::npos)
+        << error;
 
     // Strides that are not a multiple of 4 (and so of no component size) are already refused by
     // tinygltf's view parsing (§3.6.2.4 requires multiples of 4 for vertex data); the error still
@@ -189,23 +192,29 @@ TEST(GltfAccessor, OutOfBoundsNamesTheAccessor) {
     std::string error;
     const fs::path path = testRoot() / "oob" / "model.gltf";
     EXPECT_FALSE(loadDoc("oob", doc, blob, &error));
-    EXPECT_EQ(error,
-              path.string() + ": accessor 0: bufferView 0 is 24 bytes but the accessor needs 36");
+    EXPECT_EQ(
+        error,
+        path.string() +
+            ": accessor 0: ACCESSOR_TOO_LONG: bufferView 0 is 24 bytes but the accessor needs 36");
 
     // The accessor's byteOffset counts too: 4 + 2 * 12 = 28 > 24.
     doc.accessors = R"([{"bufferView": 0, "byteOffset": 4, "componentType": 5126, "count": 2,
                          "type": "VEC3"}])";
     EXPECT_FALSE(loadDoc("oob", doc, blob, &error));
-    EXPECT_NE(error.find("accessor 0: bufferView 0 is 24 bytes but the accessor needs 28"),
-              std::string::npos)
+    EXPECT_NE(
+        error.find(
+            "accessor 0: ACCESSOR_TOO_LONG: bufferView 0 is 24 bytes but the accessor needs 28"),
+        std::string::npos)
         << error;
 
     // A view that does not fit in its buffer.
     doc = triangleDoc();
     doc.bufferViews = R"([{"buffer": 0, "byteOffset": 12, "byteLength": 36}])";
     EXPECT_FALSE(loadDoc("oob", doc, blob, &error));
-    EXPECT_NE(error.find("bufferView 0: bytes 12 + 36 do not fit in buffer 0 (36 bytes)"),
-              std::string::npos)
+    EXPECT_NE(
+        error.find(
+            "bufferView 0: BUFFER_VIEW_TOO_LONG: bytes 12 + 36 do not fit in buffer 0 (36 bytes)"),
+        std::string::npos)
         << error;
 
     // A count so large that (count - 1) * 4 + 4 wraps a 64-bit integer (index accessors have no
@@ -216,9 +225,9 @@ TEST(GltfAccessor, OutOfBoundsNamesTheAccessor) {
                           "type": "SCALAR"}])";
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
     EXPECT_FALSE(loadDoc("oob", doc, blob, &error));
-    EXPECT_NE(
-        error.find("accessor 1: bufferView 0 is 36 bytes but the accessor needs more than 2^64"),
-        std::string::npos)
+    EXPECT_NE(error.find("accessor 1: ACCESSOR_TOO_LONG: bufferView 0 is 36 bytes but the accessor "
+                         "needs more than 2^64"),
+              std::string::npos)
         << error;
 }
 
@@ -314,7 +323,8 @@ TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
     std::string error;
     SparseTargetFile f = sparseTarget(kUnsignedShort, {2, 1});
     EXPECT_FALSE(loadDoc("sparse_order", f.doc, f.blob, &error));
-    EXPECT_NE(error.find("accessor 1: sparse indices must strictly increase, but index 1 is 1 "
+    EXPECT_NE(error.find("accessor 1: ACCESSOR_SPARSE_INDICES_NON_INCREASING: sparse indices must "
+                         "strictly increase, but index 1 is 1 "
                          "after 2"),
               std::string::npos)
         << error;
@@ -325,7 +335,8 @@ TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
 
     f = sparseTarget(kUnsignedByte, {0, 3});
     EXPECT_FALSE(loadDoc("sparse_order", f.doc, f.blob, &error));
-    EXPECT_NE(error.find("accessor 1: sparse index 1 is 3, but the accessor has 3 elements"),
+    EXPECT_NE(error.find("accessor 1: ACCESSOR_SPARSE_INDEX_OOB: sparse index 1 is 3, but the "
+                         "accessor has 3 elements"),
               std::string::npos)
         << error;
 
@@ -440,8 +451,9 @@ TEST(GltfPrimitive, PointsAndLinesAreSkippedWithAWarning) {
 
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 7}]}])";
     EXPECT_FALSE(loadDoc("points", doc, blob, &error));
-    EXPECT_NE(error.find("mesh 0 primitive 0: mode 7 is not a glTF primitive mode"),
-              std::string::npos)
+    EXPECT_NE(
+        error.find("mesh 0 primitive 0: VALUE_NOT_IN_LIST: mode 7 is not a glTF primitive mode"),
+        std::string::npos)
         << error;
 }
 
@@ -471,7 +483,8 @@ TEST(GltfPrimitive, MissingNormalsAreGeneratedFlat) {
 TEST(GltfPrimitive, IndexOutOfRangeIsAnError) {
     std::string error;
     EXPECT_FALSE(loadTopology("bad_index", 4, {0, 1, 6}, &error));
-    EXPECT_NE(error.find("mesh 0 primitive 0: index 2 is 6, but the primitive has 6 vertices"),
+    EXPECT_NE(error.find("mesh 0 primitive 0: ACCESSOR_INDEX_OOB: index 2 is 6, but the primitive "
+                         "has 6 vertices"),
               std::string::npos)
         << error;
 }
@@ -482,7 +495,9 @@ TEST(GltfPrimitive, PositionIsRequired) {
     doc.meshes = R"([{"primitives": [{"attributes": {"NORMAL": 0}}]}])";
     std::string error;
     EXPECT_FALSE(loadDoc("no_position", doc, blob, &error));
-    EXPECT_NE(error.find("mesh 0 primitive 0: no POSITION attribute"), std::string::npos) << error;
+    EXPECT_NE(error.find("mesh 0 primitive 0: MESH_PRIMITIVE_NO_POSITION: no POSITION attribute"),
+              std::string::npos)
+        << error;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -540,7 +555,8 @@ TEST(GltfTargets, ExtraAttributesAndMovedLists) {
               (std::vector<std::string>{"POSITION", "TANGENT", "TEXCOORD_0"}));
     EXPECT_EQ(primitive.movedAttributes[1], (std::vector<std::string>{"NORMAL", "COLOR_0"}));
     EXPECT_TRUE(hasWarning(*asset,
-                           "mesh 0 primitive 0: target 1 moves TEXCOORD_1, which the "
+                           "mesh 0 primitive 0: MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR: "
+                           "target 1 moves TEXCOORD_1, which the "
                            "primitive does not have; ignored"))
         << allWarnings(*asset);
 
@@ -607,7 +623,8 @@ TEST(GltfTargets, PrimitivesMustAgreeOnTargetCount) {
                                      {"attributes": {"POSITION": 0}}]}])";
     std::string error;
     EXPECT_FALSE(loadDoc("target_count", doc, blob, &error));
-    EXPECT_NE(error.find("mesh 0: primitive 1 has 0 morph targets but primitive 0 has 1"),
+    EXPECT_NE(error.find("mesh 0: MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT: primitive 1 has 0 morph "
+                         "targets but primitive 0 has 1"),
               std::string::npos)
         << error;
 }
@@ -621,9 +638,12 @@ TEST(GltfTargets, TargetCountMustMatchVertexCount) {
                                       "targets": [{"POSITION": 1}]}]}])";
     std::string error;
     EXPECT_FALSE(loadDoc("target_vertices", doc, blob, &error));
-    EXPECT_NE(error.find("mesh 0 primitive 0 target 0 POSITION: accessor 1 has 2 elements, but "
-                         "POSITION has 3"),
-              std::string::npos)
+    EXPECT_NE(
+        error.find(
+            "mesh 0 primitive 0 target 0 POSITION: "
+            "MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT: accessor 1 has 2 elements, but "
+            "POSITION has 3"),
+        std::string::npos)
         << error;
 }
 
@@ -651,7 +671,9 @@ TEST(GltfTargets, MeshWeightsAndTargetNames) {
                       "primitives": [{"attributes": {"POSITION": 0},
                                       "targets": [{"POSITION": 0}, {"POSITION": 0}]}]}])";
     EXPECT_FALSE(loadDoc("weights", doc, blob, &error));
-    EXPECT_NE(error.find("mesh 0: 1 weights but 2 morph targets"), std::string::npos) << error;
+    EXPECT_NE(error.find("mesh 0: MESH_INVALID_WEIGHTS_COUNT: 1 weights but 2 morph targets"),
+              std::string::npos)
+        << error;
 }
 
 TEST(GltfTargets, LimitsAreCheckedBeforeAllocation) {
@@ -731,25 +753,31 @@ TEST(GltfNodes, InvalidReferencesAreErrors) {
 
     doc.nodes = R"([{"mesh": 3}])";
     EXPECT_FALSE(loadDoc("node_refs", doc, blob, &error));
-    EXPECT_NE(error.find("node 0: mesh 3 does not exist"), std::string::npos) << error;
+    EXPECT_NE(error.find("node 0: UNRESOLVED_REFERENCE: mesh 3 does not exist"), std::string::npos)
+        << error;
 
     doc.nodes = R"([{"children": [5]}])";
     EXPECT_FALSE(loadDoc("node_refs", doc, blob, &error));
-    EXPECT_NE(error.find("node 0: child 5 does not exist"), std::string::npos) << error;
+    EXPECT_NE(error.find("node 0: UNRESOLVED_REFERENCE: child 5 does not exist"), std::string::npos)
+        << error;
 
     doc.nodes = R"([{"mesh": 0}])";
     doc.scenes = R"([{"nodes": [0, 1]}])";
     EXPECT_FALSE(loadDoc("node_refs", doc, blob, &error));
-    EXPECT_NE(error.find("scene 0: node 1 does not exist"), std::string::npos) << error;
+    EXPECT_NE(error.find("scene 0: UNRESOLVED_REFERENCE: node 1 does not exist"), std::string::npos)
+        << error;
 
     doc.scenes = R"([{"nodes": [0]}])";
     doc.nodes = R"([{"matrix": [1, 0, 0, 1]}])";
     EXPECT_FALSE(loadDoc("node_refs", doc, blob, &error));
-    EXPECT_NE(error.find("node 0: matrix has 4 numbers; expected 16"), std::string::npos) << error;
+    EXPECT_NE(error.find("node 0: ARRAY_LENGTH_NOT_IN_LIST: matrix has 4 numbers; expected 16"),
+              std::string::npos)
+        << error;
 
     doc.nodes = R"([{"mesh": 0, "weights": [1, 2]}])";
     EXPECT_FALSE(loadDoc("node_refs", doc, blob, &error));
-    EXPECT_NE(error.find("node 0: 2 weights but mesh 0 has 0 morph targets"), std::string::npos)
+    EXPECT_NE(error.find("node 0: NODE_WEIGHTS_INVALID: 2 weights but mesh 0 has 0 morph targets"),
+              std::string::npos)
         << error;
 }
 
@@ -761,19 +789,22 @@ TEST(GltfNodes, CyclesAndSharedChildrenAreErrors) {
     doc.nodes = R"([{"children": [1]}, {"children": [0]}, {"mesh": 0}])";
     doc.scenes = R"([{"nodes": [2]}])";
     EXPECT_FALSE(loadDoc("cycle", doc, blob, &error));
-    EXPECT_NE(error.find("node 0 is part of a cycle"), std::string::npos) << error;
+    EXPECT_NE(error.find("nodes[0]: NODE_LOOP: node 0 is part of a cycle"), std::string::npos)
+        << error;
 
     doc.nodes = R"([{"children": [0]}])";
     doc.scenes = R"([{"nodes": [0]}])";
     EXPECT_FALSE(loadDoc("cycle", doc, blob, &error));
-    EXPECT_NE(error.find("node 0 is a child of more than one parent / part of a cycle"),
+    EXPECT_NE(error.find("nodes[0].children: NODE_LOOP: node 0 is its own child"),
               std::string::npos)
         << error;
 
     doc.nodes = R"([{"children": [2]}, {"children": [2]}, {"mesh": 0}])";
     doc.scenes = R"([{"nodes": [0, 1]}])";
     EXPECT_FALSE(loadDoc("cycle", doc, blob, &error));
-    EXPECT_NE(error.find("node 2 is a child of more than one parent"), std::string::npos) << error;
+    EXPECT_NE(error.find("NODE_PARENT_OVERRIDE: node 2 is a child of more than one parent"),
+              std::string::npos)
+        << error;
 }
 
 TEST(GltfNodes, NoScenesMeansOneSceneOfRoots) {
@@ -804,6 +835,7 @@ struct AnimationFile {
     Doc doc;
     std::string views;      // extra buffer views, each with a leading comma
     std::string accessors;  // extra accessors (index 1 onwards), each with a leading comma
+    std::string more;       // further top-level members, each with a leading comma
     int nextView = 1;
 
     AnimationFile() {
@@ -841,7 +873,7 @@ struct AnimationFile {
         doc.bufferViews = std::string("[") + kTriangleView + views + "]";
         doc.accessors = std::string("[") + kTriangleAccessor + accessors + "]";
         doc.more = R"(, "animations": [{"name": "wave", "samplers": )" + samplers +
-                   R"(, "channels": )" + channels + "}]";
+                   R"(, "channels": )" + channels + "}]" + more;
         return loadDoc("animation", doc, blob, error);
     }
 };
@@ -866,8 +898,9 @@ TEST(GltfAnimation, DecodesSamplersAndChannels) {
         {"sampler": 0, "target": {"node": 1, "path": "translation"}},
         {"sampler": 1, "target": {"node": 1, "path": "rotation"}},
         {"sampler": 2, "target": {"node": 0, "path": "weights"}},
-        {"sampler": 0, "target": {"node": 1, "path": "pointer"}},
-        {"sampler": 0, "target": {"node": 1, "path": "color"}}])";
+        {"sampler": 0, "target": {"node": 1, "path": "pointer"}}])";
+    // KHR_animation_pointer used, not required: its channels are skipped.
+    f.more = R"(, "extensionsUsed": ["KHR_animation_pointer"])";
     std::string error;
     const auto asset = f.load(samplers, channels, &error);
     ASSERT_TRUE(asset) << error;
@@ -903,10 +936,9 @@ TEST(GltfAnimation, DecodesSamplersAndChannels) {
     EXPECT_EQ(animation.channels[2].path, AnimationPath::Weights);
     EXPECT_EQ(animation.channels[2].node, 0);
     EXPECT_TRUE(hasWarning(*asset,
-                           "animation 0 channel 3: path 'pointer' is not supported; "
-                           "skipped"))
+                           "animation 0 channel 3: path 'pointer' (KHR_animation_pointer) is not "
+                           "supported; skipped"))
         << allWarnings(*asset);
-    EXPECT_TRUE(hasWarning(*asset, "animation 0 channel 4: path 'color'")) << allWarnings(*asset);
 }
 
 TEST(GltfAnimation, SamplerValidation) {
@@ -932,7 +964,8 @@ TEST(GltfAnimation, SamplerValidation) {
          false,
          "LINEAR",
          "translation",
-         "animation 0 sampler 0: input times must strictly increase, but key 2"},
+         "animation 0 sampler 0: ACCESSOR_ANIMATION_INPUT_NON_INCREASING: input times must "
+         "strictly increase, but key 2"},
         {"decreasing",
          kFloat,
          {1, 0},
@@ -952,7 +985,8 @@ TEST(GltfAnimation, SamplerValidation) {
          false,
          "LINEAR",
          "translation",
-         "animation 0 sampler 0: output accessor 2 has 3 elements, but 2 keys need 2"},
+         "animation 0 sampler 0: ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT: output accessor "
+         "2 has 3 elements, but 2 keys need 2"},
         {"cubic count",
          kFloat,
          {0, 1},
@@ -1050,11 +1084,13 @@ TEST(GltfAnimation, ChannelReferencesAreChecked) {
     std::string error;
     EXPECT_FALSE(
         f.load(samplers, R"([{"sampler": 0, "target": {"node": 9, "path": "scale"}}])", &error));
-    EXPECT_NE(error.find("animation 0 channel 0: node 9 does not exist"), std::string::npos)
+    EXPECT_NE(error.find("animation 0 channel 0: UNRESOLVED_REFERENCE: node 9 does not exist"),
+              std::string::npos)
         << error;
     EXPECT_FALSE(
         f.load(samplers, R"([{"sampler": 4, "target": {"node": 1, "path": "scale"}}])", &error));
-    EXPECT_NE(error.find("animation 0 channel 0: sampler 4 does not exist"), std::string::npos)
+    EXPECT_NE(error.find("animation 0 channel 0: UNRESOLVED_REFERENCE: sampler 4 does not exist"),
+              std::string::npos)
         << error;
 }
 
@@ -1322,6 +1358,11 @@ TEST(GltfSharedAssets, EveryFileLoads) {
         const auto asset = loadGltf(entry.path(), &error);
         ASSERT_TRUE(asset) << error;
         EXPECT_FALSE(asset->meshes.empty());
+        // The Khronos samples pass the glTF-Validator, so no recoverable error may be found in
+        // them: strict loads them too.
+        GltfLimits strict;
+        strict.strict = true;
+        EXPECT_TRUE(loadGltf(entry.path(), &error, strict)) << error;
         ++loaded;
     }
     EXPECT_GE(loaded, 6u);
