@@ -106,6 +106,9 @@ std::string tinygltfError(std::string_view err) {
     if (text.find("Must be equal or less than binary size") != std::string::npos) {
         return "buffers[0].byteLength: BUFFER_BYTE_LENGTH_MISMATCH: " + text;
     }
+    if (text.find("primitive indices accessor out of bounds") != std::string::npos) {
+        return "meshes: UNRESOLVED_REFERENCE: " + text;
+    }
     if (text.find("GLB with empty BIN chunk") != std::string::npos) {
         return "buffers[0]: BUFFER_MISSING_GLB_DATA: the buffer has no uri, and the GLB has no "
                "BIN chunk";
@@ -629,15 +632,22 @@ private:
     // Buffers in a GLB (§4.4.3.3): only buffers[0] may be the BIN chunk, which may be longer than
     // its byteLength by the padding to 4 bytes and no more.
     bool checkBuffers() {
-        if (!mGlbBinBytes) {
-            return true;
-        }
         for (size_t b = 0; b < mModel.buffers.size(); ++b) {
             const tinygltf::Buffer& buffer = mModel.buffers[b];
-            if (!buffer.uri.empty()) {
+            const std::string name = "buffers[" + str(b) + "]";
+            // §5.10: a buffer's data: URI has one of these two media types; tinygltf also
+            // decodes image/* and text/plain ones, whose bytes are still what they are.
+            if (startsWithNoCase(buffer.uri, "data:") &&
+                !startsWithNoCase(buffer.uri, "data:application/octet-stream;") &&
+                !startsWithNoCase(buffer.uri, "data:application/gltf-buffer;") &&
+                !recoverable(name + ".uri", "BUFFER_DATA_URI_MIME_TYPE_INVALID",
+                             quoteUri(buffer.uri.substr(0, buffer.uri.find(';'))) +
+                                 " is not application/octet-stream or application/gltf-buffer")) {
+                return false;
+            }
+            if (!mGlbBinBytes || !buffer.uri.empty()) {
                 continue;
             }
-            const std::string name = "buffers[" + str(b) + "]";
             if (b > 0) {
                 return fail(name +
                             ": BUFFER_MISSING_GLB_DATA: has no uri, but only buffers[0] can "
@@ -1031,13 +1041,17 @@ private:
         const tinygltf::BufferView& view =
             mModel.bufferViews[static_cast<size_t>(accessor.bufferView)];
         const uint64_t offset = view.byteOffset + accessor.byteOffset;
-        if (offset % 4 == 0 && view.byteStride % 4 == 0) {
+        const uint64_t stride = view.byteStride != 0
+                                    ? view.byteStride
+                                    : uint64_t{typeComponents(accessor.type)} *
+                                          gltfComponentSize(accessor.componentType);
+        if (offset % 4 == 0 && stride % 4 == 0) {
             return true;
         }
         return recoverable("accessors[" + std::to_string(index) + "]",
                            "MESH_PRIMITIVE_ACCESSOR_UNALIGNED",
-                           "vertex data at buffer offset " + str(offset) + " with byteStride " +
-                               str(view.byteStride) + " is not 4-byte aligned");
+                           "vertex data at buffer offset " + str(offset) + " with a stride of " +
+                               str(stride) + " bytes is not 4-byte aligned");
     }
 
     // Buffer views of indices and of animation data MUST NOT have a byteStride (§5.11). The
@@ -1532,14 +1546,8 @@ private:
             const std::string name = "node " + str(i);
             const std::string json = "nodes[" + str(i) + "]";
             out.name = node.name;
-            // §5.25: a node has a matrix or TRS, not both; which one was meant is unknowable.
-            if (!node.matrix.empty() &&
-                (!node.translation.empty() || !node.rotation.empty() || !node.scale.empty())) {
-                return fail(json + ": NODE_MATRIX_TRS: has both a matrix and " +
-                            (!node.translation.empty() ? "a translation"
-                             : !node.rotation.empty()  ? "a rotation"
-                                                       : "a scale"));
-            }
+            // A matrix together with TRS (NODE_MATRIX_TRS) is refused by findGltfSchemaProblem:
+            // tinygltf keeps only the matrix.
             if (!node.matrix.empty()) {
                 if (node.matrix.size() != 16) {
                     return fail(name + ": ARRAY_LENGTH_NOT_IN_LIST: matrix has " +

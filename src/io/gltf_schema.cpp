@@ -98,7 +98,15 @@ public:
     bool end_object() override { return close(); }
     bool end_array() override { return close(); }
     bool key(string_t& name) override {
-        mStack.back().key = std::move(name);
+        Frame& frame = mStack.back();
+        if (frame.pattern == "nodes[]") {
+            if (name == "matrix") {
+                frame.nodeHasMatrix = true;
+            } else if (name == "translation" || name == "rotation" || name == "scale") {
+                frame.nodeTrs = name;
+            }
+        }
+        frame.key = std::move(name);
         return true;
     }
     bool parse_error(std::size_t, const std::string&, const Json::exception&) override {
@@ -112,6 +120,9 @@ private:
         std::string key;
         std::string pattern;  // this container's path with "[]" for indices
         std::string shown;    // this container's path as written
+        // nodes[i]: §5.25 allows a matrix or TRS, and tinygltf silently keeps only the matrix.
+        bool nodeHasMatrix = false;
+        std::string nodeTrs;  // the first of translation, rotation, scale seen
     };
 
     // The pattern and shown path of the value that starts now; counts it in its array.
@@ -208,6 +219,12 @@ private:
     }
 
     bool close() {
+        const Frame& frame = mStack.back();
+        if (frame.nodeHasMatrix && !frame.nodeTrs.empty()) {
+            return report(
+                frame.shown, "NODE_MATRIX_TRS",
+                "has both a matrix and a " + frame.nodeTrs + "; which one applies is undefined");
+        }
         mStack.pop_back();
         return true;
     }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <initializer_list>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,8 +32,7 @@ void expectFatal(const Doc& doc, const Blob& blob, const std::string& expected,
 }
 
 // Loads `doc` and expects a warning containing `expected`; with strict, the same text is fatal.
-[[maybe_unused]] void expectRecoverable(const Doc& doc, const Blob& blob,
-                                        const std::string& expected) {
+void expectRecoverable(const Doc& doc, const Blob& blob, const std::string& expected) {
     std::string error;
     const auto asset = loadDoc("recoverable", doc, blob, &error);
     ASSERT_TRUE(asset) << error;
@@ -338,8 +339,8 @@ TEST(GlbContainer, BinChunkShorterThanTheBuffer) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.glb = true;
-    const std::string json =
-        replaceAll(doc.render(blob), "\"byteLength\": 36}]", "\"byteLength\": 40}]");
+    const std::string json = replaceAll(doc.render(blob), R"("buffers": [{"byteLength": 36}])",
+                                        R"("buffers": [{"byteLength": 40}])");
     std::string error = glbError(makeGlb(json, blob.bytes()));
     EXPECT_NE(error.find("buffers[0].byteLength: BUFFER_BYTE_LENGTH_MISMATCH"), std::string::npos)
         << error;
@@ -417,6 +418,488 @@ TEST(GltfSchema, NegativeByteOffsetFailsTheLoad) {
     doc = triangleDoc();
     doc.bufferViews = R"([{"buffer": 0, "byteOffset": -4, "byteLength": 36}])";
     expectFatal(doc, blob, "bufferViews[0].byteOffset: VALUE_NOT_IN_RANGE");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Accessors and buffer views.
+
+TEST(GltfAccessorRules, OffsetAlignment) {
+    Blob blob;
+    blob.floats({0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 48}])";
+    doc.accessors = R"([{"bufferView": 0, "byteOffset": 2, "componentType": 5126, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob,
+                "model.gltf: accessors[0].byteOffset: ACCESSOR_OFFSET_ALIGNMENT: 2 is not a "
+                "multiple of 4");
+    // Aligned in the view, but the view starts at byte 2 of the buffer.
+    doc.bufferViews = R"([{"buffer": 0, "byteOffset": 2, "byteLength": 40}])";
+    doc.accessors = R"([{"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob, "accessors[0]: ACCESSOR_TOTAL_OFFSET_ALIGNMENT");
+}
+
+TEST(GltfAccessorRules, SparseOffsetAlignment) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedShort, {0, 2, 0});  // 36: indices at 38 (2-byte aligned)
+    blob.pad4();
+    blob.floats({5, 5, 5});  // 44
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6},
+                          {"buffer": 0, "byteOffset": 44, "byteLength": 12}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+        "sparse": {"count": 1, "indices": {"bufferView": 1, "byteOffset": 1, "componentType": 5123},
+                   "values": {"bufferView": 2}}}])";
+    expectFatal(doc, blob, "accessors[0].sparse.indices.byteOffset: ACCESSOR_OFFSET_ALIGNMENT");
+    doc.accessors = replaceAll(doc.accessors, R"("byteOffset": 1)", R"("byteOffset": 2)");
+    doc.accessors =
+        replaceAll(doc.accessors, R"("bufferView": 2})", R"("bufferView": 2, "byteOffset": 2})");
+    expectFatal(doc, blob, "accessors[0].sparse.values.byteOffset: ACCESSOR_OFFSET_ALIGNMENT");
+}
+
+TEST(GltfAccessorRules, MinMaxAgainstTheData) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    // The data's bounds are min (0, 0, 0), max (1, 1, 0).
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                         "min": [0, 0, 0], "max": [1, 1, 0]}])";
+    std::string error;
+    auto asset = loadDoc("bounds", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(asset->warnings.empty()) << allWarnings(*asset);
+
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 1, 0])", R"("max": [1, 2, 0])");
+    expectRecoverable(doc, blob, "accessors[0].max[1]: ACCESSOR_MAX_MISMATCH: declared 2");
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 2, 0])", R"("max": [1, 0.5, 0])");
+    expectRecoverable(doc, blob,
+                      "accessors[0].max[1]: ACCESSOR_ELEMENT_OUT_OF_MAX_BOUND: 1 element");
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 0.5, 0])", R"("max": [1, 1, 0])");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [0, 0, 0])", R"("min": [-1, 0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min[0]: ACCESSOR_MIN_MISMATCH");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [-1, 0, 0])", R"("min": [0.5, 0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min[0]: ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [0.5, 0, 0])", R"("min": [0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min: ARRAY_LENGTH_NOT_IN_LIST");
+}
+
+TEST(GltfAccessorRules, InvalidFloat) {
+    Blob blob;
+    blob.floats({0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0});
+    expectFatal(triangleDoc(), blob, "accessor 0: ACCESSOR_INVALID_FLOAT: element 2");
+    Blob inf;
+    inf.floats({0, 0, 0, std::numeric_limits<float>::infinity(), 0, 0, 0, 1, 0});
+    expectFatal(triangleDoc(), inf, "accessor 0: ACCESSOR_INVALID_FLOAT: element 1");
+}
+
+TEST(GltfAccessorRules, UnalignedVertexData) {
+    // UNSIGNED_BYTE VEC3 positions, 3 bytes apart: readable, but not 4-byte aligned.
+    Blob blob;
+    blob.ints(kUnsignedByte, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 9}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5121, "count": 3, "type": "VEC3"}])";
+    doc.more = R"(, "extensionsUsed": ["KHR_mesh_quantization"],
+                   "extensionsRequired": ["KHR_mesh_quantization"])";
+    expectRecoverable(doc, blob, "accessors[0]: MESH_PRIMITIVE_ACCESSOR_UNALIGNED");
+}
+
+TEST(GltfAccessorRules, IndicesWithStrideAndRestart) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedByte, {0, 1, 2, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 4, "byteStride": 4}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5121, "count": 1, "type": "SCALAR"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
+    expectRecoverable(doc, blob,
+                      "bufferViews[1].byteStride: MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE");
+
+    // 255 is UNSIGNED_BYTE's restart value; with 256 vertices it is also a vertex.
+    Blob big;
+    for (int v = 0; v < 256; ++v) {
+        big.floats({static_cast<float>(v), static_cast<float>(v % 2), 0});
+    }
+    big.ints(kUnsignedByte, {0, 1, 255});
+    big.pad4();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 3072},
+                          {"buffer": 0, "byteOffset": 3072, "byteLength": 3}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 256, "type": "VEC3"},
+        {"bufferView": 1, "componentType": 5121, "count": 3, "type": "SCALAR"}])";
+    expectRecoverable(doc, big, "mesh 0 primitive 0: ACCESSOR_INDEX_PRIMITIVE_RESTART: index 2");
+}
+
+TEST(GltfAccessorRules, ExistingChecksCarryTheirCodes) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteOffset": 12, "byteLength": 36}])";
+    expectFatal(doc, blob, "bufferView 0: BUFFER_VIEW_TOO_LONG");
+    doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 24}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_TOO_LONG");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"}])";
+    expectFatal(doc, blob, "UNRESOLVED_REFERENCE: bufferView 3");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "normalized": true, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_NORMALIZED_INVALID");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+        "sparse": {"count": 4, "indices": {"bufferView": 0, "componentType": 5121},
+                   "values": {"bufferView": 0}}}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Buffers.
+
+TEST(GltfBufferRules, GlbBuffers) {
+    // A second buffer without uri would silently share the BIN chunk.
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.glb = true;
+    std::string json = replaceAll(doc.render(blob), R"("buffers": [{"byteLength": 36}])",
+                                  R"("buffers": [{"byteLength": 36}, {"byteLength": 4}])");
+    std::string error = glbError(makeGlb(json, blob.bytes()));
+    EXPECT_NE(error.find("buffers[1]: BUFFER_MISSING_GLB_DATA"), std::string::npos) << error;
+
+    // A BIN chunk more than 3 bytes longer than buffers[0].byteLength.
+    const fs::path path = freshDir("bin_padding") / "model.glb";
+    Doc small = triangleDoc();
+    small.glb = true;
+    small.bufferViews = R"([{"buffer": 0, "byteLength": 24}])";
+    small.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 2, "type": "VEC3"}])";
+    small.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}])";
+    Blob six;
+    six.floats({0, 0, 0, 1, 0, 0});
+    std::vector<uint8_t> bin = blob.bytes();  // 36 bytes for a 24-byte buffer
+    writeBytes(path, makeGlb(small.render(six), bin));
+    auto asset = loadGltf(path, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(hasWarning(*asset, "buffers[0]: BUFFER_GLB_CHUNK_TOO_BIG: the BIN chunk is 36"))
+        << allWarnings(*asset);
+    GltfLimits strict;
+    strict.strict = true;
+    EXPECT_FALSE(loadGltf(path, &error, strict));
+    EXPECT_NE(error.find("BUFFER_GLB_CHUNK_TOO_BIG"), std::string::npos) << error;
+}
+
+TEST(GltfBufferRules, DataUriAndByteLength) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.uri = "data:text/plain;base64," + blob.base64();
+    expectRecoverable(doc, blob,
+                      "buffers[0].uri: BUFFER_DATA_URI_MIME_TYPE_INVALID: 'data:text/plain'");
+    doc.uri = "data:application/octet-stream;base64," + blob.base64().substr(0, 20);
+    expectFatal(doc, blob, "BUFFER_BYTE_LENGTH_MISMATCH");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Meshes.
+
+TEST(GltfMeshRules, TargetsAndWeights) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"COLOR_0": 0}]}]}])";
+    expectRecoverable(doc, blob,
+                      "mesh 0 primitive 0: MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR: target 0 "
+                      "moves COLOR_0");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"NORMAL": 0}]}]}])";
+    expectRecoverable(doc, blob,
+                      "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR: target 0 moves NORMAL");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}],
+                      "weights": [0.5, 0.5]}])";
+    expectFatal(doc, blob, "mesh 0: MESH_INVALID_WEIGHTS_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]},
+                                     {"attributes": {"POSITION": 0}}]}])";
+    expectFatal(doc, blob, "mesh 0: MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"NORMAL": 0}}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: MESH_PRIMITIVE_NO_POSITION");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 0}]}])";
+    expectFatal(doc, blob, "MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT");
+}
+
+TEST(GltfMeshRules, AttributeFormatAndCounts) {
+    Blob blob = triangleBlob();
+    blob.floats({0, 0, 1, 0, 0, 1});
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 24}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"},
+                        {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC2"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}])";
+    expectFatal(doc, blob, "NORMAL: MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT: accessor 1 has 2");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}]}])";
+    expectFatal(doc, blob,
+                "target 0 POSITION: MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 2}}]}])";
+    expectFatal(doc, blob, "POSITION: MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 8}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: VALUE_NOT_IN_LIST: mode 8");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 7}]}])";
+    expectFatal(doc, blob, "UNRESOLVED_REFERENCE: primitive indices accessor out of bounds");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 7}}]}])";
+    expectFatal(doc, blob, "POSITION: UNRESOLVED_REFERENCE: refers to accessor 7");
+}
+
+TEST(GltfMeshRules, IndexOutOfBounds) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedShort, {0, 1, 3});
+    blob.pad4();
+    Doc doc = triangleDoc();
+    doc.bufferViews =
+        std::string("[") + kTriangleView + R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: ACCESSOR_INDEX_OOB: index 2 is 3");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Nodes and scenes: float32 range, TRS rules, the hierarchy.
+
+TEST(GltfNodeRules, Float32Overflow) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "translation": [3.5e38, 0, 0]}])";
+    expectFatal(doc, blob,
+                "nodes[0].translation[0]: VALUE_NOT_IN_RANGE: 3.5e+38 does not fit a float32");
+    doc.nodes = R"([{"mesh": 0, "scale": [1, 1e39, 1]}])";
+    expectFatal(doc, blob, "nodes[0].scale[1]: VALUE_NOT_IN_RANGE: 1e+39");
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, -1e300, 1]}])";
+    expectFatal(doc, blob, "nodes[0].rotation[2]: VALUE_NOT_IN_RANGE");
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 4e38, 0, 0, 1]}])";
+    expectFatal(doc, blob, "nodes[0].matrix[12]: VALUE_NOT_IN_RANGE");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}],
+                      "weights": [-3.5e38]}])";
+    doc.nodes = R"([{"mesh": 0}])";
+    expectFatal(doc, blob, "meshes[0].weights[0]: VALUE_NOT_IN_RANGE");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}]}])";
+    doc.nodes = R"([{"mesh": 0, "weights": [1e40]}])";
+    expectFatal(doc, blob, "nodes[0].weights[0]: VALUE_NOT_IN_RANGE");
+    // The largest float is fine.
+    doc.nodes = R"([{"mesh": 0, "weights": [3.4028234e38]}])";
+    std::string error;
+    EXPECT_TRUE(loadDoc("max_float", doc, blob, &error)) << error;
+}
+
+TEST(GltfNodeRules, MatrixAndTrs) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+                     "translation": [1, 2, 3]}])";
+    expectFatal(doc, blob, "nodes[0]: NODE_MATRIX_TRS: has both a matrix and a translation");
+    EXPECT_TRUE(findGltfSchemaProblem(R"({"nodes": [{"rotation": [0, 0, 0, 1], "matrix": []}]})"));
+    EXPECT_FALSE(findGltfSchemaProblem(R"({"nodes": [{"matrix": []}, {"scale": [1, 1, 1]}]})"));
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])";
+    expectRecoverable(doc, blob, "nodes[0].matrix: NODE_MATRIX_NON_TRS");
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0]}])";
+    expectFatal(doc, blob, "node 0: ARRAY_LENGTH_NOT_IN_LIST");
+}
+
+TEST(GltfNodeRules, RotationUnitLength) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, 0, 0]}])";
+    expectFatal(doc, blob, "nodes[0].rotation: ROTATION_NON_UNIT: the quaternion has length 0");
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, 0, 2]}])";
+    expectRecoverable(doc, blob,
+                      "nodes[0].rotation: ROTATION_NON_UNIT: the quaternion has length 2");
+    std::string error;
+    const auto asset = loadDoc("rotation", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_DOUBLE_EQ(asset->nodes[0].rotation.w, 1.0);
+    // Rounding in a file written with 7 digits is not an error.
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0.7071068, 0, 0.7071068]}])";
+    const auto rounded = loadDoc("rotation", doc, blob, &error);
+    ASSERT_TRUE(rounded) << error;
+    EXPECT_TRUE(rounded->warnings.empty()) << allWarnings(*rounded);
+}
+
+TEST(GltfNodeRules, Hierarchy) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"children": [1]}, {"children": [0]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [2]}])";
+    expectFatal(doc, blob, "nodes[0]: NODE_LOOP");
+    doc.nodes = R"([{"children": [2]}, {"children": [2]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 1]}])";
+    expectFatal(doc, blob, "nodes[1].children: NODE_PARENT_OVERRIDE: node 2");
+    doc.nodes = R"([{"children": [1]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 1]}])";
+    expectFatal(doc, blob, "scenes[0].nodes[1]: SCENE_NON_ROOT_NODE: node 1 has a parent");
+    doc.nodes = R"([{"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 0]}])";
+    expectFatal(doc, blob, "scenes[0].nodes[1]: DUPLICATE_ELEMENTS");
+    doc.scenes = R"([{"nodes": [0]}])";
+    doc.more = R"(, "scene": 4)";
+    doc.more = "";
+    doc.nodes = R"([{"mesh": 2}])";
+    expectFatal(doc, blob, "node 0: UNRESOLVED_REFERENCE: mesh 2");
+    doc.nodes = R"([{"mesh": 0, "weights": [1]}])";
+    expectFatal(doc, blob, "node 0: NODE_WEIGHTS_INVALID");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Animations.
+
+// The triangle, a two-target mesh on node 0, node 1 with a matrix, node 2 plain, and one
+// animation over the accessors appended to the blob.
+struct AnimationDoc {
+    Blob blob = triangleBlob();
+    std::string views;
+    std::string accessors;
+    int next = 1;
+
+    int add(const char* type, std::initializer_list<float> values) {
+        blob.pad4();
+        const size_t offset = blob.size();
+        blob.floats(values);
+        const size_t components = std::string(type) == "SCALAR" ? 1
+                                  : std::string(type) == "VEC4" ? 4
+                                                                : 3;
+        views += R"(, {"buffer": 0, "byteOffset": )" + std::to_string(offset) +
+                 R"(, "byteLength": )" + std::to_string(blob.size() - offset) + "}";
+        accessors += R"(, {"bufferView": )" + std::to_string(next) +
+                     R"(, "componentType": 5126, "count": )" +
+                     std::to_string(values.size() / components) + R"(, "type": ")" + type + "\"}";
+        return next++;
+    }
+
+    Doc doc(const std::string& samplers, const std::string& channels,
+            const std::string& more = "") const {
+        Doc d = triangleDoc();
+        d.bufferViews = std::string("[") + kTriangleView + views + "]";
+        d.accessors = std::string("[") + kTriangleAccessor + accessors + "]";
+        d.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0},
+                                         "targets": [{"POSITION": 0}, {"POSITION": 0}]}]},
+                       {"primitives": [{"attributes": {"POSITION": 0}}]}])";
+        d.nodes = R"([{"mesh": 0}, {"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]},
+                      {"mesh": 1}, {}])";
+        d.scenes = R"([{"nodes": [0, 1, 2, 3]}])";
+        d.more = R"(, "animations": [{"samplers": )" + samplers + R"(, "channels": )" + channels +
+                 "}]" + more;
+        return d;
+    }
+};
+
+TEST(GltfAnimationRules, InvalidChannelsAreFatal) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {0, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    const int weights = a.add("SCALAR", {0, 0, 1, 1});
+    const std::string samplers = "[{\"input\": " + std::to_string(times) +
+                                 ", \"output\": " + std::to_string(vectors) +
+                                 "}, {\"input\": " + std::to_string(times) +
+                                 ", \"output\": " + std::to_string(weights) + "}]";
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "color"}}])"),
+                a.blob,
+                "animations[0].channels[0].target.path: VALUE_NOT_IN_LIST: 'color' is not "
+                "translation, rotation, scale or weights");
+    // 'pointer' without KHR_animation_pointer in extensionsUsed is an unknown path too.
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "pointer"}}])"),
+                a.blob, "VALUE_NOT_IN_LIST: 'pointer'");
+    // Weights of a node whose mesh has no targets, and of a node without a mesh.
+    expectFatal(
+        a.doc(samplers, R"([{"sampler": 1, "target": {"node": 2, "path": "weights"}}])"), a.blob,
+        "animations[0].channels[0].target: ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS: "
+        "animates the weights of node 2, whose mesh 1 has no morph targets");
+    expectFatal(a.doc(samplers, R"([{"sampler": 1, "target": {"node": 3, "path": "weights"}}])"),
+                a.blob,
+                "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS: animates the weights of "
+                "node 3, which has no mesh");
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 1, "path": "scale"}}])"),
+                a.blob, "ANIMATION_CHANNEL_TARGET_NODE_MATRIX: animates the scale of node 1");
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}},
+                                    {"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "animations[0].channels[1].target: ANIMATION_DUPLICATE_TARGETS: channel 0");
+    // The valid channel loads.
+    std::string error;
+    EXPECT_TRUE(loadDoc("animation", a.doc(samplers, R"([{"sampler": 1, "target": {"node": 0,
+                                                              "path": "weights"}}])"),
+                        a.blob, &error))
+        << error;
+}
+
+TEST(GltfAnimationRules, Samplers) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {-1, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    const int rotations = a.add("VEC4", {0, 0, 0, 1, 0, 0, 0, 1.5f});
+    const int zero = a.add("VEC4", {0, 0, 0, 1, 0, 0, 0, 0});
+    const auto sampler = [&](int input, int output) {
+        return "[{\"input\": " + std::to_string(input) + ", \"output\": " + std::to_string(output) +
+               "}]";
+    };
+    expectRecoverable(a.doc(sampler(times, vectors),
+                            R"([{"sampler": 0, "target": {"node": 2, "path": "translation"}}])"),
+                      a.blob, "animation 0 sampler 0: ACCESSOR_ANIMATION_INPUT_NEGATIVE");
+    const int positive = a.add("SCALAR", {0, 1});
+    expectRecoverable(
+        a.doc(sampler(positive, rotations),
+              R"([{"sampler": 0, "target": {"node": 2, "path": "rotation"}}])"),
+        a.blob,
+        "animation 0 sampler 0: ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION: key 1 "
+        "has length 1.5");
+    expectFatal(a.doc(sampler(positive, zero),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "rotation"}}])"),
+                a.blob, "animation 0 sampler 0: ROTATION_NON_UNIT: key 1 is a zero quaternion");
+    expectFatal(a.doc(sampler(vectors, vectors),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT");
+    expectFatal(a.doc(sampler(positive, positive),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT");
+}
+
+TEST(GltfAnimationRules, SamplerAccessorWithStride) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {0, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    a.views = replaceAll(a.views, R"("byteLength": 8})", R"("byteLength": 8, "byteStride": 4})");
+    expectRecoverable(a.doc("[{\"input\": " + std::to_string(times) +
+                                ", \"output\": " + std::to_string(vectors) + "}]",
+                            R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                      a.blob, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Asset and extensions.
+
+TEST(GltfAssetRules, VersionsAndExtensions) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    const fs::path path = freshDir("version") / "model.gltf";
+    writeText(path, replaceAll(doc.render(blob), R"("version": "2.0")", R"("version": "3.0")"));
+    std::string error;
+    EXPECT_FALSE(loadGltf(path, &error));
+    EXPECT_NE(error.find("asset.version: UNKNOWN_ASSET_MAJOR_VERSION"), std::string::npos) << error;
+
+    const std::string minVersion = replaceAll(doc.render(blob), R"("version": "2.0")",
+                                              R"("version": "2.0", "minVersion": "2.1")");
+    writeText(path, minVersion);
+    auto asset = loadGltf(path, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(hasWarning(*asset, "asset.minVersion: ASSET_MIN_VERSION_GREATER_THAN_VERSION"))
+        << allWarnings(*asset);
+
+    doc.more = R"(, "extensionsRequired": ["KHR_mesh_quantization"])";
+    expectRecoverable(doc, blob, "extensionsRequired: UNUSED_EXTENSION_REQUIRED");
+}
+
+TEST(GltfStrict, CleanFilesLoadUnderStrict) {
+    GltfLimits strict;
+    strict.strict = true;
+    std::string error;
+    EXPECT_TRUE(loadDoc("strict", triangleDoc(), triangleBlob(), &error, strict)) << error;
 }
 
 }  // namespace
