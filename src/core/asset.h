@@ -21,9 +21,9 @@ namespace morph {
 // and one delta array per target, `components` floats per vertex. Blended by the CPU reference
 // (blendExtraAttribute); TANGENT keeps w, COLOR is clamped to [0, 1].
 struct ExtraAttribute {
-    std::string semantic;  // "TANGENT", "TEXCOORD_0", "COLOR_0", ...
-    uint32_t components = 0;  // 2, 3 or 4
-    std::vector<float> neutral;                   // vertexCount * components
+    std::string semantic;                          // "TANGENT", "TEXCOORD_0", "COLOR_0", ...
+    uint32_t components = 0;                       // 2, 3 or 4
+    std::vector<float> neutral;                    // vertexCount * components
     std::vector<std::vector<float>> targetDeltas;  // per target: vertexCount * components, or
                                                    // empty when that target does not move it
 };
@@ -41,9 +41,9 @@ struct AssetPrimitive {
 struct AssetMesh {
     std::string name;
     std::vector<AssetPrimitive> primitives;
-    std::vector<float> weights;           // mesh.weights (empty = none given)
-    std::vector<std::string> targetNames; // mesh.extras.targetNames (empty = none given)
-    uint32_t targetCount = 0;             // the same for every primitive (checked at load)
+    std::vector<float> weights;            // mesh.weights (empty = none given)
+    std::vector<std::string> targetNames;  // mesh.extras.targetNames (empty = none given)
+    uint32_t targetCount = 0;              // the same for every primitive (checked at load)
 };
 
 struct AssetNode {
@@ -64,11 +64,11 @@ enum class AnimationPath { Translation, Rotation, Scale, Weights };
 
 struct AnimationSampler {
     Interpolation interpolation = Interpolation::Linear;
-    std::vector<float> input;   // key times, strictly increasing (checked at load)
+    std::vector<float> input;  // key times, strictly increasing (checked at load)
     // Decoded outputs, `components` floats per element. CUBICSPLINE stores three elements per
     // key in the glTF order: in-tangent a_k, value v_k, out-tangent b_k.
     std::vector<float> output;
-    uint32_t components = 0;    // 3 (T, S), 4 (R), or the target count (weights)
+    uint32_t components = 0;  // 3 (T, S), 4 (R), or the target count (weights)
 };
 
 struct AnimationChannel {
@@ -115,10 +115,10 @@ struct DrawItem {
 };
 
 struct AssetPose {
-    int scene = -1;               // -1: the asset's default scene
-    int animation = -1;           // -1: none
-    double time = 0.0;            // seconds
-    bool loop = false;            // wrap time by the animation's duration instead of clamping
+    int scene = -1;      // -1: the asset's default scene
+    int animation = -1;  // -1: none
+    double time = 0.0;   // seconds
+    bool loop = false;   // wrap time by the animation's duration instead of clamping
     std::optional<std::vector<float>> weightsOverride;  // --weights: every morphed node
 };
 
@@ -129,9 +129,19 @@ struct AssetPose {
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
                                                    std::string* error);
 
+// Whether every draw item of `items` (from evaluateAsset on `asset`) stays finite in float32 on
+// every path: morphStaysFinite for its primitive, weights and world matrix, and the same bound
+// on its extra attributes (|neutral| + sum_k |w_k| |delta_k| per component). Call it after each
+// evaluation, before anything is drawn or written: finite inputs can still overflow (a
+// translation of 3e38 under a parent scaled by 10, weights of 1e30 on deltas of 1e10). On failure
+// returns false and sets *error to one line, e.g. "node 2 (mesh 0 primitive 0): vertex 7: the
+// morphed position in world space reaches 3.5e+38, beyond the float32 bound 1.7e+38".
+bool drawItemsStayFinite(const Asset& asset, const std::vector<DrawItem>& items,
+                         std::string* error);
+
 // The CPU reference for an extra attribute: neutral + sum_k w_k delta_k, COLOR clamped to [0, 1],
 // TANGENT xyz renormalized and w kept. Writes vertexCount * components floats.
-void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights,
-                         size_t weightCount, float* out);
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,
+                         float* out);
 
 }  // namespace morph

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -134,6 +137,75 @@ void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weigh
     for (size_t i = 0; i < vertexCount; ++i) {
         out[i].normal = renormalized(out[i].normal, mesh.neutral[i].normal);
     }
+}
+
+namespace {
+
+std::string shortNumber(double value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof(buffer), "%.2g", value);
+    return buffer;
+}
+
+}  // namespace
+
+bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
+                      const glm::dmat4& world, std::string* problem) {
+    const auto fail = [problem](std::string text) {
+        if (problem != nullptr) {
+            *problem = std::move(text);
+        }
+        return false;
+    };
+    for (size_t k = 0; k < weights.size(); ++k) {
+        if (!std::isfinite(weights[k])) {
+            return fail("weight " + std::to_string(k) + " is not finite");
+        }
+    }
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            if (!(std::abs(world[c][r]) <= std::numeric_limits<float>::max())) {
+                return fail("the world transform's column " + std::to_string(c) + ", row " +
+                            std::to_string(r) + " is " + shortNumber(world[c][r]) +
+                            ", beyond float32");
+            }
+        }
+    }
+    const size_t targetCount = std::min<size_t>(weights.size(), mesh.targets.size());
+    for (size_t v = 0; v < mesh.neutral.size(); ++v) {
+        glm::dvec3 position = glm::abs(glm::dvec3(mesh.neutral[v].position));
+        glm::dvec3 normal = glm::abs(glm::dvec3(mesh.neutral[v].normal));
+        for (size_t k = 0; k < targetCount; ++k) {
+            const double w = std::abs(double{weights[k]});
+            const VertexDelta& d = mesh.targets[k].deltas[v];
+            position += w * glm::abs(glm::dvec3(d.position));
+            normal += w * glm::abs(glm::dvec3(d.normal));
+        }
+        const double morphed = std::max({position.x, position.y, position.z});
+        if (!(morphed <= kFiniteMorphBound)) {
+            return fail("vertex " + std::to_string(v) + ": the morphed position reaches " +
+                        shortNumber(morphed) + ", beyond the float32 bound " +
+                        shortNumber(kFiniteMorphBound));
+        }
+        const double normalBound = std::max({normal.x, normal.y, normal.z});
+        if (!(normalBound <= kFiniteMorphBound)) {
+            return fail("vertex " + std::to_string(v) + ": the morphed normal reaches " +
+                        shortNumber(normalBound) + ", beyond the float32 bound " +
+                        shortNumber(kFiniteMorphBound));
+        }
+        for (int r = 0; r < 3; ++r) {
+            double t = std::abs(world[3][r]);
+            for (int c = 0; c < 3; ++c) {
+                t += std::abs(world[c][r]) * position[c];
+            }
+            if (!(t <= kFiniteMorphBound)) {
+                return fail("vertex " + std::to_string(v) +
+                            ": the morphed position in world space reaches " + shortNumber(t) +
+                            ", beyond the float32 bound " + shortNumber(kFiniteMorphBound));
+            }
+        }
+    }
+    return true;
 }
 
 }  // namespace morph

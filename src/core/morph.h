@@ -8,6 +8,8 @@
 #include <span>
 #include <string>
 
+#include <glm/mat4x4.hpp>
+
 #include "core/mesh.h"
 
 namespace morph {
@@ -31,6 +33,20 @@ inline constexpr float kMinNormalLengthSquared = 1e-12f;
 // allocation-free, so it doubles as the per-frame CPU path and as the reference in tests.
 void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weightCount,
                        Vertex* out);
+
+// Whether the blend of `mesh` under `weights`, then `world` applied to the positions, stays
+// finite in float32 for every vertex, whichever path computes it (CPU reference, shaders,
+// export). Evaluated in double as a bound, per vertex and component c:
+//     b_c = |p1_c| + sum_k |w_k| * |d_k,c|                      (positions, likewise normals)
+//     t_r = sum_c |world[c][r]| * b_c + |world[3][r]|            (the transformed position)
+// and each b and t must stay within kFiniteMorphBound, half of float32's largest value, which
+// leaves room for the rounding of any order of float additions. Non-finite weights, and world
+// entries beyond float32, fail too. Only positions are transformed: the renderer normalizes
+// normals. On failure returns false and, when `problem` is not null, sets it to one line such
+// as "vertex 7: the morphed position reaches 6.8e+38, beyond the float32 bound 1.7e+38".
+inline constexpr double kFiniteMorphBound = 1.7014117e38;  // FLT_MAX / 2
+bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
+                      const glm::dmat4& world, std::string* problem = nullptr);
 
 // One vertex of the blend: the same arithmetic, exposed for tests of single vertices.
 Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* weights,

@@ -697,3 +697,86 @@ TEST(ExtraAttribute, TangentIsRenormalizedAndKeepsW) {
 
 }  // namespace
 }  // namespace morph
+
+namespace morph {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// drawItemsStayFinite: what evaluateAsset produced, checked before drawing or writing.
+
+Asset finiteTestAsset() {
+    Asset asset;
+    AssetMesh mesh;
+    mesh.targetCount = 1;
+    AssetPrimitive primitive;
+    primitive.mesh.neutral = {
+        {{0, 0, 0}, {0, 0, 1}}, {{1, 0, 0}, {0, 0, 1}}, {{0, 1, 0}, {0, 0, 1}}};
+    primitive.mesh.triangleIndices = {0, 1, 2};
+    MorphTarget target;
+    target.deltas.assign(3, VertexDelta{{0, 0, 1}, {0, 0, 0}});
+    primitive.mesh.targets = {target};
+    ExtraAttribute color;
+    color.semantic = "COLOR_0";
+    color.components = 3;
+    color.neutral.assign(9, 0.5f);
+    color.targetDeltas = {std::vector<float>(9, 1.0f)};
+    primitive.extras = {color};
+    mesh.primitives = {primitive};
+    asset.meshes = {mesh};
+    AssetNode parent;
+    parent.children = {1};
+    AssetNode child;
+    child.mesh = 0;
+    asset.nodes = {parent, child};
+    asset.scenes = {{0}};
+    return asset;
+}
+
+TEST(DrawItemsStayFinite, NodeTransformsTimesPositions) {
+    Asset asset = finiteTestAsset();
+    std::string error;
+    std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, {}, &error);
+    ASSERT_TRUE(items) << error;
+    EXPECT_TRUE(drawItemsStayFinite(asset, *items, &error)) << error;
+
+    // Each node's numbers fit a float; their product in the world matrix does not.
+    asset.nodes[0].scale = glm::dvec3(1e20);
+    asset.nodes[1].translation = glm::dvec3(3e20, 0, 0);
+    items = evaluateAsset(asset, {}, &error);
+    ASSERT_TRUE(items) << error;
+    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_EQ(error.rfind("node 1 (mesh 0 primitive 0): ", 0), 0u) << error;
+    EXPECT_NE(error.find("beyond float32"), std::string::npos) << error;
+
+    // A translation of 3e38 (a float) under no scale: positions of 1 push it over the bound.
+    asset = finiteTestAsset();
+    asset.nodes[1].translation = glm::dvec3(0, 3e38, 0);
+    items = evaluateAsset(asset, {}, &error);
+    ASSERT_TRUE(items) << error;
+    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_NE(error.find("in world space reaches 3e+38"), std::string::npos) << error;
+}
+
+TEST(DrawItemsStayFinite, WeightsOverflowPositionsAndExtraAttributes) {
+    Asset asset = finiteTestAsset();
+    std::string error;
+    AssetPose pose;
+    pose.weightsOverride = std::vector<float>{3e38f};
+    // Positions: 0 + 3e38 * 1 is above FLT_MAX / 2.
+    std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, pose, &error);
+    ASSERT_TRUE(items) << error;
+    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_NE(error.find("vertex 0: the morphed position reaches 3e+38"), std::string::npos)
+        << error;
+    // Only the colour overflows when the position deltas are zero.
+    asset.meshes[0].primitives[0].mesh.targets[0].deltas.assign(3, VertexDelta{});
+    items = evaluateAsset(asset, pose, &error);
+    ASSERT_TRUE(items) << error;
+    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_EQ(error,
+              "node 1 (mesh 0 primitive 0): COLOR_0 of vertex 0 overflows float32 when "
+              "morphed");
+}
+
+}  // namespace
+}  // namespace morph

@@ -423,3 +423,74 @@ TEST(BuildMorphMesh, nullErrorIsAllowed) {
 
 }  // namespace
 }  // namespace morph
+
+namespace morph {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// morphStaysFinite: the bound |p1| + sum |w_k| |d_k| (then the world transform) within FLT_MAX/2.
+
+TEST(MorphStaysFinite, OrdinaryBlendsAreFinite) {
+    const MorphMesh mesh = twoTargetTriangle();
+    const std::vector<float> weights = {1.0f, -2.0f};
+    std::string problem;
+    EXPECT_TRUE(morphStaysFinite(mesh, weights, glm::dmat4(1.0), &problem)) << problem;
+    EXPECT_TRUE(morphStaysFinite(mesh, {}, glm::dmat4(1.0)));
+}
+
+TEST(MorphStaysFinite, WeightsWhoseSumOverflowsAreCaught) {
+    // Each term is finite as a float (3e38 * 1), but two of them sum past FLT_MAX.
+    MorphMesh mesh = twoTargetTriangle();
+    mesh.targets[1].deltas[2].position = {0.0f, 1.0f, 0.0f};
+    mesh.targets[0].deltas[2].position = {0.0f, 1.0f, 0.0f};
+    const std::vector<float> weights = {3e38f, 3e38f};
+    std::string problem;
+    EXPECT_FALSE(morphStaysFinite(mesh, weights, glm::dmat4(1.0), &problem));
+    EXPECT_EQ(problem,
+              "vertex 0: the morphed position reaches 3e+38, beyond the float32 bound "
+              "1.7e+38");
+    // Just under the bound passes.
+    const std::vector<float> small = {1e37f, 1e37f};
+    EXPECT_TRUE(morphStaysFinite(mesh, small, glm::dmat4(1.0), &problem)) << problem;
+}
+
+TEST(MorphStaysFinite, NormalsAndWeightsThemselves) {
+    const MorphMesh mesh = twoTargetTriangle();
+    std::string problem;
+    // Target 1 moves vertex 0's normal by (1, 0, -1): weight 2e38 overflows the normal only.
+    MorphMesh normalsOnly = neutralTriangle();
+    normalsOnly.targets = {shearTarget()};
+    normalsOnly.targets[0].deltas[2].position = {0.0f, 0.0f, 0.0f};
+    const std::vector<float> big = {2e38f};
+    EXPECT_FALSE(morphStaysFinite(normalsOnly, big, glm::dmat4(1.0), &problem));
+    EXPECT_NE(problem.find("vertex 0: the morphed normal reaches"), std::string::npos) << problem;
+    const std::vector<float> nan = {0.0f, std::nanf("")};
+    EXPECT_FALSE(morphStaysFinite(mesh, nan, glm::dmat4(1.0), &problem));
+    EXPECT_EQ(problem, "weight 1 is not finite");
+}
+
+TEST(MorphStaysFinite, WorldTransformIsIncluded) {
+    const MorphMesh mesh = neutralTriangle();  // positions within [0, 1]
+    std::string problem;
+    // A translation of 3.5e38 is finite as a double but not as a float.
+    glm::dmat4 world(1.0);
+    world[3][0] = 3.5e38;
+    EXPECT_FALSE(morphStaysFinite(mesh, {}, world, &problem));
+    EXPECT_NE(problem.find("column 3, row 0 is 3.5e+38, beyond float32"), std::string::npos)
+        << problem;
+    // 3e38 fits a float, but a vertex at x = 1 lands at 3e38 + 1 * scale 1e38.
+    world = glm::dmat4(1e38);
+    world[3] = glm::dvec4(1e38, 0.0, 0.0, 1.0);
+    EXPECT_FALSE(morphStaysFinite(mesh, {}, world, &problem));
+    EXPECT_EQ(problem,
+              "vertex 1: the morphed position in world space reaches 2e+38, beyond the "
+              "float32 bound 1.7e+38");
+    world[3] = glm::dvec4(1e37, 0.0, 0.0, 1.0);
+    world[0][0] = 1e37;
+    world[1][1] = 1e37;
+    world[2][2] = 1e37;
+    EXPECT_TRUE(morphStaysFinite(mesh, {}, world, &problem)) << problem;
+}
+
+}  // namespace
+}  // namespace morph
