@@ -36,6 +36,22 @@ seeds_for() {
     esac
 }
 
+# Seeds too big to commit: the corpus's generator scripts (tests/corpus/**/NAME.EXT.sh, see
+# run_case.sh's {gen:...}) write them, e.g. the 100,000-level JSON nesting for fuzz_gltf.
+generators_for() {
+    shopt -s nullglob globstar
+    case "$1" in
+        fuzz_obj) printf '%s\n' "$root"/tests/corpus/**/*.obj.sh ;;
+        fuzz_scene) printf '%s\n' "$root"/tests/corpus/**/*.json.sh ;;
+        fuzz_gltf) printf '%s\n' "$root"/tests/corpus/**/*.gltf.sh "$root"/tests/corpus/**/*.glb.sh ;;
+    esac
+}
+
+# Inputs up to this many bytes: room for the generated seeds (the deep-nesting glTF is about
+# 200 KB) and fuzz_gltf's own file limit. libFuzzer's default is the largest seed's size, which
+# would stop mutations from growing past it.
+max_len=$((1 << 20))
+
 # ASan's leak check stays on (the default); UBSan reports abort, so libFuzzer saves the input.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
@@ -56,11 +72,18 @@ for harness in "${harnesses[@]}"; do
             count=$((count + 1))
         fi
     done < <(seeds_for "$harness")
+    while IFS= read -r generator; do
+        if [[ -f "$generator" ]]; then
+            bash "$generator" "$corpus/gen-$count-$(basename "${generator%.sh}")"
+            count=$((count + 1))
+        fi
+    done < <(generators_for "$harness")
     echo "vkmorph fuzz: $harness: $count seeds, ${seconds}s"
     status=0
     # The corpus directory is where the fuzzer writes its new inputs; artifact_prefix is where
     # it writes a crashing/leaking/slow input.
-    "$build/fuzz/$harness" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    "$build/fuzz/$harness" -max_total_time="$seconds" -max_len="$max_len" -timeout=10 \
+        -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" >"$log" 2>&1 || status=$?
     runs="$(grep -Eo 'Done [0-9]+ runs' "$log" | tail -n 1 | grep -Eo '[0-9]+' || true)"
     if ((status != 0)); then

@@ -171,6 +171,23 @@ GLTF = {
     "buffer_bytelength_mismatch.gltf": m(lambda g: g["buffers"][0].update(byteLength=200)),
     "buffer_bin_shorter_than_bytelength.gltf": m(lambda g: g["buffers"][0].update(uri="short.bin")),
     "missing_bin_file.gltf": m(lambda g: g["buffers"][0].update(uri="does_not_exist.bin")),
+    # Values the schema forbids, which tinygltf would replace by defaults.
+    "accessor_negative_byteoffset.gltf": m(lambda g: g["accessors"][0].update(byteOffset=-12)),
+    "bufferview_negative_byteoffset.gltf": m(lambda g: g["bufferViews"][1].update(byteOffset=-36)),
+    "accessor_bufferview_negative.gltf": m(lambda g: g["accessors"][0].update(bufferView=-1)),
+    "accessor_offset_unaligned.gltf": m(lambda g: (g["bufferViews"][1].update(byteLength=36), g["accessors"][1].update(byteOffset=2, count=2))),
+    "accessor_total_offset_unaligned.gltf": m(lambda g: g["bufferViews"][1].update(byteOffset=38, byteLength=24)),
+    "node_matrix_and_trs.gltf": m(lambda g: g["nodes"][0].update(matrix=[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], translation=[1, 0, 0])),
+    # Finite doubles that are not finite floats.
+    "node_translation_float_overflow.gltf": m(lambda g: g["nodes"][0].update(translation=[3.5e38, 0, 0])),
+    "node_scale_1e39.gltf": m(lambda g: g["nodes"][0].update(scale=[1, 1e39, 1])),
+    "mesh_weight_float_overflow.gltf": m(lambda g: g["meshes"][0].update(weights=[-1e39])),
+    "node_rotation_zero.gltf": m(lambda g: g["nodes"][0].update(rotation=[0, 0, 0, 0])),
+    # Animation channels the validator reports as errors.
+    "animation_unknown_path.gltf": m(lambda g: g["animations"][0]["channels"][0]["target"].update(path="color")),
+    "animation_weights_no_morphs.gltf": m(lambda g: (g["nodes"].append({"name": "plain"}), g["scenes"][0]["nodes"].append(1), g["animations"][0]["channels"][0]["target"].update(node=1))),
+    "animation_duplicate_targets.gltf": m(lambda g: g["animations"][0]["channels"].append({"sampler": 0, "target": {"node": 0, "path": "weights"}})),
+    "scene_non_root_node.gltf": m(lambda g: (g["nodes"].append({"children": [0]}), g["scenes"][0].update(nodes=[1, 0]))),
 }
 
 BIN_FILES = {"short.bin": buffer_bytes()[:100]}
@@ -191,12 +208,14 @@ def pad(b, c):
     return b + c * ((4 - len(b) % 4) % 4)
 
 def make_glb(g, bin_bytes=None, magic=b"glTF", version=2, length_delta=0, json_type=b"JSON",
-             json_len_delta=0, bin_type=b"BIN\0"):
+             json_len_delta=0, bin_type=b"BIN\0", bin_len_delta=0, pad_bin=True, extra_chunks=()):
     j = pad(json.dumps(g).encode(), b" ")
     body = struct.pack("<I", len(j) + json_len_delta) + json_type + j
     if bin_bytes is not None:
-        bb = pad(bin_bytes, b"\0")
-        body += struct.pack("<I", len(bb)) + bin_type + bb
+        bb = pad(bin_bytes, b"\0") if pad_bin else bin_bytes
+        body += struct.pack("<I", len(bb) + bin_len_delta) + bin_type + bb
+    for chunk_type, data in extra_chunks:
+        body += struct.pack("<I", len(data)) + chunk_type + data
     total = 12 + len(body)
     return magic + struct.pack("<II", version, total + length_delta) + body
 
@@ -210,6 +229,12 @@ GLB = {
     "truncated_header.glb": make_glb(glb_base(), buffer_bytes())[:8],
     "truncated_in_json.glb": make_glb(glb_base(), buffer_bytes())[:60],
     "bin_chunk_shorter_than_buffer.glb": make_glb(glb_base(), buffer_bytes()[:64]),
+    # The container's own rules (glTF 2.0 §4.4).
+    "length_smaller_than_file.glb": make_glb(glb_base(), buffer_bytes()) + bytes(8),
+    "bin_chunk_past_end.glb": make_glb(glb_base(), buffer_bytes(), bin_len_delta=4096),
+    "bin_chunk_length_unaligned.glb": make_glb(glb_base(), buffer_bytes()[:122], pad_bin=False),
+    "duplicate_bin_chunk.glb": make_glb(glb_base(), buffer_bytes(), extra_chunks=[(b"BIN\0", bytes(4))]),
+    "bin_chunk_not_second.glb": make_glb(glb_base(), None, extra_chunks=[(b"XTRA", bytes(4)), (b"BIN\0", buffer_bytes())]),
     "accessor_count_zero.glb": make_glb((lambda g: (g["accessors"][0].update(count=0), g)[1])(glb_base()), buffer_bytes()),
 }
 
@@ -279,9 +304,36 @@ set -euo pipefail
 { printf 'v 0 0 0\\nv 1 '; head -c 1100000 /dev/zero | tr '\\0' '0'; printf ' 0\\nv 0 1 0\\nf 1 2 3\\n'; } > "$1"
 """
 
+# 100,000 nested arrays in extras: tinygltf's recursive reader would overflow the stack.
+DEEP_GLTF_GEN = """#!/usr/bin/env bash
+# Writes $1: a valid-JSON .gltf whose extras nest 100,000 arrays deep.
+set -euo pipefail
+{ printf '{"asset": {"version": "2.0"}, "extras": '; head -c 100000 /dev/zero | tr '\\0' '['
+  head -c 100000 /dev/zero | tr '\\0' ']'; printf '}\\n'; } > "$1"
+"""
+
+# The same in a GLB's JSON chunk: header and chunk lengths written as little-endian bytes.
+DEEP_GLB_GEN = """#!/usr/bin/env bash
+# Writes $1: a GLB whose JSON chunk nests 100,000 arrays deep in extras (no BIN chunk).
+set -euo pipefail
+levels=100000
+head='{"asset": {"version": "2.0"}, "extras": '
+json_length=$(( ${#head} + 2 * levels + 1 ))
+padding=$(( (4 - json_length % 4) % 4 ))
+json_length=$(( json_length + padding ))
+u32() { printf '\\\\x%02x\\\\x%02x\\\\x%02x\\\\x%02x' $(( $1 & 255 )) $(( ($1 >> 8) & 255 )) \\
+    $(( ($1 >> 16) & 255 )) $(( ($1 >> 24) & 255 )); }
+{ printf 'glTF'; printf "$(u32 2)"; printf "$(u32 $(( 20 + json_length )))"
+  printf "$(u32 $json_length)"; printf 'JSON'; printf '%s' "$head"
+  head -c $levels /dev/zero | tr '\\0' '['; head -c $levels /dev/zero | tr '\\0' ']'
+  printf '}'; head -c $padding /dev/zero | tr '\\0' ' '; } > "$1"
+"""
+
 def main():
     for k, v in OBJ.items(): write("obj/" + k, v)
     write("obj/line_over_1mib.obj.sh", HUGE_GEN)
+    write("gltf/deep_extras.gltf.sh", DEEP_GLTF_GEN)
+    write("glb/deep_json_chunk.glb.sh", DEEP_GLB_GEN)
     for k, v in GLTF.items(): write("gltf/" + k, json.dumps(v, indent=1) + "\n")
     for k, v in TEXT_GLTF.items(): write("gltf/" + k, v)
     for k, v in BIN_FILES.items(): write("gltf/" + k, v)
