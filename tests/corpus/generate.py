@@ -175,7 +175,7 @@ GLTF = {
     "accessor_negative_byteoffset.gltf": m(lambda g: g["accessors"][0].update(byteOffset=-12)),
     "bufferview_negative_byteoffset.gltf": m(lambda g: g["bufferViews"][1].update(byteOffset=-36)),
     "accessor_bufferview_negative.gltf": m(lambda g: g["accessors"][0].update(bufferView=-1)),
-    "accessor_offset_unaligned.gltf": m(lambda g: (g["bufferViews"][1].update(byteLength=36), g["accessors"][1].update(byteOffset=2, count=2))),
+    "accessor_offset_unaligned.gltf": m(lambda g: (g["bufferViews"][1].update(byteLength=38), g["accessors"][1].update(byteOffset=2))),
     "accessor_total_offset_unaligned.gltf": m(lambda g: g["bufferViews"][1].update(byteOffset=38, byteLength=24)),
     "node_matrix_and_trs.gltf": m(lambda g: g["nodes"][0].update(matrix=[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], translation=[1, 0, 0])),
     # Finite doubles that are not finite floats.
