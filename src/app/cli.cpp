@@ -48,6 +48,11 @@ int runCommandLine(int argc, char** argv) {
         ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 20))
         ->type_name("N");
 
+    bool strict = false;
+    app.add_flag("--strict", strict,
+                 "glTF: treat every recoverable validation issue (docs/GLTF.md) as an error, "
+                 "for CI that should reject such assets");
+
     // Every subcommand takes the same input options (commands.h, SourceOptions); each adds its
     // own beside them.
     RenderCommand render;
@@ -98,7 +103,8 @@ int runCommandLine(int argc, char** argv) {
     if (listGpusFlag) {
         return listGpus();
     }
-    const InputLimits limits = inputLimits(maxFileMiB, maxVertices, maxTargets);
+    InputLimits limits = inputLimits(maxFileMiB, maxVertices, maxTargets);
+    limits.gltf.strict = strict;
     render.source.args.limits = limits;
     exportCommand.source.args.limits = limits;
     info.source.args.limits = limits;

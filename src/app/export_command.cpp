@@ -37,7 +37,8 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
         return kExitUsage;
     }
     const std::unique_ptr<MorphSource> source = openSource(args);
-    if (!source || !requireDrawable(*source)) {
+    const double time = source ? args.time.value_or(source->startTime()) : 0.0;
+    if (!source || !requireDrawable(*source) || !source->framesStayFinite({&time, 1})) {
         return kExitUsage;
     }
     int exitCode = kExitOk;
@@ -46,7 +47,6 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     if (!session) {
         return exitCode;
     }
-    const double time = args.time.value_or(source->startTime());
     const FrameInput frame = source->frameAt(time);
 
     // Morphed on the device (object space: displacements come before the model transform, as

@@ -22,6 +22,10 @@ int runInfo(const InfoCommand& command) {
     if (!source) {
         return kExitUsage;
     }
+    const double t = args.time.value_or(source->startTime());
+    if ((args.time || args.weights) && !source->framesStayFinite({&t, 1})) {
+        return kExitUsage;
+    }
     std::printf("%s\n", args.path.c_str());
     for (const std::string& line : source->describeLines()) {
         std::printf("%s\n", line.c_str());
@@ -32,7 +36,6 @@ int runInfo(const InfoCommand& command) {
     }
     std::printf("instances: %zu\n", source->instances().size());
     if (args.time || args.weights) {
-        const double t = args.time.value_or(source->startTime());
         const FrameInput frame = source->frameAt(t);
         std::printf("at t = %.9g s:\n", t);
         const std::vector<std::string>& names = source->instanceNames();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -165,19 +166,50 @@ FrameInput MorphSource::frameAt(double t) const {
 
 void MorphSource::finishInstances() {
     mSpheres.clear();
-    std::vector<std::pair<const MorphMesh*, Sphere>> known;
+    mMagnitudes.clear();
+    // Per distinct mesh: its bounding sphere and largest magnitudes, shared by its instances.
+    struct Known {
+        const MorphMesh* mesh;
+        Sphere sphere;
+        std::shared_ptr<const MorphMagnitudes> magnitudes;
+    };
+    std::vector<Known> known;
     for (const MorphMesh* mesh : mInstances) {
         auto found = std::find_if(known.begin(), known.end(),
-                                  [&](const auto& entry) { return entry.first == mesh; });
+                                  [&](const Known& entry) { return entry.mesh == mesh; });
         if (found == known.end()) {
             Sphere sphere;
             sphere.center = morphBounds(*mesh).center();
             sphere.radius = morphRadius(*mesh, sphere.center);
-            known.emplace_back(mesh, sphere);
+            known.push_back(
+                {mesh, sphere, std::make_shared<const MorphMagnitudes>(morphMagnitudes(*mesh))});
             found = known.end() - 1;
         }
-        mSpheres.push_back(found->second);
+        mSpheres.push_back(found->sphere);
+        mMagnitudes.push_back(found->magnitudes);
     }
+}
+
+bool MorphSource::framesStayFinite(std::span<const double> times) const {
+    for (double t : times) {
+        const FrameInput input = frameAt(t);
+        for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
+            const glm::dmat4 world(input.models[i]);
+            std::string problem;
+            if (morphBoundStaysFinite(*mMagnitudes[i], input.weights[i], world) ||
+                morphStaysFinite(*mInstances[i], input.weights[i], world, &problem)) {
+                continue;
+            }
+            char time[48];
+            std::snprintf(time, sizeof(time), "at t = %.9g s", t);
+            const std::string instance =
+                i < mInstanceNames.size() ? " (" + mInstanceNames[i] + ")" : std::string();
+            printError(mPath + ": " + time + ": instance " + std::to_string(i) + instance + ": " +
+                       problem);
+            return false;
+        }
+    }
+    return true;
 }
 
 Camera MorphSource::frameCamera(std::span<const double> times, float aspectRatio) const {

@@ -19,6 +19,7 @@
 #include "core/animation.h"
 #include "core/camera.h"
 #include "core/mesh.h"
+#include "core/morph.h"
 
 namespace morph::app {
 
@@ -95,6 +96,14 @@ public:
     // The camera for the whole sequence: the still's time, or 64 samples over the range.
     Camera sequenceCamera(std::optional<double> stillTime, float aspectRatio) const;
 
+    // Whether every instance of the frame at each time stays finite in float32 on every path
+    // (core/morph.h, morphStaysFinite): finite inputs can still overflow, e.g. weights of 1000 on
+    // deltas of 1e36, or a node translation of 3e38 under a parent scaled by 10. The bound uses
+    // each mesh's largest magnitudes (computed once), so the check costs O(K) per instance; only
+    // a frame near the limit walks its vertices. On failure prints one error line naming the time
+    // and the instance, and returns false (an input error, exit 2).
+    bool framesStayFinite(std::span<const double> times) const;
+
     // A human-readable description of the input for `info`, one line per fact.
     virtual std::vector<std::string> describeLines() const = 0;
 
@@ -122,6 +131,7 @@ private:
     InputKind mKind;
     std::string mPath;
     std::vector<Sphere> mSpheres;  // per instance, in object space
+    std::vector<std::shared_ptr<const MorphMagnitudes>> mMagnitudes;  // per instance
 };
 
 // Loads the input named by args.path, detected by content, and checks every option against the

@@ -174,10 +174,17 @@ int runPlan(const PlanCommand& command) {
                    " has nothing to plan: no triangle mesh is drawn");
         return kExitUsage;
     }
-    std::vector<PlanRow> rows;
     const uint32_t frameCount = *args.frameCount;
+    std::vector<double> times;
     for (uint32_t frame = 0; frame < frameCount; ++frame) {
-        rows.push_back(planRow(*source, frame, source->frameTime(frame, frameCount)));
+        times.push_back(source->frameTime(frame, frameCount));
+    }
+    if (!source->framesStayFinite(times)) {
+        return kExitUsage;
+    }
+    std::vector<PlanRow> rows;
+    for (uint32_t frame = 0; frame < frameCount; ++frame) {
+        rows.push_back(planRow(*source, frame, times[frame]));
     }
     std::string error;
     if (!command.plotPath.empty() && !io::writePng(command.plotPath, plotPlan(rows), &error)) {

@@ -82,7 +82,15 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
-    if (!prepareOutput(command.out, animation)) {
+    const double stillTime = args.time.value_or(source->startTime());
+    std::vector<double> times;
+    for (uint32_t frame = 0; animation && frame < *args.frameCount; ++frame) {
+        times.push_back(source->frameTime(frame, *args.frameCount));
+    }
+    if (!animation) {
+        times.push_back(stillTime);
+    }
+    if (!source->framesStayFinite(times) || !prepareOutput(command.out, animation)) {
         return kExitUsage;
     }
     int exitCode = kExitOk;
@@ -92,7 +100,6 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
         return exitCode;
     }
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
-    const double stillTime = args.time.value_or(source->startTime());
     session->renderer->setCamera(source->sequenceCamera(
         animation ? std::nullopt : std::optional<double>(stillTime), aspect));
     if (animation) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <utility>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 namespace morph {
@@ -203,6 +204,56 @@ bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
                             ": the morphed position in world space reaches " + shortNumber(t) +
                             ", beyond the float32 bound " + shortNumber(kFiniteMorphBound));
             }
+        }
+    }
+    return true;
+}
+
+MorphMagnitudes morphMagnitudes(const MorphMesh& mesh) {
+    MorphMagnitudes magnitudes;
+    for (const Vertex& v : mesh.neutral) {
+        magnitudes.neutralPosition =
+            glm::max(magnitudes.neutralPosition, glm::abs(glm::dvec3(v.position)));
+        magnitudes.neutralNormal =
+            glm::max(magnitudes.neutralNormal, glm::abs(glm::dvec3(v.normal)));
+    }
+    magnitudes.deltaPosition.assign(mesh.targets.size(), glm::dvec3(0.0));
+    magnitudes.deltaNormal.assign(mesh.targets.size(), glm::dvec3(0.0));
+    for (size_t k = 0; k < mesh.targets.size(); ++k) {
+        for (const VertexDelta& d : mesh.targets[k].deltas) {
+            magnitudes.deltaPosition[k] =
+                glm::max(magnitudes.deltaPosition[k], glm::abs(glm::dvec3(d.position)));
+            magnitudes.deltaNormal[k] =
+                glm::max(magnitudes.deltaNormal[k], glm::abs(glm::dvec3(d.normal)));
+        }
+    }
+    return magnitudes;
+}
+
+bool morphBoundStaysFinite(const MorphMagnitudes& magnitudes, std::span<const float> weights,
+                           const glm::dmat4& world) {
+    glm::dvec3 position = magnitudes.neutralPosition;
+    glm::dvec3 normal = magnitudes.neutralNormal;
+    const size_t targetCount = std::min(weights.size(), magnitudes.deltaPosition.size());
+    for (size_t k = 0; k < targetCount; ++k) {
+        const double w = std::abs(double{weights[k]});
+        if (!std::isfinite(w)) {
+            return false;
+        }
+        position += w * magnitudes.deltaPosition[k];
+        normal += w * magnitudes.deltaNormal[k];
+    }
+    if (!(std::max({position.x, position.y, position.z}) <= kFiniteMorphBound) ||
+        !(std::max({normal.x, normal.y, normal.z}) <= kFiniteMorphBound)) {
+        return false;
+    }
+    for (int r = 0; r < 3; ++r) {
+        double t = std::abs(world[3][r]);
+        for (int c = 0; c < 3; ++c) {
+            t += std::abs(world[c][r]) * position[c];
+        }
+        if (!(t <= kFiniteMorphBound)) {
+            return false;
         }
     }
     return true;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
 
@@ -52,6 +53,23 @@ void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weigh
 inline constexpr double kFiniteMorphBound = 1.7014117e38;  // FLT_MAX / 2
 bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
                       const glm::dmat4& world, std::string* problem = nullptr);
+
+// The largest magnitudes in a mesh, per component over all vertices: of the neutral positions and
+// normals, and of each target's position and normal deltas. Computed once per mesh, they bound
+// every vertex's blend at once, so a per-frame finiteness check costs O(K) instead of O(N·K).
+struct MorphMagnitudes {
+    glm::dvec3 neutralPosition{0.0};
+    glm::dvec3 neutralNormal{0.0};
+    std::vector<glm::dvec3> deltaPosition;  // per target
+    std::vector<glm::dvec3> deltaNormal;
+};
+MorphMagnitudes morphMagnitudes(const MorphMesh& mesh);
+
+// The bound of morphStaysFinite with the mesh's largest magnitudes in place of each vertex's:
+// true guarantees morphStaysFinite would pass (the bound holds every vertex); false says only
+// that the exact per-vertex check must decide.
+bool morphBoundStaysFinite(const MorphMagnitudes& magnitudes, std::span<const float> weights,
+                           const glm::dmat4& world);
 
 // One vertex of the blend: the same arithmetic, exposed for tests of single vertices.
 Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* weights,

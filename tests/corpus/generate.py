@@ -31,6 +31,9 @@ TARGET_OK_V = "v 0 0 0\nv 1.5 0 0\nv 0 1.5 0\nv 0 0 1.5\n"
 FACES = "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
 OBJ = {
     "neutral.obj": NEUTRAL,
+    # Finite coordinates whose blend at weight 1000 overflows float32 (1e36 + 1000 * 1e36).
+    "huge_neutral.obj": "v 1e36 0 0\nv 0 1e36 0\nv 0 0 1e36\nf 1 2 3\n",
+    "huge_target.obj": "v 2e36 0 0\nv 0 2e36 0\nv 0 0 2e36\nf 1 2 3\n",
     "empty.obj": "",
     "only_comments.obj": "# nothing here\n# but comments\n\n   # and blanks\n",
     "garbage_lines_only.obj": "hello world\nthis is not an obj file\n@@@ ### !!!\n",
@@ -182,6 +185,11 @@ GLTF = {
     "node_translation_float_overflow.gltf": m(lambda g: g["nodes"][0].update(translation=[3.5e38, 0, 0])),
     "node_scale_1e39.gltf": m(lambda g: g["nodes"][0].update(scale=[1, 1e39, 1])),
     "mesh_weight_float_overflow.gltf": m(lambda g: g["meshes"][0].update(weights=[-1e39])),
+    # Finite inputs whose product overflows float32 at run time: checked per frame by the CLI.
+    "world_translation_overflow.gltf": m(lambda g: (g["nodes"][0].update(translation=[3e37, 0, 0]), g["nodes"].append({"name": "parent", "scale": [10, 10, 10], "children": [0]}), g["scenes"][0].update(nodes=[1]))),
+    "morph_weight_sum_overflow.gltf": m(lambda g: (g.pop("animations"), g["meshes"][0].update(weights=[3e38]))),
+    # Recoverable (a warning), fatal only under --strict.
+    "node_rotation_not_unit.gltf": m(lambda g: g["nodes"][0].update(rotation=[0, 0, 0, 1.1])),
     "node_rotation_zero.gltf": m(lambda g: g["nodes"][0].update(rotation=[0, 0, 0, 0])),
     # Animation channels the validator reports as errors.
     "animation_unknown_path.gltf": m(lambda g: g["animations"][0]["channels"][0]["target"].update(path="color")),
