@@ -116,7 +116,10 @@ vkmorph_library(morph_io
     src/io/image_io.cpp
     src/io/atomic_file.cpp
     src/io/file_read.cpp
+    src/io/json_document.cpp
     src/io/scene_loader.cpp
+    src/io/scene_keyframes.cpp
+    src/io/scene_weights.cpp
     src/io/plot.cpp
     src/io/json_depth.cpp
     src/io/glb_container.cpp
