@@ -31,7 +31,7 @@ void morphTerm(uint i, out uint k, out float w) {
     w = pc.pushedWeights[min(i, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
 }
 
-// p_out = p1 + sum_k w_k d_k, n_out = normalize(n1 + sum_k w_k dn_k): the lecture's blend,
+// p_out = p1 + sum_k w_k d_k, n_out = normalize(n1 + sum_k w_k dn_k): the blend of docs/FORMULAS.md,
 // summed in target order exactly as morph::blendMorphTargets does on the CPU (which also skips
 // zero weights, so both add the same terms in the same order).
 void applyMorphTargets(uint v, inout vec3 position, inout vec3 normal) {

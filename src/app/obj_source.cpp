@@ -1,6 +1,6 @@
 // OBJ input: a neutral mesh and its target poses (--target, in order), as one instance at the
 // origin. Over one period T the weights run through the targets in sequence: the period is split
-// into K equal intervals and interval i cross-fades from pose i-1 to pose i, with the lecture's
+// into K equal intervals and interval i cross-fades from pose i-1 to pose i, with the
 // fraction f = (t mod T) / T (R. Radkowski, "Animations", Iowa State University, ME/CprE/ComS
 // 557; the formulas are in docs/FORMULAS.md). --ping-pong mirrors f to 0 -> 1 -> 0.
 #include <cstdio>

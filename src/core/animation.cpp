@@ -58,7 +58,7 @@ IntervalLookup findInterval(std::span<const double> times, double t) {
     }
     const size_t lastInterval = times.size() - 2;
     // The first key strictly after t: a t exactly on a key starts that key's interval, as
-    // i = floor(t / t_interval) does in the lecture.
+    // i = floor(t / t_interval) does for evenly spaced keys.
     const auto after = std::upper_bound(times.begin(), times.end(), t);
     const size_t afterIndex = static_cast<size_t>(after - times.begin());
     const size_t interval = std::min(afterIndex == 0 ? size_t{0} : afterIndex - 1, lastInterval);

@@ -1,4 +1,4 @@
-// Keyframe animation after the lecture: keyframes k_i = {t_i, p_i, q_i}, the interval index and
+// Keyframe animation (docs/FORMULAS.md): keyframes k_i = {t_i, p_i, q_i}, the interval index and
 // the fraction inside it, easing, constant speed along the path, smooth loops, and squash and
 // stretch. Produces what the renderer pushes per frame: the object transform and the blend
 // weights. Vulkan-free.
@@ -28,10 +28,10 @@ struct Keyframe {
 // nearer a), |q(u)| = 1. Falls back to normalized lerp when a and b are nearly equal.
 glm::dquat slerpShortest(const glm::dquat& a, const glm::dquat& b, double u);
 
-// The lecture's interval lookup generalized to non-uniform key times: the index i with
-// times[i] <= t < times[i+1] (the last interval for t >= times.back(), the first for
-// t < times.front()) and f = (t - times[i]) / (times[i+1] - times[i]) clamped to [0, 1].
-// With uniform times t_i = i·t_interval this is i = floor(t / t_interval), f = t_c / t_interval.
+// The interval lookup i = floor(t / t_interval), generalized to non-uniform key times: the index i
+// with times[i] <= t < times[i+1] (the last interval for t >= times.back(), the first for t <
+// times.front()) and f = (t - times[i]) / (times[i+1] - times[i]) clamped to [0, 1]. With uniform
+// times t_i = i·t_interval this is i = floor(t / t_interval), f = t_c / t_interval.
 struct IntervalLookup {
     size_t interval;
     double fraction;
@@ -73,7 +73,7 @@ struct TrackSettings {
 
 struct TransformSample {
     double time = 0.0;      // after loop wrapping
-    size_t segment = 0;     // the lecture's interval index i
+    size_t segment = 0;     // the interval index i
     double fraction = 0.0;  // the eased in-interval fraction E_i(f)
     glm::dvec3 position{0.0};
     glm::dquat orientation{1.0, 0.0, 0.0, 0.0};

@@ -29,8 +29,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/animation.h"
-#include "core/timing.h"
 #include "core/morph.h"
+#include "core/timing.h"
 
 namespace morph {
 

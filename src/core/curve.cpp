@@ -375,8 +375,9 @@ ArcLength::Location ArcLength::locate(const Curve& curve, double s) const {
 
 std::vector<glm::dvec3> supportingPointsOnLine(double a, double b, double x0, double velocity,
                                                double dt, size_t count) {
-    // The lecture's derivation: (x2 - x1)² + (y2 - y1)² = v²Δt² with y2 - y1 = a (x2 - x1) gives
-    // (1 + a²) Δx² = v²Δt², so Δx = v·Δt / sqrt(1 + a²) (the root towards +x for v·Δt > 0).
+    // The derivation for a line y = a·x + b: (x2 - x1)² + (y2 - y1)² = v²Δt² with y2 - y1 = a (x2 -
+    // x1) gives (1 + a²) Δx² = v²Δt², so Δx = v·Δt / sqrt(1 + a²) (the root towards +x for v·Δt >
+    // 0).
     const double dx = velocity * dt / std::sqrt(1.0 + a * a);
     std::vector<glm::dvec3> points;
     points.reserve(count);

@@ -1,4 +1,4 @@
-// Paths through keyframe positions (the lecture's "supporting points"), piecewise: segment i
+// Paths through keyframe positions (supporting points), piecewise: segment i
 // runs from point i to point i+1 with a local parameter u in [0, 1].
 //   Linear      straight segments (a polyline)
 //   CatmullRom  centripetal Catmull-Rom (alpha = 0.5: no cusps or self-intersections within a
@@ -6,7 +6,7 @@
 //   Bezier      cubic Bézier segments; control points are given, or derived from the
 //               neighbours (Catmull-Rom tangents / 3) so the curve is C1 through every point
 // A closed curve (first point == last point) takes its end tangents from across the seam, so
-// position and direction are continuous there: the lecture's smooth loop.
+// position and direction are continuous there: a smooth loop.
 #pragma once
 
 #include <optional>
@@ -59,7 +59,7 @@ private:
 };
 
 // Arc length s along a curve, and its inverse, so that equal steps in s are equal distances in
-// space (the lecture's |p1-p0|/(t1-t0) = |p2-p1|/(t2-t1) = ...).
+// space (|p1-p0|/(t1-t0) = |p2-p1|/(t2-t1) = ...).
 class ArcLength {
 public:
     // Integrates |dC/du| per segment (adaptive Gauss-Legendre to a relative tolerance of 1e-10).
@@ -87,7 +87,8 @@ private:
     std::vector<std::vector<double>> mTables;
 };
 
-// The lecture's "Calculating Supporting Points" for an explicit function y(x): points
+// Equidistant supporting points (Radkowski, "Animations", "Calculating Supporting Points")
+// for an explicit function y(x): points
 // (x_k, y(x_k)), k = 0..count-1, with |p_{k+1} - p_k| = velocity · dt, starting at x0 and
 // moving towards +x. For y = a·x + b the step is closed-form, Δx = v·dt / sqrt(1 + a²); other
 // functions are solved numerically (the distance is monotonic in x_{k+1} for functions without

@@ -10,7 +10,7 @@
 
 namespace morph {
 
-// The lecture's supporting points on y(x), solved numerically: for each step find x_{k+1} with
+// Equidistant supporting points on y(x), solved numerically: for each step find x_{k+1} with
 // |p(x_{k+1}) - p(x_k)| = d, d = v·Δt. Since |p(x + h) - p(x)| >= |h|, the root lies in
 // (x_k, x_k + d]: the bracket needs no search. Illinois regula falsi inside that bracket converges
 // superlinearly and never leaves it; the distance is continuous and, for functions without

@@ -1,7 +1,8 @@
-// Easing: how the fraction inside a keyframe interval turns into progress, after the lecture's
-// "Acceleration" slides. Every function maps [0, 1] onto [0, 1] with E(0) = 0 and E(1) = 1:
+// Easing: how the fraction inside a keyframe interval turns into progress (R. Radkowski,
+// "Animations", the "Acceleration" slides; docs/FORMULAS.md). Every function maps [0, 1] onto [0,
+// 1] with E(0) = 0 and E(1) = 1:
 //   linear      E(u) = u
-//   in          E(u) = 1 - cos(u·π/2)        speeds up (the lecture's increasing spacing)
+//   in          E(u) = 1 - cos(u·π/2)        speeds up (increasing frame spacing)
 //   out         E(u) = sin(u·π/2)            slows down
 //   inout       E(u) = (1 - cos(u·π)) / 2    speeds up, then slows down
 //   smoothstep  E(u) = 3u² - 2u³
@@ -27,7 +28,7 @@ double applyEase(Ease ease, double u);
 // dE/du at u in [0, 1] (one-sided at the ends).
 double easeDerivative(Ease ease, double u);
 
-// The lecture's in-between frame times for n frames between keys at t1 and t2:
+// In-between frame times for n frames between keys at t1 and t2:
 //   t_i = t1 + (t2 - t1) · E(i / (n + 1)),  i = 1..n
 // With E = linear this is the constant spacing Δt = (t2 - t1) / (n + 1).
 std::vector<double> inbetweenFrameTimes(double t1, double t2, uint32_t n, Ease ease);

@@ -33,7 +33,8 @@ FrameState evaluateScene(const SceneAnimation& scene, uint32_t targetCount, doub
         if (k < scene.weights.size() && scene.weights[k]) {
             state.weights[k] = static_cast<float>(scene.weights[k]->weightAt(wrapped));
         } else if (k == 0) {
-            // The lecture's default: the first target follows the keyframe interval's eased f.
+            // Without a weight track, target 0 follows the keyframe interval's eased fraction f =
+            // E(t_c / t_interval) (docs/FORMULAS.md), the other targets stay at 0.
             state.weights[k] = static_cast<float>(state.transform.fraction);
         }
     }

@@ -29,7 +29,7 @@ struct FrameState {
     double f = 0.0;              // the blend value of target 0 (the `f` column of `vkmorph plan`)
 };
 
-// The state at time t. A target without a weight track follows the lecture: target 0 takes
+// The state at time t. A target without a weight track follows the default rule: target 0 takes
 // the transform track's eased in-interval fraction f, the others stay at 0.
 FrameState evaluateScene(const SceneAnimation& scene, uint32_t targetCount, double t);
 

@@ -1,4 +1,5 @@
-// Turning time into blend weights, after the lecture's "Calculating f":
+// Turning time into blend weights (R. Radkowski, "Animations", ISU ME/CprE/ComS 557,
+// "Calculating f"; docs/FORMULAS.md):
 //     i   = floor(t / t_interval)      the number of past intervals
 //     t_c = t - t_interval * i         the time inside the current interval
 //     f   = t_c / t_interval           the fraction in [0, 1)
@@ -14,7 +15,7 @@ struct IntervalFraction {
     double fraction;   // f in [0, 1)
 };
 
-// The lecture's three steps for a time t >= 0 and an interval length > 0. Negative times wrap
+// The three steps above for a time t >= 0 and an interval length > 0. Negative times wrap
 // the same way (floor, not truncation), so the fraction always lies in [0, 1).
 IntervalFraction intervalFraction(double timeSeconds, double intervalSeconds);
 
@@ -28,7 +29,7 @@ double pingPong(double u);
 
 // The weights for a sequence through K targets over one period, u in [0, 1]: the period is split
 // into K equal intervals, and in interval i the blend cross-fades from target i-1 to target i
-// (from the neutral mesh when i = 0). For K = 1 this is simply w_0 = u: the lecture's f.
+// (from the neutral mesh when i = 0). For K = 1 this is simply w_0 = u = f.
 std::vector<float> sequenceWeights(double u, uint32_t targetCount);
 
 // The loop rule every track shares (scene transform and weight tracks, glTF animations, OBJ

@@ -1,21 +1,23 @@
-// TransformTrack: the lecture's keyframe animation of a body's position and orientation.
+// TransformTrack: keyframe animation k_i = {t_i, p_i, q_i} (docs/FORMULAS.md, "Keyframes") of a
+// body's position and orientation.
 //
 // Validation (create): at least 2 keyframes; finite times that strictly increase; finite
 // positions; quaternions of nonzero finite length, normalized here; settings.ease holds one entry
 // (for every segment) or one per segment; frameRate > 0; with loop the last keyframe repeats the
 // first (position within 1e-9 of the path's bounding-box diagonal, orientation equal up to sign,
 // since q and -q are the same rotation) and the path is built closed, so the seam is smooth (the
-// lecture's smooth loop). Errors are one line naming the field ("keyframes[3].t: times must
-// increase"); the scene loader prefixes the file.
+// a smooth loop: the first supporting point is also the last, and the direction does not jump).
+// Errors are one line naming the field ("keyframes[3].t: times must increase"); the scene loader
+// prefixes the file.
 //
-// Timing (evaluate): findInterval over the segment times gives the lecture's interval i and the
-// fraction f; the segment's ease gives u = E_i(f). Without constantSpeed the segment times are the
-// key times and the position is the curve at (i, u). With constantSpeed the key times are first
-// retimed so each segment lasts in proportion to its arc length (the lecture's
-// |p1 - p0|/(t1 - t0) = |p2 - p1|/(t2 - t1) = ...; start, end and duration unchanged), and u maps
-// to arc length s = s_i + u·(s_{i+1} - s_i): with linear ease the speed is then constant along the
-// whole path, and easing shapes the speed along the arc rather than the curve parameter. A
-// zero-length segment takes no time then. The orientation is slerpShortest(q_i, q_{i+1}, u) with
+// Timing (evaluate): findInterval over the segment times gives the interval i = the key before t
+// and the fraction f; the segment's ease gives u = E_i(f). Without constantSpeed the segment times
+// are the key times and the position is the curve at (i, u). With constantSpeed the key times are
+// first retimed so each segment lasts in proportion to its arc length (equidistant supporting
+// points: |p1 - p0|/(t1 - t0) = |p2 - p1|/(t2 - t1) = ...; start, end and duration unchanged), and
+// u maps to arc length s = s_i + u·(s_{i+1} - s_i): with linear ease the speed is then constant
+// along the whole path, and easing shapes the speed along the arc rather than the curve parameter.
+// A zero-length segment takes no time then. The orientation is slerpShortest(q_i, q_{i+1}, u) with
 // the same i and u.
 //
 // Sampling (sample): a looping track wraps t into [start, end); an open one clamps t to

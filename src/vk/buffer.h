@@ -14,8 +14,8 @@ enum class MemoryKind {
 };
 
 // Allocates memory for `requirements` from a type with all `required` flags, preferring one with
-// the `preferred` flags too; when none fits or allocation fails, reports through reportFatal
-// (one line, exit status 1).
+// the `preferred` flags too; when none fits or allocation fails, throws vk::FatalError through
+// reportFatal (the CLI catches it once, after every Vulkan object has unwound: one line, exit 1).
 // Returns the memory and the chosen type's flags.
 DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& requirements,
                             VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
@@ -40,8 +40,8 @@ private:
     void* mMapped = nullptr;
 };
 
-// Aborts through MORPH_VK_CHECK if the allocation fails. Sizes of zero are rounded up to 4 bytes
-// so an empty mesh part still has a valid buffer to bind.
+// Throws vk::FatalError through MORPH_VK_CHECK if the allocation fails. Sizes of zero are rounded
+// up to 4 bytes so an empty mesh part still has a valid buffer to bind.
 Buffer createBuffer(const Context& context, VkDeviceSize sizeInBytes, VkBufferUsageFlags usage,
                     MemoryKind kind);
 
