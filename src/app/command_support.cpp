@@ -169,13 +169,19 @@ std::optional<Session> openSession(const DeviceOptions& device,
     return session;
 }
 
-int validationVerdict(const Session& session) {
-    if (session.context->validationMessageCount() > 0) {
-        printError(std::to_string(session.context->validationMessageCount()) +
-                   " validation message(s) reported (see above)");
+int closeSession(std::optional<Session>& session, int exitCode) {
+    if (!session) {
+        return exitCode;
+    }
+    const std::shared_ptr<const vk::Context::DebugState> log = session->context->validationLog();
+    session.reset();
+    const uint32_t messages = log->messageCount.load();
+    if (messages > 0 && exitCode == kExitOk) {
+        printError(std::to_string(messages) +
+                   " validation message(s) reported, teardown included (see above)");
         return kExitFailure;
     }
-    return kExitOk;
+    return exitCode;
 }
 
 bool requireDrawable(const MorphSource& source) {
@@ -285,7 +291,7 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
                 writer.sheetPath().string().c_str(), render::toString(command.path), command.width,
                 command.height, session.context->gpu().name.c_str(),
                 static_cast<unsigned>(session.renderer->samples()));
-    return validationVerdict(session);
+    return kExitOk;
 }
 
 int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input) {
@@ -298,7 +304,7 @@ int renderStill(const Session& session, const RenderCommand& command, const Fram
         return kExitFailure;
     }
     std::printf("wrote %s\n", command.out.c_str());
-    return validationVerdict(session);
+    return kExitOk;
 }
 
 }  // namespace morph::app

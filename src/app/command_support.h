@@ -25,6 +25,7 @@ namespace morph::app {
 // Box filter by an integer factor: each output pixel averages factor x factor input pixels.
 Image downscale(const Image& image, uint32_t factor);
 
+// Declaration order is destruction order: the renderer goes before the device it uses.
 struct Session {
     std::unique_ptr<vk::Context> context;
     std::unique_ptr<render::MorphRenderer> renderer;
@@ -35,8 +36,12 @@ std::optional<Session> openSession(const DeviceOptions& device,
                                    std::span<const MorphMesh* const> instances,
                                    const render::RendererOptions& options, int* exitCode);
 
-// kExitFailure (with a message) if the validation layer reported anything, else kExitOk.
-int validationVerdict(const Session& session);
+// Ends the session and gives the run's verdict: destroys the renderer, then the device and the
+// instance, and only then reads the validation count, which covers everything from instance
+// creation through teardown (objects left alive are reported at vkDestroyDevice). Returns
+// exitCode, or kExitFailure with a message when exitCode was kExitOk and the layer reported
+// anything.
+int closeSession(std::optional<Session>& session, int exitCode);
 
 bool isPngPath(const std::string& path);
 
@@ -53,6 +58,7 @@ render::RendererOptions rendererOptions(const RenderCommand& command);
 render::RendererOptions exportRendererOptions(render::MorphPath path);
 
 // Renders frameCount frames of the source into command.out (frames, contact sheet, push log).
+// Both return the exit status before the verdict of closeSession.
 int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
                     uint32_t frameCount);
 

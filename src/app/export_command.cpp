@@ -113,7 +113,7 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     }
     std::printf("wrote %s (%zu vertices in %zu mesh(es), %s path)\n", command.out.c_str(),
                 vertexCount, worldVertices.size(), render::toString(command.path));
-    return validationVerdict(*session);
+    return closeSession(session, kExitOk);
 }
 
 }  // namespace morph::app

@@ -93,19 +93,18 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     if (!source->framesStayFinite(times) || !prepareOutput(command.out, animation)) {
         return kExitUsage;
     }
-    int exitCode = kExitOk;
+    int openExitCode = kExitOk;
     std::optional<Session> session =
-        openSession(device, source->instances(), rendererOptions(command), &exitCode);
+        openSession(device, source->instances(), rendererOptions(command), &openExitCode);
     if (!session) {
-        return exitCode;
+        return openExitCode;
     }
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     session->renderer->setCamera(source->sequenceCamera(
         animation ? std::nullopt : std::optional<double>(stillTime), aspect));
-    if (animation) {
-        return renderAnimation(*session, command, *source, *args.frameCount);
-    }
-    return renderStill(*session, command, source->frameAt(stillTime));
+    const int exitCode = animation ? renderAnimation(*session, command, *source, *args.frameCount)
+                                   : renderStill(*session, command, source->frameAt(stillTime));
+    return closeSession(session, exitCode);
 }
 
 }  // namespace morph::app

@@ -18,6 +18,7 @@
 //   device-lost-after=N   the (N+1)-th and later CommandRunner::submitAndWait calls fail as if
 //                         vkWaitForFences returned VK_ERROR_DEVICE_LOST
 //   no-vertex-stores      the device is treated as lacking vertexPipelineStoresAndAtomics
+//   leak-buffer           each device gets one VkBuffer that is never destroyed
 // See vk/fault_injection.h.
 #pragma once
 

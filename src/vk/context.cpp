@@ -390,6 +390,15 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
         return nullptr;
     }
     vkGetDeviceQueue(context->mDevice, *family, 0, &context->mQueue);
+    if (fault::leakOneBuffer()) {
+        VkBufferCreateInfo leakInfo{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+        leakInfo.size = 256;
+        leakInfo.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        VkBuffer leaked = VK_NULL_HANDLE;
+        withoutLeakRecording(
+            [&] { MORPH_VK_CHECK(vkCreateBuffer(context->mDevice, &leakInfo, nullptr, &leaked)); });
+        (void)leaked;  // never destroyed, on purpose
+    }
     return context;
 }
 

@@ -67,6 +67,12 @@ public:
     // The number of validation warnings and errors (of any message type) seen so far. Zero unless
     // ContextOptions::validation was set.
     uint32_t validationMessageCount() const { return mDebug->messageCount.load(); }
+    // The same count, readable after the Context is gone: the layer reports objects left alive
+    // at vkDestroyDevice (VUID-vkDestroyDevice-device-00378) and vkDestroyInstance, so a verdict
+    // on a run is only complete once the Context has been destroyed. The messenger chained into
+    // vkCreateInstance stays active until vkDestroyInstance returns.
+    struct DebugState;
+    std::shared_ptr<const DebugState> validationLog() const { return mDebug; }
     bool validationEnabled() const { return mValidation; }
 
     // A memory type index allowed by typeBits with all `required` flags, preferring one that
@@ -99,7 +105,7 @@ private:
     bool mTimestamps = false;
     bool mValidation = false;
     VkSampleCountFlagBits mMaxSamples = VK_SAMPLE_COUNT_1_BIT;
-    std::unique_ptr<DebugState> mDebug = std::make_unique<DebugState>();
+    std::shared_ptr<DebugState> mDebug = std::make_shared<DebugState>();
 };
 
 }  // namespace morph::vk

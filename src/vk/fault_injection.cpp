@@ -15,6 +15,7 @@ struct Config {
     std::optional<uint64_t> allocFailAfter;
     std::optional<uint64_t> deviceLostAfter;
     bool noVertexStores = false;
+    bool leakBuffer = false;
 };
 
 std::optional<uint64_t> parseCount(std::string_view text) {
@@ -46,6 +47,9 @@ Config parseConfig() {
             value = item.substr(kLost.size());
         } else if (item == "no-vertex-stores") {
             config.noVertexStores = true;
+            continue;
+        } else if (item == "leak-buffer") {
+            config.leakBuffer = true;
             continue;
         }
         if (target) {
@@ -90,6 +94,10 @@ bool loseDeviceOnNextWait() {
 
 bool hideVertexPipelineStores() {
     return config().noVertexStores;
+}
+
+bool leakOneBuffer() {
+    return config().leakBuffer;
 }
 
 }  // namespace morph::vk::fault

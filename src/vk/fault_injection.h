@@ -12,5 +12,8 @@ bool failNextAllocation();
 bool loseDeviceOnNextWait();
 // True when the device must be treated as lacking vertexPipelineStoresAndAtomics.
 bool hideVertexPipelineStores();
+// True when each new device must get one VkBuffer that is never destroyed: the leak the
+// validation layer reports only at vkDestroyDevice, which proves verdicts wait for teardown.
+bool leakOneBuffer();
 
 }  // namespace morph::vk::fault

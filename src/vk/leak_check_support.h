@@ -20,4 +20,29 @@ namespace morph::vk {
 // instance loads the same libraries again anyway. In other builds this does nothing.
 void keepLoadedLibrariesForLeakReports();
 
+// Runs `plant` with LeakSanitizer's recording paused, in AddressSanitizer builds: for the leaks
+// tests plant on purpose (a VkBuffer never destroyed, to prove the validation verdict waits for
+// teardown), whose memory the driver would otherwise report at exit. Elsewhere it just runs it.
+template <typename Plant>
+void withoutLeakRecording(Plant&& plant);
+
+}  // namespace morph::vk
+
+#if defined(VKMORPH_ADDRESS_SANITIZED)
+#include <sanitizer/lsan_interface.h>
+#endif
+
+namespace morph::vk {
+
+template <typename Plant>
+void withoutLeakRecording(Plant&& plant) {
+#if defined(VKMORPH_ADDRESS_SANITIZED)
+    __lsan_disable();
+    plant();
+    __lsan_enable();
+#else
+    plant();
+#endif
+}
+
 }  // namespace morph::vk

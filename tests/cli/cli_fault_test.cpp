@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/cli_support.h"
+#include "cli/cli_gpu_support.h"
 #include "io/image_io.h"
 
 namespace morph::test {
@@ -61,6 +61,19 @@ protected:
     }
 };
 
+// The injected faults other than "no device" need a device to fail on: without one these tests
+// skip, as every GPU test does (and fail under VKMORPH_REQUIRE_GPU=1).
+class CliDeviceFaultTest : public CliFaultTest {
+protected:
+    void SetUp() override {
+        CliFaultTest::SetUp();
+        openContextOrSkip(&mContext);
+        // The probe device is not needed while the binary runs; its teardown is checked too.
+        EXPECT_EQ(destroyAndCountValidationMessages(mContext), 0u);
+    }
+    std::unique_ptr<vk::Context> mContext;
+};
+
 TEST_F(CliFaultTest, noDeviceFailsWithOneLineForEveryDeviceCommand) {
     // A driver list that names nothing: the loader finds no device at all.
     const std::string noDriver =
@@ -88,7 +101,7 @@ TEST_F(CliFaultTest, noDeviceFailsWithOneLineForEveryDeviceCommand) {
     }
 }
 
-TEST_F(CliFaultTest, allocationFailureIsOutOfMemoryAndWritesNothing) {
+TEST_F(CliDeviceFaultTest, allocationFailureIsOutOfMemoryAndWritesNothing) {
     // hierarchy.glb draws several meshes, so it allocates well over 10 times (over 20 on
     // lavapipe): every N below fails inside the render, at a different allocation.
     for (const char* after : {"0", "3", "10"}) {
@@ -103,7 +116,7 @@ TEST_F(CliFaultTest, allocationFailureIsOutOfMemoryAndWritesNothing) {
     }
 }
 
-TEST_F(CliFaultTest, allocationFailureDuringAnimationLeavesNoFiles) {
+TEST_F(CliDeviceFaultTest, allocationFailureDuringAnimationLeavesNoFiles) {
     const fs::path out = mDir / "anim";
     const RunResult r = runWithEnv({"VKMORPH_FAULT=alloc-fail-after=3"}, renderScene("3", out));
     expectCleanFailure(r, "out of memory");
@@ -111,7 +124,7 @@ TEST_F(CliFaultTest, allocationFailureDuringAnimationLeavesNoFiles) {
     EXPECT_EQ(outputsIn(mDir), std::vector<std::string>{});
 }
 
-TEST_F(CliFaultTest, deviceLostMidAnimationKeepsCompleteFramesOnly) {
+TEST_F(CliDeviceFaultTest, deviceLostMidAnimationKeepsCompleteFramesOnly) {
     constexpr int kFrames = 5;
     // Several points of loss, so that on any device some land during the uploads and some
     // between frames: the guarantees below hold at every one of them.
@@ -139,7 +152,7 @@ TEST_F(CliFaultTest, deviceLostMidAnimationKeepsCompleteFramesOnly) {
     }
 }
 
-TEST_F(CliFaultTest, missingVertexStoresFailsVertexExportClearly) {
+TEST_F(CliDeviceFaultTest, missingVertexStoresFailsVertexExportClearly) {
     const fs::path out = mDir / "morphed.obj";
     const RunResult r = runWithEnv({"VKMORPH_FAULT=no-vertex-stores"}, exportVertex(out));
     expectCleanFailure(r, "lacks vertexPipelineStoresAndAtomics");
@@ -154,6 +167,29 @@ TEST_F(CliFaultTest, missingVertexStoresFailsVertexExportClearly) {
     const RunResult ok = runWithEnv({"VKMORPH_FAULT=no-vertex-stores"}, compute);
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
     EXPECT_TRUE(fs::exists(out));
+}
+
+// A Vulkan object left alive is reported by the validation layer only at vkDestroyDevice, after
+// the frames are written: --validation must still fail the command, for a still, an animation
+// and an export alike.
+TEST_F(CliDeviceFaultTest, validationMessagesAtTeardownFailTheCommand) {
+    const fs::path still = mDir / "still.png";
+    std::vector<std::string> commands[] = {renderStill(still), renderScene("2", mDir / "anim"),
+                                           exportVertex(mDir / "morphed.obj")};
+    for (std::vector<std::string>& args : commands) {
+        SCOPED_TRACE(args[0]);
+        args.insert(args.begin(), "--validation");
+        const RunResult leaked = runWithEnv({"VKMORPH_FAULT=leak-buffer"}, args);
+        EXPECT_EQ(leaked.exitCode, 1) << leaked.err;
+        EXPECT_NE(leaked.err.find("VUID-vkDestroyDevice-device-00378"), std::string::npos)
+            << leaked.err;
+        EXPECT_NE(leaked.err.find("validation message(s) reported, teardown included"),
+                  std::string::npos)
+            << leaked.err;
+        // The same command without the planted leak passes: the failure is the leak's.
+        const RunResult clean = run(args);
+        EXPECT_EQ(clean.exitCode, 0) << clean.err;
+    }
 }
 
 }  // namespace

@@ -39,16 +39,27 @@ inline void openContextOrSkip(std::unique_ptr<vk::Context>* context) {
     }
 }
 
-// Fixture: SetUp creates the context (skipping or failing as above), TearDown asserts that the
-// validation layer stayed silent.
+// Destroys the context (device, then instance) and returns the validation messages counted from
+// instance creation through that teardown: objects left alive are reported only at
+// vkDestroyDevice, so a count taken while the device is open misses them.
+inline uint32_t destroyAndCountValidationMessages(std::unique_ptr<vk::Context>& context) {
+    if (!context) {
+        return 0;
+    }
+    const std::shared_ptr<const vk::Context::DebugState> log = context->validationLog();
+    context.reset();
+    return log->messageCount.load();
+}
+
+// Fixture: SetUp creates the context (skipping or failing as above); TearDown destroys it and
+// asserts that the validation layer stayed silent, teardown included. Everything a test creates
+// on the context must be gone by then (locals of the test body are).
 class GpuTest : public ::testing::Test {
 protected:
     void SetUp() override { openContextOrSkip(&mContext); }
     void TearDown() override {
-        if (mContext) {
-            EXPECT_EQ(mContext->validationMessageCount(), 0u)
-                << "validation messages were reported (printed above)";
-        }
+        EXPECT_EQ(destroyAndCountValidationMessages(mContext), 0u)
+            << "validation messages were reported (printed above)";
     }
     bool isLavapipe() const { return mContext->gpu().name.find("llvmpipe") != std::string::npos; }
 

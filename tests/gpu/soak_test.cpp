@@ -109,7 +109,8 @@ TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
     EXPECT_LE(after - before, kMaxGrowthMiB)
         << kMeasured << " grew by " << after - before << " MiB over " << kFrames - kWarmUpFrames
         << " frames";
-    EXPECT_EQ(mContext->validationMessageCount(), 0u);
+    // The fixture's TearDown checks the validation count after the device is destroyed, which is
+    // when a per-frame leak of Vulkan objects would be reported.
 }
 
 }  // namespace
