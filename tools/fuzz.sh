@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes the three loaders (OBJ, scene JSON, glTF/GLB) with libFuzzer + ASan + UBSan:
 #   1. builds the harnesses in build-san/ (tools/sanitized_build.sh, shared with tools/sanitize.sh),
-#   2. copies the seeds (assets/, tests/corpus/, ../shared/assets/gltf/ when present) into a
+#   2. copies the seeds (assets/, tests/corpus/, tests/data/gltf/) into a
 #      scratch corpus per harness under build-san/fuzz-corpus/, so the fuzzer's additions never
 #      land in the source tree,
 #   3. runs each harness for VKMORPH_FUZZ_SECONDS (default 30) and prints its execution count.
@@ -22,7 +22,7 @@ harnesses=(fuzz_obj fuzz_scene fuzz_gltf)
 bash "$root/tools/sanitized_build.sh" "${harnesses[@]}"
 
 # Seeds per harness: globs that match nothing expand to nothing (nullglob), so a missing
-# tests/corpus or ../shared is simply skipped.
+# folder is simply skipped.
 seeds_for() {
     shopt -s nullglob globstar
     case "$1" in
@@ -31,7 +31,7 @@ seeds_for() {
         fuzz_gltf)
             printf '%s\n' "$root"/assets/gltf/* "$root"/tests/corpus/**/*.gltf \
                 "$root"/tests/corpus/**/*.glb "$root"/tests/corpus/**/*.bin \
-                "$root"/../shared/assets/gltf/**/*.gltf "$root"/../shared/assets/gltf/**/*.glb
+                "$root"/tests/data/gltf/**/*.gltf "$root"/tests/data/gltf/**/*.glb
             ;;
     esac
 }

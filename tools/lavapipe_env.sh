@@ -1,7 +1,8 @@
 # Sourced by tools/test.sh and tools/sanitize.sh: vkmorph_pin_lavapipe NAME pins the Vulkan
 # loader to lavapipe (Mesa's CPU driver) alone, because the golden images are lavapipe renders
 # and another driver would change which device the tests pick. With CI set it also sets
-# VKMORPH_REQUIRE_GPU=1, so a missing Vulkan device fails the GPU tests instead of skipping them.
+# VKMORPH_REQUIRE_GPU=1 (.ci/run sets it itself), so a missing Vulkan device fails the GPU tests
+# instead of skipping them.
 # NAME prefixes the messages. Returns 1 (after one line on stderr) if lavapipe is not installed.
 vkmorph_pin_lavapipe() {
     local name="$1" here lavapipe
@@ -18,6 +19,8 @@ vkmorph_pin_lavapipe() {
     echo "vkmorph $name: Vulkan driver pinned to lavapipe ($lavapipe)"
     if [[ -n "${CI:-}" ]]; then
         export VKMORPH_REQUIRE_GPU=1
-        echo "vkmorph $name: CI is set, so VKMORPH_REQUIRE_GPU=1 (a missing device fails GPU tests)"
+    fi
+    if [[ "${VKMORPH_REQUIRE_GPU:-}" == 1 ]]; then
+        echo "vkmorph $name: VKMORPH_REQUIRE_GPU=1: a missing Vulkan device fails the GPU tests"
     fi
 }

@@ -10,6 +10,7 @@
 #include "cli/cli_gpu_support.h"
 #include "gpu/gpu_test_support.h"
 #include "io/image_io.h"
+#include "test_data.h"
 
 namespace morph::test {
 namespace {
@@ -18,10 +19,6 @@ using CliGltfTest = CliGpuTest;
 
 std::string generated(const char* name) {
     return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();
-}
-
-fs::path sharedSample(const char* relative) {
-    return fs::path(VKMORPH_SOURCE_DIR) / ".." / "shared" / "assets" / "gltf" / relative;
 }
 
 // Parses an exported OBJ into groups of vertex positions (in file order).
@@ -51,15 +48,13 @@ TEST_F(CliGltfTest, exportAgreesAcrossPathsInWorldSpace) {
         std::string file;
         std::string time;
     };
-    std::vector<Case> cases = {{generated("hierarchy.glb"), "0"},
-                               {generated("node_weights.gltf"), "0"},
-                               {generated("quantized.gltf"), "0"},
-                               {generated("targets_1024.gltf"), "0.5"},
-                               {generated("weights_animation.gltf"), "1.2"}};
-    if (fs::exists(sharedSample("AnimatedMorphCube/glTF/AnimatedMorphCube.gltf"))) {
-        cases.push_back(
-            {sharedSample("AnimatedMorphCube/glTF/AnimatedMorphCube.gltf").string(), "0.7"});
-    }
+    std::vector<Case> cases = {
+        {generated("hierarchy.glb"), "0"},
+        {generated("node_weights.gltf"), "0"},
+        {generated("quantized.gltf"), "0"},
+        {generated("targets_1024.gltf"), "0.5"},
+        {generated("weights_animation.gltf"), "1.2"},
+        {khronosSample("AnimatedMorphCube/glTF/AnimatedMorphCube.gltf").string(), "0.7"}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.file);
         std::vector<std::vector<std::pair<std::string, std::vector<glm::vec3>>>> results;
@@ -142,9 +137,7 @@ TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
              {"MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf", "MorphPrimitivesTest"},
              {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph"},
              {"SimpleMorph/glTF-Embedded/SimpleMorph.gltf", "SimpleMorph"}}) {
-        if (fs::exists(sharedSample(relative))) {
-            cases.push_back({sharedSample(relative), "0.5", golden});
-        }
+        cases.push_back({khronosSample(relative), "0.5", golden});
     }
     // Updating writes each missing golden from the first (cpu-path) render of it; delete the
     // old files first to regenerate them.

@@ -1,5 +1,5 @@
 // glTF assets on the device: for the generated test assets (assets/gltf/) and, where present,
-// the Khronos samples in ../shared/assets/gltf, every primitive's vertex and compute read-back
+// the Khronos samples in tests/data/gltf, every primitive's vertex and compute read-back
 // equals the CPU reference within 1e-5 at several times; 1024 targets included.
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include "gpu/gpu_test_support.h"
 #include "io/gltf_loader.h"
 #include "render/morph_renderer.h"
+#include "test_data.h"
 
 namespace morph::test {
 namespace {
@@ -32,16 +33,13 @@ std::vector<AssetCase> assetCases() {
           "quantized.gltf", "strips_fans.gltf", "hierarchy.glb"}) {
         cases.push_back({(generated / name).string(), {0.0, 0.37, 1.0, 1.9}});
     }
-    const fs::path shared = fs::path(VKMORPH_SOURCE_DIR) / ".." / "shared" / "assets" / "gltf";
     for (const char* name :
          {"SimpleMorph/glTF/SimpleMorph.gltf", "SimpleMorph/glTF-Embedded/SimpleMorph.gltf",
           "AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
           "AnimatedMorphCube/glTF-Binary/AnimatedMorphCube.glb",
           "AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf",
           "MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf"}) {
-        if (fs::exists(shared / name)) {
-            cases.push_back({(shared / name).string(), {0.0, 0.5, 1.25, 2.0}});
-        }
+        cases.push_back({khronosSample(name).string(), {0.0, 0.5, 1.25, 2.0}});
     }
     return cases;
 }
@@ -233,9 +231,10 @@ TEST_F(ExtraAttributeMorphTest, gltfPrimitivesMatchTheCpuReference) {
             }
         }
     }
-    // The generated assets morph positions and normals only; the extras come from the shared
-    // samples (AnimatedMorphCube, MorphPrimitivesTest) where they are present.
+    // The generated assets morph positions and normals only; the extras come from the Khronos
+    // samples (AnimatedMorphCube, MorphPrimitivesTest), which are part of the repository.
     printLargest("glTF extra attributes", checks, largest);
+    EXPECT_GT(checks, 0u) << "no extra attribute was compared";
 }
 
 // TEXCOORD_0 (C=2), COLOR_0 (C=4, pushed outside [0, 1]) and TANGENT (C=4, w = -1 mostly, junk in
