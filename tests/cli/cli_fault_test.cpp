@@ -40,24 +40,36 @@ protected:
     }
 
     std::vector<std::string> renderScene(const std::string& frames, const fs::path& out) const {
-        return {"render", asset("default.json"), "--frames", frames, "--size", "32x32",
-                "--out",  out.string()};
+        return {"--validation", "render", asset("default.json"), "--frames", frames, "--size",
+                "32x32",        "--out",  out.string()};
     }
 
     std::vector<std::string> renderStill(const fs::path& out) const {
-        return {"render",    asset("blob_neutral.obj"),
-                "--target",  asset("blob_cube.obj"),
-                "--weights", "0.5",
-                "--size",    "32x32",
-                "--out",     out.string()};
+        return {"--validation",
+                "render",
+                asset("blob_neutral.obj"),
+                "--target",
+                asset("blob_cube.obj"),
+                "--weights",
+                "0.5",
+                "--size",
+                "32x32",
+                "--out",
+                out.string()};
     }
 
     std::vector<std::string> exportVertex(const fs::path& out) const {
-        return {"export",    asset("blob_neutral.obj"),
-                "--target",  asset("blob_cube.obj"),
-                "--weights", "0.5",
-                "--path",    "vertex",
-                "--out",     out.string()};
+        return {"--validation",
+                "export",
+                asset("blob_neutral.obj"),
+                "--target",
+                asset("blob_cube.obj"),
+                "--weights",
+                "0.5",
+                "--path",
+                "vertex",
+                "--out",
+                out.string()};
     }
 };
 
@@ -85,13 +97,13 @@ TEST_F(CliFaultTest, noDeviceFailsWithOneLineForEveryDeviceCommand) {
         renderStill(still),
         renderScene("3", anim),
         exportVertex(mesh),
-        {"export", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"), "--weights",
-         "0.5", "--path", "compute", "--out", mesh.string()},
-        {"--validation", "render", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"),
-         "--weights", "0.5", "--size", "32x32", "--out", still.string()},
+        {"--validation", "export", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"),
+         "--weights", "0.5", "--path", "compute", "--out", mesh.string()},
+        {"render", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"), "--weights",
+         "0.5", "--size", "32x32", "--out", still.string()},
     };
     for (const std::vector<std::string>& args : commands) {
-        SCOPED_TRACE(args[0] == "--validation" ? "--validation render" : args[0]);
+        SCOPED_TRACE(args[0] + " " + args[1]);
         const RunResult r = runWithEnv({noDriver}, args);
         // The message names the problem and the fix, whichever stage (instance or device
         // enumeration) the loader fails at.
@@ -108,8 +120,8 @@ TEST_F(CliDeviceFaultTest, allocationFailureIsOutOfMemoryAndWritesNothing) {
         SCOPED_TRACE(std::string("alloc-fail-after=") + after);
         const fs::path out = mDir / (std::string("still_") + after + ".png");
         const RunResult r = runWithEnv({std::string("VKMORPH_FAULT=alloc-fail-after=") + after},
-                                       {"render", asset("gltf/hierarchy.glb"), "--time", "0",
-                                        "--size", "32x32", "--out", out.string()});
+                                       {"--validation", "render", asset("gltf/hierarchy.glb"),
+                                        "--time", "0", "--size", "32x32", "--out", out.string()});
         expectCleanFailure(r, "Vulkan: out of memory");
         EXPECT_NE(r.err.find("VK_ERROR_OUT_OF_DEVICE_MEMORY"), std::string::npos) << r.err;
         EXPECT_EQ(outputsIn(mDir), std::vector<std::string>{});
@@ -162,7 +174,6 @@ TEST_F(CliDeviceFaultTest, missingVertexStoresFailsVertexExportClearly) {
 
     // The compute path needs no such feature: the same export still works, validated.
     std::vector<std::string> compute = exportVertex(out);
-    compute.insert(compute.begin(), "--validation");
     std::replace(compute.begin(), compute.end(), std::string("vertex"), std::string("compute"));
     const RunResult ok = runWithEnv({"VKMORPH_FAULT=no-vertex-stores"}, compute);
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
@@ -177,8 +188,7 @@ TEST_F(CliDeviceFaultTest, validationMessagesAtTeardownFailTheCommand) {
     std::vector<std::string> commands[] = {renderStill(still), renderScene("2", mDir / "anim"),
                                            exportVertex(mDir / "morphed.obj")};
     for (std::vector<std::string>& args : commands) {
-        SCOPED_TRACE(args[0]);
-        args.insert(args.begin(), "--validation");
+        SCOPED_TRACE(args[1]);
         const RunResult leaked = runWithEnv({"VKMORPH_FAULT=leak-buffer"}, args);
         EXPECT_EQ(leaked.exitCode, 1) << leaked.err;
         EXPECT_NE(leaked.err.find("VUID-vkDestroyDevice-device-00378"), std::string::npos)

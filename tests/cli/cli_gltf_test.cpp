@@ -81,15 +81,61 @@ TEST_F(CliGltfTest, exportAgreesAcrossPathsInWorldSpace) {
     }
 }
 
-TEST_F(CliGltfTest, weightsOverrideWorksForStillsAndAnimations) {
-    const RunResult still =
-        run({"--validation", "render", generated("node_weights.gltf"), "--time", "0", "--weights",
-             "1,0", "--size", "32x32", "--out", (mDir / "still.png").string()});
-    EXPECT_EQ(still.exitCode, 0) << still.err;
-    const RunResult frames =
-        run({"--validation", "render", generated("weights_animation.gltf"), "--frames", "2",
-             "--weights", "0,1,0", "--size", "32x32", "--out", (mDir / "frames").string()});
-    EXPECT_EQ(frames.exitCode, 0) << frames.err;
+// The pushed weights of every row of a --push-log (columns w0..w3), per instance.
+std::vector<std::vector<double>> pushedWeights(const std::string& csv) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream lines(csv);
+    std::string line;
+    std::getline(lines, line);  // header: frame,time,instance,m00..m23,w0,w1,w2,w3,...
+    while (std::getline(lines, line)) {
+        std::vector<double> values;
+        std::istringstream fields(line);
+        for (std::string field; std::getline(fields, field, ',');) {
+            values.push_back(std::stod(field));
+        }
+        // 3 leading columns and 12 matrix entries precede the 4 pushed weights.
+        rows.push_back({values.begin() + 15, values.begin() + 19});
+    }
+    return rows;
+}
+
+TEST_F(CliGltfTest, weightsOverrideReachesThePushConstants) {
+    struct Case {
+        std::vector<std::string> pose;  // a still or an animation
+        std::string weights;
+        std::vector<double> pushed;  // what every instance must receive, w0..w3
+    };
+    const std::vector<Case> cases = {
+        {{"render", generated("node_weights.gltf"), "--time", "0", "--out",
+          (mDir / "still.png").string()},
+         "1,0",
+         {1, 0, 0, 0}},
+        {{"render", generated("weights_animation.gltf"), "--frames", "3", "--out",
+          (mDir / "frames").string()},
+         "0,1,0.25",
+         {0, 1, 0.25, 0}},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.pose[1]);
+        const fs::path log = mDir / "push.csv";
+        std::vector<std::string> args = {"--validation"};
+        args.insert(args.end(), c.pose.begin(), c.pose.end());
+        args.insert(args.end(), {"--size", "32x32", "--push-log", log.string()});
+        const RunResult plain = run(args);
+        ASSERT_EQ(plain.exitCode, 0) << plain.err;
+        const std::vector<std::vector<double>> own = pushedWeights(readFile(log));
+
+        args.insert(args.end(), {"--weights", c.weights});
+        const RunResult overridden = run(args);
+        ASSERT_EQ(overridden.exitCode, 0) << overridden.err;
+        const std::vector<std::vector<double>> rows = pushedWeights(readFile(log));
+        ASSERT_FALSE(rows.empty());
+        ASSERT_EQ(rows.size(), own.size());
+        for (const std::vector<double>& row : rows) {
+            EXPECT_EQ(row, c.pushed);
+        }
+        EXPECT_NE(own, rows) << "the file's own weights are the override: the test shows nothing";
+    }
     const RunResult wrong = run({"render", generated("node_weights.gltf"), "--time", "0",
                                  "--weights", "1", "--out", (mDir / "wrong.png").string()});
     expectOneErrorLine(wrong, "--weights has 1 value");
@@ -98,19 +144,19 @@ TEST_F(CliGltfTest, weightsOverrideWorksForStillsAndAnimations) {
 
 TEST_F(CliGltfTest, exportOrderFollowsTheNodeHierarchy) {
     const fs::path out = mDir / "order.obj";
-    const RunResult r =
-        run({"export", generated("hierarchy.glb"), "--time", "0", "--out", out.string()});
+    const RunResult r = run({"--validation", "export", generated("hierarchy.glb"), "--time", "0",
+                             "--out", out.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto groups = readGroups(readFile(out));
     EXPECT_GE(groups.size(), 3u);
 }
 
 TEST_F(CliGltfTest, infoDescribesTargetsAndAnimations) {
-    const RunResult r = run({"info", generated("sparse_targets.gltf")});
+    const RunResult r = run({"--validation", "info", generated("sparse_targets.gltf")});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("2 target(s)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("'lift'"), std::string::npos) << r.out;
-    const RunResult animated = run({"info", generated("weights_animation.gltf")});
+    const RunResult animated = run({"--validation", "info", generated("weights_animation.gltf")});
     ASSERT_EQ(animated.exitCode, 0) << animated.err;
     EXPECT_NE(animated.out.find("CUBICSPLINE"), std::string::npos) << animated.out;
     EXPECT_NE(animated.out.find("STEP"), std::string::npos) << animated.out;

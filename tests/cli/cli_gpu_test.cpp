@@ -20,15 +20,15 @@ namespace morph::test {
 namespace {
 
 TEST_F(CliGpuTest, listGpusNamesADevice) {
-    const RunResult r = run({"--list-gpus"});
+    const RunResult r = run({"--validation", "--list-gpus"});
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(r.out.rfind("0: ", 0), 0u) << r.out;
 }
 
 TEST_F(CliGpuTest, gpuIndexOutOfRangeExitsTwo) {
     const RunResult r =
-        run({"--gpu", "63", "render", asset("blob_neutral.obj"), "--target", asset("blob_cube.obj"),
-             "--weights", "1", "--out", (mDir / "x.png").string()});
+        run({"--validation", "--gpu", "63", "render", asset("blob_neutral.obj"), "--target",
+             asset("blob_cube.obj"), "--weights", "1", "--out", (mDir / "x.png").string()});
     expectOneErrorLine(r, "--gpu 63 is out of range");
     EXPECT_FALSE(fs::exists(mDir / "x.png"));
 }

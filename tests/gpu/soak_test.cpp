@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -82,13 +83,22 @@ TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
     renderer->setCamera(frameSphere(glm::vec3(0.0f), 3.8f, 1.0f));
 
     const uint32_t targetCount = mesh->targetCount();
-    uint64_t checksum = 0;  // uses every frame, so no frame's read-back can be skipped
+    // The checksum is the number of the object's pixels (those that differ from the background
+    // in the corner, which the framing keeps clear) over every frame: it uses every read-back,
+    // and a frame that drew nothing is counted and fails the test.
+    uint64_t checksum = 0;
+    uint32_t emptyFrames = 0;
     auto renderRange = [&](uint32_t first, uint32_t last) {
         for (uint32_t frame = first; frame < last; ++frame) {
             const FrameState state = evaluateScene(
                 scene->animation, targetCount, sceneFrameTime(scene->animation, frame, kFrames));
             const Image image = renderer->renderFrame(state.weights, glm::mat4(state.model));
-            checksum += image.rgba[(image.rgba.size() / 2) & ~size_t{3}];
+            uint64_t objectPixels = 0;
+            for (size_t p = 0; p < image.rgba.size(); p += 4) {
+                objectPixels += std::memcmp(&image.rgba[p], &image.rgba[0], 4) != 0 ? 1 : 0;
+            }
+            emptyFrames += objectPixels == 0 ? 1 : 0;
+            checksum += objectPixels;
         }
     };
 
@@ -109,6 +119,8 @@ TEST_F(SoakTest, tenThousandSceneFramesKeepMemoryFlatAndValidationSilent) {
     EXPECT_LE(after - before, kMaxGrowthMiB)
         << kMeasured << " grew by " << after - before << " MiB over " << kFrames - kWarmUpFrames
         << " frames";
+    EXPECT_EQ(emptyFrames, 0u) << "frames in which the object was not drawn";
+    EXPECT_GT(checksum, uint64_t{kFrames}) << "the object covers more than a pixel per frame";
     // The fixture's TearDown checks the validation count after the device is destroyed, which is
     // when a per-frame leak of Vulkan objects would be reported.
 }
