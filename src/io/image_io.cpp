@@ -101,6 +101,12 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
     result.diff.height = expected.height;
     result.diff.rgba.resize(expected.rgba.size());
     const size_t pixelCount = size_t{expected.width} * expected.height;
+    const uint32_t blocksPerRow =
+        (expected.width + kComparisonBlockSize - 1) / kComparisonBlockSize;
+    const uint32_t blockRows = (expected.height + kComparisonBlockSize - 1) / kComparisonBlockSize;
+    std::vector<uint32_t> blockCounts(size_t{blocksPerRow} * blockRows, 0);
+    result.minX = expected.width;
+    result.minY = expected.height;
     for (size_t pixel = 0; pixel < pixelCount; ++pixel) {
         uint32_t difference = 0;
         for (size_t channel = 0; channel < 4; ++channel) {
@@ -112,6 +118,16 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
         uint8_t* out = &result.diff.rgba[pixel * 4];
         if (difference > channelTolerance) {
             ++result.differingPixels;
+            const uint32_t x = static_cast<uint32_t>(pixel % expected.width);
+            const uint32_t y = static_cast<uint32_t>(pixel / expected.width);
+            result.minX = std::min(result.minX, x);
+            result.minY = std::min(result.minY, y);
+            result.maxX = std::max(result.maxX, x);
+            result.maxY = std::max(result.maxY, y);
+            uint32_t& block = blockCounts[size_t{y / kComparisonBlockSize} * blocksPerRow +
+                                          x / kComparisonBlockSize];
+            ++block;
+            result.maxBlockDifferingPixels = std::max(result.maxBlockDifferingPixels, block);
             out[0] = 255;
             out[1] = 0;
             out[2] = 0;
@@ -126,7 +142,28 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
     result.differingFraction = pixelCount == 0 ? 0.0
                                                : static_cast<double>(result.differingPixels) /
                                                      static_cast<double>(pixelCount);
+    if (result.differingPixels == 0) {
+        result.minX = result.minY = 0;
+    }
     return result;
+}
+
+std::string describeComparison(const ImageComparison& comparison, uint32_t channelTolerance) {
+    char text[256];
+    std::snprintf(text, sizeof(text),
+                  "%llu pixels (%.3g%%) differ by more than %u (max %u), at most %u in one %ux%u "
+                  "block",
+                  static_cast<unsigned long long>(comparison.differingPixels),
+                  comparison.differingFraction * 100.0, channelTolerance,
+                  comparison.maxChannelDifference, comparison.maxBlockDifferingPixels,
+                  kComparisonBlockSize, kComparisonBlockSize);
+    std::string out = text;
+    if (comparison.differingPixels > 0) {
+        std::snprintf(text, sizeof(text), ", within x %u..%u, y %u..%u", comparison.minX,
+                      comparison.maxX, comparison.minY, comparison.maxY);
+        out += text;
+    }
+    return out;
 }
 
 Image makeContactSheet(std::span<const Image> frames, uint32_t columns) {

@@ -21,12 +21,27 @@ bool writePng(const std::filesystem::path& path, const Image& image, std::string
 // Any PNG stb can decode, converted to RGBA8.
 std::optional<Image> readPng(const std::filesystem::path& path, std::string* error);
 
+// Side of the square blocks in which ImageComparison counts differing pixels: a wrong region of
+// geometry (a few unmorphed vertices) fills a block, while the rounding of identical positions
+// on another rasterizer scatters single pixels along edges.
+inline constexpr uint32_t kComparisonBlockSize = 8;
+
 struct ImageComparison {
     uint32_t maxChannelDifference = 0;  // largest |a - b| over all channels of all pixels
     uint64_t differingPixels = 0;       // pixels with some channel differing by > tolerance
     double differingFraction = 0.0;     // differingPixels / pixel count
+    // The most differing pixels in any kComparisonBlockSize-square block (aligned to the image's
+    // top-left corner): the structural measure that sees a localized cluster, which a global
+    // fraction dilutes.
+    uint32_t maxBlockDifferingPixels = 0;
+    // The bounding box of the differing pixels, inclusive; meaningful when differingPixels > 0.
+    uint32_t minX = 0, minY = 0, maxX = 0, maxY = 0;
     Image diff;  // per pixel: red where over tolerance, grey = scaled difference elsewhere
 };
+
+// One line for a failure message: "12 pixels (0.02%) differ by more than 8 (max 158), at most
+// 9 in one 8x8 block, within x 40..47, y 100..110".
+std::string describeComparison(const ImageComparison& comparison, uint32_t channelTolerance);
 
 // Compares two images of equal size (asserted by the caller: returns nullopt otherwise).
 std::optional<ImageComparison> compareImages(const Image& expected, const Image& actual,

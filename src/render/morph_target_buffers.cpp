@@ -1,12 +1,21 @@
 #include "render/morph_target_buffers.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 namespace morph::render {
+
+namespace {
+std::atomic<uint32_t> gUnmorphedVerticesForTests{0};
+}  // namespace
+
+void setUnmorphedVerticesForTests(uint32_t count) {
+    gUnmorphedVerticesForTests.store(count);
+}
 
 void setModelTransform(const glm::mat4& model, MorphPushConstants& push) {
     // glm is column-major: model[c][r]. The shader wants rows.
@@ -41,6 +50,10 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     packed.reserve(static_cast<size_t>(result.mTargetCount) * result.mVertexCount);
     for (const MorphTarget& target : mesh.targets) {
         packed.insert(packed.end(), target.deltas.begin(), target.deltas.end());
+        const uint32_t unmorphed = std::min(gUnmorphedVerticesForTests.load(), result.mVertexCount);
+        std::fill(packed.end() - result.mVertexCount,
+                  packed.end() - result.mVertexCount + unmorphed,
+                  VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
     }
     result.mDeltas = vk::createBufferWithData(context, commands, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                                               packed.data(), deltaBytes);

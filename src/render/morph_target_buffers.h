@@ -53,4 +53,10 @@ private:
     vk::Buffer mDeltas;
 };
 
+// A planted bug for the tests that prove the image checks see small geometry errors: while the
+// count is not zero, every MorphTargetBuffers created uploads zero deltas for the first `count`
+// vertices, so the GPU paths leave them unmorphed while the CPU path (which blends the MorphMesh
+// itself) stays right. Zero, the default, uploads the deltas as they are.
+void setUnmorphedVerticesForTests(uint32_t count);
+
 }  // namespace morph::render

@@ -9,6 +9,7 @@
 
 #include "cli/cli_gpu_support.h"
 #include "gpu/gpu_test_support.h"
+#include "gpu/image_checks.h"
 #include "io/image_io.h"
 #include "test_data.h"
 
@@ -207,14 +208,12 @@ TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
             }
             const std::optional<Image> expected = io::readPng(goldenPath, &error);
             ASSERT_TRUE(expected) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
-            const auto comparison = io::compareImages(*expected, *actual, 8);
-            ASSERT_TRUE(comparison);
-            if (comparison->differingFraction > 0.005) {
+            const ImageVerdict verdict = goldenVerdict(*expected, *actual);
+            if (!verdict.ok) {
                 io::writePng(mDir / (std::string(c.golden) + "_" + path + "_diff.png"),
-                             comparison->diff, &error);
+                             verdict.comparison.diff, &error);
             }
-            EXPECT_LE(comparison->differingFraction, 0.005)
-                << comparison->differingPixels << " pixels differ by more than 8; see " << mDir;
+            EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << mDir;
         }
     }
 }

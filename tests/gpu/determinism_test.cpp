@@ -2,7 +2,7 @@
 // or a cached frame can be compared byte for byte. Per path that must hold on any device: two
 // renderer instances (fresh buffers, pipelines and images) produce identical files. Across paths
 // the float operations may differ in order (GPU fma vs the CPU blend), so in general the paths
-// agree within the golden tolerance; on lavapipe they are measured byte-identical (max channel
+// agree up to a few scattered pixels; on lavapipe they are measured byte-identical (max channel
 // difference 0 at 128x128 with 4x MSAA), which is asserted there so a change is noticed.
 #include <filesystem>
 #include <fstream>
@@ -13,6 +13,7 @@
 #include "core/morph.h"
 #include "gpu/default_morph_set.h"
 #include "gpu/gpu_test_support.h"
+#include "gpu/image_checks.h"
 #include "io/image_io.h"
 #include "io/obj_loader.h"
 #include "render/morph_renderer.h"
@@ -24,9 +25,6 @@ namespace fs = std::filesystem;
 using render::MorphPath;
 
 constexpr uint32_t kSize = 128;
-// The golden tests' tolerance (golden_test.cpp): 8/255 per channel on at most 0.5% of pixels.
-constexpr uint32_t kChannelTolerance = 8;
-constexpr double kMaxDifferingFraction = 0.005;
 
 const std::vector<float> kWeightSets[] = {
     {0.0f, 0.0f, 0.0f},
@@ -103,7 +101,10 @@ TEST_F(DeterminismTest, eachPathGivesIdenticalPngBytesAcrossRenderers) {
     }
 }
 
-TEST_F(DeterminismTest, pathsAgreeWithinGoldenTolerance) {
+// The same frame through every path: identical images on lavapipe (measured byte-identical), and
+// elsewhere no more than the few scattered pixels that rasterizing identical positions can
+// differ by (image_checks.h, crossPathVerdict), never the 0.5 % a golden allows.
+TEST_F(DeterminismTest, pathsDrawTheSameFrame) {
     const std::vector<Image> cpu = renderAll(MorphPath::Cpu);
     ASSERT_EQ(cpu.size(), std::size(kWeightSets));
     for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute}) {
@@ -111,26 +112,14 @@ TEST_F(DeterminismTest, pathsAgreeWithinGoldenTolerance) {
         const std::vector<Image> gpu = renderAll(path);
         ASSERT_EQ(gpu.size(), cpu.size());
         for (size_t i = 0; i < cpu.size(); ++i) {
-            const std::optional<io::ImageComparison> exact = io::compareImages(cpu[i], gpu[i], 0);
-            ASSERT_TRUE(exact);
-            const std::optional<io::ImageComparison> within =
-                io::compareImages(cpu[i], gpu[i], kChannelTolerance);
-            ASSERT_TRUE(within);
-            const bool identical = pngBytes(cpu[i], "cpu" + std::to_string(i)) ==
-                                   pngBytes(gpu[i], render::toString(path) + std::to_string(i));
-            std::printf(
-                "determinism: %s vs cpu, weight set %zu: %s; max channel difference %u, "
-                "%llu pixel(s) differ at all, %llu beyond %u\n",
-                render::toString(path), i, identical ? "identical PNG bytes" : "differ",
-                exact->maxChannelDifference,
-                static_cast<unsigned long long>(exact->differingPixels),
-                static_cast<unsigned long long>(within->differingPixels), kChannelTolerance);
+            const ImageVerdict verdict = crossPathVerdict(cpu[i], gpu[i], isLavapipe());
+            std::printf("cross-path: %s vs cpu, weight set %zu: %s\n", render::toString(path), i,
+                        verdict.message.c_str());
+            EXPECT_TRUE(verdict.ok) << "weight set " << i << ": " << verdict.message;
             if (isLavapipe()) {
-                EXPECT_TRUE(identical)
-                    << "weight set " << i << ": max difference " << exact->maxChannelDifference;
+                EXPECT_EQ(pngBytes(cpu[i], "cpu" + std::to_string(i)),
+                          pngBytes(gpu[i], render::toString(path) + std::to_string(i)));
             }
-            EXPECT_LE(within->differingFraction, kMaxDifferingFraction)
-                << "weight set " << i << ": max difference " << exact->maxChannelDifference;
         }
     }
 }

@@ -1,9 +1,11 @@
 // Golden images of the bundled default morph set, one per weight set, each rendered by every
-// path and compared with the same PNG: a per-channel tolerance plus a cap on the share of
-// pixels beyond it. On a mismatch the actual image and a diff land in build/test-output/.
+// path and compared with the same PNG by the golden verdict of image_checks.h (a per-channel
+// tolerance, a cap on the share of pixels beyond it, no localized cluster). On a mismatch the
+// actual image and a diff land in build/test-output/.
 //
 // The goldens are lavapipe renders (assets/golden/default/). To regenerate after an intended
 // change of the picture:  VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='Golden*'
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -12,6 +14,7 @@
 #include "core/morph.h"
 #include "gpu/default_morph_set.h"
 #include "gpu/gpu_test_support.h"
+#include "gpu/image_checks.h"
 #include "io/image_io.h"
 #include "io/obj_loader.h"
 #include "render/morph_renderer.h"
@@ -22,11 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using render::MorphPath;
 
-// MSAA edges and lighting may round differently where the paths' floats differ in the last
-// bit, and between lavapipe builds; 8/255 per channel on at most 0.5% of the pixels allows that
-// and still catches any change of shape, lighting or camera.
-constexpr uint32_t kChannelTolerance = 8;
-constexpr double kMaxDifferingFraction = 0.005;
+// The tolerance (tests/gpu/image_checks.h): 8/255 per channel on at most 0.5% of the pixels, and
+// no localized cluster of differing pixels.
 constexpr uint32_t kSize = 256;
 
 struct GoldenCase {
@@ -73,20 +73,15 @@ TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
         }
         const std::optional<Image> golden = io::readPng(goldenPath, &error);
         ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
-        const std::optional<io::ImageComparison> comparison =
-            io::compareImages(*golden, actual, kChannelTolerance);
-        ASSERT_TRUE(comparison) << "size differs from " << goldenPath;
-        const bool ok = comparison->differingFraction <= kMaxDifferingFraction;
-        if (!ok) {
+        const ImageVerdict verdict = goldenVerdict(*golden, actual);
+        std::printf("golden %s %s: %s\n", c.name, render::toString(path), verdict.message.c_str());
+        if (!verdict.ok) {
             fs::create_directories(outputDir);
             const std::string stem = fileName + "_" + render::toString(path);
             io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
-            io::writePng(outputDir / (stem + "_diff.png"), comparison->diff, &error);
+            io::writePng(outputDir / (stem + "_diff.png"), verdict.comparison.diff, &error);
         }
-        EXPECT_TRUE(ok) << comparison->differingPixels << " pixels ("
-                        << comparison->differingFraction * 100.0 << "%) differ by more than "
-                        << kChannelTolerance << "; max difference "
-                        << comparison->maxChannelDifference << "; see " << outputDir;
+        EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << outputDir;
     }
 }
 
