@@ -116,6 +116,7 @@ vkmorph_library(morph_io
     src/io/image_io.cpp
     src/io/atomic_file.cpp
     src/io/file_read.cpp
+    src/io/messages.cpp
     src/io/scene_loader.cpp
     src/io/plot.cpp
     src/io/json_depth.cpp

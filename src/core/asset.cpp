@@ -29,19 +29,13 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/animation.h"
-#include "core/timing.h"
+#include "core/messages.h"
 #include "core/morph.h"
+#include "core/timing.h"
 
 namespace morph {
 
 namespace {
-
-bool fail(std::string* error, std::string message) {
-    if (error) {
-        *error = std::move(message);
-    }
-    return false;
-}
 
 std::string outOfRange(const std::string& what, long long index, size_t count) {
     return what + " " + std::to_string(index) + " is out of range (the asset has " +
@@ -107,10 +101,6 @@ std::string meshLabel(const AssetMesh& mesh, int index) {
     return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
 }
 
-std::string countLabel(size_t count, const char* singular, const char* plural) {
-    return std::to_string(count) + " " + (count == 1 ? singular : plural);
-}
-
 bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
                     std::vector<NodePose>& nodes, std::string* error) {
     const AssetAnimation& animation = asset.animations[static_cast<size_t>(animationIndex)];
@@ -168,7 +158,7 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
         }
         if (sampler.components != expected) {
             return fail(error, channelName + ": a " + pathName + " channel needs " +
-                                   countLabel(expected, "component", "components") +
+                                   plural(expected, "component", "components") +
                                    " per key, the sampler has " +
                                    std::to_string(sampler.components));
         }
@@ -209,7 +199,7 @@ bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const 
     const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
     const size_t targetCount = mesh.targetCount;
     const std::string label = meshLabel(mesh, node.mesh);
-    const std::string targets = countLabel(targetCount, "target", "targets");
+    const std::string targets = plural(targetCount, "target", "targets");
     if (targetCount == 0) {
         // Nothing to weigh: the override addresses morphed nodes only.
         weights.clear();

@@ -32,6 +32,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "core/animation.h"
+#include "core/messages.h"
 #include "core/timing.h"
 
 namespace morph {
@@ -54,13 +55,6 @@ bool isFinite(const glm::dquat& q) {
 
 std::string keyField(size_t index, const char* field) {
     return "keyframes[" + std::to_string(index) + "]." + field;
-}
-
-bool fail(std::string* error, std::string message) {
-    if (error != nullptr) {
-        *error = std::move(message);
-    }
-    return false;
 }
 
 bool validate(std::vector<Keyframe>& keyframes, const TrackSettings& settings, std::string* error) {

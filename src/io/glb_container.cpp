@@ -1,5 +1,7 @@
 #include "io/glb_container.h"
 
+#include "io/messages.h"
+
 namespace morph::io {
 namespace {
 
@@ -44,10 +46,6 @@ std::string typeName(uint32_t type) {
         hex += kHex[(type >> shift) & 0xf];
     }
     return hex;
-}
-
-std::string str(uint64_t value) {
-    return std::to_string(value);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "io/obj_loader.h"
 #include "core/morph.h"
 #include "io/file_read.h"
+#include "io/messages.h"
 
 #include <cerrno>
 #include <charconv>
@@ -59,27 +60,12 @@ private:
     std::string_view mRest;
 };
 
-// Renders a token for an error message, cut short so that one huge token cannot turn the
-// one-line error into a megabyte.
-std::string quote(std::string_view token) {
-    constexpr size_t kMaxShown = 40;
-    std::string text = "'";
-    text += token.substr(0, kMaxShown);
-    if (token.size() > kMaxShown) {
-        text += "...";
-    }
-    text += "'";
-    return text;
-}
-
-// "1 vertex", "38 vertices": error messages read as sentences.
+// A kind of element with its plural, for "the file has 38 vertices".
 struct Noun {
     const char* singular;
-    const char* plural;
+    const char* pluralForm;
 
-    std::string count(uint64_t n) const {
-        return std::to_string(n) + " " + (n == 1 ? singular : plural);
-    }
+    std::string count(uint64_t n) const { return plural(n, singular, pluralForm); }
 };
 constexpr Noun kVertices{"vertex", "vertices"};
 constexpr Noun kNormals{"normal", "normals"};

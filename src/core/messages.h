@@ -1,0 +1,36 @@
+// One-line message text shared by every layer: counts with their noun and numbers in their
+// shortest form. These live in core, not io, because core writes messages too (evaluateAsset,
+// the tracks) and may not depend on io; io/messages.h builds on them with what quotes text taken
+// from a file, which only readers need.
+#pragma once
+
+#include <charconv>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace morph {
+
+// "1 vertex", "38 vertices": error messages read as sentences.
+inline std::string plural(uint64_t count, std::string_view singular, std::string_view pluralForm) {
+    return std::to_string(count) + " " + std::string(count == 1 ? singular : pluralForm);
+}
+
+// Shortest round-trip form of a double: "3.5e+38", "0.25".
+inline std::string formatNumber(double value) {
+    char buffer[32];
+    const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+    return std::string(buffer, result.ec == std::errc() ? result.ptr : buffer);
+}
+
+// The expected-failure convention (STYLE.md, Errors): sets *error when given, returns false.
+inline bool fail(std::string* error, std::string message) {
+    if (error != nullptr) {
+        *error = std::move(message);
+    }
+    return false;
+}
+
+}  // namespace morph
