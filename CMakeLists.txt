@@ -123,6 +123,13 @@ vkmorph_library(morph_io
     src/io/glb_container.cpp
     src/io/gltf_schema.cpp
     src/io/gltf_loader.cpp
+    src/io/gltf/resources.cpp
+    src/io/gltf/accessors.cpp
+    src/io/gltf/sparse.cpp
+    src/io/gltf/meshes.cpp
+    src/io/gltf/targets.cpp
+    src/io/gltf/nodes.cpp
+    src/io/gltf/animation.cpp
     src/io/tinygltf_impl.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 

@@ -1,11 +1,11 @@
 // How vkmorph includes tinygltf (Debian's header-only /usr/include/tiny_gltf.h, v2.7.0), in the
-// one place both users share: tinygltf_impl.cpp (which defines TINYGLTF_IMPLEMENTATION first)
-// and gltf_loader.cpp. The options change inline code of the header (TinyGLTF's default
-// callbacks), so they must be the same in every translation unit (the one-definition rule).
+// one place every user shares: tinygltf_impl.cpp (which defines TINYGLTF_IMPLEMENTATION first)
+// and the glTF reader (io/gltf/context.h). The options change inline code of the header (TinyGLTF's
+// default callbacks), so they must be the same in every translation unit (the one-definition rule).
 //
 // - No stb_image / stb_image_write: vkmorph draws geometry only, so images are never decoded;
-//   gltf_loader.cpp installs a no-op image callback (tinygltf requires one for images stored in
-//   buffer views).
+//   io/gltf/resources.cpp installs a no-op image callback (tinygltf requires one for images stored
+//   in buffer views).
 // - TINYGLTF_NO_EXTERNAL_IMAGE: external image files are never opened, so a texture URI cannot
 //   make the loader touch the file system at all.
 //

@@ -1,0 +1,156 @@
+// Morph targets (glTF 2.0 spec §3.7.2.2): per target, POSITION and NORMAL deltas into the
+// MorphMesh, and TANGENT, TEXCOORD_n and COLOR_n deltas into the primitive's extra attributes.
+#include <algorithm>
+
+#include "io/gltf/meshes.h"
+
+namespace morph::io::gltf {
+namespace {
+
+// The extra attribute for `semantic`, created with the primitive's neutral values the first
+// time a target moves it; null (after a warning) when the primitive lacks that attribute.
+ExtraAttribute* extraFor(Context& ctx, const tinygltf::Primitive& primitive,
+                         const std::string& semantic, const std::string& where, size_t target,
+                         uint64_t vertexCount, size_t targetCount, AssetPrimitive* out,
+                         bool* failed) {
+    for (ExtraAttribute& extra : out->extras) {
+        if (extra.semantic == semantic) {
+            return &extra;
+        }
+    }
+    const auto it = primitive.attributes.find(semantic);
+    if (it == primitive.attributes.end()) {
+        *failed = !ctx.recoverable(where, "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR",
+                                   "target " + str(target) + " moves " + semantic +
+                                       ", which the primitive does not have; ignored");
+        return nullptr;
+    }
+    VectorShape shape = kVec4;
+    if (semantic.rfind("TEXCOORD_", 0) == 0) {
+        shape = kVec2;
+    } else if (semantic.rfind("COLOR_", 0) == 0) {
+        shape = kVec3Or4;
+    }
+    FloatData neutral;
+    if (!decodeAttribute(ctx, it->second, where + " " + semantic, shape, vertexCount, &neutral)) {
+        *failed = true;
+        return nullptr;
+    }
+    ExtraAttribute extra;
+    extra.semantic = semantic;
+    extra.components = neutral.components;
+    extra.neutral = std::move(neutral.values);
+    extra.targetDeltas.resize(targetCount);
+    out->extras.push_back(std::move(extra));
+    return &out->extras.back();
+}
+
+// Target k's attributes, sorted POSITION, NORMAL, then the rest.
+bool decodeTarget(Context& ctx, const tinygltf::Primitive& primitive, const std::string& where,
+                  size_t k, const std::vector<std::string>& targetNames, uint64_t vertexCount,
+                  bool hasNormals, AssetPrimitive* out) {
+    const size_t targetCount = primitive.targets.size();
+    MorphTarget& target = out->mesh.targets[k];
+    if (k < targetNames.size()) {
+        target.name = targetNames[k];
+    }
+    target.deltas.assign(static_cast<size_t>(vertexCount),
+                         VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+    std::vector<std::string>& moved = out->movedAttributes[k];
+    const std::string targetWhere = where + " target " + str(k);
+    for (const auto& [semantic, accessorIndex] : primitive.targets[k]) {
+        const std::string user = targetWhere + " " + semantic;
+        if (semantic == "POSITION" || semantic == "NORMAL") {
+            if (semantic == "NORMAL" && !hasNormals) {
+                if (!ctx.recoverable(where, "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR",
+                                     "target " + str(k) +
+                                         " moves NORMAL, which the primitive does not have "
+                                         "(its normals are generated); ignored")) {
+                    return false;
+                }
+                continue;
+            }
+            FloatData deltas;
+            if (!decodeAttribute(ctx, accessorIndex, user, kVec3, vertexCount, &deltas, true)) {
+                return false;
+            }
+            for (size_t v = 0; v < target.deltas.size(); ++v) {
+                const glm::vec3 d{deltas.values[3 * v], deltas.values[3 * v + 1],
+                                  deltas.values[3 * v + 2]};
+                if (semantic == "POSITION") {
+                    target.deltas[v].position = d;
+                } else {
+                    target.deltas[v].normal = d;
+                }
+            }
+            moved.push_back(semantic);
+            continue;
+        }
+        const bool isTangent = semantic == "TANGENT";
+        const bool isTexcoord = semantic.rfind("TEXCOORD_", 0) == 0;
+        const bool isColor = semantic.rfind("COLOR_", 0) == 0;
+        if (!isTangent && !isTexcoord && !isColor) {
+            ctx.warn(where + ": target " + str(k) + " moves " + semantic +
+                     ", which vkmorph does not morph; ignored");
+            continue;
+        }
+        bool failed = false;
+        ExtraAttribute* extra =
+            extraFor(ctx, primitive, semantic, where, k, vertexCount, targetCount, out, &failed);
+        if (failed) {
+            return false;
+        }
+        if (extra == nullptr) {
+            continue;
+        }
+        // TANGENT deltas are VEC3 for a VEC4 tangent (w, the handedness, never morphs);
+        // COLOR deltas may be VEC3 or VEC4 whatever the neutral colour is.
+        VectorShape shape = kVec3;
+        if (isTexcoord) {
+            shape = kVec2;
+        } else if (isColor) {
+            shape = kVec3Or4;
+        }
+        FloatData deltas;
+        if (!decodeAttribute(ctx, accessorIndex, user, shape, vertexCount, &deltas, true)) {
+            return false;
+        }
+        std::vector<float>& stored = extra->targetDeltas[k];
+        stored.assign(static_cast<size_t>(vertexCount) * extra->components, 0.0f);
+        const uint32_t copied = std::min(extra->components, deltas.components);
+        for (size_t v = 0; v < static_cast<size_t>(vertexCount); ++v) {
+            for (uint32_t c = 0; c < copied; ++c) {
+                stored[v * extra->components + c] = deltas.values[v * deltas.components + c];
+            }
+        }
+        moved.push_back(semantic);
+    }
+    // POSITION, NORMAL, then the rest, so `info` reads the same for every file.
+    std::stable_sort(moved.begin(), moved.end(), [](const std::string& a, const std::string& b) {
+        const auto rank = [](const std::string& s) {
+            return s == "POSITION" ? 0 : s == "NORMAL" ? 1 : 2;
+        };
+        return rank(a) < rank(b);
+    });
+    return true;
+}
+
+}  // namespace
+
+bool decodeTargets(Context& ctx, const tinygltf::Primitive& primitive, const std::string& where,
+                   const std::vector<std::string>& targetNames, uint64_t vertexCount,
+                   bool hasNormals, AssetPrimitive* out) {
+    const size_t targetCount = primitive.targets.size();
+    MorphMesh& mesh = out->mesh;
+    // Morph targets (§3.7.2.2): deltas are added to the neutral attribute.
+    mesh.targets.resize(targetCount);
+    out->movedAttributes.resize(targetCount);
+    for (size_t k = 0; k < targetCount; ++k) {
+        if (!decodeTarget(ctx, primitive, where, k, targetNames, vertexCount, hasNormals, out)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace morph::io::gltf
