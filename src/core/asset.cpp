@@ -13,9 +13,9 @@
 //   each sampler clamps to its own first and last key, as the spec has it for times outside
 //   a sampler's input range.
 // - glTF nodes form strict trees (spec, "Nodes and Hierarchy": a disjoint union of strict trees,
-//   no node the direct descendant of more than one node, no cycles). A node reached a second
-//   time during the walk, whether through a loop or through a second parent, is reported as a
-//   cycle in the hierarchy.
+//   no node the direct descendant of more than one node, no cycles). The loader validates that
+//   once, with every child, mesh, scene-root and channel index (io/gltf/nodes.cpp,
+//   io/gltf/animation.cpp, each with its validator code); the walk here asserts it.
 // - The --weights override and the weight-count checks apply to the nodes the walk reaches, so a
 //   mesh used only by another scene cannot make this one fail.
 #include "core/asset.h"
@@ -101,8 +101,8 @@ std::string meshLabel(const AssetMesh& mesh, int index) {
     return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
 }
 
-bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
-                    std::vector<NodePose>& nodes, std::string* error) {
+void applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
+                    std::vector<NodePose>& nodes) {
     const AssetAnimation& animation = asset.animations[static_cast<size_t>(animationIndex)];
     double t = pose.time;
     const double start = animation.startTime();
@@ -113,59 +113,23 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
         // meet without a jump when the file repeats them (core/timing.h).
         t = wrapLoopTime(t, start, duration);
     }
-    const std::string prefix = "animation " + std::to_string(animationIndex);
     std::vector<float> values;
     for (size_t c = 0; c < animation.channels.size(); ++c) {
         const AnimationChannel& channel = animation.channels[c];
-        const std::string channelName = prefix + " channel " + std::to_string(c);
-        if (channel.sampler < 0 ||
-            static_cast<size_t>(channel.sampler) >= animation.samplers.size()) {
-            return fail(error, channelName + ": sampler " + std::to_string(channel.sampler) +
-                                   " is out of range (the animation has " +
-                                   std::to_string(animation.samplers.size()) + ")");
-        }
-        if (channel.node < 0 || static_cast<size_t>(channel.node) >= asset.nodes.size()) {
-            return fail(error,
-                        channelName + ": " + outOfRange("node", channel.node, asset.nodes.size()));
-        }
+        assert(channel.sampler >= 0 &&
+               static_cast<size_t>(channel.sampler) < animation.samplers.size());
+        assert(channel.node >= 0 && static_cast<size_t>(channel.node) < asset.nodes.size());
         const AnimationSampler& sampler = animation.samplers[static_cast<size_t>(channel.sampler)];
         const AssetNode& node = asset.nodes[static_cast<size_t>(channel.node)];
         NodePose& target = nodes[static_cast<size_t>(channel.node)];
-        uint32_t expected = 0;
-        const char* pathName = "";
-        switch (channel.path) {
-            case AnimationPath::Translation:
-                expected = 3;
-                pathName = "translation";
-                break;
-            case AnimationPath::Scale:
-                expected = 3;
-                pathName = "scale";
-                break;
-            case AnimationPath::Rotation:
-                expected = 4;
-                pathName = "rotation";
-                break;
-            case AnimationPath::Weights: {
-                pathName = "weights";
-                if (node.mesh < 0 || static_cast<size_t>(node.mesh) >= asset.meshes.size()) {
-                    return fail(error, channelName + ": animates the weights of node " +
-                                           std::to_string(channel.node) + ", which has no mesh");
-                }
-                expected = asset.meshes[static_cast<size_t>(node.mesh)].targetCount;
-                break;
-            }
+        // The loader matched each sampler's output to its channels: 3 components for translation
+        // and scale, 4 for rotation, the mesh's target count for weights; at least one key.
+        uint32_t expected = channel.path == AnimationPath::Rotation ? 4 : 3;
+        if (channel.path == AnimationPath::Weights) {
+            assert(node.mesh >= 0 && static_cast<size_t>(node.mesh) < asset.meshes.size());
+            expected = asset.meshes[static_cast<size_t>(node.mesh)].targetCount;
         }
-        if (sampler.components != expected) {
-            return fail(error, channelName + ": a " + pathName + " channel needs " +
-                                   plural(expected, "component", "components") +
-                                   " per key, the sampler has " +
-                                   std::to_string(sampler.components));
-        }
-        if (sampler.input.empty()) {
-            return fail(error, channelName + ": sampler " + std::to_string(channel.sampler) +
-                                   " has no keys");
-        }
+        assert(sampler.components == expected && !sampler.input.empty());
         values.assign(expected, 0.0f);
         sampleAnimation(sampler, t, channel.path == AnimationPath::Rotation, values.data());
         switch (channel.path) {
@@ -188,7 +152,6 @@ bool applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
                 break;
         }
     }
-    return true;
 }
 
 // Spec, "Morph Targets": node.weights override mesh.weights; with neither, every weight is 0. The
@@ -214,25 +177,19 @@ bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const 
         return true;
     }
     if (pose.hasAnimatedWeights) {
-        // Sized by applyAnimation, which checked the sampler against this mesh.
+        // Sized by applyAnimation: the loader matched the sampler to this mesh.
         weights = pose.animatedWeights;
         return true;
     }
+    // The loader checked both weight arrays against the target count (NODE_WEIGHTS_INVALID,
+    // MESH_INVALID_WEIGHTS_COUNT).
     if (!node.weights.empty()) {
-        if (node.weights.size() != targetCount) {
-            return fail(error, "node " + std::to_string(nodeIndex) + ": weights has " +
-                                   std::to_string(node.weights.size()) + " values but mesh " +
-                                   label + " has " + targets);
-        }
+        assert(node.weights.size() == targetCount);
         weights = node.weights;
         return true;
     }
     if (!mesh.weights.empty()) {
-        if (mesh.weights.size() != targetCount) {
-            return fail(error, "mesh " + label + ": weights has " +
-                                   std::to_string(mesh.weights.size()) +
-                                   " values but the mesh has " + targets);
-        }
+        assert(mesh.weights.size() == targetCount);
         weights = mesh.weights;
         return true;
     }
@@ -376,8 +333,8 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
         nodes[i].rotation = node.rotation;
         nodes[i].scale = node.scale;
     }
-    if (pose.animation != -1 && !applyAnimation(asset, pose.animation, pose, nodes, error)) {
-        return std::nullopt;
+    if (pose.animation != -1) {
+        applyAnimation(asset, pose.animation, pose, nodes);
     }
 
     // Depth-first pre-order with an explicit stack, so a deep (or hostile) hierarchy cannot
@@ -391,20 +348,17 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
     std::vector<char> visited(asset.nodes.size(), 0);
     std::vector<DrawItem> items;
     std::vector<float> weights;
-    // Emits the node's primitives and pushes its frame; false (with *error) on a bad node.
+    // Emits the node's primitives and pushes its frame; false (with *error) on a bad override.
+    // The loader guarantees strict trees with valid indices: a node reached twice is a bug.
     const auto enter = [&](int index, const glm::dmat4& parentWorld) -> bool {
+        assert(index >= 0 && static_cast<size_t>(index) < asset.nodes.size());
         const size_t slot = static_cast<size_t>(index);
-        if (visited[slot]) {
-            return fail(error, "node " + std::to_string(index) + ": cycle in the node hierarchy");
-        }
+        assert(!visited[slot]);
         visited[slot] = 1;
         const AssetNode& node = asset.nodes[slot];
         const glm::dmat4 world = parentWorld * localMatrix(node, nodes[slot]);
         if (node.mesh != -1) {
-            if (node.mesh < 0 || static_cast<size_t>(node.mesh) >= asset.meshes.size()) {
-                return fail(error, "node " + std::to_string(index) + ": " +
-                                       outOfRange("mesh", node.mesh, asset.meshes.size()));
-            }
+            assert(node.mesh >= 0 && static_cast<size_t>(node.mesh) < asset.meshes.size());
             if (!nodeWeights(asset, index, nodes[slot], pose, weights, error)) {
                 return false;
             }
@@ -419,11 +373,6 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
 
     const std::vector<int>& roots = asset.scenes[static_cast<size_t>(sceneIndex)];
     for (const int root : roots) {
-        if (root < 0 || static_cast<size_t>(root) >= asset.nodes.size()) {
-            fail(error, "scene " + std::to_string(sceneIndex) + ": " +
-                            outOfRange("node", root, asset.nodes.size()));
-            return std::nullopt;
-        }
         if (!enter(root, glm::dmat4(1.0))) {
             return std::nullopt;
         }
@@ -435,11 +384,6 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
                 continue;
             }
             const int child = children[top.nextChild++];
-            if (child < 0 || static_cast<size_t>(child) >= asset.nodes.size()) {
-                fail(error, "node " + std::to_string(top.node) + ": child " +
-                                outOfRange("node", child, asset.nodes.size()));
-                return std::nullopt;
-            }
             // Copy the world matrix: enter() may grow the stack and move `top`.
             const glm::dmat4 parentWorld = top.world;
             if (!enter(child, parentWorld)) {

@@ -124,8 +124,10 @@ struct AssetPose {
 
 // Applies the animation at pose.time to the node TRS / weights, then walks the scene.
 // Weight precedence: override > animation > node.weights > mesh.weights > 0.
-// Fails (nullopt + *error) for an out-of-range scene or animation, a node cycle, or an override
-// whose length differs from a mesh's target count.
+// Fails (nullopt + *error) for what the command line chooses: an out-of-range scene or
+// animation, or an override whose length differs from a mesh's target count. The asset must be
+// as the loader validates it (strict trees, every index in range, samplers matched to their
+// channels, weight arrays matched to their meshes); that is asserted, not re-checked.
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
                                                    std::string* error);
 

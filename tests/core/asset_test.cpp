@@ -593,52 +593,6 @@ TEST(AssetEvaluate, AnimationOutOfRangeFails) {
               "animation 1 is out of range (the asset has 1)");
 }
 
-TEST(AssetEvaluate, CycleFails) {
-    Asset asset = makeTree();
-    asset.nodes[1].children = {2};  // D -> A, A's grandchild
-    EXPECT_EQ(evaluateError(asset), "node 2: cycle in the node hierarchy");
-    asset.nodes[1].children = {1};  // D -> D
-    EXPECT_EQ(evaluateError(asset), "node 1: cycle in the node hierarchy");
-}
-
-TEST(AssetEvaluate, NodeReachedTwiceFails) {
-    Asset asset = makeTree();
-    asset.nodes[3].children = {1};  // E -> D, but D is already B's child
-    EXPECT_EQ(evaluateError(asset), "node 1: cycle in the node hierarchy");
-    asset.nodes[3].children.clear();
-    asset.scenes[0] = {2, 4};  // B as a root too
-    EXPECT_EQ(evaluateError(asset), "node 4: cycle in the node hierarchy");
-}
-
-TEST(AssetEvaluate, IndicesOutOfRangeFail) {
-    Asset asset = makeTree();
-    asset.nodes[4].children = {9};
-    EXPECT_EQ(evaluateError(asset), "node 4: child node 9 is out of range (the asset has 5)");
-    asset = makeTree();
-    asset.nodes[0].mesh = 2;
-    EXPECT_EQ(evaluateError(asset), "node 0: mesh 2 is out of range (the asset has 2)");
-    asset = makeTree();
-    asset.scenes[0] = {2, 5};
-    EXPECT_EQ(evaluateError(asset), "scene 0: node 5 is out of range (the asset has 5)");
-    asset = makeMovingAsset();
-    asset.animations[0].channels[0].node = 4;
-    AssetPose pose;
-    pose.animation = 0;
-    EXPECT_EQ(evaluateError(asset, pose),
-              "animation 0 channel 0: node 4 is out of range (the asset has 1)");
-}
-
-TEST(AssetEvaluate, ChannelComponentMismatchFails) {
-    Asset asset = makeWeightAsset();
-    asset.animations[0].channels[0].node = 3;
-    asset.meshes[1].targetCount = 3;
-    AssetPose pose;
-    pose.animation = 0;
-    EXPECT_EQ(evaluateError(asset, pose),
-              "animation 0 channel 0: a weights channel needs 3 components per key, the sampler "
-              "has 2");
-}
-
 // ---------------------------------------------------------------------------------------------
 // blendExtraAttribute
 
