@@ -180,6 +180,8 @@ target_link_libraries(vkmorph_make_assets PRIVATE morph_io)
 add_executable(vkmorph_make_gltf_assets tools/make_gltf_assets.cpp)
 target_compile_options(vkmorph_make_gltf_assets PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::nlohmann_json)
+# tools/gltf_writer.h, shared with the io tests.
+target_include_directories(vkmorph_make_gltf_assets PRIVATE ${CMAKE_SOURCE_DIR})
 
 if(VKMORPH_BUILD_TESTS)
     enable_testing()

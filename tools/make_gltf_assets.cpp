@@ -12,7 +12,6 @@
 // tests/io/gltf_assets_test.cpp recomputes the expected numbers from the same formulas; change
 // both together.
 
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -28,6 +27,7 @@
 
 #include "io/atomic_file.h"
 #include "io/gltf_loader.h"
+#include "tools/gltf_writer.h"
 
 namespace {
 
@@ -36,12 +36,13 @@ using Bytes = std::vector<uint8_t>;
 
 constexpr const char* kGenerator = "vkmorph_make_gltf_assets (tools/make_gltf_assets.cpp)";
 
-// glTF component types, bufferView targets and primitive modes.
-constexpr int kByte = 5120;
-constexpr int kUnsignedByte = 5121;
-constexpr int kShort = 5122;
-constexpr int kUnsignedShort = 5123;
-constexpr int kFloat = 5126;
+using morph::gltf_writer::kByte;
+using morph::gltf_writer::kFloat;
+using morph::gltf_writer::kShort;
+using morph::gltf_writer::kUnsignedByte;
+using morph::gltf_writer::kUnsignedShort;
+
+// bufferView targets and primitive modes.
 constexpr int kNoTarget = 0;
 constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
@@ -68,23 +69,6 @@ double storedValue(int componentType, double value) {
     return componentType == kFloat ? static_cast<double>(static_cast<float>(value)) : value;
 }
 
-void appendLittleEndian(Bytes& out, uint64_t bits, int size) {
-    for (int i = 0; i < size; ++i) {
-        out.push_back(static_cast<uint8_t>((bits >> (8 * i)) & 0xffu));
-    }
-}
-
-void appendValue(Bytes& out, int componentType, double value) {
-    if (componentType == kFloat) {
-        appendLittleEndian(out, std::bit_cast<uint32_t>(static_cast<float>(value)), 4);
-        return;
-    }
-    // Two's complement of the integer, truncated to the component size.
-    const auto integer = static_cast<int64_t>(value);
-    appendLittleEndian(out, static_cast<uint64_t>(integer),
-                       static_cast<int>(morph::io::gltfComponentSize(componentType)));
-}
-
 // `values` as elements of `components` components each, each element padded to `stride` bytes
 // (0: tightly packed). Padding exists because vertex attributes must start on 4-byte
 // boundaries, which a SHORT or BYTE VEC3 alone does not give.
@@ -95,7 +79,8 @@ Bytes encode(const std::vector<double>& values, int componentType, int component
     Bytes out;
     for (size_t i = 0; i < values.size(); i += static_cast<size_t>(components)) {
         for (int c = 0; c < components; ++c) {
-            appendValue(out, componentType, values[i + static_cast<size_t>(c)]);
+            morph::gltf_writer::appendComponent(out, componentType,
+                                                values[i + static_cast<size_t>(c)]);
         }
         for (int pad = elementSize; pad < step; ++pad) {
             out.push_back(0);
@@ -128,28 +113,6 @@ std::pair<Json, Json> bounds(const std::vector<double>& values, int componentTyp
         }
     }
     return {min, max};
-}
-
-std::string base64(const Bytes& data) {
-    static constexpr char kAlphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((data.size() + 2) / 3 * 4);
-    for (size_t i = 0; i < data.size(); i += 3) {
-        const size_t left = data.size() - i;
-        uint32_t chunk = static_cast<uint32_t>(data[i]) << 16;
-        if (left > 1) {
-            chunk |= static_cast<uint32_t>(data[i + 1]) << 8;
-        }
-        if (left > 2) {
-            chunk |= data[i + 2];
-        }
-        out.push_back(kAlphabet[(chunk >> 18) & 63u]);
-        out.push_back(kAlphabet[(chunk >> 12) & 63u]);
-        out.push_back(left > 1 ? kAlphabet[(chunk >> 6) & 63u] : '=');
-        out.push_back(left > 2 ? kAlphabet[chunk & 63u] : '=');
-    }
-    return out;
 }
 
 // One buffer's worth of bufferViews and accessors, built up front to back.
@@ -284,7 +247,7 @@ public:
     // Embeds the buffer as a data URI and returns the .gltf text.
     std::string finishEmbedded(Json& root) {
         const Bytes bin = finish(root, "");
-        root["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
+        root["buffers"][0]["uri"] = morph::gltf_writer::dataUri(bin);
         return root.dump(2) + "\n";
     }
 
@@ -752,25 +715,6 @@ std::vector<OutputFile> makeStripsFans() {
 // (mesh 1) sits at (-5, 0, 0). Draw order: nodes 2, 3, 0, 4, 1. Meshes: 0 a triangle (3
 // vertices), 1 a 2 x 2 grid (4), 2 a 3 x 3 grid (9); each one dense target moving every vertex
 // by (0, 0, 0.5 (mesh + 1)).
-std::string makeGlb(const std::string& json, const Bytes& bin) {
-    std::string text = json;
-    while (text.size() % 4 != 0) {
-        text.push_back(' ');  // the spec's JSON chunk padding
-    }
-    Bytes out;
-    const size_t total = 12 + 8 + text.size() + 8 + bin.size();
-    appendLittleEndian(out, 0x46546C67u, 4);  // "glTF"
-    appendLittleEndian(out, 2, 4);
-    appendLittleEndian(out, total, 4);
-    appendLittleEndian(out, text.size(), 4);
-    appendLittleEndian(out, 0x4E4F534Au, 4);  // "JSON"
-    out.insert(out.end(), text.begin(), text.end());
-    appendLittleEndian(out, bin.size(), 4);   // already a multiple of 4, zero padded
-    appendLittleEndian(out, 0x004E4942u, 4);  // "BIN\0"
-    out.insert(out.end(), bin.begin(), bin.end());
-    return {out.begin(), out.end()};
-}
-
 OutputFile makeHierarchy() {
     Builder builder;
     Json root = makeRoot();
@@ -812,7 +756,7 @@ OutputFile makeHierarchy() {
     root["nodes"] = std::move(nodes);
     root["meshes"] = std::move(meshes);
     const Bytes bin = builder.finish(root, "");
-    return {"hierarchy.glb", makeGlb(root.dump(2), bin)};
+    return {"hierarchy.glb", morph::gltf_writer::glb(root.dump(2), bin)};
 }
 
 }  // namespace

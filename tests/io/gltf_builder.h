@@ -1,12 +1,12 @@
 // The glTF test builder shared by the loader's tests: little-endian blobs, documents with one
-// JSON member per top-level property, hand-packed GLBs, one folder per test.
+// JSON member per top-level property, GLBs, one folder per test. The bytes are written by the
+// writer the asset generator uses too (tools/gltf_writer.h).
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -15,17 +15,18 @@
 #include <vector>
 
 #include "io/gltf_loader.h"
+#include "tools/gltf_writer.h"
 
 namespace morph::io::gltf_test {
 
 namespace fs = std::filesystem;
 
-inline constexpr int kByte = 5120;
-inline constexpr int kUnsignedByte = 5121;
-inline constexpr int kShort = 5122;
-inline constexpr int kUnsignedShort = 5123;
-inline constexpr int kUnsignedInt = 5125;
-inline constexpr int kFloat = 5126;
+using gltf_writer::kByte;
+using gltf_writer::kFloat;
+using gltf_writer::kShort;
+using gltf_writer::kUnsignedByte;
+using gltf_writer::kUnsignedInt;
+using gltf_writer::kUnsignedShort;
 
 // ---------------------------------------------------------------------------------------------
 // Building files.
@@ -39,30 +40,7 @@ public:
     // Appends one component of `componentType`; returns its offset.
     size_t put(int componentType, double value) {
         const size_t offset = mBytes.size();
-        switch (componentType) {
-            case kByte:
-                putLe(static_cast<uint8_t>(static_cast<int8_t>(value)), 1);
-                break;
-            case kUnsignedByte:
-                putLe(static_cast<uint8_t>(value), 1);
-                break;
-            case kShort:
-                putLe(static_cast<uint16_t>(static_cast<int16_t>(value)), 2);
-                break;
-            case kUnsignedShort:
-                putLe(static_cast<uint16_t>(value), 2);
-                break;
-            case kUnsignedInt:
-                putLe(static_cast<uint32_t>(value), 4);
-                break;
-            default: {
-                const auto f = static_cast<float>(value);
-                uint32_t bits = 0;
-                std::memcpy(&bits, &f, 4);
-                putLe(bits, 4);
-                break;
-            }
-        }
+        gltf_writer::appendComponent(mBytes, componentType, value);
         return offset;
     }
 
@@ -88,32 +66,11 @@ public:
         }
     }
 
-    std::string dataUri() const { return "data:application/octet-stream;base64," + base64(); }
+    std::string dataUri() const { return gltf_writer::dataUri(mBytes); }
 
-    std::string base64() const {
-        static constexpr char kAlphabet[] =
-            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-        std::string out;
-        for (size_t i = 0; i < mBytes.size(); i += 3) {
-            const uint32_t b0 = mBytes[i];
-            const uint32_t b1 = i + 1 < mBytes.size() ? mBytes[i + 1] : 0;
-            const uint32_t b2 = i + 2 < mBytes.size() ? mBytes[i + 2] : 0;
-            const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-            out += kAlphabet[(triple >> 18) & 63];
-            out += kAlphabet[(triple >> 12) & 63];
-            out += i + 1 < mBytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
-            out += i + 2 < mBytes.size() ? kAlphabet[triple & 63] : '=';
-        }
-        return out;
-    }
+    std::string base64() const { return gltf_writer::base64(mBytes); }
 
 private:
-    void putLe(uint32_t value, int size) {
-        for (int i = 0; i < size; ++i) {
-            mBytes.push_back(static_cast<uint8_t>(value >> (8 * i)));
-        }
-    }
-
     std::vector<uint8_t> mBytes;
 };
 
@@ -193,35 +150,10 @@ inline std::optional<Asset> loadDoc(const std::string& name, const Doc& doc, con
     return loadGltf(path, error, limits);
 }
 
-// Packs JSON and BIN chunks into a GLB (glTF 2.0 spec §4.3): 12-byte header, then chunks of
-// length, type and data, each padded to 4 bytes (JSON with spaces, BIN with zeros).
-inline std::vector<uint8_t> makeGlb(std::string json, std::vector<uint8_t> bin) {
-    while (json.size() % 4 != 0) {
-        json += ' ';
-    }
-    while (bin.size() % 4 != 0) {
-        bin.push_back(0);
-    }
-    std::vector<uint8_t> out;
-    const auto u32 = [&out](uint32_t v) {
-        for (int i = 0; i < 4; ++i) {
-            out.push_back(static_cast<uint8_t>(v >> (8 * i)));
-        }
-    };
-    const auto total =
-        static_cast<uint32_t>(12 + 8 + json.size() + (bin.empty() ? 0 : 8 + bin.size()));
-    u32(0x46546C67);  // "glTF"
-    u32(2);
-    u32(total);
-    u32(static_cast<uint32_t>(json.size()));
-    u32(0x4E4F534A);  // "JSON"
-    out.insert(out.end(), json.begin(), json.end());
-    if (!bin.empty()) {
-        u32(static_cast<uint32_t>(bin.size()));
-        u32(0x004E4942);  // "BIN\0"
-        out.insert(out.end(), bin.begin(), bin.end());
-    }
-    return out;
+// A GLB of the JSON and, when not empty, the BIN chunk (glTF 2.0 spec §4.4).
+inline std::vector<uint8_t> makeGlb(const std::string& json, const std::vector<uint8_t>& bin) {
+    const std::string bytes = gltf_writer::glb(json, bin);
+    return std::vector<uint8_t>(bytes.begin(), bytes.end());
 }
 
 inline bool hasWarning(const Asset& asset, const std::string& text) {
