@@ -342,5 +342,138 @@ TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
     EXPECT_NE(error.find("sparse indices must be UNSIGNED_BYTE"), std::string::npos) << error;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Accessors and buffer views.
+
+TEST(GltfAccessorRules, OffsetAlignment) {
+    Blob blob;
+    blob.floats({0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 48}])";
+    doc.accessors = R"([{"bufferView": 0, "byteOffset": 2, "componentType": 5126, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob,
+                "model.gltf: accessors[0].byteOffset: ACCESSOR_OFFSET_ALIGNMENT: 2 is not a "
+                "multiple of 4");
+    // Aligned in the view, but the view starts at byte 2 of the buffer.
+    doc.bufferViews = R"([{"buffer": 0, "byteOffset": 2, "byteLength": 40}])";
+    doc.accessors = R"([{"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob, "accessors[0]: ACCESSOR_TOTAL_OFFSET_ALIGNMENT");
+}
+
+TEST(GltfAccessorRules, SparseOffsetAlignment) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedShort, {0, 2, 0});  // 36: indices at 38 (2-byte aligned)
+    blob.pad4();
+    blob.floats({5, 5, 5});  // 44
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6},
+                          {"buffer": 0, "byteOffset": 44, "byteLength": 12}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+        "sparse": {"count": 1, "indices": {"bufferView": 1, "byteOffset": 1, "componentType": 5123},
+                   "values": {"bufferView": 2}}}])";
+    expectFatal(doc, blob, "accessors[0].sparse.indices.byteOffset: ACCESSOR_OFFSET_ALIGNMENT");
+    doc.accessors = replaceAll(doc.accessors, R"("byteOffset": 1)", R"("byteOffset": 2)");
+    doc.accessors =
+        replaceAll(doc.accessors, R"("bufferView": 2})", R"("bufferView": 2, "byteOffset": 2})");
+    expectFatal(doc, blob, "accessors[0].sparse.values.byteOffset: ACCESSOR_OFFSET_ALIGNMENT");
+}
+
+TEST(GltfAccessorRules, MinMaxAgainstTheData) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    // The data's bounds are min (0, 0, 0), max (1, 1, 0).
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                         "min": [0, 0, 0], "max": [1, 1, 0]}])";
+    std::string error;
+    auto asset = loadDoc("bounds", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(asset->warnings.empty()) << allWarnings(*asset);
+
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 1, 0])", R"("max": [1, 2, 0])");
+    expectRecoverable(doc, blob, "accessors[0].max[1]: ACCESSOR_MAX_MISMATCH: declared 2");
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 2, 0])", R"("max": [1, 0.5, 0])");
+    expectRecoverable(doc, blob,
+                      "accessors[0].max[1]: ACCESSOR_ELEMENT_OUT_OF_MAX_BOUND: 1 element");
+    doc.accessors = replaceAll(doc.accessors, R"("max": [1, 0.5, 0])", R"("max": [1, 1, 0])");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [0, 0, 0])", R"("min": [-1, 0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min[0]: ACCESSOR_MIN_MISMATCH");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [-1, 0, 0])", R"("min": [0.5, 0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min[0]: ACCESSOR_ELEMENT_OUT_OF_MIN_BOUND");
+    doc.accessors = replaceAll(doc.accessors, R"("min": [0.5, 0, 0])", R"("min": [0, 0])");
+    expectRecoverable(doc, blob, "accessors[0].min: ARRAY_LENGTH_NOT_IN_LIST");
+}
+
+TEST(GltfAccessorRules, InvalidFloat) {
+    Blob blob;
+    blob.floats({0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0});
+    expectFatal(triangleDoc(), blob, "accessor 0: ACCESSOR_INVALID_FLOAT: element 2");
+    Blob inf;
+    inf.floats({0, 0, 0, std::numeric_limits<float>::infinity(), 0, 0, 0, 1, 0});
+    expectFatal(triangleDoc(), inf, "accessor 0: ACCESSOR_INVALID_FLOAT: element 1");
+}
+
+TEST(GltfAccessorRules, UnalignedVertexData) {
+    // UNSIGNED_BYTE VEC3 positions, 3 bytes apart: readable, but not 4-byte aligned.
+    Blob blob;
+    blob.ints(kUnsignedByte, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 9}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5121, "count": 3, "type": "VEC3"}])";
+    doc.more = R"(, "extensionsUsed": ["KHR_mesh_quantization"],
+                   "extensionsRequired": ["KHR_mesh_quantization"])";
+    expectRecoverable(doc, blob, "accessors[0]: MESH_PRIMITIVE_ACCESSOR_UNALIGNED");
+}
+
+TEST(GltfAccessorRules, IndicesWithStrideAndRestart) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedByte, {0, 1, 2, 0});
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 4, "byteStride": 4}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5121, "count": 1, "type": "SCALAR"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
+    expectRecoverable(doc, blob,
+                      "bufferViews[1].byteStride: MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE");
+
+    // 255 is UNSIGNED_BYTE's restart value; with 256 vertices it is also a vertex.
+    Blob big;
+    for (int v = 0; v < 256; ++v) {
+        big.floats({static_cast<float>(v), static_cast<float>(v % 2), 0});
+    }
+    big.ints(kUnsignedByte, {0, 1, 255});
+    big.pad4();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 3072},
+                          {"buffer": 0, "byteOffset": 3072, "byteLength": 3}])";
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 256, "type": "VEC3"},
+        {"bufferView": 1, "componentType": 5121, "count": 3, "type": "SCALAR"}])";
+    expectRecoverable(doc, big, "mesh 0 primitive 0: ACCESSOR_INDEX_PRIMITIVE_RESTART: index 2");
+}
+
+TEST(GltfAccessorRules, ExistingChecksCarryTheirCodes) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteOffset": 12, "byteLength": 36}])";
+    expectFatal(doc, blob, "bufferView 0: BUFFER_VIEW_TOO_LONG");
+    doc = triangleDoc();
+    doc.bufferViews = R"([{"buffer": 0, "byteLength": 24}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_TOO_LONG");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC3"}])";
+    expectFatal(doc, blob, "UNRESOLVED_REFERENCE: bufferView 3");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "normalized": true, "count": 3,
+                         "type": "VEC3"}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_NORMALIZED_INVALID");
+    doc = triangleDoc();
+    doc.accessors = R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+        "sparse": {"count": 4, "indices": {"bufferView": 0, "componentType": 5121},
+                   "values": {"bufferView": 0}}}])";
+    expectFatal(doc, blob, "accessor 0: ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE");
+}
+
 }  // namespace
 }  // namespace morph::io

@@ -286,5 +286,128 @@ TEST(GltfAnimation, ChannelReferencesAreChecked) {
         << error;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Animations.
+
+// The triangle, a two-target mesh on node 0, node 1 with a matrix, node 2 plain, and one
+// animation over the accessors appended to the blob.
+struct AnimationDoc {
+    Blob blob = triangleBlob();
+    std::string views;
+    std::string accessors;
+    int next = 1;
+
+    int add(const char* type, std::initializer_list<float> values) {
+        blob.pad4();
+        const size_t offset = blob.size();
+        blob.floats(values);
+        const size_t components = std::string(type) == "SCALAR" ? 1
+                                  : std::string(type) == "VEC4" ? 4
+                                                                : 3;
+        views += R"(, {"buffer": 0, "byteOffset": )" + std::to_string(offset) +
+                 R"(, "byteLength": )" + std::to_string(blob.size() - offset) + "}";
+        accessors += R"(, {"bufferView": )" + std::to_string(next) +
+                     R"(, "componentType": 5126, "count": )" +
+                     std::to_string(values.size() / components) + R"(, "type": ")" + type + "\"}";
+        return next++;
+    }
+
+    Doc doc(const std::string& samplers, const std::string& channels,
+            const std::string& more = "") const {
+        Doc d = triangleDoc();
+        d.bufferViews = std::string("[") + kTriangleView + views + "]";
+        d.accessors = std::string("[") + kTriangleAccessor + accessors + "]";
+        d.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0},
+                                         "targets": [{"POSITION": 0}, {"POSITION": 0}]}]},
+                       {"primitives": [{"attributes": {"POSITION": 0}}]}])";
+        d.nodes = R"([{"mesh": 0}, {"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]},
+                      {"mesh": 1}, {}])";
+        d.scenes = R"([{"nodes": [0, 1, 2, 3]}])";
+        d.more = R"(, "animations": [{"samplers": )" + samplers + R"(, "channels": )" + channels +
+                 "}]" + more;
+        return d;
+    }
+};
+
+TEST(GltfAnimationRules, InvalidChannelsAreFatal) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {0, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    const int weights = a.add("SCALAR", {0, 0, 1, 1});
+    const std::string samplers = "[{\"input\": " + std::to_string(times) +
+                                 ", \"output\": " + std::to_string(vectors) +
+                                 "}, {\"input\": " + std::to_string(times) +
+                                 ", \"output\": " + std::to_string(weights) + "}]";
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "color"}}])"),
+                a.blob,
+                "animations[0].channels[0].target.path: VALUE_NOT_IN_LIST: 'color' is not "
+                "translation, rotation, scale or weights");
+    // 'pointer' without KHR_animation_pointer in extensionsUsed is an unknown path too.
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "pointer"}}])"),
+                a.blob, "VALUE_NOT_IN_LIST: 'pointer'");
+    // Weights of a node whose mesh has no targets, and of a node without a mesh.
+    expectFatal(
+        a.doc(samplers, R"([{"sampler": 1, "target": {"node": 2, "path": "weights"}}])"), a.blob,
+        "animations[0].channels[0].target: ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS: "
+        "animates the weights of node 2, whose mesh 1 has no morph targets");
+    expectFatal(a.doc(samplers, R"([{"sampler": 1, "target": {"node": 3, "path": "weights"}}])"),
+                a.blob,
+                "ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS: animates the weights of "
+                "node 3, which has no mesh");
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 1, "path": "scale"}}])"),
+                a.blob, "ANIMATION_CHANNEL_TARGET_NODE_MATRIX: animates the scale of node 1");
+    expectFatal(a.doc(samplers, R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}},
+                                    {"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "animations[0].channels[1].target: ANIMATION_DUPLICATE_TARGETS: channel 0");
+    // The valid channel loads.
+    std::string error;
+    EXPECT_TRUE(loadDoc("animation", a.doc(samplers, R"([{"sampler": 1, "target": {"node": 0,
+                                                              "path": "weights"}}])"),
+                        a.blob, &error))
+        << error;
+}
+
+TEST(GltfAnimationRules, Samplers) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {-1, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    const int rotations = a.add("VEC4", {0, 0, 0, 1, 0, 0, 0, 1.5f});
+    const int zero = a.add("VEC4", {0, 0, 0, 1, 0, 0, 0, 0});
+    const auto sampler = [&](int input, int output) {
+        return "[{\"input\": " + std::to_string(input) + ", \"output\": " + std::to_string(output) +
+               "}]";
+    };
+    expectRecoverable(a.doc(sampler(times, vectors),
+                            R"([{"sampler": 0, "target": {"node": 2, "path": "translation"}}])"),
+                      a.blob, "animation 0 sampler 0: ACCESSOR_ANIMATION_INPUT_NEGATIVE");
+    const int positive = a.add("SCALAR", {0, 1});
+    expectRecoverable(
+        a.doc(sampler(positive, rotations),
+              R"([{"sampler": 0, "target": {"node": 2, "path": "rotation"}}])"),
+        a.blob,
+        "animation 0 sampler 0: ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION: key 1 "
+        "has length 1.5");
+    expectFatal(a.doc(sampler(positive, zero),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "rotation"}}])"),
+                a.blob, "animation 0 sampler 0: ROTATION_NON_UNIT: key 1 is a zero quaternion");
+    expectFatal(a.doc(sampler(vectors, vectors),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT");
+    expectFatal(a.doc(sampler(positive, positive),
+                      R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                a.blob, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT");
+}
+
+TEST(GltfAnimationRules, SamplerAccessorWithStride) {
+    AnimationDoc a;
+    const int times = a.add("SCALAR", {0, 1});
+    const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
+    a.views = replaceAll(a.views, R"("byteLength": 8})", R"("byteLength": 8, "byteStride": 4})");
+    expectRecoverable(a.doc("[{\"input\": " + std::to_string(times) +
+                                ", \"output\": " + std::to_string(vectors) + "}]",
+                            R"([{"sampler": 0, "target": {"node": 2, "path": "scale"}}])"),
+                      a.blob, "ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE");
+}
+
 }  // namespace
 }  // namespace morph::io

@@ -169,6 +169,27 @@ inline std::string allWarnings(const Asset& asset) {
     return text;
 }
 
+// Loads `doc` and expects a fatal error whose message contains `expected` (location and code).
+inline void expectFatal(const Doc& doc, const Blob& blob, const std::string& expected,
+                        const GltfLimits& limits = {}) {
+    std::string error;
+    const auto asset = loadDoc("fatal", doc, blob, &error, limits);
+    EXPECT_FALSE(asset) << "loaded; expected: " << expected;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+}
+
+// Loads `doc` and expects a warning containing `expected`; with strict, the same text is fatal.
+inline void expectRecoverable(const Doc& doc, const Blob& blob, const std::string& expected) {
+    std::string error;
+    const auto asset = loadDoc("recoverable", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(hasWarning(*asset, expected)) << allWarnings(*asset);
+    GltfLimits strict;
+    strict.strict = true;
+    expectFatal(doc, blob, expected, strict);
+}
+
 inline void expectVec3(const glm::vec3& v, float x, float y, float z, float tolerance = 1e-6f) {
     EXPECT_NEAR(v.x, x, tolerance);
     EXPECT_NEAR(v.y, y, tolerance);

@@ -128,5 +128,36 @@ TEST(GltfFiles, ErrorsAreOneLineAndNameTheFile) {
     EXPECT_NE(error.find("is empty"), std::string::npos) << error;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Asset and extensions.
+
+TEST(GltfAssetRules, VersionsAndExtensions) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    const fs::path path = freshDir("version") / "model.gltf";
+    writeText(path, replaceAll(doc.render(blob), R"("version": "2.0")", R"("version": "3.0")"));
+    std::string error;
+    EXPECT_FALSE(loadGltf(path, &error));
+    EXPECT_NE(error.find("asset.version: UNKNOWN_ASSET_MAJOR_VERSION"), std::string::npos) << error;
+
+    const std::string minVersion = replaceAll(doc.render(blob), R"("version": "2.0")",
+                                              R"("version": "2.0", "minVersion": "2.1")");
+    writeText(path, minVersion);
+    auto asset = loadGltf(path, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_TRUE(hasWarning(*asset, "asset.minVersion: ASSET_MIN_VERSION_GREATER_THAN_VERSION"))
+        << allWarnings(*asset);
+
+    doc.more = R"(, "extensionsRequired": ["KHR_mesh_quantization"])";
+    expectRecoverable(doc, blob, "extensionsRequired: UNUSED_EXTENSION_REQUIRED");
+}
+
+TEST(GltfStrict, CleanFilesLoadUnderStrict) {
+    GltfLimits strict;
+    strict.strict = true;
+    std::string error;
+    EXPECT_TRUE(loadDoc("strict", triangleDoc(), triangleBlob(), &error, strict)) << error;
+}
+
 }  // namespace
 }  // namespace morph::io

@@ -371,5 +371,70 @@ TEST(GltfTargets, LimitsAreCheckedBeforeAllocation) {
     EXPECT_NE(error.find("over the limit of 100"), std::string::npos) << error;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Meshes.
+
+TEST(GltfMeshRules, TargetsAndWeights) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"COLOR_0": 0}]}]}])";
+    expectRecoverable(doc, blob,
+                      "mesh 0 primitive 0: MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR: target 0 "
+                      "moves COLOR_0");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"NORMAL": 0}]}]}])";
+    expectRecoverable(doc, blob,
+                      "MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR: target 0 moves NORMAL");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}],
+                      "weights": [0.5, 0.5]}])";
+    expectFatal(doc, blob, "mesh 0: MESH_INVALID_WEIGHTS_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]},
+                                     {"attributes": {"POSITION": 0}}]}])";
+    expectFatal(doc, blob, "mesh 0: MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"NORMAL": 0}}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: MESH_PRIMITIVE_NO_POSITION");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 0}]}])";
+    expectFatal(doc, blob, "MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT");
+}
+
+TEST(GltfMeshRules, AttributeFormatAndCounts) {
+    Blob blob = triangleBlob();
+    blob.floats({0, 0, 1, 0, 0, 1});
+    Doc doc = triangleDoc();
+    doc.bufferViews = std::string("[") + kTriangleView +
+                      R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 24}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"},
+                        {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC2"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}])";
+    expectFatal(doc, blob, "NORMAL: MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT: accessor 1 has 2");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}]}])";
+    expectFatal(doc, blob,
+                "target 0 POSITION: MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 2}}]}])";
+    expectFatal(doc, blob, "POSITION: MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 8}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: VALUE_NOT_IN_LIST: mode 8");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 7}]}])";
+    expectFatal(doc, blob, "UNRESOLVED_REFERENCE: primitive indices accessor out of bounds");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 7}}]}])";
+    expectFatal(doc, blob, "POSITION: UNRESOLVED_REFERENCE: refers to accessor 7");
+}
+
+TEST(GltfMeshRules, IndexOutOfBounds) {
+    Blob blob = triangleBlob();
+    blob.ints(kUnsignedShort, {0, 1, 3});
+    blob.pad4();
+    Doc doc = triangleDoc();
+    doc.bufferViews =
+        std::string("[") + kTriangleView + R"(, {"buffer": 0, "byteOffset": 36, "byteLength": 6}])";
+    doc.accessors = std::string("[") + kTriangleAccessor +
+                    R"(, {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])";
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}])";
+    expectFatal(doc, blob, "mesh 0 primitive 0: ACCESSOR_INDEX_OOB: index 2 is 3");
+}
+
 }  // namespace
 }  // namespace morph::io

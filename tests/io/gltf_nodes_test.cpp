@@ -15,6 +15,7 @@
 
 #include "io/gltf_builder.h"
 #include "io/gltf_loader.h"
+#include "io/gltf_schema.h"
 
 namespace morph::io {
 namespace {
@@ -146,6 +147,92 @@ TEST(GltfNodes, NoScenesMeansOneSceneOfRoots) {
     EXPECT_EQ(asset->scenes[0], (std::vector<int>{0, 2}));
     EXPECT_EQ(asset->defaultScene, 0);
     EXPECT_TRUE(hasWarning(*asset, "no scenes")) << allWarnings(*asset);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Nodes and scenes: float32 range, TRS rules, the hierarchy.
+
+TEST(GltfNodeRules, Float32Overflow) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "translation": [3.5e38, 0, 0]}])";
+    expectFatal(doc, blob,
+                "nodes[0].translation[0]: VALUE_NOT_IN_RANGE: 3.5e+38 does not fit a float32");
+    doc.nodes = R"([{"mesh": 0, "scale": [1, 1e39, 1]}])";
+    expectFatal(doc, blob, "nodes[0].scale[1]: VALUE_NOT_IN_RANGE: 1e+39");
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, -1e300, 1]}])";
+    expectFatal(doc, blob, "nodes[0].rotation[2]: VALUE_NOT_IN_RANGE");
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 4e38, 0, 0, 1]}])";
+    expectFatal(doc, blob, "nodes[0].matrix[12]: VALUE_NOT_IN_RANGE");
+    doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}],
+                      "weights": [-3.5e38]}])";
+    doc.nodes = R"([{"mesh": 0}])";
+    expectFatal(doc, blob, "meshes[0].weights[0]: VALUE_NOT_IN_RANGE");
+    doc.meshes =
+        R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]}]}])";
+    doc.nodes = R"([{"mesh": 0, "weights": [1e40]}])";
+    expectFatal(doc, blob, "nodes[0].weights[0]: VALUE_NOT_IN_RANGE");
+    // The largest float is fine.
+    doc.nodes = R"([{"mesh": 0, "weights": [3.4028234e38]}])";
+    std::string error;
+    EXPECT_TRUE(loadDoc("max_float", doc, blob, &error)) << error;
+}
+
+TEST(GltfNodeRules, MatrixAndTrs) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+                     "translation": [1, 2, 3]}])";
+    expectFatal(doc, blob, "nodes[0]: NODE_MATRIX_TRS: has both a matrix and a translation");
+    EXPECT_TRUE(findGltfSchemaProblem(R"({"nodes": [{"rotation": [0, 0, 0, 1], "matrix": []}]})"));
+    EXPECT_FALSE(findGltfSchemaProblem(R"({"nodes": [{"matrix": []}, {"scale": [1, 1, 1]}]})"));
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])";
+    expectRecoverable(doc, blob, "nodes[0].matrix: NODE_MATRIX_NON_TRS");
+    doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0]}])";
+    expectFatal(doc, blob, "node 0: ARRAY_LENGTH_NOT_IN_LIST");
+}
+
+TEST(GltfNodeRules, RotationUnitLength) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, 0, 0]}])";
+    expectFatal(doc, blob, "nodes[0].rotation: ROTATION_NON_UNIT: the quaternion has length 0");
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, 0, 2]}])";
+    expectRecoverable(doc, blob,
+                      "nodes[0].rotation: ROTATION_NON_UNIT: the quaternion has length 2");
+    std::string error;
+    const auto asset = loadDoc("rotation", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    EXPECT_DOUBLE_EQ(asset->nodes[0].rotation.w, 1.0);
+    // Rounding in a file written with 7 digits is not an error.
+    doc.nodes = R"([{"mesh": 0, "rotation": [0, 0.7071068, 0, 0.7071068]}])";
+    const auto rounded = loadDoc("rotation", doc, blob, &error);
+    ASSERT_TRUE(rounded) << error;
+    EXPECT_TRUE(rounded->warnings.empty()) << allWarnings(*rounded);
+}
+
+TEST(GltfNodeRules, Hierarchy) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"children": [1]}, {"children": [0]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [2]}])";
+    expectFatal(doc, blob, "nodes[0]: NODE_LOOP");
+    doc.nodes = R"([{"children": [2]}, {"children": [2]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 1]}])";
+    expectFatal(doc, blob, "nodes[1].children: NODE_PARENT_OVERRIDE: node 2");
+    doc.nodes = R"([{"children": [1]}, {"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 1]}])";
+    expectFatal(doc, blob, "scenes[0].nodes[1]: SCENE_NON_ROOT_NODE: node 1 has a parent");
+    doc.nodes = R"([{"mesh": 0}])";
+    doc.scenes = R"([{"nodes": [0, 0]}])";
+    expectFatal(doc, blob, "scenes[0].nodes[1]: DUPLICATE_ELEMENTS");
+    doc.scenes = R"([{"nodes": [0]}])";
+    doc.more = R"(, "scene": 4)";
+    doc.more = "";
+    doc.nodes = R"([{"mesh": 2}])";
+    expectFatal(doc, blob, "node 0: UNRESOLVED_REFERENCE: mesh 2");
+    doc.nodes = R"([{"mesh": 0, "weights": [1]}])";
+    expectFatal(doc, blob, "node 0: NODE_WEIGHTS_INVALID");
 }
 
 }  // namespace
