@@ -60,7 +60,7 @@ double hermitePowerForm(double v0, double b0, double v1, double a1, double td, d
 // ---------------------------------------------------------------------------------------------
 // sampleAnimation
 
-TEST(SampleAnimationStep, HoldsTheKeyAtOrBeforeT) {
+TEST(SampleAnimationStep, holdsTheKeyAtOrBeforeT) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Step, {1.0f, 2.0f, 4.0f}, {10.0f, 20.0f, 40.0f}, 1);
     EXPECT_EQ(sample(sampler, 0.0)[0], 10.0f);  // before the first key: the first value
@@ -72,14 +72,14 @@ TEST(SampleAnimationStep, HoldsTheKeyAtOrBeforeT) {
     EXPECT_EQ(sample(sampler, 100.0)[0], 40.0f);  // after: the last value
 }
 
-TEST(SampleAnimationStep, Vec3) {
+TEST(SampleAnimationStep, vec3) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Step, {0.0f, 1.0f}, {1, 2, 3, 4, 5, 6}, 3);
     expectValues(sample(sampler, 0.999), {1, 2, 3});
     expectValues(sample(sampler, 1.0), {4, 5, 6});
 }
 
-TEST(SampleAnimationLinear, Scalar) {
+TEST(SampleAnimationLinear, scalar) {
     // Non-uniform spacing: 2 s, then 1 s.
     const AnimationSampler sampler =
         makeSampler(Interpolation::Linear, {0.0f, 2.0f, 3.0f}, {0.0f, 4.0f, 10.0f}, 1);
@@ -89,14 +89,14 @@ TEST(SampleAnimationLinear, Scalar) {
     EXPECT_EQ(sample(sampler, 3.0)[0], 10.0f);
 }
 
-TEST(SampleAnimationLinear, Vec3) {
+TEST(SampleAnimationLinear, vec3) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Linear, {1.0f, 3.0f}, {0, 0, 0, 2, 4, -6}, 3);
     expectValues(sample(sampler, 1.5), {0.5f, 1.0f, -1.5f});  // s = 0.25
     expectValues(sample(sampler, 2.0), {1.0f, 2.0f, -3.0f});
 }
 
-TEST(SampleAnimationLinear, ClampsOutsideTheKeys) {
+TEST(SampleAnimationLinear, clampsOutsideTheKeys) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Linear, {1.0f, 3.0f}, {0, 0, 0, 2, 4, -6}, 3);
     expectValues(sample(sampler, -5.0), {0, 0, 0});
@@ -106,7 +106,7 @@ TEST(SampleAnimationLinear, ClampsOutsideTheKeys) {
     expectValues(sample(sampler, std::nan("")), {0, 0, 0});
 }
 
-TEST(SampleAnimationLinear, RotationTakesTheShortestPath) {
+TEST(SampleAnimationLinear, rotationTakesTheShortestPath) {
     // Key 1 is 90° about z, stored negated (-q is the same rotation), so dot(q0, q1) < 0. The
     // short way from identity is 90° about +z; the halfway point is 45° about +z.
     const float c45 = static_cast<float>(std::cos(kPi / 4.0));
@@ -122,7 +122,7 @@ TEST(SampleAnimationLinear, RotationTakesTheShortestPath) {
     EXPECT_NEAR(length4(quarter), 1.0f, 1e-6f);
 }
 
-TEST(SampleAnimationLinear, RotationIsSlerpNotLerp) {
+TEST(SampleAnimationLinear, rotationIsSlerpNotLerp) {
     // 0° to 120° about x: at s = 0.25 slerp gives exactly 30°; a normalized lerp would not.
     const double half = kPi / 3.0;  // half of 120°
     const AnimationSampler sampler = makeSampler(
@@ -134,7 +134,7 @@ TEST(SampleAnimationLinear, RotationIsSlerpNotLerp) {
                      static_cast<float>(std::cos(kPi / 12.0))});
 }
 
-TEST(SampleAnimationLinear, RotationKeysAreReturnedNormalized) {
+TEST(SampleAnimationLinear, rotationKeysAreReturnedNormalized) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Linear, {0.0f, 1.0f}, {0, 0, 0, 2, 0, 0, 3, 0}, 4);
     expectValues(sample(sampler, 0.0, true), {0, 0, 0, 1});
@@ -142,13 +142,13 @@ TEST(SampleAnimationLinear, RotationKeysAreReturnedNormalized) {
     expectValues(sample(sampler, 9.0, true), {0, 0, 1, 0});
 }
 
-TEST(SampleAnimationLinear, WeightsWithThreeTargets) {
+TEST(SampleAnimationLinear, weightsWithThreeTargets) {
     const AnimationSampler sampler =
         makeSampler(Interpolation::Linear, {0.0f, 1.0f}, {0.0f, 0.5f, 1.0f, 1.0f, 0.5f, 0.0f}, 3);
     expectValues(sample(sampler, 0.25), {0.25f, 0.5f, 0.75f});
 }
 
-TEST(SampleAnimationCubic, ReproducesCubicsWithNonUniformSpacing) {
+TEST(SampleAnimationCubic, reproducesCubicsWithNonUniformSpacing) {
     // Keys at t = 0, 2, 3 (spacing 2 then 1). On [0, 2] the values and tangents are those of
     // f(t) = t³ - t, on [2, 3] those of g(t) = f(t) + 5 (t - 2)(t - 3). A Hermite segment whose
     // tangents are the derivatives in t (the spec scales them by the spacing) reproduces a cubic
@@ -175,7 +175,7 @@ TEST(SampleAnimationCubic, ReproducesCubicsWithNonUniformSpacing) {
     EXPECT_EQ(sample(sampler, 4.0)[0], 24.0f);
 }
 
-TEST(SampleAnimationCubic, MatchesThePowerFormWithArbitraryTangents) {
+TEST(SampleAnimationCubic, matchesThePowerFormWithArbitraryTangents) {
     // Three components, two intervals of spacing 0.5 and 2.5: checks the [a, v, b] stride.
     const std::vector<float> input = {1.0f, 1.5f, 4.0f};
     std::vector<float> output;
@@ -202,7 +202,7 @@ TEST(SampleAnimationCubic, MatchesThePowerFormWithArbitraryTangents) {
     }
 }
 
-TEST(SampleAnimationCubic, WeightsWithThreeTargets) {
+TEST(SampleAnimationCubic, weightsWithThreeTargets) {
     // Keys at t = 1 and 3; per component the values and tangents of t², t³ and 1 - t, which the
     // segment reproduces exactly: at t = 2 that is 4, 8, -1.
     //                      a_0           v_0           b_0
@@ -215,7 +215,7 @@ TEST(SampleAnimationCubic, WeightsWithThreeTargets) {
     expectValues(sample(sampler, 1.5), {2.25f, 3.375f, -0.5f});
 }
 
-TEST(SampleAnimationCubic, RotationIsRenormalized) {
+TEST(SampleAnimationCubic, rotationIsRenormalized) {
     // Identity to 180° about z with zero tangents: halfway the spline gives (0, 0, 0.5, 0.5),
     // which renormalizes to 90° about z.
     const std::vector<float> output = {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
@@ -232,7 +232,7 @@ TEST(SampleAnimationCubic, RotationIsRenormalized) {
     EXPECT_NEAR(quarter[2] / quarter[3], 0.15625f / 0.84375f, kTolerance);
 }
 
-TEST(SampleAnimationSingleKey, ReturnsThatKeyForEveryKind) {
+TEST(SampleAnimationSingleKey, returnsThatKeyForEveryKind) {
     const AnimationSampler step = makeSampler(Interpolation::Step, {2.0f}, {1, 2, 3}, 3);
     const AnimationSampler linear = makeSampler(Interpolation::Linear, {2.0f}, {1, 2, 3}, 3);
     // Cubic: [a_0, v_0, b_0]; the tangents must not leak in.
@@ -248,7 +248,7 @@ TEST(SampleAnimationSingleKey, ReturnsThatKeyForEveryKind) {
     expectValues(sample(rotation, 1.0, true), {0, 0, 0, 1});
 }
 
-TEST(AssetAnimation, StartAndEndSpanEverySampler) {
+TEST(AssetAnimation, startAndEndSpanEverySampler) {
     AssetAnimation animation;
     EXPECT_EQ(animation.startTime(), 0.0);
     EXPECT_EQ(animation.endTime(), 0.0);
@@ -319,7 +319,7 @@ Asset makeTree() {
     return asset;
 }
 
-TEST(AssetEvaluate, DrawOrderIsDepthFirstPreOrder) {
+TEST(AssetEvaluate, drawOrderIsDepthFirstPreOrder) {
     const std::vector<DrawItem> items = evaluate(makeTree());
     ASSERT_EQ(items.size(), 6u);
     const Asset asset = makeTree();
@@ -333,7 +333,7 @@ TEST(AssetEvaluate, DrawOrderIsDepthFirstPreOrder) {
     EXPECT_EQ(items[2].mesh, 0);
 }
 
-TEST(AssetEvaluate, NodesWithoutMeshEmitNothingButPassTheirTransform) {
+TEST(AssetEvaluate, nodesWithoutMeshEmitNothingButPassTheirTransform) {
     Asset asset = makeTree();
     asset.nodes[4].mesh = -1;  // B is a pure transform node
     asset.nodes[4].translation = {0.0, 0.0, 7.0};
@@ -343,7 +343,7 @@ TEST(AssetEvaluate, NodesWithoutMeshEmitNothingButPassTheirTransform) {
     EXPECT_EQ(transformPoint(items[2].world, glm::dvec3(0.0)), glm::dvec3(0.0, 0.0, 7.0));
 }
 
-TEST(AssetEvaluate, WorldIsParentTimesLocal) {
+TEST(AssetEvaluate, worldIsParentTimesLocal) {
     Asset asset = makeTree();
     asset.nodes[2].translation = {3.0, 0.0, 0.0};  // A
     asset.nodes[4].translation = {0.0, 2.0, 0.0};  // B
@@ -369,7 +369,7 @@ TEST(AssetEvaluate, WorldIsParentTimesLocal) {
     expectMatrixNear(items[5].world, identity);
 }
 
-TEST(AssetEvaluate, LocalIsTranslationRotationScale) {
+TEST(AssetEvaluate, localIsTranslationRotationScale) {
     Asset asset;
     asset.meshes.push_back(makeMesh("m", 1, 0));
     AssetNode node;
@@ -393,7 +393,7 @@ TEST(AssetEvaluate, LocalIsTranslationRotationScale) {
     expectMatrixNear(items[0].world, expected);
 }
 
-TEST(AssetEvaluate, MatrixNodesUseTheirMatrix) {
+TEST(AssetEvaluate, matrixNodesUseTheirMatrix) {
     Asset asset;
     asset.meshes.push_back(makeMesh("m", 1, 0));
     AssetNode node;
@@ -408,7 +408,7 @@ TEST(AssetEvaluate, MatrixNodesUseTheirMatrix) {
     expectMatrixNear(items[0].world, node.matrix);
 }
 
-TEST(AssetEvaluate, UsesTheDefaultSceneOrTheRequestedOne) {
+TEST(AssetEvaluate, usesTheDefaultSceneOrTheRequestedOne) {
     Asset asset = makeTree();
     asset.scenes.push_back({0});  // scene 1: C alone
     asset.defaultScene = 1;
@@ -445,7 +445,7 @@ Asset makeWeightAsset() {
     return asset;
 }
 
-TEST(AssetEvaluate, WeightPrecedence) {
+TEST(AssetEvaluate, weightPrecedence) {
     const Asset asset = makeWeightAsset();
     AssetPose pose;
     pose.animation = 0;
@@ -462,7 +462,7 @@ TEST(AssetEvaluate, WeightPrecedence) {
     expectValues(still[2].weights, {0.3f, 0.4f});
 }
 
-TEST(AssetEvaluate, WeightsOverrideBeatsEverything) {
+TEST(AssetEvaluate, weightsOverrideBeatsEverything) {
     const Asset asset = makeWeightAsset();
     AssetPose pose;
     pose.animation = 0;
@@ -476,7 +476,7 @@ TEST(AssetEvaluate, WeightsOverrideBeatsEverything) {
     EXPECT_TRUE(items[4].weights.empty());  // a mesh without targets is not checked or weighed
 }
 
-TEST(AssetEvaluate, WeightsOverrideSizeMismatchFails) {
+TEST(AssetEvaluate, weightsOverrideSizeMismatchFails) {
     AssetPose pose;
     pose.weightsOverride = std::vector<float>{0.7f, 0.8f, 0.9f};
     EXPECT_EQ(evaluateError(makeWeightAsset(), pose),
@@ -507,7 +507,7 @@ double animatedX(const Asset& asset, double time, bool loop) {
     return items.empty() ? std::nan("") : items[0].world[3][0];
 }
 
-TEST(AssetEvaluate, LoopWrapsAndOpenClamps) {
+TEST(AssetEvaluate, loopWrapsAndOpenClamps) {
     const Asset asset = makeMovingAsset();
     EXPECT_NEAR(animatedX(asset, 2.0, false), 1.0, 1e-6);
     EXPECT_NEAR(animatedX(asset, 2.0, true), 1.0, 1e-6);
@@ -524,7 +524,7 @@ TEST(AssetEvaluate, LoopWrapsAndOpenClamps) {
     EXPECT_NEAR(animatedX(asset, 3.0, true), 0.0, 1e-6);
 }
 
-TEST(AssetEvaluate, LoopUsesTheWholeAnimationsRange) {
+TEST(AssetEvaluate, loopUsesTheWholeAnimationsRange) {
     Asset asset = makeMovingAsset();
     // A second sampler reaching t = 5 makes the period [1, 5): t = 6 wraps to 2, not to 2 of
     // the first sampler's own period.
@@ -536,13 +536,13 @@ TEST(AssetEvaluate, LoopUsesTheWholeAnimationsRange) {
     EXPECT_NEAR(animatedX(asset, 4.5, true), 2.0, 1e-6);  // inside, past sampler 0's end
 }
 
-TEST(AssetEvaluate, ZeroDurationLoopClamps) {
+TEST(AssetEvaluate, zeroDurationLoopClamps) {
     Asset asset = makeMovingAsset();
     asset.animations[0].samplers[0] = makeSampler(Interpolation::Step, {1.0f}, {4, 0, 0}, 3);
     EXPECT_NEAR(animatedX(asset, 10.0, true), 4.0, 1e-6);
 }
 
-TEST(AssetEvaluate, RotationChannelIsXyzw) {
+TEST(AssetEvaluate, rotationChannelIsXyzw) {
     Asset asset = makeMovingAsset();
     const float c45 = static_cast<float>(std::cos(kPi / 4.0));
     // 90° about z, x, y, z, w order.
@@ -558,7 +558,7 @@ TEST(AssetEvaluate, RotationChannelIsXyzw) {
     EXPECT_NEAR(p.z, 0.0, 1e-6);
 }
 
-TEST(AssetEvaluate, AnimatedTrsOverridesAMatrix) {
+TEST(AssetEvaluate, animatedTrsOverridesAMatrix) {
     // Invalid per the spec (an animated node must not have a matrix); the animation wins and
     // the node's TRS is used.
     Asset asset = makeMovingAsset();
@@ -574,7 +574,7 @@ TEST(AssetEvaluate, AnimatedTrsOverridesAMatrix) {
     expectMatrixNear(evaluate(asset)[0].world, asset.nodes[0].matrix);
 }
 
-TEST(AssetEvaluate, SceneOutOfRangeFails) {
+TEST(AssetEvaluate, sceneOutOfRangeFails) {
     Asset asset = makeTree();
     AssetPose pose;
     pose.scene = 3;
@@ -586,7 +586,7 @@ TEST(AssetEvaluate, SceneOutOfRangeFails) {
     EXPECT_EQ(evaluateError(asset), "scene 0 is out of range (the asset has 0)");
 }
 
-TEST(AssetEvaluate, AnimationOutOfRangeFails) {
+TEST(AssetEvaluate, animationOutOfRangeFails) {
     AssetPose pose;
     pose.animation = 1;
     EXPECT_EQ(evaluateError(makeMovingAsset(), pose),
@@ -602,7 +602,7 @@ std::vector<float> blend(const ExtraAttribute& attribute, const std::vector<floa
     return out;
 }
 
-TEST(ExtraAttribute, TexcoordIsNeutralPlusWeightedDeltas) {
+TEST(ExtraAttribute, texcoordIsNeutralPlusWeightedDeltas) {
     ExtraAttribute uv;
     uv.semantic = "TEXCOORD_0";
     uv.components = 2;
@@ -617,7 +617,7 @@ TEST(ExtraAttribute, TexcoordIsNeutralPlusWeightedDeltas) {
     expectValues(blend(uv, {0.0f, 0.0f, 1.0f}), {9.0f, 9.0f, 10.0f, 10.0f});
 }
 
-TEST(ExtraAttribute, ColorIsClamped) {
+TEST(ExtraAttribute, colorIsClamped) {
     ExtraAttribute color;
     color.semantic = "COLOR_0";
     color.components = 4;
@@ -628,7 +628,7 @@ TEST(ExtraAttribute, ColorIsClamped) {
     expectValues(blend(color, {-2.0f}), {0.0f, 1.0f, 0.5f, 0.0f});
 }
 
-TEST(ExtraAttribute, TangentIsRenormalizedAndKeepsW) {
+TEST(ExtraAttribute, tangentIsRenormalizedAndKeepsW) {
     // TANGENT stores 4 floats per vertex in the neutral and, with the same stride, in each
     // delta array; the fourth slot of a delta is 0 (glTF tangent displacements are XYZ) and in
     // any case never changes the handedness w.
@@ -686,7 +686,7 @@ Asset finiteTestAsset() {
     return asset;
 }
 
-TEST(DrawItemsStayFinite, NodeTransformsTimesPositions) {
+TEST(DrawItemsStayFinite, nodeTransformsTimesPositions) {
     Asset asset = finiteTestAsset();
     std::string error;
     std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, {}, &error);
@@ -711,7 +711,7 @@ TEST(DrawItemsStayFinite, NodeTransformsTimesPositions) {
     EXPECT_NE(error.find("in world space reaches 3e+38"), std::string::npos) << error;
 }
 
-TEST(DrawItemsStayFinite, WeightsOverflowPositionsAndExtraAttributes) {
+TEST(DrawItemsStayFinite, weightsOverflowPositionsAndExtraAttributes) {
     Asset asset = finiteTestAsset();
     std::string error;
     AssetPose pose;

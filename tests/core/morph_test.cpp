@@ -430,7 +430,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // morphStaysFinite: the bound |p1| + sum |w_k| |d_k| (then the world transform) within FLT_MAX/2.
 
-TEST(MorphStaysFinite, OrdinaryBlendsAreFinite) {
+TEST(MorphStaysFinite, ordinaryBlendsAreFinite) {
     const MorphMesh mesh = twoTargetTriangle();
     const std::vector<float> weights = {1.0f, -2.0f};
     std::string problem;
@@ -438,7 +438,7 @@ TEST(MorphStaysFinite, OrdinaryBlendsAreFinite) {
     EXPECT_TRUE(morphStaysFinite(mesh, {}, glm::dmat4(1.0)));
 }
 
-TEST(MorphStaysFinite, WeightsWhoseSumOverflowsAreCaught) {
+TEST(MorphStaysFinite, weightsWhoseSumOverflowsAreCaught) {
     // Each term is finite as a float (3e38 * 1), but two of them sum past FLT_MAX.
     MorphMesh mesh = twoTargetTriangle();
     mesh.targets[1].deltas[2].position = {0.0f, 1.0f, 0.0f};
@@ -454,7 +454,7 @@ TEST(MorphStaysFinite, WeightsWhoseSumOverflowsAreCaught) {
     EXPECT_TRUE(morphStaysFinite(mesh, small, glm::dmat4(1.0), &problem)) << problem;
 }
 
-TEST(MorphStaysFinite, NormalsAndWeightsThemselves) {
+TEST(MorphStaysFinite, normalsAndWeightsThemselves) {
     const MorphMesh mesh = twoTargetTriangle();
     std::string problem;
     // Target 1 moves vertex 0's normal by (1, 0, -1): weight 2e38 overflows the normal only.
@@ -469,7 +469,7 @@ TEST(MorphStaysFinite, NormalsAndWeightsThemselves) {
     EXPECT_EQ(problem, "weight 1 is not finite");
 }
 
-TEST(MorphStaysFinite, WorldTransformIsIncluded) {
+TEST(MorphStaysFinite, worldTransformIsIncluded) {
     const MorphMesh mesh = neutralTriangle();  // positions within [0, 1]
     std::string problem;
     // A translation of 3.5e38 is finite as a double but not as a float.

@@ -28,7 +28,7 @@ struct ComponentCase {
     std::vector<float> expected;  // worked out by hand from the spec's formulas
 };
 
-TEST(GltfAccessor, DecodesEveryComponentTypeNormalizedAndNot) {
+TEST(GltfAccessor, decodesEveryComponentTypeNormalizedAndNot) {
     const std::vector<ComponentCase> cases = {
         // Signed normalized: max(c / 127, -1), so -128 and -127 both give -1.
         {kByte,
@@ -94,7 +94,7 @@ TEST(GltfAccessor, DecodesEveryComponentTypeNormalizedAndNot) {
     }
 }
 
-TEST(GltfAccessor, RejectsNormalizedFloatAndUnsignedInt) {
+TEST(GltfAccessor, rejectsNormalizedFloatAndUnsignedInt) {
     for (int type : {kFloat, kUnsignedInt}) {
         Blob blob = triangleBlob();
         Doc doc = triangleDoc();
@@ -107,7 +107,7 @@ TEST(GltfAccessor, RejectsNormalizedFloatAndUnsignedInt) {
     }
 }
 
-TEST(GltfAccessor, HonoursByteStrideOfInterleavedViews) {
+TEST(GltfAccessor, honoursByteStrideOfInterleavedViews) {
     // Position and normal interleaved, 24 bytes per vertex; the normal accessor starts at 12.
     Blob blob;
     blob.floats({0, 0, 0, 0, 0, 1, 2, 0, 0, 0, 1, 0, 0, 3, 0, 1, 0, 0});
@@ -130,7 +130,7 @@ TEST(GltfAccessor, HonoursByteStrideOfInterleavedViews) {
     expectVec3(primitive.mesh.neutral[2].normal, 1, 0, 0);
 }
 
-TEST(GltfAccessor, HonoursByteStrideWithPaddedShorts) {
+TEST(GltfAccessor, honoursByteStrideWithPaddedShorts) {
     // UNSIGNED_SHORT VEC3 positions padded to 8 bytes, as gltfpack writes them; the padding
     // holds 0xffff, which must not leak into the values.
     Blob blob;
@@ -148,7 +148,7 @@ TEST(GltfAccessor, HonoursByteStrideWithPaddedShorts) {
     expectVec3(mesh.neutral[2].position, 7, 8, 9);
 }
 
-TEST(GltfAccessor, RejectsBadByteStride) {
+TEST(GltfAccessor, rejectsBadByteStride) {
     // Float VEC3 elements are 12 bytes: a stride of 8 would overlap them.
     Blob blob;
     blob.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0});
@@ -180,7 +180,7 @@ TEST(GltfAccessor, RejectsBadByteStride) {
     EXPECT_NE(error.find("byteStride"), std::string::npos) << error;
 }
 
-TEST(GltfAccessor, OutOfBoundsNamesTheAccessor) {
+TEST(GltfAccessor, outOfBoundsNamesTheAccessor) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     // 3 float VEC3 need 36 bytes; the view has 24.
@@ -227,7 +227,7 @@ TEST(GltfAccessor, OutOfBoundsNamesTheAccessor) {
         << error;
 }
 
-TEST(GltfAccessor, SparseWithBufferView) {
+TEST(GltfAccessor, sparseWithBufferView) {
     Blob blob = triangleBlob();                               // view 0: base positions
     const size_t indices = blob.ints(kUnsignedByte, {0, 2});  // view 1
     blob.pad4();
@@ -283,7 +283,7 @@ SparseTargetFile sparseTarget(int indexType, std::initializer_list<double> spars
     return f;
 }
 
-TEST(GltfAccessor, SparseWithoutBufferViewStartsFromZeros) {
+TEST(GltfAccessor, sparseWithoutBufferViewStartsFromZeros) {
     for (int indexType : {kUnsignedByte, kUnsignedShort, kUnsignedInt}) {
         SCOPED_TRACE(indexType);
         SparseTargetFile f = sparseTarget(indexType, {1});
@@ -300,7 +300,7 @@ TEST(GltfAccessor, SparseWithoutBufferViewStartsFromZeros) {
     }
 }
 
-TEST(GltfAccessor, NoBufferViewAndNoSparseIsZeros) {
+TEST(GltfAccessor, noBufferViewAndNoSparseIsZeros) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.accessors = std::string("[") + kTriangleAccessor +
@@ -315,7 +315,7 @@ TEST(GltfAccessor, NoBufferViewAndNoSparseIsZeros) {
     }
 }
 
-TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
+TEST(GltfAccessor, sparseIndicesMustIncreaseAndStayInRange) {
     std::string error;
     SparseTargetFile f = sparseTarget(kUnsignedShort, {2, 1});
     EXPECT_FALSE(loadDoc("sparse_order", f.doc, f.blob, &error));
@@ -345,7 +345,7 @@ TEST(GltfAccessor, SparseIndicesMustIncreaseAndStayInRange) {
 // ---------------------------------------------------------------------------------------------
 // Accessors and buffer views.
 
-TEST(GltfAccessorRules, OffsetAlignment) {
+TEST(GltfAccessorRules, offsetAlignment) {
     Blob blob;
     blob.floats({0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0});
     Doc doc = triangleDoc();
@@ -362,7 +362,7 @@ TEST(GltfAccessorRules, OffsetAlignment) {
     expectFatal(doc, blob, "accessors[0]: ACCESSOR_TOTAL_OFFSET_ALIGNMENT");
 }
 
-TEST(GltfAccessorRules, SparseOffsetAlignment) {
+TEST(GltfAccessorRules, sparseOffsetAlignment) {
     Blob blob = triangleBlob();
     blob.ints(kUnsignedShort, {0, 2, 0});  // 36: indices at 38 (2-byte aligned)
     blob.pad4();
@@ -381,7 +381,7 @@ TEST(GltfAccessorRules, SparseOffsetAlignment) {
     expectFatal(doc, blob, "accessors[0].sparse.values.byteOffset: ACCESSOR_OFFSET_ALIGNMENT");
 }
 
-TEST(GltfAccessorRules, MinMaxAgainstTheData) {
+TEST(GltfAccessorRules, minMaxAgainstTheData) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     // The data's bounds are min (0, 0, 0), max (1, 1, 0).
@@ -406,7 +406,7 @@ TEST(GltfAccessorRules, MinMaxAgainstTheData) {
     expectRecoverable(doc, blob, "accessors[0].min: ARRAY_LENGTH_NOT_IN_LIST");
 }
 
-TEST(GltfAccessorRules, InvalidFloat) {
+TEST(GltfAccessorRules, invalidFloat) {
     Blob blob;
     blob.floats({0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 0});
     expectFatal(triangleDoc(), blob, "accessor 0: ACCESSOR_INVALID_FLOAT: element 2");
@@ -415,7 +415,7 @@ TEST(GltfAccessorRules, InvalidFloat) {
     expectFatal(triangleDoc(), inf, "accessor 0: ACCESSOR_INVALID_FLOAT: element 1");
 }
 
-TEST(GltfAccessorRules, UnalignedVertexData) {
+TEST(GltfAccessorRules, unalignedVertexData) {
     // UNSIGNED_BYTE VEC3 positions, 3 bytes apart: readable, but not 4-byte aligned.
     Blob blob;
     blob.ints(kUnsignedByte, {0, 0, 0, 1, 0, 0, 0, 1, 0});
@@ -427,7 +427,7 @@ TEST(GltfAccessorRules, UnalignedVertexData) {
     expectRecoverable(doc, blob, "accessors[0]: MESH_PRIMITIVE_ACCESSOR_UNALIGNED");
 }
 
-TEST(GltfAccessorRules, IndicesWithStrideAndRestart) {
+TEST(GltfAccessorRules, indicesWithStrideAndRestart) {
     Blob blob = triangleBlob();
     blob.ints(kUnsignedByte, {0, 1, 2, 0});
     Doc doc = triangleDoc();
@@ -453,7 +453,7 @@ TEST(GltfAccessorRules, IndicesWithStrideAndRestart) {
     expectRecoverable(doc, big, "mesh 0 primitive 0: ACCESSOR_INDEX_PRIMITIVE_RESTART: index 2");
 }
 
-TEST(GltfAccessorRules, ExistingChecksCarryTheirCodes) {
+TEST(GltfAccessorRules, existingChecksCarryTheirCodes) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.bufferViews = R"([{"buffer": 0, "byteOffset": 12, "byteLength": 36}])";

@@ -70,7 +70,7 @@ struct AnimationFile {
     }
 };
 
-TEST(GltfAnimation, DecodesSamplersAndChannels) {
+TEST(GltfAnimation, decodesSamplersAndChannels) {
     AnimationFile f;
     const int times = f.add(kFloat, "SCALAR", {0, 1, 2});
     const int translations = f.add(kFloat, "VEC3", {1, 2, 3, 4, 5, 6, 7, 8, 9});
@@ -133,7 +133,7 @@ TEST(GltfAnimation, DecodesSamplersAndChannels) {
         << allWarnings(*asset);
 }
 
-TEST(GltfAnimation, SamplerValidation) {
+TEST(GltfAnimation, samplerValidation) {
     struct Case {
         const char* name;
         int inputType;
@@ -267,7 +267,7 @@ TEST(GltfAnimation, SamplerValidation) {
     }
 }
 
-TEST(GltfAnimation, ChannelReferencesAreChecked) {
+TEST(GltfAnimation, channelReferencesAreChecked) {
     AnimationFile f;
     const int input = f.add(kFloat, "SCALAR", {0, 1});
     const int output = f.add(kFloat, "VEC3", {0, 0, 0, 1, 1, 1});
@@ -329,7 +329,7 @@ struct AnimationDoc {
     }
 };
 
-TEST(GltfAnimationRules, InvalidChannelsAreFatal) {
+TEST(GltfAnimationRules, invalidChannelsAreFatal) {
     AnimationDoc a;
     const int times = a.add("SCALAR", {0, 1});
     const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
@@ -367,7 +367,7 @@ TEST(GltfAnimationRules, InvalidChannelsAreFatal) {
         << error;
 }
 
-TEST(GltfAnimationRules, Samplers) {
+TEST(GltfAnimationRules, samplers) {
     AnimationDoc a;
     const int times = a.add("SCALAR", {-1, 1});
     const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});
@@ -398,7 +398,7 @@ TEST(GltfAnimationRules, Samplers) {
                 a.blob, "ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT");
 }
 
-TEST(GltfAnimationRules, SamplerAccessorWithStride) {
+TEST(GltfAnimationRules, samplerAccessorWithStride) {
     AnimationDoc a;
     const int times = a.add("SCALAR", {0, 1});
     const int vectors = a.add("VEC3", {0, 0, 0, 1, 1, 1});

@@ -130,7 +130,7 @@ std::vector<std::array<uint32_t, 3>> canonicalTriangles(const std::vector<uint32
 // sparse_targets.gltf: "lift" moves 1, 6, 11 by (0, 0, 0.25 (m + 1)); "push" moves 4, 9, 14 by
 // (0.125 (m + 1), -0.0625 (m + 1), 0).
 
-TEST(GltfAssets, SparseTargetsDecodeOverZeros) {
+TEST(GltfAssets, sparseTargetsDecodeOverZeros) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("sparse_targets.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -228,7 +228,7 @@ std::vector<double> expectedStep(double t) {
     return {kStepValues[k][0], kStepValues[k][1], kStepValues[k][2]};
 }
 
-TEST(GltfAssets, WeightsAnimationCubicSplineAndStep) {
+TEST(GltfAssets, weightsAnimationCubicSplineAndStep) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("weights_animation.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -301,7 +301,7 @@ TEST(GltfAssets, WeightsAnimationCubicSplineAndStep) {
 // node_weights.gltf: node 0 (mesh weights) under node 3 (matrix), node 1 (node.weights) under
 // node 2 (TRS); scene roots [2, 3].
 
-TEST(GltfAssets, NodeWeightsOverrideMeshWeightsAndTransformsCompose) {
+TEST(GltfAssets, nodeWeightsOverrideMeshWeightsAndTransformsCompose) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("node_weights.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -399,7 +399,7 @@ void expectManyTargetsMorph(const MorphMesh& morph, const std::vector<double>& w
     }
 }
 
-TEST(GltfAssets, Targets1024SparseOneVertexEachAndPulseAnimation) {
+TEST(GltfAssets, targets1024SparseOneVertexEachAndPulseAnimation) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("targets_1024.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -457,7 +457,7 @@ TEST(GltfAssets, Targets1024SparseOneVertexEachAndPulseAnimation) {
 // normalize(0.25 (i - 1), 0.25 (j - 1), 1) as BYTE normalized; one target with a position delta
 // of (0, 0, 0.05 + 0.01 (i + j)) and a normal delta of (0.125 i, -0.125 j, 0).
 
-TEST(GltfAssets, QuantizedAttributesDequantizeThroughTheNodeTransform) {
+TEST(GltfAssets, quantizedAttributesDequantizeThroughTheNodeTransform) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("quantized.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -506,7 +506,7 @@ TEST(GltfAssets, QuantizedAttributesDequantizeThroughTheNodeTransform) {
 // strips_fans.gltf + strips_fans.bin: a strip (interleaved POSITION + NORMAL), a fan (no NORMAL)
 // and a points primitive that the loader skips with a warning.
 
-TEST(GltfAssets, StripsAndFansTriangulateAndPointsAreSkipped) {
+TEST(GltfAssets, stripsAndFansTriangulateAndPointsAreSkipped) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("strips_fans.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
@@ -587,7 +587,7 @@ TEST(GltfAssets, StripsAndFansTriangulateAndPointsAreSkipped) {
 // (mesh 1) sits at (-5, 0, 0). Meshes: a triangle, a 2 x 2 grid, a 3 x 3 grid (spacing 0.5),
 // each with one target moving every vertex by (0, 0, 0.5 (mesh + 1)) and weight 1.
 
-TEST(GltfAssets, GlbHierarchyDrawsDepthFirstInSceneOrder) {
+TEST(GltfAssets, glbHierarchyDrawsDepthFirstInSceneOrder) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("hierarchy.glb", &error);
     ASSERT_TRUE(asset.has_value()) << error;

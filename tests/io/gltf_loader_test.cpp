@@ -21,7 +21,7 @@ namespace {
 
 using namespace gltf_test;  // Blob, Doc, makeGlb, loadDoc, ...
 
-TEST(GltfExtensions, RequiredExtensions) {
+TEST(GltfExtensions, requiredExtensions) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     std::string error;
@@ -56,7 +56,7 @@ TEST(GltfExtensions, RequiredExtensions) {
     EXPECT_TRUE(hasWarning(*asset, "KHR_draco_mesh_compression")) << allWarnings(*asset);
 }
 
-TEST(GltfExtensions, SkinsAndCamerasAreWarnings) {
+TEST(GltfExtensions, skinsAndCamerasAreWarnings) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"mesh": 0, "skin": 0, "camera": 0}])";
@@ -72,7 +72,7 @@ TEST(GltfExtensions, SkinsAndCamerasAreWarnings) {
 // ---------------------------------------------------------------------------------------------
 // Files and GLB.
 
-TEST(GltfFiles, LoadsGlb) {
+TEST(GltfFiles, loadsGlb) {
     Blob blob;
     blob.floats({0, 0, 0, 2, 0, 0, 0, 2, 0});
     blob.ints(kUnsignedShort, {0, 1, 2});
@@ -112,7 +112,7 @@ TEST(GltfFiles, LoadsGlb) {
                          ": GLB header: GLB_INVALID_VERSION: container version 1 is not 2");
 }
 
-TEST(GltfFiles, ErrorsAreOneLineAndNameTheFile) {
+TEST(GltfFiles, errorsAreOneLineAndNameTheFile) {
     const fs::path dir = freshDir("errors");
     std::string error;
     EXPECT_FALSE(loadGltf(dir / "missing.gltf", &error));
@@ -131,7 +131,7 @@ TEST(GltfFiles, ErrorsAreOneLineAndNameTheFile) {
 // ---------------------------------------------------------------------------------------------
 // Asset and extensions.
 
-TEST(GltfAssetRules, VersionsAndExtensions) {
+TEST(GltfAssetRules, versionsAndExtensions) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     const fs::path path = freshDir("version") / "model.gltf";
@@ -152,7 +152,7 @@ TEST(GltfAssetRules, VersionsAndExtensions) {
     expectRecoverable(doc, blob, "extensionsRequired: UNUSED_EXTENSION_REQUIRED");
 }
 
-TEST(GltfStrict, CleanFilesLoadUnderStrict) {
+TEST(GltfStrict, cleanFilesLoadUnderStrict) {
     GltfLimits strict;
     strict.strict = true;
     std::string error;

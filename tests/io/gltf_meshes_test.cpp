@@ -48,7 +48,7 @@ std::optional<Asset> loadTopology(const std::string& name, int mode,
     return loadDoc(name, doc, blob, error);
 }
 
-TEST(GltfPrimitive, TrianglesKeepIndexOrder) {
+TEST(GltfPrimitive, trianglesKeepIndexOrder) {
     std::string error;
     const auto asset = loadTopology("triangles", 4, {0, 1, 2, 2, 1, 3}, &error);
     ASSERT_TRUE(asset) << error;
@@ -58,7 +58,7 @@ TEST(GltfPrimitive, TrianglesKeepIndexOrder) {
     EXPECT_EQ(mesh.faceIndices, mesh.triangleIndices);
 }
 
-TEST(GltfPrimitive, IncompleteTriangleIsDroppedWithAWarning) {
+TEST(GltfPrimitive, incompleteTriangleIsDroppedWithAWarning) {
     std::string error;
     const auto asset = loadTopology("incomplete", 4, {0, 1, 2, 3}, &error);
     ASSERT_TRUE(asset) << error;
@@ -68,7 +68,7 @@ TEST(GltfPrimitive, IncompleteTriangleIsDroppedWithAWarning) {
         << allWarnings(*asset);
 }
 
-TEST(GltfPrimitive, TriangleStripAlternatesWinding) {
+TEST(GltfPrimitive, triangleStripAlternatesWinding) {
     // Spec §3.7.2.1: p_i = {v_i, v_(i+(1+i%2)), v_(i+(2-i%2))}.
     std::string error;
     auto asset = loadTopology("strip", 5, {0, 1, 2, 3, 4}, &error);
@@ -91,7 +91,7 @@ TEST(GltfPrimitive, TriangleStripAlternatesWinding) {
     EXPECT_EQ(asset->meshes[0].primitives[0].mesh.triangleIndices.size(), 12u);
 }
 
-TEST(GltfPrimitive, TriangleFanAroundFirstVertex) {
+TEST(GltfPrimitive, triangleFanAroundFirstVertex) {
     // Spec §3.7.2.1: p_i = {v_(i+1), v_(i+2), v_0}.
     std::string error;
     auto asset = loadTopology("fan", 6, {}, &error);
@@ -106,7 +106,7 @@ TEST(GltfPrimitive, TriangleFanAroundFirstVertex) {
               (std::vector<uint32_t>{4, 3, 5, 3, 2, 5}));
 }
 
-TEST(GltfPrimitive, PointsAndLinesAreSkippedWithAWarning) {
+TEST(GltfPrimitive, pointsAndLinesAreSkippedWithAWarning) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0},
@@ -132,7 +132,7 @@ TEST(GltfPrimitive, PointsAndLinesAreSkippedWithAWarning) {
         << error;
 }
 
-TEST(GltfPrimitive, MissingNormalsAreGeneratedFlat) {
+TEST(GltfPrimitive, missingNormalsAreGeneratedFlat) {
     // Non-indexed: no vertex is shared, so the vertex normals are the face normals.
     Blob blob;
     blob.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 1, 0});
@@ -155,7 +155,7 @@ TEST(GltfPrimitive, MissingNormalsAreGeneratedFlat) {
     expectVec3(primitive.mesh.neutral[4].position, 0, 0, 1);
 }
 
-TEST(GltfPrimitive, IndexOutOfRangeIsAnError) {
+TEST(GltfPrimitive, indexOutOfRangeIsAnError) {
     std::string error;
     EXPECT_FALSE(loadTopology("bad_index", 4, {0, 1, 6}, &error));
     EXPECT_NE(error.find("mesh 0 primitive 0: ACCESSOR_INDEX_OOB: index 2 is 6, but the primitive "
@@ -164,7 +164,7 @@ TEST(GltfPrimitive, IndexOutOfRangeIsAnError) {
         << error;
 }
 
-TEST(GltfPrimitive, PositionIsRequired) {
+TEST(GltfPrimitive, positionIsRequired) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"primitives": [{"attributes": {"NORMAL": 0}}]}])";
@@ -178,7 +178,7 @@ TEST(GltfPrimitive, PositionIsRequired) {
 // ---------------------------------------------------------------------------------------------
 // Morph targets.
 
-TEST(GltfTargets, ExtraAttributesAndMovedLists) {
+TEST(GltfTargets, extraAttributesAndMovedLists) {
     Blob blob = triangleBlob();  // view 0: POSITION
     const auto addView = [&blob](std::initializer_list<float> values) {
         const size_t offset = blob.floats(values);
@@ -270,7 +270,7 @@ TEST(GltfTargets, ExtraAttributesAndMovedLists) {
     EXPECT_EQ(color->targetDeltas[1], (std::vector<float>{-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0}));
 }
 
-TEST(GltfTargets, NormalDeltaWithoutNormalsIsIgnored) {
+TEST(GltfTargets, normalDeltaWithoutNormalsIsIgnored) {
     Blob blob = triangleBlob();
     blob.floats({0, 0, 1, 0, 0, 1, 0, 0, 1});
     Doc doc = triangleDoc();
@@ -291,7 +291,7 @@ TEST(GltfTargets, NormalDeltaWithoutNormalsIsIgnored) {
     EXPECT_TRUE(hasWarning(*asset, "target 0 moves NORMAL")) << allWarnings(*asset);
 }
 
-TEST(GltfTargets, PrimitivesMustAgreeOnTargetCount) {
+TEST(GltfTargets, primitivesMustAgreeOnTargetCount) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 0}]},
@@ -304,7 +304,7 @@ TEST(GltfTargets, PrimitivesMustAgreeOnTargetCount) {
         << error;
 }
 
-TEST(GltfTargets, TargetCountMustMatchVertexCount) {
+TEST(GltfTargets, targetCountMustMatchVertexCount) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.accessors = std::string("[") + kTriangleAccessor +
@@ -322,7 +322,7 @@ TEST(GltfTargets, TargetCountMustMatchVertexCount) {
         << error;
 }
 
-TEST(GltfTargets, MeshWeightsAndTargetNames) {
+TEST(GltfTargets, meshWeightsAndTargetNames) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"name": "face", "weights": [0.25, 0.75],
@@ -351,7 +351,7 @@ TEST(GltfTargets, MeshWeightsAndTargetNames) {
         << error;
 }
 
-TEST(GltfTargets, LimitsAreCheckedBeforeAllocation) {
+TEST(GltfTargets, limitsAreCheckedBeforeAllocation) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0},
@@ -374,7 +374,7 @@ TEST(GltfTargets, LimitsAreCheckedBeforeAllocation) {
 // ---------------------------------------------------------------------------------------------
 // Meshes.
 
-TEST(GltfMeshRules, TargetsAndWeights) {
+TEST(GltfMeshRules, targetsAndWeights) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes =
@@ -398,7 +398,7 @@ TEST(GltfMeshRules, TargetsAndWeights) {
     expectFatal(doc, blob, "MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT");
 }
 
-TEST(GltfMeshRules, AttributeFormatAndCounts) {
+TEST(GltfMeshRules, attributeFormatAndCounts) {
     Blob blob = triangleBlob();
     blob.floats({0, 0, 1, 0, 0, 1});
     Doc doc = triangleDoc();
@@ -423,7 +423,7 @@ TEST(GltfMeshRules, AttributeFormatAndCounts) {
     expectFatal(doc, blob, "POSITION: UNRESOLVED_REFERENCE: refers to accessor 7");
 }
 
-TEST(GltfMeshRules, IndexOutOfBounds) {
+TEST(GltfMeshRules, indexOutOfBounds) {
     Blob blob = triangleBlob();
     blob.ints(kUnsignedShort, {0, 1, 3});
     blob.pad4();

@@ -22,7 +22,7 @@ namespace {
 
 using namespace gltf_test;  // Blob, Doc, makeGlb, loadDoc, ...
 
-TEST(GltfNodes, TrsMatrixMeshChildrenWeights) {
+TEST(GltfNodes, trsMatrixMeshChildrenWeights) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes =
@@ -69,7 +69,7 @@ TEST(GltfNodes, TrsMatrixMeshChildrenWeights) {
     EXPECT_EQ(asset->defaultScene, 0);
 }
 
-TEST(GltfNodes, InvalidReferencesAreErrors) {
+TEST(GltfNodes, invalidReferencesAreErrors) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     std::string error;
@@ -104,7 +104,7 @@ TEST(GltfNodes, InvalidReferencesAreErrors) {
         << error;
 }
 
-TEST(GltfNodes, CyclesAndSharedChildrenAreErrors) {
+TEST(GltfNodes, cyclesAndSharedChildrenAreErrors) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     std::string error;
@@ -130,7 +130,7 @@ TEST(GltfNodes, CyclesAndSharedChildrenAreErrors) {
         << error;
 }
 
-TEST(GltfNodes, NoScenesMeansOneSceneOfRoots) {
+TEST(GltfNodes, noScenesMeansOneSceneOfRoots) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"children": [1]}, {"mesh": 0}, {"mesh": 0}])";
@@ -152,7 +152,7 @@ TEST(GltfNodes, NoScenesMeansOneSceneOfRoots) {
 // ---------------------------------------------------------------------------------------------
 // Nodes and scenes: float32 range, TRS rules, the hierarchy.
 
-TEST(GltfNodeRules, Float32Overflow) {
+TEST(GltfNodeRules, float32Overflow) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"mesh": 0, "translation": [3.5e38, 0, 0]}])";
@@ -178,7 +178,7 @@ TEST(GltfNodeRules, Float32Overflow) {
     EXPECT_TRUE(loadDoc("max_float", doc, blob, &error)) << error;
 }
 
-TEST(GltfNodeRules, MatrixAndTrs) {
+TEST(GltfNodeRules, matrixAndTrs) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
@@ -192,7 +192,7 @@ TEST(GltfNodeRules, MatrixAndTrs) {
     expectFatal(doc, blob, "node 0: ARRAY_LENGTH_NOT_IN_LIST");
 }
 
-TEST(GltfNodeRules, RotationUnitLength) {
+TEST(GltfNodeRules, rotationUnitLength) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"mesh": 0, "rotation": [0, 0, 0, 0]}])";
@@ -211,7 +211,7 @@ TEST(GltfNodeRules, RotationUnitLength) {
     EXPECT_TRUE(rounded->warnings.empty()) << allWarnings(*rounded);
 }
 
-TEST(GltfNodeRules, Hierarchy) {
+TEST(GltfNodeRules, hierarchy) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"children": [1]}, {"children": [0]}, {"mesh": 0}])";

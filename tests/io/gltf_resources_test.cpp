@@ -21,7 +21,7 @@ namespace {
 
 using namespace gltf_test;  // Blob, Doc, makeGlb, loadDoc, ...
 
-TEST(GltfFiles, ExternalBufferNextToTheFile) {
+TEST(GltfFiles, externalBufferNextToTheFile) {
     Blob blob = triangleBlob();
     const fs::path dir = freshDir("external");
     fs::create_directories(dir / "sub dir");
@@ -35,7 +35,7 @@ TEST(GltfFiles, ExternalBufferNextToTheFile) {
     expectVec3(asset->meshes[0].primitives[0].mesh.neutral[1].position, 1, 0, 0);
 }
 
-TEST(GltfFiles, ExternalResourceLimit) {
+TEST(GltfFiles, externalResourceLimit) {
     // A 4096-byte .bin with a small limit that the JSON itself fits under.
     Blob blob;
     for (int i = 0; i < 1024; ++i) {
@@ -55,7 +55,7 @@ TEST(GltfFiles, ExternalResourceLimit) {
         << error;
 }
 
-TEST(GltfFiles, ResourcesOutsideTheFolderAreRefused) {
+TEST(GltfFiles, resourcesOutsideTheFolderAreRefused) {
     Blob blob = triangleBlob();
     const fs::path base = freshDir("escape");
     const fs::path assetDir = base / "asset";

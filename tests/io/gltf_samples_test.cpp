@@ -55,7 +55,7 @@ std::vector<uint8_t> glbBin(const std::vector<uint8_t>& glb) {
         }                                                                          \
     } while (0)
 
-TEST(GltfSharedAssets, EveryFileLoads) {
+TEST(GltfSharedAssets, everyFileLoads) {
     REQUIRE_SHARED_ASSETS();
     size_t loaded = 0;
     for (const auto& entry : fs::recursive_directory_iterator(kSharedAssets)) {
@@ -130,7 +130,7 @@ void checkAnimatedMorphCube(const Asset& asset, const std::vector<uint8_t>& bin)
     EXPECT_EQ(animation.samplers[0].input[126], floatAt(bin, 2760 + 126 * 4));
 }
 
-TEST(GltfSharedAssets, AnimatedMorphCube) {
+TEST(GltfSharedAssets, animatedMorphCube) {
     REQUIRE_SHARED_ASSETS();
     const fs::path dir = kSharedAssets / "AnimatedMorphCube";
     std::string error;
@@ -152,7 +152,7 @@ TEST(GltfSharedAssets, AnimatedMorphCube) {
     checkAnimatedMorphCube(*glb, glbBin(readBytes(glbPath)));
 }
 
-TEST(GltfSharedAssets, AnimatedMorphCubeQuantized) {
+TEST(GltfSharedAssets, animatedMorphCubeQuantized) {
     REQUIRE_SHARED_ASSETS();
     // KHR_mesh_quantization: accessor 0 NORMAL BYTE normalized (view 0, stride 4), 1 POSITION
     // UNSIGNED_SHORT (view 1 at byte 288, stride 8), targets {2 NORMAL, 3 POSITION SHORT at
@@ -198,7 +198,7 @@ TEST(GltfSharedAssets, AnimatedMorphCubeQuantized) {
     EXPECT_EQ(sampler.input[5], floatAt(bin, 936 + 5 * 4));
 }
 
-TEST(GltfSharedAssets, SimpleMorph) {
+TEST(GltfSharedAssets, simpleMorph) {
     REQUIRE_SHARED_ASSETS();
     // One triangle, no normals, two targets; geometry in simpleMorphGeometry.bin (indices at 0,
     // positions at 8 with stride 12, targets at 8 + 36 and 8 + 72), animation in
@@ -248,7 +248,7 @@ TEST(GltfSharedAssets, SimpleMorph) {
     }
 }
 
-TEST(GltfSharedAssets, MorphPrimitivesTest) {
+TEST(GltfSharedAssets, morphPrimitivesTest) {
     REQUIRE_SHARED_ASSETS();
     // Two primitives of one mesh, one POSITION target each: 21 vertices / 72 indices and
     // 9 vertices / 24 indices; TEXCOORD_0 is not morphed, the texture is never opened.

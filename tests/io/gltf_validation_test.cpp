@@ -29,7 +29,7 @@ std::vector<uint8_t> bytesOf(const std::string& text) {
 // ---------------------------------------------------------------------------------------------
 // JSON nesting (INVALID_JSON).
 
-TEST(JsonDepth, CountsLevelsAndNamesTheFirstTooDeep) {
+TEST(JsonDepth, countsLevelsAndNamesTheFirstTooDeep) {
     // The root object is level 1, "a" level 2, a[1] level 3.
     const std::string text = R"({"a": [0, [[1]]], "b": 2})";
     EXPECT_FALSE(findJsonTooDeep(text, 4));
@@ -43,14 +43,14 @@ TEST(JsonDepth, CountsLevelsAndNamesTheFirstTooDeep) {
     EXPECT_EQ(root->byteOffset, 0u);
 }
 
-TEST(JsonDepth, LeavesSyntaxErrorsToTheParser) {
+TEST(JsonDepth, leavesSyntaxErrorsToTheParser) {
     EXPECT_FALSE(findJsonTooDeep("{\"a\": [1, 2", 8));
     EXPECT_FALSE(findJsonTooDeep("not json", 8));
     // A syntax error after the violation does not hide it.
     EXPECT_TRUE(findJsonTooDeep("[[[[ oops", 2));
 }
 
-TEST(JsonDepth, LongPathsAreCut) {
+TEST(JsonDepth, longPathsAreCut) {
     const std::string text = "{\"" + std::string(100, 'k') + "\": " + std::string(200, '[');
     const auto deep = findJsonTooDeep(text, 100);
     ASSERT_TRUE(deep);
@@ -63,7 +63,7 @@ std::string deepArrays(size_t levels) {
     return std::string(levels, '[') + std::string(levels, ']');
 }
 
-TEST(GltfJson, DeepNestingInExtrasIsAnErrorNotACrash) {
+TEST(GltfJson, deepNestingInExtrasIsAnErrorNotACrash) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.meshes = R"([{"primitives": [{"attributes": {"POSITION": 0}}], "extras": )" +
@@ -72,7 +72,7 @@ TEST(GltfJson, DeepNestingInExtrasIsAnErrorNotACrash) {
     expectFatal(doc, blob, ": INVALID_JSON: nested more than 64 levels deep (at byte ");
 }
 
-TEST(GltfJson, DeepNestingAnywhereIsAnError) {
+TEST(GltfJson, deepNestingAnywhereIsAnError) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.more = R"(, "extensions": {"VENDOR_x": )" + deepArrays(100000) + "}";
@@ -87,7 +87,7 @@ TEST(GltfJson, DeepNestingAnywhereIsAnError) {
     expectFatal(doc, blob, "deepObjects.k.k.k");
 }
 
-TEST(GltfJson, NestingLimitIsALimit) {
+TEST(GltfJson, nestingLimitIsALimit) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     // Root (1), meshes (2), meshes[0] (3), extras (4) and 60 more levels: 64 in all.
@@ -103,7 +103,7 @@ TEST(GltfJson, NestingLimitIsALimit) {
     EXPECT_TRUE(loadDoc("limit", doc, blob, &error, limits)) << error;
 }
 
-TEST(GltfJson, DeepNestingInTheGlbJsonChunk) {
+TEST(GltfJson, deepNestingInTheGlbJsonChunk) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.glb = true;
@@ -116,7 +116,7 @@ TEST(GltfJson, DeepNestingInTheGlbJsonChunk) {
     EXPECT_NE(error.find("INVALID_JSON"), std::string::npos) << error;
 }
 
-TEST(GltfJson, SyntaxErrorsCarryTheCode) {
+TEST(GltfJson, syntaxErrorsCarryTheCode) {
     const fs::path path = freshDir("syntax") / "model.gltf";
     writeText(path, "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [ oops ]}");
     std::string error;
@@ -127,7 +127,7 @@ TEST(GltfJson, SyntaxErrorsCarryTheCode) {
     EXPECT_NE(error.find("INVALID_JSON"), std::string::npos) << error;
 }
 
-TEST(GltfAsset, MissingAssetIsUndefinedProperty) {
+TEST(GltfAsset, missingAssetIsUndefinedProperty) {
     const fs::path path = freshDir("asset") / "model.gltf";
     writeText(path, R"({"nodes": []})");
     std::string error;
@@ -181,7 +181,7 @@ std::string glbError(const std::vector<uint8_t>& bytes) {
 constexpr uint32_t kJson = 0x4E4F534A;
 constexpr uint32_t kBin = 0x004E4942;
 
-TEST(GlbContainer, CanonicalFileLoads) {
+TEST(GlbContainer, canonicalFileLoads) {
     const std::vector<uint8_t> glb = triangleGlb();
     const std::string text(glb.begin(), glb.end());
     std::string error;
@@ -194,7 +194,7 @@ TEST(GlbContainer, CanonicalFileLoads) {
     EXPECT_EQ(packGlb(chunks->json, chunks->bin), text);
 }
 
-TEST(GlbContainer, HeaderCodes) {
+TEST(GlbContainer, headerCodes) {
     const std::vector<uint8_t> glb = triangleGlb();
     EXPECT_NE(glbError({glb.begin(), glb.begin() + 8}).find("GLB_UNEXPECTED_END_OF_HEADER"),
               std::string::npos);
@@ -212,7 +212,7 @@ TEST(GlbContainer, HeaderCodes) {
     EXPECT_NE(error.find("GLB_INVALID_MAGIC"), std::string::npos) << error;
 }
 
-TEST(GlbContainer, LengthMustBeTheFileSize) {
+TEST(GlbContainer, lengthMustBeTheFileSize) {
     const std::vector<uint8_t> glb = triangleGlb();
     // Declared smaller than the file: the rest would be silently ignored.
     std::vector<uint8_t> bytes = glb;
@@ -228,7 +228,7 @@ TEST(GlbContainer, LengthMustBeTheFileSize) {
     EXPECT_NE(glbError(bytes).find("GLB_LENGTH_MISMATCH"), std::string::npos);
 }
 
-TEST(GlbContainer, ChunkCodes) {
+TEST(GlbContainer, chunkCodes) {
     const std::vector<uint8_t> glb = triangleGlb();
     const uint32_t jsonLength = getU32(glb, 12);
     const size_t binHeader = 20 + jsonLength;
@@ -288,7 +288,7 @@ TEST(GlbContainer, ChunkCodes) {
     EXPECT_NE(glbError(bytes).find("GLB_EMPTY_CHUNK"), std::string::npos);
 }
 
-TEST(GlbContainer, UnknownChunksAfterBinAreSkipped) {
+TEST(GlbContainer, unknownChunksAfterBinAreSkipped) {
     std::vector<uint8_t> bytes = triangleGlb();
     appendChunk(&bytes, 0x54584554, {9, 9, 9, 9, 9, 9, 9, 9});  // "TEXT"
     const fs::path path = freshDir("unknown_chunk") / "model.glb";
@@ -301,7 +301,7 @@ TEST(GlbContainer, UnknownChunksAfterBinAreSkipped) {
     EXPECT_EQ(asset->meshes[0].primitives[0].mesh.vertexCount(), 3u);
 }
 
-TEST(GlbContainer, EmptyBinChunkIsReadAsOmitted) {
+TEST(GlbContainer, emptyBinChunkIsReadAsOmitted) {
     Doc doc = triangleDoc();
     doc.glb = true;
     Blob none;
@@ -315,7 +315,7 @@ TEST(GlbContainer, EmptyBinChunkIsReadAsOmitted) {
     EXPECT_TRUE(loadGltf(path, &error)) << error;
 }
 
-TEST(GlbContainer, BinChunkShorterThanTheBuffer) {
+TEST(GlbContainer, binChunkShorterThanTheBuffer) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.glb = true;
@@ -332,7 +332,7 @@ TEST(GlbContainer, BinChunkShorterThanTheBuffer) {
 // ---------------------------------------------------------------------------------------------
 // The schema's integer properties, which tinygltf would replace by their defaults.
 
-TEST(GltfSchema, NegativeAndFractionalValuesAreErrors) {
+TEST(GltfSchema, negativeAndFractionalValuesAreErrors) {
     struct Case {
         const char* json;
         const char* expected;
@@ -389,7 +389,7 @@ TEST(GltfSchema, NegativeAndFractionalValuesAreErrors) {
             "accessors": [{"byteOffset": 0, "count": 1, "bufferView": 0, "min": [-1.5]}]})"));
 }
 
-TEST(GltfSchema, NegativeByteOffsetFailsTheLoad) {
+TEST(GltfSchema, negativeByteOffsetFailsTheLoad) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.accessors = R"([{"bufferView": 0, "byteOffset": -12, "componentType": 5126, "count": 3,
@@ -403,7 +403,7 @@ TEST(GltfSchema, NegativeByteOffsetFailsTheLoad) {
 // ---------------------------------------------------------------------------------------------
 // Buffers.
 
-TEST(GltfBufferRules, GlbBuffers) {
+TEST(GltfBufferRules, glbBuffers) {
     // A second buffer without uri would silently share the BIN chunk.
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
@@ -434,7 +434,7 @@ TEST(GltfBufferRules, GlbBuffers) {
     EXPECT_NE(error.find("BUFFER_GLB_CHUNK_TOO_BIG"), std::string::npos) << error;
 }
 
-TEST(GltfBufferRules, DataUriAndByteLength) {
+TEST(GltfBufferRules, dataUriAndByteLength) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.uri = "data:text/plain;base64," + blob.base64();
