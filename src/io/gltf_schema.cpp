@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/messages.h"
+
 namespace morph::io {
 namespace {
 
@@ -61,21 +63,8 @@ constexpr const char* kIndexMaps[] = {
     "meshes[].primitives[].targets[]",
 };
 
-constexpr size_t kMaxKeyInPattern = 64;  // longer keys match nothing
-constexpr size_t kMaxKeyShown = 40;
+constexpr size_t kMaxKeyInPattern = 64;   // longer keys match nothing
 constexpr int64_t kMaxIndex = INT32_MAX;  // tinygltf stores indices as int
-
-std::string shownKey(const std::string& key) {
-    std::string out;
-    for (size_t i = 0; i < key.size() && i < kMaxKeyShown; ++i) {
-        const auto c = static_cast<unsigned char>(key[i]);
-        out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
-    }
-    if (key.size() > kMaxKeyShown) {
-        out += "...";
-    }
-    return out;
-}
 
 class SchemaScanner final : public Json::json_sax_t {
 public:
@@ -89,7 +78,7 @@ public:
                                                         : integer(static_cast<int64_t>(value));
     }
     bool number_float(number_float_t, const string_t& text) override {
-        return other(text.size() > kMaxKeyShown ? text.substr(0, kMaxKeyShown) + "..." : text);
+        return other(sanitize(text, kMaxQuoted));
     }
     bool string(string_t&) override { return other("a string"); }
     bool binary(binary_t&) override { return other("binary data"); }
@@ -140,7 +129,7 @@ private:
         }
         const std::string dot = frame.pattern.empty() && frame.shown.empty() ? "" : ".";
         *pattern = frame.pattern + dot + (frame.key.size() > kMaxKeyInPattern ? "?" : frame.key);
-        *shown = frame.shown + dot + shownKey(frame.key);
+        *shown = frame.shown + dot + sanitize(frame.key, kMaxQuoted);
     }
 
     Rule ruleOf(const std::string& pattern) const {
