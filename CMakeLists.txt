@@ -116,6 +116,7 @@ vkmorph_library(morph_io
     src/io/image_io.cpp
     src/io/atomic_file.cpp
     src/io/file_read.cpp
+    src/io/messages.cpp
     src/io/json_document.cpp
     src/io/scene_loader.cpp
     src/io/scene_keyframes.cpp
@@ -125,6 +126,13 @@ vkmorph_library(morph_io
     src/io/glb_container.cpp
     src/io/gltf_schema.cpp
     src/io/gltf_loader.cpp
+    src/io/gltf/resources.cpp
+    src/io/gltf/accessors.cpp
+    src/io/gltf/sparse.cpp
+    src/io/gltf/meshes.cpp
+    src/io/gltf/targets.cpp
+    src/io/gltf/nodes.cpp
+    src/io/gltf/animation.cpp
     src/io/tinygltf_impl.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 
@@ -175,6 +183,8 @@ target_link_libraries(vkmorph_make_assets PRIVATE morph_io)
 add_executable(vkmorph_make_gltf_assets tools/make_gltf_assets.cpp)
 target_compile_options(vkmorph_make_gltf_assets PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::nlohmann_json)
+# tools/gltf_writer.h, shared with the io tests.
+target_include_directories(vkmorph_make_gltf_assets PRIVATE ${CMAKE_SOURCE_DIR})
 
 if(VKMORPH_BUILD_TESTS)
     enable_testing()
