@@ -1,5 +1,7 @@
 #include "io/json_depth.h"
 
+#include "io/messages.h"
+
 #include <cstdint>
 #include <iterator>
 #include <vector>
@@ -11,7 +13,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-constexpr size_t kMaxKeyShown = 40;
 constexpr size_t kMaxLocationShown = 160;
 
 // A character iterator that tells how far the parser has read, so that a container's start can
@@ -49,18 +50,6 @@ private:
     const char* mPosition = nullptr;
     const char** mFurthest = nullptr;
 };
-
-std::string shownKey(const std::string& key) {
-    std::string out;
-    for (size_t i = 0; i < key.size() && i < kMaxKeyShown; ++i) {
-        const auto c = static_cast<unsigned char>(key[i]);
-        out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
-    }
-    if (key.size() > kMaxKeyShown) {
-        out += "...";
-    }
-    return out;
-}
 
 // Counts open containers and stops at the first one too many. Every frame remembers where its
 // next child goes (array index or object key); the path is spelled out only on failure.
@@ -134,7 +123,7 @@ private:
                 location +=
                     "[" + std::to_string(innermost ? frame.nextIndex : frame.nextIndex - 1) + "]";
             } else {
-                location += (location.empty() ? "" : ".") + shownKey(frame.key);
+                location += (location.empty() ? "" : ".") + sanitize(frame.key, kMaxQuoted);
             }
             if (location.size() > kMaxLocationShown) {
                 location.resize(kMaxLocationShown);

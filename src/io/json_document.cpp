@@ -15,8 +15,6 @@ namespace morph::io::json {
 
 namespace {
 
-// Longest part of a user's text (a key, a token) that a one-line message repeats.
-constexpr size_t kMaxQuoted = 40;
 constexpr size_t kMaxJsonMessage = 200;
 
 // Builds the document like nlohmann's own parser, and also knows where it is: so an error names
@@ -129,30 +127,6 @@ private:
 
 }  // namespace
 
-// Shortest round-trip form: "0.5", "1e+07", "inf".
-std::string formatNumber(double value) {
-    char buffer[32];
-    const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-    return std::string(buffer, result.ec == std::errc() ? result.ptr : buffer);
-}
-
-// Text from the file made safe for a one-line message: cut short, control characters replaced.
-std::string sanitize(std::string_view text, size_t maxLength) {
-    std::string out;
-    for (size_t i = 0; i < text.size() && i < maxLength; ++i) {
-        const auto c = static_cast<unsigned char>(text[i]);
-        out += (c < 0x20 || c == 0x7f) ? '?' : static_cast<char>(c);
-    }
-    if (text.size() > maxLength) {
-        out += "...";
-    }
-    return out;
-}
-
-std::string quote(std::string_view text) {
-    return "'" + sanitize(text, kMaxQuoted) + "'";
-}
-
 std::string member(const std::string& location, std::string_view key) {
     return location.empty() ? std::string(key) : location + "." + std::string(key);
 }
@@ -164,10 +138,6 @@ std::string element(const std::string& location, size_t index) {
 // The root has the empty path; messages call it "top level".
 std::string shown(const std::string& location) {
     return location.empty() ? "top level" : location;
-}
-
-std::string plural(size_t count, const char* singular, const char* pluralForm) {
-    return std::to_string(count) + " " + (count == 1 ? singular : pluralForm);
 }
 
 // What a value is, for "expected ..., got ..." messages: scalars show themselves.

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/messages.h"
+
 namespace morph::io::json {
 
 using Json = nlohmann::json;
@@ -27,13 +29,8 @@ std::string member(const std::string& location, std::string_view key);
 std::string element(const std::string& location, size_t index);
 std::string shown(const std::string& location);
 
-// Message pieces: the shortest round-trip number ("0.5", "1e+07"), the user's text cut to 40
-// characters with control characters replaced, a count with its noun, and what a value is
-// ("the string 'x'", "an array of 3 elements", "0.5").
-std::string formatNumber(double value);
-std::string sanitize(std::string_view text, size_t maxLength);
-std::string quote(std::string_view text);
-std::string plural(size_t count, const char* singular, const char* pluralForm);
+// What a value is, for "expected ..., got ..." messages: "the string 'x'", "an array of 3
+// elements", "0.5". Quoting, counts and numbers come from io/messages.h.
 std::string describe(const Json& value);
 // nlohmann's exception text without its "[json.exception...] " tag, on one short line.
 std::string jsonMessage(const char* what);

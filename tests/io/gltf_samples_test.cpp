@@ -1,5 +1,6 @@
-// The glTF loader on the Khronos sample assets in shared/assets/gltf when they are present, with
-// counts read from their JSON and values decoded here from the raw .bin bytes.
+// The glTF loader on the Khronos sample assets in tests/data/gltf (part of the repository, with
+// their licenses), with counts read from their JSON and values decoded here from the raw .bin
+// bytes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,13 +15,14 @@
 
 #include "io/gltf_builder.h"
 #include "io/gltf_loader.h"
+#include "test_data.h"
 
 namespace morph::io {
 namespace {
 
 using namespace gltf_test;  // Blob, Doc, makeGlb, loadDoc, ...
 
-const fs::path kSharedAssets = fs::path(VKMORPH_SOURCE_DIR "/../shared/assets/gltf");
+const fs::path kSamples = morph::test::khronosSample("");
 
 float floatAt(const std::vector<uint8_t>& bytes, size_t offset) {
     uint32_t bits = 0;
@@ -48,17 +50,9 @@ std::vector<uint8_t> glbBin(const std::vector<uint8_t>& glb) {
     return std::vector<uint8_t>(glb.begin() + static_cast<std::ptrdiff_t>(binStart), glb.end());
 }
 
-#define REQUIRE_SHARED_ASSETS()                                                    \
-    do {                                                                           \
-        if (!fs::is_directory(kSharedAssets)) {                                    \
-            GTEST_SKIP() << "no shared glTF assets at " << kSharedAssets.string(); \
-        }                                                                          \
-    } while (0)
-
-TEST(GltfSharedAssets, everyFileLoads) {
-    REQUIRE_SHARED_ASSETS();
+TEST(GltfSamples, everyFileLoads) {
     size_t loaded = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(kSharedAssets)) {
+    for (const auto& entry : fs::recursive_directory_iterator(kSamples)) {
         const std::string extension = entry.path().extension().string();
         if (extension != ".gltf" && extension != ".glb") {
             continue;
@@ -130,9 +124,8 @@ void checkAnimatedMorphCube(const Asset& asset, const std::vector<uint8_t>& bin)
     EXPECT_EQ(animation.samplers[0].input[126], floatAt(bin, 2760 + 126 * 4));
 }
 
-TEST(GltfSharedAssets, animatedMorphCube) {
-    REQUIRE_SHARED_ASSETS();
-    const fs::path dir = kSharedAssets / "AnimatedMorphCube";
+TEST(GltfSamples, animatedMorphCube) {
+    const fs::path dir = kSamples / "AnimatedMorphCube";
     std::string error;
     const auto asset = loadGltf(dir / "glTF" / "AnimatedMorphCube.gltf", &error);
     ASSERT_TRUE(asset) << error;
@@ -152,13 +145,12 @@ TEST(GltfSharedAssets, animatedMorphCube) {
     checkAnimatedMorphCube(*glb, glbBin(readBytes(glbPath)));
 }
 
-TEST(GltfSharedAssets, animatedMorphCubeQuantized) {
-    REQUIRE_SHARED_ASSETS();
+TEST(GltfSamples, animatedMorphCubeQuantized) {
     // KHR_mesh_quantization: accessor 0 NORMAL BYTE normalized (view 0, stride 4), 1 POSITION
     // UNSIGNED_SHORT (view 1 at byte 288, stride 8), targets {2 NORMAL, 3 POSITION SHORT at
     // 288 + 192} and {4, 5 at 288 + 384}, 6 indices (byte 864), 7 times (127 floats at 936),
     // 8 weights UNSIGNED_BYTE normalized (254 at 1444).
-    const fs::path dir = kSharedAssets / "AnimatedMorphCube" / "glTF-Quantized";
+    const fs::path dir = kSamples / "AnimatedMorphCube" / "glTF-Quantized";
     std::string error;
     const auto asset = loadGltf(dir / "AnimatedMorphCube.gltf", &error);
     ASSERT_TRUE(asset) << error;
@@ -198,12 +190,11 @@ TEST(GltfSharedAssets, animatedMorphCubeQuantized) {
     EXPECT_EQ(sampler.input[5], floatAt(bin, 936 + 5 * 4));
 }
 
-TEST(GltfSharedAssets, simpleMorph) {
-    REQUIRE_SHARED_ASSETS();
+TEST(GltfSamples, simpleMorph) {
     // One triangle, no normals, two targets; geometry in simpleMorphGeometry.bin (indices at 0,
     // positions at 8 with stride 12, targets at 8 + 36 and 8 + 72), animation in
     // simpleMorphAnimation.bin (5 times, 10 weights).
-    const fs::path dir = kSharedAssets / "SimpleMorph";
+    const fs::path dir = kSamples / "SimpleMorph";
     const std::vector<uint8_t> geometry = readBytes(dir / "glTF" / "simpleMorphGeometry.bin");
     const std::vector<uint8_t> animationBin = readBytes(dir / "glTF" / "simpleMorphAnimation.bin");
     for (const fs::path& path :
@@ -248,11 +239,10 @@ TEST(GltfSharedAssets, simpleMorph) {
     }
 }
 
-TEST(GltfSharedAssets, morphPrimitivesTest) {
-    REQUIRE_SHARED_ASSETS();
+TEST(GltfSamples, morphPrimitivesTest) {
     // Two primitives of one mesh, one POSITION target each: 21 vertices / 72 indices and
     // 9 vertices / 24 indices; TEXCOORD_0 is not morphed, the texture is never opened.
-    const fs::path dir = kSharedAssets / "MorphPrimitivesTest" / "glTF";
+    const fs::path dir = kSamples / "MorphPrimitivesTest" / "glTF";
     std::string error;
     const auto asset = loadGltf(dir / "MorphPrimitivesTest.gltf", &error);
     ASSERT_TRUE(asset) << error;
