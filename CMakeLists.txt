@@ -43,11 +43,13 @@ set(VKMORPH_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${VKMORPH_GENERATED_DIR}/shaders)
 file(GLOB VKMORPH_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/shared/*)
 find_program(SPIRV_VAL spirv-val REQUIRED)
-# Each entry: symbol, source, extra glslang flags (';'-free). morph_capture_vert is morph.vert
-# with MORPH_CAPTURE defined: the same code, plus a store of what it computed.
+# Each entry: symbol, source, extra glslang flags (';'-free). morph_vert both draws and, by a
+# specialization constant, captures (so the tested binary is the drawn one);
+# morph_vert_no_stores is the same code without the capture store, for devices that lack
+# vertexPipelineStoresAndAtomics.
 set(VKMORPH_SHADERS
     "morph_vert|morph.vert|"
-    "morph_capture_vert|morph.vert|-DMORPH_CAPTURE"
+    "morph_vert_no_stores|morph.vert|-DMORPH_NO_VERTEX_STORES"
     "mesh_vert|mesh.vert|"
     "mesh_frag|mesh.frag|"
     "morph_comp|morph.comp|"

@@ -3,9 +3,11 @@
 // The vertex-shader morph path: the neutral vertex arrives as vertex attributes, the difference
 // vectors are fetched by gl_VertexIndex, and the weights come from push constants.
 //
-// Built twice (see CMakeLists.txt): plain for drawing, and with MORPH_CAPTURE for
-// `vkmorph export --path vertex`, where the same code also stores what it computed so the
-// result can be read back. The capture variant needs vertexPipelineStoresAndAtomics.
+// One binary draws and captures: the specialization constant kCapture (MORPH_SPEC_CAPTURE) adds
+// a store of what the shader computed, for `vkmorph export --path vertex` and the read-back
+// tests, so the code that is tested is the code that draws. The store needs
+// vertexPipelineStoresAndAtomics; for a device without it the build also compiles this file with
+// MORPH_NO_VERTEX_STORES, which leaves the store out (and read-back is then unavailable).
 #include "morph_common.glsl"
 #include "morph_targets.glsl"
 
@@ -15,7 +17,8 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 0) out vec3 outWorldPosition;
 layout(location = 1) out vec3 outWorldNormal;
 
-#ifdef MORPH_CAPTURE
+#ifndef MORPH_NO_VERTEX_STORES
+layout(constant_id = MORPH_SPEC_CAPTURE) const bool kCapture = false;
 layout(std430, set = 0, binding = MORPH_BINDING_OUTPUT) writeonly buffer CaptureBlock {
     float captured[];
 };
@@ -27,15 +30,17 @@ void main() {
     uint v = uint(gl_VertexIndex);
     applyMorphTargets(v, position, normal);
 
-#ifdef MORPH_CAPTURE
-    uint base = v * MORPH_FLOATS_PER_VERTEX;
-    captured[base] = position.x;
-    captured[base + 1u] = position.y;
-    captured[base + 2u] = position.z;
-    captured[base + 3u] = normal.x;
-    captured[base + 4u] = normal.y;
-    captured[base + 5u] = normal.z;
-    gl_PointSize = 1.0;
+#ifndef MORPH_NO_VERTEX_STORES
+    if (kCapture) {
+        uint base = v * MORPH_FLOATS_PER_VERTEX;
+        captured[base] = position.x;
+        captured[base + 1u] = position.y;
+        captured[base + 2u] = position.z;
+        captured[base + 3u] = normal.x;
+        captured[base + 4u] = normal.y;
+        captured[base + 5u] = normal.z;
+        gl_PointSize = 1.0;  // the capture draws one point per vertex
+    }
 #endif
 
     outWorldPosition = objectToWorld(position);

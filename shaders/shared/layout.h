@@ -10,6 +10,10 @@
 #define MORPH_BINDING_NEUTRAL 3  // storage, read-only: neutral vertices (compute path input)
 #define MORPH_BINDING_OUTPUT 4   // storage: morphed vertices (compute output, vertex capture)
 
+// Specialization constants. MORPH_SPEC_CAPTURE: morph.vert also stores what it computed into
+// MORPH_BINDING_OUTPUT (the vertex path's read-back); false when drawing.
+#define MORPH_SPEC_CAPTURE 0
+
 // Vertex and VertexDelta are six packed floats: position xyz, normal xyz.
 #define MORPH_FLOATS_PER_VERTEX 6
 

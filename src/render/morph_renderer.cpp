@@ -8,9 +8,9 @@
 #include "core/morph.h"
 #include "shaders/mesh_frag.h"
 #include "shaders/mesh_vert.h"
-#include "shaders/morph_capture_vert.h"
 #include "shaders/morph_comp.h"
 #include "shaders/morph_vert.h"
+#include "shaders/morph_vert_no_stores.h"
 #include "vk/check.h"
 #include "vk/pipeline.h"
 
@@ -144,9 +144,11 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                             vk::MemoryKind::DeviceLocal);
         if (mOptions.path == MorphPath::Cpu) {
-            instance.cpuVertices =
-                vk::createBuffer(mContext, vertexBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                 vk::MemoryKind::HostVisible);
+            // TRANSFER_SRC: readBackMorph copies it back on the device.
+            instance.cpuVertices = vk::createBuffer(
+                mContext, vertexBytes,
+                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                vk::MemoryKind::HostVisible);
         }
         mInstances.push_back(std::move(instance));
     }
@@ -349,14 +351,19 @@ void MorphRenderer::createPipelines() {
     desc.renderPass = mRenderPass.get();
 
     if (mOptions.path == MorphPath::Vertex) {
-        vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(morph_vert_spv));
+        // One binary draws and captures where the device allows vertex-stage stores, so the
+        // read-back tests test the drawn code; the capture only switches the store on.
+        const bool stores = mContext.vertexPipelineStores();
+        vk::ShaderModule vertex = vk::createShaderModule(
+            device, stores ? vk::spirvOf(morph_vert_spv) : vk::spirvOf(morph_vert_no_stores_spv));
         desc.vertexShader = vertex.get();
         mMorphPipeline = vk::createGraphicsPipeline(device, desc);
-        if (mContext.vertexPipelineStores()) {
-            vk::ShaderModule capture =
-                vk::createShaderModule(device, vk::spirvOf(morph_capture_vert_spv));
+        if (stores) {
+            const VkBool32 capture = VK_TRUE;
+            const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(capture)};
+            const VkSpecializationInfo specialization{1, &entry, sizeof(capture), &capture};
             vk::GraphicsPipelineDesc captureDesc = desc;
-            captureDesc.vertexShader = capture.get();
+            captureDesc.vertexSpecialization = &specialization;
             captureDesc.fragmentShader = VK_NULL_HANDLE;
             captureDesc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
             captureDesc.rasterizerDiscard = true;
@@ -508,10 +515,10 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                                      const vk::Buffer& source, const vk::Buffer& destination) {
-    vk::pipelineBarrier(
-        cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
-        vk::bufferBarrier(source.get(), VK_ACCESS_SHADER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT));
+                                      VkAccessFlags writerAccess, const vk::Buffer& source,
+                                      const vk::Buffer& destination) {
+    vk::pipelineBarrier(cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        vk::bufferBarrier(source.get(), writerAccess, VK_ACCESS_TRANSFER_READ_BIT));
     const VkBufferCopy region{0, 0, source.sizeInBytes()};
     vkCmdCopyBuffer(cmd, source.get(), destination.get(), 1, &region);
     vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
@@ -527,11 +534,6 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     const MorphMesh& mesh = meshOf(instance);
     const uint32_t vertexCount = mesh.vertexCount();
     std::vector<Vertex> vertices(vertexCount);
-    if (mOptions.path == MorphPath::Cpu) {
-        blendMorphTargets(mesh, weights.data(),
-                          std::min<size_t>(weights.size(), mesh.targetCount()), vertices.data());
-        return vertices;
-    }
     if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
         *error = "device " + mContext.gpu().name +
                  " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
@@ -543,10 +545,21 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
     const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
+    if (mOptions.path == MorphPath::Cpu) {
+        // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
+        // submitted work uses it now (every submission is waited for).
+        blendMorphTargets(mesh, weights.data(),
+                          std::min<size_t>(weights.size(), mesh.targetCount()),
+                          static_cast<Vertex*>(instance.cpuVertices.mapped()));
+    }
     VkCommandBuffer cmd = mCommands.begin();
-    if (mOptions.path == MorphPath::Compute) {
+    if (mOptions.path == MorphPath::Cpu) {
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
+                          instance.cpuVertices, host);
+    } else if (mOptions.path == MorphPath::Compute) {
         recordComputeMorph(cmd, instance, push);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, instance.morphed, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                          instance.morphed, host);
     } else {
         // Earlier readers of the output (a read-back copy) finish before the vertex shader
         // stores into it.
@@ -567,7 +580,8 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         // every vertex is captured, also those that no triangle references.
         vkCmdDraw(cmd, vertexCount, 1, 0, 0);
         vkCmdEndRenderPass(cmd);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, instance.morphed, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                          instance.morphed, host);
     }
     mCommands.submitAndWait();
     std::memcpy(vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));

@@ -75,8 +75,10 @@ public:
 
     // The morphed vertices of one instance (object space, before its transform) as the selected
     // path computes them, read back from the device: the vertex path captures what its vertex
-    // shader computed, the compute path reads its output buffer, the CPU path returns the CPU
-    // blend. Fails if the vertex path's capture needs a feature the device lacks.
+    // shader computed (the drawing binary with its capture constant on), the compute path reads
+    // its output buffer, the CPU path blends into the vertex buffer it draws from and copies
+    // that buffer back on the device. Fails if the vertex path's capture needs a feature the
+    // device lacks.
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
                                                      std::string* error, size_t instance = 0);
 
@@ -117,7 +119,8 @@ private:
     void pushAll(VkCommandBuffer cmd, const MorphPushConstants& push);
     void beginRenderPass(VkCommandBuffer cmd);
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                           const vk::Buffer& source, const vk::Buffer& destination);
+                           VkAccessFlags writerAccess, const vk::Buffer& source,
+                           const vk::Buffer& destination);
     const MorphMesh& meshOf(const InstanceGpu& instance) const {
         return *mMeshes[instance.mesh].mesh;
     }
@@ -145,7 +148,7 @@ private:
     vk::PipelineLayout mPipelineLayout;
     vk::Pipeline mMorphPipeline;    // morph.vert + mesh.frag
     vk::Pipeline mMeshPipeline;     // mesh.vert + mesh.frag
-    vk::Pipeline mCapturePipeline;  // morph_capture.vert, rasterizer discard (vertex export)
+    vk::Pipeline mCapturePipeline;  // morph.vert with its capture constant on, rasterizer discard
     vk::Pipeline mComputePipeline;  // morph.comp
 };
 

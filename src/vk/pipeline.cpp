@@ -45,6 +45,7 @@ Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& des
     stages[stageCount].stage = VK_SHADER_STAGE_VERTEX_BIT;
     stages[stageCount].module = desc.vertexShader;
     stages[stageCount].pName = "main";
+    stages[stageCount].pSpecializationInfo = desc.vertexSpecialization;
     ++stageCount;
     if (desc.fragmentShader != VK_NULL_HANDLE) {
         stages[stageCount].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;

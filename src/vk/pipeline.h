@@ -27,6 +27,7 @@ Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShade
 // The fixed-function state vkmorph's draws vary; everything else is the same for all of them.
 struct GraphicsPipelineDesc {
     VkShaderModule vertexShader = VK_NULL_HANDLE;
+    const VkSpecializationInfo* vertexSpecialization = nullptr;  // null: the constants' defaults
     VkShaderModule fragmentShader = VK_NULL_HANDLE;  // may be null with rasterizerDiscard
     std::vector<VkVertexInputBindingDescription> bindings;
     std::vector<VkVertexInputAttributeDescription> attributes;
