@@ -469,6 +469,37 @@ TEST(MorphStaysFinite, normalsAndWeightsThemselves) {
     EXPECT_EQ(problem, "weight 1 is not finite");
 }
 
+// morphBoundStaysFinite: the same bound with each mesh's largest magnitudes, so true must imply
+// that morphStaysFinite passes; near the limit it may say false where the exact check passes.
+TEST(MorphBoundStaysFinite, passingImpliesTheExactCheckPasses) {
+    MorphMesh mesh = twoTargetTriangle();
+    const MorphMagnitudes magnitudes = morphMagnitudes(mesh);
+    for (const std::vector<float>& weights :
+         {std::vector<float>{1.0f, -2.0f}, std::vector<float>{1000.0f, 1000.0f},
+          std::vector<float>{}, std::vector<float>{1e30f, 0.0f}}) {
+        if (morphBoundStaysFinite(magnitudes, weights, glm::dmat4(1.0))) {
+            EXPECT_TRUE(morphStaysFinite(mesh, weights, glm::dmat4(1.0)));
+        }
+    }
+    EXPECT_TRUE(
+        morphBoundStaysFinite(magnitudes, std::vector<float>{1.0f, -2.0f}, glm::dmat4(1.0)));
+    // The two targets move different vertices: each vertex alone stays under the bound, but the
+    // mesh-wide magnitudes add both, so only the exact check can pass this.
+    mesh.targets[0].deltas = std::vector<VertexDelta>(3, {{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}});
+    mesh.targets[1].deltas = mesh.targets[0].deltas;
+    mesh.targets[0].deltas[0].position = {1e38f, 0.0f, 0.0f};
+    mesh.targets[1].deltas[1].position = {1e38f, 0.0f, 0.0f};
+    for (Vertex& v : mesh.neutral) {
+        v.position = {0.0f, 0.0f, 0.0f};
+    }
+    const std::vector<float> ones = {1.0f, 1.0f};
+    EXPECT_FALSE(morphBoundStaysFinite(morphMagnitudes(mesh), ones, glm::dmat4(1.0)));
+    EXPECT_TRUE(morphStaysFinite(mesh, ones, glm::dmat4(1.0)));
+    // Non-finite weights never pass.
+    const std::vector<float> nan = {std::nanf(""), 0.0f};
+    EXPECT_FALSE(morphBoundStaysFinite(morphMagnitudes(mesh), nan, glm::dmat4(1.0)));
+}
+
 TEST(MorphStaysFinite, worldTransformIsIncluded) {
     const MorphMesh mesh = neutralTriangle();  // positions within [0, 1]
     std::string problem;
