@@ -119,6 +119,7 @@ vkmorph_library(morph_io
     src/io/atomic_file.cpp
     src/io/file_read.cpp
     src/io/messages.cpp
+    src/io/input_limits.cpp
     src/io/json_document.cpp
     src/io/scene_loader.cpp
     src/io/scene_keyframes.cpp
@@ -160,7 +161,6 @@ target_link_libraries(morph_render PUBLIC morph_vk morph_core)
 
 vkmorph_library(morph_app
     src/app/cli.cpp
-    src/app/input_limits.cpp
     src/app/morph_source.cpp
     src/app/obj_source.cpp
     src/app/scene_source.cpp

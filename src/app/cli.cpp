@@ -103,7 +103,7 @@ int runCommandLine(int argc, char** argv) {
     if (listGpusFlag) {
         return listGpus();
     }
-    InputLimits limits = inputLimits(maxFileMiB, maxVertices, maxTargets);
+    InputLimits limits = io::inputLimits(maxFileMiB, maxVertices, maxTargets);
     limits.gltf.strict = strict;
     render.source.args.limits = limits;
     exportCommand.source.args.limits = limits;

@@ -15,13 +15,15 @@
 
 #include <glm/mat4x4.hpp>
 
-#include "app/input_limits.h"
 #include "core/animation.h"
 #include "core/camera.h"
 #include "core/mesh.h"
 #include "core/morph.h"
+#include "io/input_limits.h"
 
 namespace morph::app {
+
+using io::InputLimits;
 
 enum class InputKind { Obj, Scene, Gltf };
 

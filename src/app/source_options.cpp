@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
-#include "core/morph.h"
+#include "io/input_limits.h"
 
 namespace morph::app {
 
@@ -31,7 +31,7 @@ std::optional<std::vector<float>> parseWeights(std::string_view text, std::strin
     std::vector<float> weights;
     size_t start = 0;
     char bound[32];
-    std::snprintf(bound, sizeof(bound), "%g", static_cast<double>(kMaxAbsWeight));
+    std::snprintf(bound, sizeof(bound), "%g", static_cast<double>(io::kMaxAbsWeight));
     while (true) {
         const size_t comma = text.find(',', start);
         const std::string_view item =
@@ -44,7 +44,7 @@ std::optional<std::vector<float>> parseWeights(std::string_view text, std::strin
                      "' is not a number";
             return std::nullopt;
         }
-        if (!std::isfinite(value) || std::abs(value) > kMaxAbsWeight) {
+        if (!std::isfinite(value) || std::abs(value) > io::kMaxAbsWeight) {
             *error = "--weights '" + std::string(text) + "': '" + std::string(item) +
                      "' is outside [-" + bound + ", " + bound + "]";
             return std::nullopt;

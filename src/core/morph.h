@@ -18,11 +18,6 @@ namespace morph {
 // Largest mesh vertexCount * targetCount the loaders accept; checked before any allocation.
 inline constexpr uint64_t kMaxMorphVertexTargets = uint64_t{1} << 26;
 
-// The largest |weight| any input may give (--weights, scene weight tracks): far outside [0, 1] a
-// morph extrapolates the shape into nonsense, and this bound keeps p1 + sum_k w_k d_k finite for
-// any finite float deltas a loader accepts.
-inline constexpr float kMaxAbsWeight = 1000.0f;
-
 // Builds difference vectors d_i = p_target,i - p_neutral,i. Every target must have the neutral's
 // vertex count and the same faces; `names` label the meshes in error messages (names[0] is the
 // neutral, names[k+1] target k) and name the targets. On failure returns nullopt and sets *error.

@@ -10,22 +10,10 @@
 #include <string_view>
 
 #include "core/asset.h"
+#include "io/input_limits.h"
 
 namespace morph::io {
 
-struct GltfLimits {
-    uint64_t maxFileBytes = uint64_t{1} << 30;
-    uint64_t maxVertices = uint64_t{1} << 24;       // per primitive
-    uint64_t maxTargets = 4096;                     // per mesh
-    uint64_t maxVertexTargets = uint64_t{1} << 26;  // vertices x targets, per primitive
-    // Nesting levels of the JSON (the root object is level 1), checked before tinygltf, whose
-    // reader recurses once per level. Real assets stay below 10, even with deep `extras`.
-    uint32_t maxJsonDepth = 64;
-    // Recoverable validator errors (docs/GLTF.md: declared min/max that do not match the data,
-    // a rotation slightly off unit length, ...) are warnings, read as the table says; strict
-    // makes each of them fatal instead. The CLI's --strict sets it.
-    bool strict = false;
-};
 
 // The size in bytes of one component of a glTF accessor's componentType (glTF 2.0 spec
 // §3.6.2.2): 1, 2 or 4; 0 for a number that is not a glTF 2.0 component type.

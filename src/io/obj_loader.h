@@ -19,17 +19,10 @@
 #include <vector>
 
 #include "core/mesh.h"
+#include "io/input_limits.h"
 
 namespace morph::io {
 
-// Checked while parsing, before anything of that size is allocated.
-struct ObjLimits {
-    uint64_t maxFileBytes = uint64_t{1} << 30;
-    uint64_t maxVertices = uint64_t{1} << 24;
-    uint64_t maxFaceCorners = uint64_t{1} << 26;
-    uint32_t maxCornersPerFace = 4096;
-    uint64_t maxLineBytes = uint64_t{1} << 20;
-};
 
 // Reads `path`. On failure returns nullopt and sets *error to one line naming the file (and the
 // line number where it applies) and the problem, e.g. "pose.obj:12: face index 40 is out of

@@ -14,6 +14,7 @@
 #include "core/animation.h"
 #include "core/easing.h"
 #include "core/morph.h"
+#include "io/input_limits.h"
 #include "io/json_document.h"
 #include "io/scene_loader.h"
 
@@ -21,23 +22,7 @@ namespace morph::io::scene {
 
 using json::Json;
 
-// Limits, all checked before anything of that size is allocated. A scene is hand-written text
-// of a few kilobytes; these leave room for generated ones and stop hostile ones early.
-inline constexpr uintmax_t kMaxFileBytes = uintmax_t{16} << 20;
-inline constexpr size_t kMaxKeyframes = 100000;  // per track
-inline constexpr size_t kMaxTargets = 4096;
-// The deepest real scene is 5 levels (bezier_controls[i][j][k] inside the root); the limit only
-// keeps a file of 16 MiB of '[' from building a 16-million-level document.
-inline constexpr size_t kMaxDepth = 32;
-inline constexpr double kMaxFrameRate = 1000.0;
-// Keeps duration · frame_rate <= 10^9, so a frame count always fits a uint32_t.
-inline constexpr double kMaxDuration = 1e6;
-inline constexpr double kMaxAbsTime = 1e6;
-// Far beyond any scene (the bundled body has radius 1), and small enough that squared lengths,
-// arc lengths and finite differences cannot overflow.
-inline constexpr double kMaxAbsCoordinate = 1e6;
-// Weights are bounded as the CLI's --weights are (core/morph.h).
-inline constexpr double kMaxAbsWeight = morph::kMaxAbsWeight;
+using namespace scene_limits;  // the limits of io/input_limits.h, weights as the CLI's
 inline constexpr const char* kEaseNames = "linear, in, out, inout, smoothstep or cubic";
 
 enum class TimeUnits { Seconds, Fraction };

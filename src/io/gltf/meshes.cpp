@@ -1,5 +1,7 @@
 #include "io/gltf/meshes.h"
 
+#include <cassert>
+
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -85,11 +87,13 @@ void buildTriangles(Context& ctx, int mode, const std::vector<uint32_t>& indices
 
 // §3.6.2.4 requires 4-byte aligned vertex attributes; bytes are read one at a time here, so
 // a misaligned one is still read exactly.
+// Call it only after the accessor decoded: its bufferView is then known to be in range.
 bool checkVertexAlignment(Context& ctx, int index) {
     const tinygltf::Accessor& accessor = ctx.model.accessors[static_cast<size_t>(index)];
     if (accessor.bufferView < 0) {
         return true;
     }
+    assert(static_cast<size_t>(accessor.bufferView) < ctx.model.bufferViews.size());
     const tinygltf::BufferView& view =
         ctx.model.bufferViews[static_cast<size_t>(accessor.bufferView)];
     const uint64_t offset = view.byteOffset + accessor.byteOffset;
@@ -355,7 +359,9 @@ bool decodeAttribute(Context& ctx, int index, const std::string& user, VectorSha
                         ": accessor " + std::to_string(index) + " has " + str(accessor.count) +
                         " elements, but POSITION has " + str(vertexCount));
     }
-    return checkVertexAlignment(ctx, index) && decodeFloats(ctx, index, vertexCount, out);
+    // Decoding first: it checks the accessor's bufferView index and bounds, which the alignment
+    // check relies on (found by fuzzing: an out-of-range bufferView read past the views).
+    return decodeFloats(ctx, index, vertexCount, out) && checkVertexAlignment(ctx, index);
 }
 
 }  // namespace morph::io::gltf

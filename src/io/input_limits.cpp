@@ -1,8 +1,8 @@
-#include "app/input_limits.h"
+#include "io/input_limits.h"
 
 #include <limits>
 
-namespace morph::app {
+namespace morph::io {
 
 namespace {
 
@@ -22,8 +22,8 @@ uint64_t growthFactor(uint64_t requested, uint64_t fallback) {
 }  // namespace
 
 InputLimits inputLimits(uint64_t maxFileMiB, uint64_t maxVertices, uint64_t maxTargets) {
-    const io::ObjLimits objDefaults;
-    const io::GltfLimits gltfDefaults;
+    const ObjLimits objDefaults;
+    const GltfLimits gltfDefaults;
     InputLimits limits;
     if (maxFileMiB != 0) {
         limits.obj.maxFileBytes = saturatingProduct(maxFileMiB, uint64_t{1} << 20);
@@ -45,4 +45,4 @@ InputLimits inputLimits(uint64_t maxFileMiB, uint64_t maxVertices, uint64_t maxT
     return limits;
 }
 
-}  // namespace morph::app
+}  // namespace morph::io
