@@ -12,7 +12,8 @@
 # The scratch copy (build-mutate/, or VKMORPH_MUTATE_DIR) holds the tracked files as they are in
 # the working tree and one build, rebuilt incrementally per mutation. The GPU tests run on
 # lavapipe with VKMORPH_REQUIRE_GPU=1, so a missing device fails instead of passing by a skip.
-# Not part of the per-commit test command: a full run takes about 20 minutes on two cores.
+# Not part of the per-commit test command: a run from scratch took 8 min 49 s on two cores (the
+# first build, then 12 mutations of 7 to 39 s each).
 # Exits 1 if any mutation was missed or its patch failed to apply or build.
 set -euo pipefail
 
@@ -78,7 +79,8 @@ for patch in "${patches[@]}"; do
     fi
     failing="$(grep -c -E '^\s*[0-9]+ - .*\((Failed|Timeout|Subprocess)' "$log" || true)"
     took=$((SECONDS - start))
-    rows+=("| $name | $bug | \`$tests\` | $result | $failing | ${took}s |")
+    # A '|' inside a Markdown table cell must be escaped, also within code.
+    rows+=("| $name | $bug | \`${tests//|/\\|}\` | $result | $failing | ${took}s |")
     echo "vkmorph mutate: $name: $result ($failing failing tests, ${took}s)"
     [[ "$result" == caught ]] || failed=1
 done
