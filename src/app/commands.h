@@ -122,7 +122,4 @@ int listGpus();
 // Prints "vkmorph: error: <message>" on stderr: the one line every failure ends with.
 void printError(const std::string& message);
 
-// --weights must give exactly one weight per target; prints the error otherwise.
-bool checkWeightCount(size_t weightCount, uint32_t targetCount);
-
 }  // namespace morph::app

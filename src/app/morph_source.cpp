@@ -152,8 +152,8 @@ double MorphSource::frameTime(uint32_t frame, uint32_t frameCount) const {
 FrameInput MorphSource::frameAt(double t) const {
     FrameInput input = evaluate(t);
     if (mWeightsOverride) {
-        // Every instance takes the override, as many weights as its mesh has targets (openSource
-        // checked the count against every morphed mesh).
+        // Every morphed instance takes the override whole (openSource checked its length against
+        // every morphed mesh); a mesh without targets takes none.
         for (size_t i = 0; i < input.weights.size() && i < mInstances.size(); ++i) {
             const size_t count =
                 std::min<size_t>(mWeightsOverride->size(), mInstances[i]->targetCount());
@@ -247,6 +247,16 @@ Camera MorphSource::sequenceCamera(std::optional<double> stillTime, float aspect
 
 namespace {
 
+// --weights must give exactly one weight per target: a miscount is almost always a mistake.
+bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
+    if (weightCount == targetCount) {
+        return true;
+    }
+    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
+               std::to_string(targetCount) + " target(s)");
+    return false;
+}
+
 // An option given that the kind has no use for: a usage error that names the kind and says
 // what the option is for.
 bool rejectOption(const SourceArgs& args, InputKind kind, bool given, const char* option,
@@ -312,6 +322,14 @@ std::unique_ptr<MorphSource> openSource(const SourceArgs& args) {
         printError(args.path + ": --weights needs morph targets, and the " + describe(kind) +
                    " has none" + (kind == InputKind::Obj ? " (give each pose with --target)" : ""));
         return nullptr;
+    }
+    // --weights gives one weight per target of every morphed mesh (frameAt hands them out); a
+    // glTF asset has already been checked the same way by evaluateAsset.
+    for (const MorphMesh* mesh : instances) {
+        if (args.weights && mesh->targetCount() > 0 &&
+            !checkWeightCount(args.weights->size(), mesh->targetCount())) {
+            return nullptr;
+        }
     }
     if (args.frameCount && !source->animated()) {
         printError(args.path + ": --frames needs an animation, and the " + describe(kind) +

@@ -76,10 +76,6 @@ std::unique_ptr<MorphSource> openObjSource(const SourceArgs& args) {
         printError(error);
         return nullptr;
     }
-    if (args.weights && mesh->targetCount() > 0 &&
-        !checkWeightCount(args.weights->size(), mesh->targetCount())) {
-        return nullptr;
-    }
     return std::make_unique<ObjSource>(args, std::move(*mesh));
 }
 

@@ -124,14 +124,6 @@ std::unique_ptr<MorphSource> openSceneSource(const SourceArgs& args) {
             return nullptr;
         }
     }
-    if (args.weights) {
-        for (const MorphMesh* mesh : body->instances()) {
-            if (mesh->targetCount() > 0 &&
-                !checkWeightCount(args.weights->size(), mesh->targetCount())) {
-                return nullptr;
-            }
-        }
-    }
     return std::make_unique<SceneSource>(args.path, std::move(*scene), std::move(body),
                                          args.weights);
 }

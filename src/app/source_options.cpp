@@ -14,16 +14,6 @@ void printError(const std::string& message) {
     std::fprintf(stderr, "vkmorph: error: %s\n", message.c_str());
 }
 
-// --weights must give exactly one weight per target: a miscount is almost always a mistake.
-bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
-    if (weightCount == targetCount) {
-        return true;
-    }
-    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
-               std::to_string(targetCount) + " target(s)");
-    return false;
-}
-
 namespace {
 
 // A comma-separated list of finite floats within +-kMaxAbsWeight, e.g. "0.5,0.25,1".

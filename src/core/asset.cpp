@@ -448,42 +448,4 @@ void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, 
     }
 }
 
-bool drawItemsStayFinite(const Asset& asset, const std::vector<DrawItem>& items,
-                         std::string* error) {
-    for (const DrawItem& item : items) {
-        const AssetPrimitive& primitive = asset.meshes[static_cast<size_t>(item.mesh)]
-                                              .primitives[static_cast<size_t>(item.primitive)];
-        const std::string name = "node " + std::to_string(item.node) + " (mesh " +
-                                 std::to_string(item.mesh) + " primitive " +
-                                 std::to_string(item.primitive) + "): ";
-        std::string problem;
-        if (!morphStaysFinite(primitive.mesh, item.weights, item.world, &problem)) {
-            if (error != nullptr) {
-                *error = name + problem;
-            }
-            return false;
-        }
-        for (const ExtraAttribute& extra : primitive.extras) {
-            for (size_t i = 0; i < extra.neutral.size(); ++i) {
-                double bound = std::abs(double{extra.neutral[i]});
-                for (size_t k = 0; k < item.weights.size() && k < extra.targetDeltas.size(); ++k) {
-                    if (!extra.targetDeltas[k].empty()) {
-                        bound += std::abs(double{item.weights[k]}) *
-                                 std::abs(double{extra.targetDeltas[k][i]});
-                    }
-                }
-                if (!(bound <= kFiniteMorphBound)) {
-                    if (error != nullptr) {
-                        *error = name + extra.semantic + " of vertex " +
-                                 std::to_string(i / extra.components) +
-                                 " overflows float32 when morphed";
-                    }
-                    return false;
-                }
-            }
-        }
-    }
-    return true;
-}
-
 }  // namespace morph

@@ -131,16 +131,6 @@ struct AssetPose {
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
                                                    std::string* error);
 
-// Whether every draw item of `items` (from evaluateAsset on `asset`) stays finite in float32 on
-// every path: morphStaysFinite for its primitive, weights and world matrix, and the same bound
-// on its extra attributes (|neutral| + sum_k |w_k| |delta_k| per component). Call it after each
-// evaluation, before anything is drawn or written: finite inputs can still overflow (a
-// translation of 3e38 under a parent scaled by 10, weights of 1e30 on deltas of 1e10). On failure
-// returns false and sets *error to one line, e.g. "node 2 (mesh 0 primitive 0): vertex 7: the
-// morphed position in world space reaches 3.5e+38, beyond the float32 bound 1.7e+38".
-bool drawItemsStayFinite(const Asset& asset, const std::vector<DrawItem>& items,
-                         std::string* error);
-
 // The CPU reference for an extra attribute: neutral + sum_k w_k delta_k, COLOR clamped to [0, 1],
 // TANGENT xyz renormalized and w kept. Writes vertexCount * components floats.
 void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,

@@ -1,5 +1,7 @@
 #include "core/morph.h"
 
+#include "core/messages.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -148,27 +150,51 @@ std::string shortNumber(double value) {
     return buffer;
 }
 
+// The bound of morphStaysFinite for one set of per-component magnitudes: which part exceeds
+// kFiniteMorphBound (null when none), and by how much. Shared by the per-vertex check and the
+// mesh-wide one, so the two cannot disagree on the rule.
+struct BoundExcess {
+    const char* what = nullptr;  // "the morphed position", "... normal", "... in world space"
+    double reached = 0.0;
+};
+
+BoundExcess exceedsFiniteBound(const glm::dvec3& position, const glm::dvec3& normal,
+                               const glm::dmat4& world) {
+    const double morphed = std::max({position.x, position.y, position.z});
+    if (!(morphed <= kFiniteMorphBound)) {
+        return {"the morphed position", morphed};
+    }
+    const double normalBound = std::max({normal.x, normal.y, normal.z});
+    if (!(normalBound <= kFiniteMorphBound)) {
+        return {"the morphed normal", normalBound};
+    }
+    for (int r = 0; r < 3; ++r) {
+        double t = std::abs(world[3][r]);
+        for (int c = 0; c < 3; ++c) {
+            t += std::abs(world[c][r]) * position[c];
+        }
+        if (!(t <= kFiniteMorphBound)) {
+            return {"the morphed position in world space", t};
+        }
+    }
+    return {};
+}
+
 }  // namespace
 
 bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
                       const glm::dmat4& world, std::string* problem) {
-    const auto fail = [problem](std::string text) {
-        if (problem != nullptr) {
-            *problem = std::move(text);
-        }
-        return false;
-    };
     for (size_t k = 0; k < weights.size(); ++k) {
         if (!std::isfinite(weights[k])) {
-            return fail("weight " + std::to_string(k) + " is not finite");
+            return fail(problem, "weight " + std::to_string(k) + " is not finite");
         }
     }
     for (int c = 0; c < 4; ++c) {
         for (int r = 0; r < 4; ++r) {
             if (!(std::abs(world[c][r]) <= std::numeric_limits<float>::max())) {
-                return fail("the world transform's column " + std::to_string(c) + ", row " +
-                            std::to_string(r) + " is " + shortNumber(world[c][r]) +
-                            ", beyond float32");
+                return fail(problem, "the world transform's column " + std::to_string(c) +
+                                         ", row " + std::to_string(r) + " is " +
+                                         shortNumber(world[c][r]) + ", beyond float32");
             }
         }
     }
@@ -182,28 +208,11 @@ bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
             position += w * glm::abs(glm::dvec3(d.position));
             normal += w * glm::abs(glm::dvec3(d.normal));
         }
-        const double morphed = std::max({position.x, position.y, position.z});
-        if (!(morphed <= kFiniteMorphBound)) {
-            return fail("vertex " + std::to_string(v) + ": the morphed position reaches " +
-                        shortNumber(morphed) + ", beyond the float32 bound " +
-                        shortNumber(kFiniteMorphBound));
-        }
-        const double normalBound = std::max({normal.x, normal.y, normal.z});
-        if (!(normalBound <= kFiniteMorphBound)) {
-            return fail("vertex " + std::to_string(v) + ": the morphed normal reaches " +
-                        shortNumber(normalBound) + ", beyond the float32 bound " +
-                        shortNumber(kFiniteMorphBound));
-        }
-        for (int r = 0; r < 3; ++r) {
-            double t = std::abs(world[3][r]);
-            for (int c = 0; c < 3; ++c) {
-                t += std::abs(world[c][r]) * position[c];
-            }
-            if (!(t <= kFiniteMorphBound)) {
-                return fail("vertex " + std::to_string(v) +
-                            ": the morphed position in world space reaches " + shortNumber(t) +
-                            ", beyond the float32 bound " + shortNumber(kFiniteMorphBound));
-            }
+        const BoundExcess excess = exceedsFiniteBound(position, normal, world);
+        if (excess.what != nullptr) {
+            return fail(problem, "vertex " + std::to_string(v) + ": " + excess.what + " reaches " +
+                                     shortNumber(excess.reached) + ", beyond the float32 bound " +
+                                     shortNumber(kFiniteMorphBound));
         }
     }
     return true;
@@ -243,20 +252,7 @@ bool morphBoundStaysFinite(const MorphMagnitudes& magnitudes, std::span<const fl
         position += w * magnitudes.deltaPosition[k];
         normal += w * magnitudes.deltaNormal[k];
     }
-    if (!(std::max({position.x, position.y, position.z}) <= kFiniteMorphBound) ||
-        !(std::max({normal.x, normal.y, normal.z}) <= kFiniteMorphBound)) {
-        return false;
-    }
-    for (int r = 0; r < 3; ++r) {
-        double t = std::abs(world[3][r]);
-        for (int c = 0; c < 3; ++c) {
-            t += std::abs(world[c][r]) * position[c];
-        }
-        if (!(t <= kFiniteMorphBound)) {
-            return false;
-        }
-    }
-    return true;
+    return exceedsFiniteBound(position, normal, world).what == nullptr;
 }
 
 }  // namespace morph

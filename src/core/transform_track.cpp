@@ -5,8 +5,8 @@
 // positions; quaternions of nonzero finite length, normalized here; settings.ease holds one entry
 // (for every segment) or one per segment; frameRate > 0; with loop the last keyframe repeats the
 // first (position within 1e-9 of the path's bounding-box diagonal, orientation equal up to sign,
-// since q and -q are the same rotation) and the path is built closed, so the seam is smooth (the
-// a smooth loop: the first supporting point is also the last, and the direction does not jump).
+// since q and -q are the same rotation) and the path is built closed, so the seam is smooth (a
+// smooth loop: the first supporting point is also the last, and the direction does not jump).
 // Errors are one line naming the field ("keyframes[3].t: times must increase"); the scene loader
 // prefixes the file.
 //

@@ -1,4 +1,5 @@
 #include "core/asset.h"
+#include "core/morph.h"
 
 #include <gtest/gtest.h>
 
@@ -656,7 +657,8 @@ namespace morph {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// drawItemsStayFinite: what evaluateAsset produced, checked before drawing or writing.
+// The node hierarchy's world matrices through morphStaysFinite, as the commands check every
+// frame: each node's numbers fit a float, their product need not.
 
 Asset finiteTestAsset() {
     Asset asset;
@@ -669,12 +671,6 @@ Asset finiteTestAsset() {
     MorphTarget target;
     target.deltas.assign(3, VertexDelta{{0, 0, 1}, {0, 0, 0}});
     primitive.mesh.targets = {target};
-    ExtraAttribute color;
-    color.semantic = "COLOR_0";
-    color.components = 3;
-    color.neutral.assign(9, 0.5f);
-    color.targetDeltas = {std::vector<float>(9, 1.0f)};
-    primitive.extras = {color};
     mesh.primitives = {primitive};
     asset.meshes = {mesh};
     AssetNode parent;
@@ -686,20 +682,32 @@ Asset finiteTestAsset() {
     return asset;
 }
 
-TEST(DrawItemsStayFinite, nodeTransformsTimesPositions) {
+// morphStaysFinite for every draw item, as MorphSource::framesStayFinite applies it.
+bool itemsStayFinite(const Asset& asset, const std::vector<DrawItem>& items, std::string* error) {
+    for (const DrawItem& item : items) {
+        const MorphMesh& mesh = asset.meshes[static_cast<size_t>(item.mesh)]
+                                    .primitives[static_cast<size_t>(item.primitive)]
+                                    .mesh;
+        if (!morphStaysFinite(mesh, item.weights, item.world, error)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+TEST(AssetFinite, nodeTransformsTimesPositions) {
     Asset asset = finiteTestAsset();
     std::string error;
     std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, {}, &error);
     ASSERT_TRUE(items) << error;
-    EXPECT_TRUE(drawItemsStayFinite(asset, *items, &error)) << error;
+    EXPECT_TRUE(itemsStayFinite(asset, *items, &error)) << error;
 
     // Each node's numbers fit a float; their product in the world matrix does not.
     asset.nodes[0].scale = glm::dvec3(1e20);
     asset.nodes[1].translation = glm::dvec3(3e20, 0, 0);
     items = evaluateAsset(asset, {}, &error);
     ASSERT_TRUE(items) << error;
-    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
-    EXPECT_EQ(error.rfind("node 1 (mesh 0 primitive 0): ", 0), 0u) << error;
+    EXPECT_FALSE(itemsStayFinite(asset, *items, &error));
     EXPECT_NE(error.find("beyond float32"), std::string::npos) << error;
 
     // A translation of 3e38 (a float) under no scale: positions of 1 push it over the bound.
@@ -707,29 +715,21 @@ TEST(DrawItemsStayFinite, nodeTransformsTimesPositions) {
     asset.nodes[1].translation = glm::dvec3(0, 3e38, 0);
     items = evaluateAsset(asset, {}, &error);
     ASSERT_TRUE(items) << error;
-    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_FALSE(itemsStayFinite(asset, *items, &error));
     EXPECT_NE(error.find("in world space reaches 3e+38"), std::string::npos) << error;
 }
 
-TEST(DrawItemsStayFinite, weightsOverflowPositionsAndExtraAttributes) {
+TEST(AssetFinite, overriddenWeightsOverflowPositions) {
     Asset asset = finiteTestAsset();
     std::string error;
     AssetPose pose;
     pose.weightsOverride = std::vector<float>{3e38f};
     // Positions: 0 + 3e38 * 1 is above FLT_MAX / 2.
-    std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, pose, &error);
+    const std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, pose, &error);
     ASSERT_TRUE(items) << error;
-    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
+    EXPECT_FALSE(itemsStayFinite(asset, *items, &error));
     EXPECT_NE(error.find("vertex 0: the morphed position reaches 3e+38"), std::string::npos)
         << error;
-    // Only the colour overflows when the position deltas are zero.
-    asset.meshes[0].primitives[0].mesh.targets[0].deltas.assign(3, VertexDelta{});
-    items = evaluateAsset(asset, pose, &error);
-    ASSERT_TRUE(items) << error;
-    EXPECT_FALSE(drawItemsStayFinite(asset, *items, &error));
-    EXPECT_EQ(error,
-              "node 1 (mesh 0 primitive 0): COLOR_0 of vertex 0 overflows float32 when "
-              "morphed");
 }
 
 }  // namespace
