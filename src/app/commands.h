@@ -56,6 +56,10 @@ private:
     CLI::Option* mPeriod = nullptr;
 };
 
+// --path vertex|compute|cpu, for render and export: the names are render's own
+// (render::toString), so the list cannot drift.
+void addPathOption(CLI::App* command, std::string& pathText, const std::string& help);
+
 // `vkmorph render`: a still (--time or --weights) as FILE.png, or an animation (--frames) as a
 // folder of frames with a contact sheet.
 struct RenderCommand {

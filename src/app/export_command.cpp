@@ -14,8 +14,6 @@
 
 namespace morph::app {
 
-void addPathOption(CLI::App* command, std::string& pathText, const std::string& help);
-
 void ExportCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOnly);
     addPathOption(command, mPathText, "Which morph path computes the result");

@@ -149,6 +149,14 @@ double MorphSource::frameTime(uint32_t frame, uint32_t frameCount) const {
     return sequenceFrameTime(frame, frameCount, mStartTime, mDuration, mLoop);
 }
 
+std::vector<double> MorphSource::frameTimes(uint32_t frameCount) const {
+    std::vector<double> times(frameCount);
+    for (uint32_t frame = 0; frame < frameCount; ++frame) {
+        times[frame] = frameTime(frame, frameCount);
+    }
+    return times;
+}
+
 FrameInput MorphSource::frameAt(double t) const {
     FrameInput input = evaluate(t);
     if (mWeightsOverride) {
@@ -238,11 +246,7 @@ Camera MorphSource::sequenceCamera(std::optional<double> stillTime, float aspect
         return frameCamera(times, aspectRatio);
     }
     constexpr uint32_t kCameraSamples = 64;
-    std::vector<double> times;
-    for (uint32_t i = 0; i < kCameraSamples; ++i) {
-        times.push_back(frameTime(i, kCameraSamples));
-    }
-    return frameCamera(times, aspectRatio);
+    return frameCamera(frameTimes(kCameraSamples), aspectRatio);
 }
 
 namespace {

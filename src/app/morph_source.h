@@ -86,8 +86,9 @@ public:
     double startTime() const { return mStartTime; }
     double duration() const { return mDuration; }
     bool loops() const { return mLoop; }
-    // Frame j of frameCount over the range (core/timing.h's sequenceFrameTime).
+    // Frame j of frameCount over the range (core/timing.h's sequenceFrameTime), and all of them.
     double frameTime(uint32_t frame, uint32_t frameCount) const;
+    std::vector<double> frameTimes(uint32_t frameCount) const;
 
     // Every instance's weights and model matrix at time t, with --weights applied.
     FrameInput frameAt(double t) const;

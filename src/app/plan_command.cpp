@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "app/command_support.h"
 #include "app/commands.h"
 #include "io/image_io.h"
 #include "io/plot.h"
@@ -166,19 +167,11 @@ bool PlanCommand::finish(std::string* error) {
 int runPlan(const PlanCommand& command) {
     const SourceArgs& args = command.source.args;
     const std::unique_ptr<MorphSource> source = openSource(args);
-    if (!source) {
-        return kExitUsage;
-    }
-    if (source->instances().empty()) {
-        printError(args.path + ": the " + std::string(describe(source->kind())) +
-                   " has nothing to plan: no triangle mesh is drawn");
+    if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
     const uint32_t frameCount = *args.frameCount;
-    std::vector<double> times;
-    for (uint32_t frame = 0; frame < frameCount; ++frame) {
-        times.push_back(source->frameTime(frame, frameCount));
-    }
+    const std::vector<double> times = source->frameTimes(frameCount);
     if (!source->framesStayFinite(times)) {
         return kExitUsage;
     }

@@ -37,7 +37,6 @@ bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_
 
 }  // namespace
 
-// --path, for render and export: the names are render's own, so the list cannot drift.
 void addPathOption(CLI::App* command, std::string& pathText, const std::string& help) {
     using render::MorphPath;
     command->add_option("--path", pathText, help)
@@ -83,13 +82,8 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
         return kExitUsage;
     }
     const double stillTime = args.time.value_or(source->startTime());
-    std::vector<double> times;
-    for (uint32_t frame = 0; animation && frame < *args.frameCount; ++frame) {
-        times.push_back(source->frameTime(frame, *args.frameCount));
-    }
-    if (!animation) {
-        times.push_back(stillTime);
-    }
+    const std::vector<double> times =
+        animation ? source->frameTimes(*args.frameCount) : std::vector<double>{stillTime};
     if (!source->framesStayFinite(times) || !prepareOutput(command.out, animation)) {
         return kExitUsage;
     }
