@@ -33,6 +33,9 @@ protected:
         std::string error;
         const std::optional<MorphMesh> mesh = loadDefaultMorphSet(&error);
         EXPECT_TRUE(mesh) << error;
+        if (!mesh) {
+            return Image{};
+        }
         render::RendererOptions options;
         options.width = kSize;
         options.height = kSize;
