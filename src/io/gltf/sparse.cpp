@@ -53,38 +53,33 @@ bool layoutSparse(Context& ctx, int index, const tinygltf::Accessor& accessor, u
         return false;
     }
 
-    // Sparse index and value views are tightly packed (§3.6.2.3).
+    // Sparse index and value views are tightly packed (§3.6.2.3): `count` elements of `size`
+    // bytes from the part's byteOffset must lie inside its view.
+    const auto partBytes = [&](const char* part, int viewIndex, int byteOffset, uint64_t size,
+                               const uint8_t** data) {
+        uint64_t length = 0;
+        uint64_t ignoredStride = 0;
+        if (!viewBytes(ctx, viewIndex, name + " sparse " + part, data, &length, &ignoredStride)) {
+            return false;
+        }
+        uint64_t needed = 0;
+        if (!checkedMulAdd(sparseCount, size, static_cast<uint64_t>(byteOffset), &needed) ||
+            needed > length) {
+            return ctx.fail(name + ": ACCESSOR_TOO_LONG: sparse " + part + " bufferView " +
+                            std::to_string(viewIndex) + " is " + str(length) + " bytes but the " +
+                            part + " need " + str(needed));
+        }
+        *data += byteOffset;
+        return true;
+    };
     const uint8_t* indexData = nullptr;
-    uint64_t indexLength = 0;
-    uint64_t ignoredStride = 0;
-    if (!viewBytes(ctx, sparse.indices.bufferView, name + " sparse indices", &indexData,
-                   &indexLength, &ignoredStride)) {
-        return false;
-    }
-    uint64_t needed = 0;
-    if (!checkedMulAdd(sparseCount, indexSize, static_cast<uint64_t>(sparse.indices.byteOffset),
-                       &needed) ||
-        needed > indexLength) {
-        return ctx.fail(name + ": ACCESSOR_TOO_LONG: sparse indices bufferView " +
-                        std::to_string(sparse.indices.bufferView) + " is " + str(indexLength) +
-                        " bytes but the indices need " + str(needed));
-    }
-    indexData += sparse.indices.byteOffset;
-
     const uint8_t* valueData = nullptr;
-    uint64_t valueLength = 0;
-    if (!viewBytes(ctx, sparse.values.bufferView, name + " sparse values", &valueData, &valueLength,
-                   &ignoredStride)) {
+    if (!partBytes("indices", sparse.indices.bufferView, sparse.indices.byteOffset, indexSize,
+                   &indexData) ||
+        !partBytes("values", sparse.values.bufferView, sparse.values.byteOffset, elementSize,
+                   &valueData)) {
         return false;
     }
-    if (!checkedMulAdd(sparseCount, elementSize, static_cast<uint64_t>(sparse.values.byteOffset),
-                       &needed) ||
-        needed > valueLength) {
-        return ctx.fail(name + ": ACCESSOR_TOO_LONG: sparse values bufferView " +
-                        std::to_string(sparse.values.bufferView) + " is " + str(valueLength) +
-                        " bytes but the values need " + str(needed));
-    }
-    valueData += sparse.values.byteOffset;
 
     // §3.6.2.3: indices MUST strictly increase and be below the accessor's count.
     uint64_t previous = 0;
