@@ -47,9 +47,17 @@ void computeVertexNormals(Mesh& mesh);
 // polygons that modelling tools export. Returns false if faceSizes and faceIndices disagree.
 bool triangulateFaces(Mesh& mesh);
 
+// How the GPU stores a mesh's deltas (core/delta_format.h: names, sizes, quantization).
+enum class DeltaFormat { F32, F16, Snorm16 };
+
 struct MorphTarget {
     std::string name;
     std::vector<VertexDelta> deltas;  // one per vertex of the neutral mesh
+    // DeltaFormat::Snorm16 only: the power-of-two scales that decode the int16 codes of the
+    // position and normal deltas (delta = code * scale); zero where the target does not move
+    // that attribute.
+    float positionScale = 0.0f;
+    float normalScale = 0.0f;
 };
 
 // A neutral mesh plus K targets, each a list of difference vectors. This is the whole input of
@@ -60,6 +68,9 @@ struct MorphMesh {
     std::vector<uint32_t> faceSizes;  // the neutral's original polygons, kept for export
     std::vector<uint32_t> faceIndices;
     std::vector<MorphTarget> targets;
+    // The format the deltas were quantized to: every delta is exactly representable in it, so
+    // the GPU paths store them in this format without further loss (core/delta_format.h).
+    DeltaFormat deltaFormat = DeltaFormat::F32;
 
     uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
     uint32_t targetCount() const { return static_cast<uint32_t>(targets.size()); }
