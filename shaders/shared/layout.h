@@ -5,16 +5,37 @@
 
 // Descriptor set 0.
 #define MORPH_BINDING_CAMERA 0   // uniform: view-projection, eye, light
-#define MORPH_BINDING_DELTAS 1   // storage, read-only: difference vectors, target-major
-#define MORPH_BINDING_WEIGHTS 2  // storage, read-only: one float per target, when K is large
+#define MORPH_BINDING_DELTAS 1   // uniform texel buffer: dense position deltas, target-major
+#define MORPH_BINDING_WEIGHTS 2  // storage, read-only: the active-target list, when K is large
 #define MORPH_BINDING_NEUTRAL 3  // storage, read-only: neutral vertices (compute path input)
 #define MORPH_BINDING_OUTPUT 4   // storage: morphed vertices (compute output, vertex capture)
+#define MORPH_BINDING_DELTA_NORMALS 5     // uniform texel buffer: dense normal deltas
+#define MORPH_BINDING_SPARSE_INDEX 6      // uniform texel buffer: per-vertex entry lists
+#define MORPH_BINDING_SPARSE_POSITIONS 7  // uniform texel buffer: position delta per entry
+#define MORPH_BINDING_SPARSE_NORMALS 8    // uniform texel buffer: normal delta per entry
+
+// MorphPush.flags. ACTIVE_LIST: the terms come from the active list in MORPH_BINDING_WEIGHTS
+// (else from pushedWeights); the delta format (bits 1-2); SPARSE: some targets are sparse.
+#define MORPH_FLAG_ACTIVE_LIST 1u
+#define MORPH_FLAG_FORMAT_SHIFT 1u
+#define MORPH_FLAG_FORMAT_MASK 3u
+#define MORPH_FLAG_SPARSE 8u
+
+// The stored delta formats (core::DeltaFormat, in this order).
+#define MORPH_DELTA_F32 0u
+#define MORPH_DELTA_F16 1u
+#define MORPH_DELTA_SNORM16 2u
+
+// Slot values in an active-list entry (16 bits each): the target stores no such delta, or it
+// is a sparse target whose deltas are in the per-vertex entry lists.
+#define MORPH_SLOT_NONE 65535u
+#define MORPH_SLOT_SPARSE 65534u
 
 // Specialization constants. MORPH_SPEC_CAPTURE: morph.vert also stores what it computed into
 // MORPH_BINDING_OUTPUT (the vertex path's read-back); false when drawing.
 #define MORPH_SPEC_CAPTURE 0
 
-// Vertex and VertexDelta are six packed floats: position xyz, normal xyz.
+// Vertex is six packed floats: position xyz, normal xyz.
 #define MORPH_FLOATS_PER_VERTEX 6
 
 // Weights that travel in push constants; more targets than this read a weight buffer. Four

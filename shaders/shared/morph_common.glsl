@@ -6,10 +6,10 @@ layout(push_constant) uniform MorphPush {
     vec4 modelRows[3];   // object -> world, the rows of a 3x4 affine matrix
     vec4 normalRows[3];  // inverse transpose of the 3x3 part, for normals
     vec4 pushedWeights;  // weights of the first MORPH_MAX_PUSHED_WEIGHTS targets
-    uint targetCount;      // K, or the active-list length when weightsInBuffer is set
+    uint targetCount;       // K, or the active-list length with MORPH_FLAG_ACTIVE_LIST
     uint vertexCount;
-    uint weightsInBuffer;  // nonzero: read the active list from the weight buffer instead
-    uint reserved;
+    uint flags;             // MORPH_FLAG_*
+    uint pushedNormalMask;  // pushed weights: bit k set when target k has normal deltas
 } pc;
 
 layout(std140, set = 0, binding = MORPH_BINDING_CAMERA) uniform CameraBlock {

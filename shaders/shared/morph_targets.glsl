@@ -1,51 +1,140 @@
 // How a shader reads the morph targets: the one place that knows the delta layout and binding
 // scheme (its C++ side is morph::render::MorphTargetBuffers). Include after morph_common.glsl.
 //
-// Layout: target-major, deltas[(k * vertexCount + v) * 6 + c], c = position xyz, normal xyz.
-// Target-major keeps each target's deltas contiguous, so targets with weight zero are skipped
-// without touching their memory.
+// Why texel buffers: a uniform texel buffer may hold maxTexelBufferElements texels (2^27 on
+// most devices, lavapipe included) where a storage buffer stops at maxStorageBufferRange
+// (128 MiB on lavapipe), and on lavapipe a texel fetch loads a whole xyz delta at once where a
+// storage-buffer read loads one 32-bit word per lane at a time. The texels are raw uints, so
+// one sampler type serves every stored format and the shader decodes them exactly.
+//
+// Dense targets: target-major, texel slot * vertexCount + v, so a target with weight zero is
+// skipped without touching its memory. Only targets that move normals have a normal slot.
+// Sparse targets: per vertex v, sparseIndex[v] .. sparseIndex[v + 1] are its entries, sorted
+// by target; entry e's target is sparseIndex[vertexCount + 1 + e], its deltas are
+// sparsePositions[e] and sparseNormals[e]. The cost is one entry per moved vertex.
 
-layout(std430, set = 0, binding = MORPH_BINDING_DELTAS) readonly buffer DeltaBlock {
-    float deltas[];
-};
+layout(set = 0, binding = MORPH_BINDING_DELTAS) uniform usamplerBuffer deltaPositions;
+layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS) uniform usamplerBuffer deltaNormals;
+layout(set = 0, binding = MORPH_BINDING_SPARSE_INDEX) uniform usamplerBuffer sparseIndex;
+layout(set = 0, binding = MORPH_BINDING_SPARSE_POSITIONS) uniform usamplerBuffer sparsePositions;
+layout(set = 0, binding = MORPH_BINDING_SPARSE_NORMALS) uniform usamplerBuffer sparseNormals;
 
-// For more than MORPH_MAX_PUSHED_WEIGHTS targets: the active list, the targets whose weight is
-// not zero, in increasing target order, as (target index, weight bits) pairs. pc.targetCount
-// then counts the entries, so 1024 targets of which 3 are active cost 3 iterations.
+// For more than MORPH_MAX_PUSHED_WEIGHTS targets (or snorm16, or sparse targets): the active
+// list, the targets whose weight is not zero, in increasing target order. Entry: target index,
+// position slot | normal slot << 16 (MORPH_SLOT_* for none and sparse), and the bits of the
+// position and normal weights: w times the target's snorm16 scale (w itself otherwise), taken
+// once per frame on the host. pc.targetCount then counts the entries, so 1024 targets of which
+// 3 are active cost 3 iterations.
 layout(std430, set = 0, binding = MORPH_BINDING_WEIGHTS) readonly buffer ActiveTargetBlock {
-    uvec2 activeTargets[];
+    uvec4 activeTargets[];
 };
 
-// The (target, weight) of loop step i.
-void morphTerm(uint i, out uint k, out float w) {
-    if (pc.weightsInBuffer != 0u) {
-        k = activeTargets[i].x;
-        w = uintBitsToFloat(activeTargets[i].y);
-        return;
+struct MorphTerm {
+    uint target;
+    uint positionSlot;
+    uint normalSlot;
+    float positionWeight;
+    float normalWeight;
+};
+
+// The term of loop step i.
+MorphTerm morphTerm(uint i) {
+    MorphTerm term;
+    if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
+        uvec4 entry = activeTargets[i];
+        term.target = entry.x;
+        term.positionSlot = entry.y & 0xffffu;
+        term.normalSlot = entry.y >> 16;
+        term.positionWeight = uintBitsToFloat(entry.z);
+        term.normalWeight = uintBitsToFloat(entry.w);
+        return term;
     }
-    k = i;
+    // Pushed weights: every target dense, slot k for its position; the normal slots count only
+    // the targets that have normal deltas, so target k's is the number of such targets below k.
+    term.target = i;
+    term.positionSlot = i;
+    uint below = pc.pushedNormalMask & ((1u << i) - 1u);
+    term.normalSlot =
+        ((pc.pushedNormalMask >> i) & 1u) != 0u ? uint(bitCount(below)) : MORPH_SLOT_NONE;
     // The clamp never changes a value (i < MORPH_MAX_PUSHED_WEIGHTS here), but keeps the index
     // in range even where a compiler evaluates this load speculatively: on lavapipe, an
     // out-of-range dynamic index into the push-constant block from the untaken side of this
     // branch made the invocation write nothing (caught by tests/gpu/morph_paths_test.cpp, K=5).
-    w = pc.pushedWeights[min(i, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
+    term.positionWeight = pc.pushedWeights[min(i, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
+    term.normalWeight = term.positionWeight;
+    return term;
+}
+
+// One stored delta as the float vector it encodes. Every decode is exact (bit moves, half to
+// float, int16 to float), so the CPU reference, which blends the same decoded values
+// (core/delta_format.h), agrees with the shader to the last bit.
+vec3 decodeDelta(uvec4 texel) {
+    uint format = (pc.flags >> MORPH_FLAG_FORMAT_SHIFT) & MORPH_FLAG_FORMAT_MASK;
+    if (format == MORPH_DELTA_F32) {
+        return uintBitsToFloat(texel.xyz);
+    }
+    if (format == MORPH_DELTA_F16) {
+        return vec3(unpackHalf2x16(texel.x), unpackHalf2x16(texel.y).x);
+    }
+    // snorm16: the codes; the weight carries the target's power-of-two scale.
+    return vec3(bitfieldExtract(int(texel.x), 0, 16), bitfieldExtract(int(texel.x), 16, 16),
+                bitfieldExtract(int(texel.y), 0, 16));
+}
+
+// The sparse entries of one vertex, walked in target order alongside the active list.
+struct SparseCursor {
+    uint entry;
+    uint end;
+    uint target;  // target of `entry`, or MORPH_SLOT_NONE past the end
+};
+
+uint sparseTargetAt(uint entry, uint end) {
+    return entry < end ? texelFetch(sparseIndex, int(pc.vertexCount + 1u + entry)).x
+                       : MORPH_SLOT_NONE;
 }
 
 // p_out = p1 + sum_k w_k d_k, n_out = normalize(n1 + sum_k w_k dn_k): the blend of docs/FORMULAS.md,
 // summed in target order exactly as morph::blendMorphTargets does on the CPU (which also skips
-// zero weights, so both add the same terms in the same order).
+// zero weights, and adds nothing but zeros where a target stores no delta, so both add the same
+// values in the same order).
 void applyMorphTargets(uint v, inout vec3 position, inout vec3 normal) {
     vec3 neutralNormal = normal;
+    SparseCursor cursor = SparseCursor(0u, 0u, MORPH_SLOT_NONE);
+    if ((pc.flags & MORPH_FLAG_SPARSE) != 0u) {
+        cursor.entry = texelFetch(sparseIndex, int(v)).x;
+        cursor.end = texelFetch(sparseIndex, int(v + 1u)).x;
+        cursor.target = sparseTargetAt(cursor.entry, cursor.end);
+    }
     for (uint i = 0u; i < pc.targetCount; ++i) {
-        uint k;
-        float w;
-        morphTerm(i, k, w);
-        if (w == 0.0) {
+        MorphTerm term = morphTerm(i);
+        if (term.positionWeight == 0.0 && term.normalWeight == 0.0) {
             continue;  // uniform across the draw: no divergence, and no memory traffic
         }
-        uint base = (k * pc.vertexCount + v) * MORPH_FLOATS_PER_VERTEX;
-        position += w * vec3(deltas[base], deltas[base + 1u], deltas[base + 2u]);
-        normal += w * vec3(deltas[base + 3u], deltas[base + 4u], deltas[base + 5u]);
+        if (term.positionSlot == MORPH_SLOT_SPARSE) {
+            while (cursor.target < term.target) {
+                ++cursor.entry;
+                cursor.target = sparseTargetAt(cursor.entry, cursor.end);
+            }
+            if (cursor.target == term.target) {
+                position += term.positionWeight *
+                            decodeDelta(texelFetch(sparsePositions, int(cursor.entry)));
+                if (term.normalSlot == MORPH_SLOT_SPARSE) {
+                    normal += term.normalWeight *
+                              decodeDelta(texelFetch(sparseNormals, int(cursor.entry)));
+                }
+            }
+            continue;
+        }
+        if (term.positionSlot != MORPH_SLOT_NONE) {
+            position += term.positionWeight *
+                        decodeDelta(texelFetch(deltaPositions,
+                                               int(term.positionSlot * pc.vertexCount + v)));
+        }
+        if (term.normalSlot != MORPH_SLOT_NONE) {
+            normal += term.normalWeight *
+                      decodeDelta(texelFetch(deltaNormals,
+                                             int(term.normalSlot * pc.vertexCount + v)));
+        }
     }
     float lengthSquared = dot(normal, normal);
     normal = lengthSquared > MORPH_MIN_NORMAL_LENGTH_SQ ? normal / sqrt(lengthSquared)

@@ -101,7 +101,7 @@ public:
             mText += buffer;
         }
         mText += "," + std::to_string(push.targetCount) + "," +
-                 std::to_string(push.weightsInBuffer) + "\n";
+                 std::to_string(push.usesActiveList() ? 1 : 0) + "\n";
     }
 
     bool finish(std::string* error) const {

@@ -53,7 +53,9 @@ float snorm16Scale(float maxAbs) {
 
 namespace {
 
-float decodedF16(float value) { return glm::unpackHalf1x16(glm::packHalf1x16(value)); }
+float decodedF16(float value) {
+    return glm::unpackHalf1x16(glm::packHalf1x16(value));
+}
 
 float decodedSnorm16(float value, float scale) {
     if (scale == 0.0f) {

@@ -18,10 +18,12 @@ struct MorphPushConstants {
     glm::vec4 modelRows[3];   // object -> world as the rows of a 3x4 affine matrix
     glm::vec4 normalRows[3];  // inverse transpose of its 3x3 part
     glm::vec4 pushedWeights;  // weights of the first kMaxPushedWeights targets
-    uint32_t targetCount;     // K, or the active-list length when weightsInBuffer is set
+    uint32_t targetCount;     // K, or the active-list length with MORPH_FLAG_ACTIVE_LIST
     uint32_t vertexCount;
-    uint32_t weightsInBuffer;  // nonzero: the shader reads the active list in the weight buffer
-    uint32_t reserved;
+    uint32_t flags;             // MORPH_FLAG_*: active list, delta format, sparse targets
+    uint32_t pushedNormalMask;  // pushed weights: bit k set when target k has normal deltas
+
+    bool usesActiveList() const { return (flags & MORPH_FLAG_ACTIVE_LIST) != 0; }
 };
 static_assert(sizeof(MorphPushConstants) == 128, "must fit the guaranteed push-constant size");
 

@@ -94,10 +94,15 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             *error = "a mesh has no triangles to draw";
             return false;
         }
+        // The compute path reads the neutral vertices and writes its output as storage
+        // buffers, and so does the vertex path's capture for read-back.
         const uint64_t vertexBytes = uint64_t{mesh->vertexCount()} * sizeof(Vertex);
-        if (vertexBytes > mContext.properties().limits.maxStorageBufferRange) {
-            *error = std::to_string(mesh->vertexCount()) +
-                     " vertices exceed the storage-buffer range of " + mContext.gpu().name;
+        const uint64_t maxRange = mContext.properties().limits.maxStorageBufferRange;
+        if (vertexBytes > maxRange) {
+            *error = std::to_string(mesh->vertexCount()) + " vertices need " +
+                     std::to_string(vertexBytes) + " bytes of vertex storage, more than the " +
+                     std::to_string(maxRange) + "-byte storage-buffer range of " +
+                     mContext.gpu().name;
             return false;
         }
     }
@@ -121,7 +126,8 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         if (meshIndex == mMeshes.size()) {
             MeshGpu gpu;
             gpu.mesh = mesh;
-            gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh, error);
+            gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
+                                                     mOptions.targetStorage, error);
             if (!gpu.targets) {
                 return false;
             }
@@ -287,17 +293,18 @@ void MorphRenderer::createDescriptors() {
     MORPH_VK_CHECK(vkCreateDescriptorSetLayout(device, &layoutInfo, nullptr, &setLayout));
     mSetLayout = vk::DescriptorSetLayout(device, setLayout);
 
-    uint32_t storageCount = 0;
-    for (const VkDescriptorSetLayoutBinding& b : bindings) {
-        storageCount += b.descriptorType == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER ? 1 : 0;
-    }
     const uint32_t setCount = static_cast<uint32_t>(mInstances.size());
-    const VkDescriptorPoolSize sizes[] = {
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, setCount},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, storageCount * setCount}};
+    VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 0},
+                                    {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 0},
+                                    {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 0}};
+    for (const VkDescriptorSetLayoutBinding& b : bindings) {
+        for (VkDescriptorPoolSize& size : sizes) {
+            size.descriptorCount += size.type == b.descriptorType ? setCount : 0;
+        }
+    }
     VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     poolInfo.maxSets = setCount;
-    poolInfo.poolSizeCount = 2;
+    poolInfo.poolSizeCount = 3;
     poolInfo.pPoolSizes = sizes;
     VkDescriptorPool pool = VK_NULL_HANDLE;
     MORPH_VK_CHECK(vkCreateDescriptorPool(device, &poolInfo, nullptr, &pool));

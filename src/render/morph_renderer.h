@@ -35,6 +35,8 @@ struct RendererOptions {
     MorphPath path = MorphPath::Vertex;
     // Up to 4x MSAA where the device offers it; off gives one sample per pixel.
     bool multisample = true;
+    // How the GPU paths store each target (render/morph_target_buffers.h); Auto picks per target.
+    TargetStorage targetStorage = TargetStorage::Auto;
 };
 
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).

@@ -1,8 +1,15 @@
-// The GPU side of a MorphMesh's targets: the difference vectors in a storage buffer, plus the
-// weights of one drawn instance (push constants for small K, a weight buffer for larger K).
-// This type is the one place on the C++ side that knows the delta layout and binding scheme
-// (shaders/shared/morph_targets.glsl is the other), so a faster scheme can replace it without
-// the renderer or the tests noticing.
+// The GPU side of a MorphMesh's targets: the difference vectors in uniform texel buffers, plus
+// the weights of one drawn instance (push constants for small K, an active-target list for
+// larger K). This type is the one place on the C++ side that knows the delta layout and binding
+// scheme (shaders/shared/morph_targets.glsl is the other), so a faster scheme can replace it
+// without the renderer or the tests noticing.
+//
+// Each target is stored the cheapest way its data allows:
+//   - dense: one delta per vertex, target-major, in the mesh's DeltaFormat;
+//   - sparse: only the vertices it moves, in per-vertex entry lists (chosen when a target moves
+//     at most kSparseDensity of the vertices, so its cost follows its non-zero deltas);
+//   - normal deltas only for targets that move normals (glTF POSITION-only targets do not);
+//   - nothing at all for a target that moves nothing.
 #pragma once
 
 #include <optional>
@@ -17,40 +24,79 @@
 
 namespace morph::render {
 
+// How targets are stored: by their density (the default), or all one way (tests and benchmarks
+// compare the two layouts on the same mesh).
+enum class TargetStorage { Auto, Dense, Sparse };
+
+// A target that moves at most this fraction of the vertices is stored sparse under Auto: its
+// entries (a target index and a delta each) then cost less than the dense array's N deltas even
+// with the per-vertex list heads that all sparse targets share.
+inline constexpr double kSparseDensity = 0.25;
+
 class MorphTargetBuffers {
 public:
-    // Uploads the deltas of `mesh` (device-local where the device has it). Fails with a clear
-    // message if they exceed the device's storage-buffer range.
+    // Uploads the deltas of `mesh` (device-local where the device has it), in the mesh's
+    // DeltaFormat. Fails with a clear message, before allocating, if they exceed the device's
+    // memory or its texel-buffer size.
     static std::optional<MorphTargetBuffers> create(const vk::Context& context,
                                                     vk::CommandRunner& commands,
-                                                    const MorphMesh& mesh, std::string* error);
+                                                    const MorphMesh& mesh, TargetStorage storage,
+                                                    std::string* error);
 
-    // The descriptor bindings this scheme reads, for the stages given.
+    // The descriptor bindings this scheme reads, for the stages given, and how many of each
+    // descriptor type one set holds (for pool sizes).
     static void appendLayoutBindings(VkShaderStageFlags stages,
                                      std::vector<VkDescriptorSetLayoutBinding>& bindings);
+    static constexpr uint32_t kTexelBufferBindings = 5;
+    static constexpr uint32_t kStorageBufferBindings = 1;
 
-    // A host-visible buffer for one instance's weights (one float per target). Each drawn
-    // instance has its own, so two instances of one mesh can differ in one frame.
+    // A host-visible buffer for one instance's active list. Each drawn instance has its own, so
+    // two instances of one mesh can differ in one frame.
     vk::Buffer createWeightBuffer(const vk::Context& context) const;
 
     // Points `set`'s delta and weight bindings at this mesh's deltas and `weights`.
     void writeDescriptors(VkDevice device, VkDescriptorSet set, const vk::Buffer& weights) const;
 
-    // Puts the weights where the shaders look for them: push constants for small K; for larger K
-    // the active list (the targets with a nonzero weight) in `weightBuffer` (from
-    // createWeightBuffer), so a change of weights never touches a pipeline and zero-weight
-    // targets cost nothing. weights.size() may be below the target count (missing ones are
-    // zero). Call only while no submitted work reads `weightBuffer`.
+    // Puts the weights where the shaders look for them: push constants for up to
+    // kMaxPushedWeights dense f32/f16 targets; otherwise the active list (the targets with a
+    // nonzero weight, with their slots and scaled weights) in `weightBuffer`, so a change of
+    // weights never touches a pipeline and zero-weight targets cost nothing. O(K), touches no
+    // vertex. weights.size() may be below the target count (missing ones are zero). Call only
+    // while no submitted work reads `weightBuffer`.
     void setWeights(std::span<const float> weights, MorphPushConstants& push,
                     const vk::Buffer& weightBuffer) const;
 
     uint32_t targetCount() const { return mTargetCount; }
     uint32_t vertexCount() const { return mVertexCount; }
+    // How target k ended up stored, and the device bytes of all delta storage.
+    bool isSparse(uint32_t target) const { return mSlots[target].position == MORPH_SLOT_SPARSE; }
+    bool hasNormalDeltas(uint32_t target) const { return mSlots[target].normal != MORPH_SLOT_NONE; }
+    uint64_t deltaBytes() const { return mDeltaBytes; }
 
 private:
+    struct Slots {
+        uint32_t position = MORPH_SLOT_NONE;  // dense slot, MORPH_SLOT_SPARSE or MORPH_SLOT_NONE
+        uint32_t normal = MORPH_SLOT_NONE;
+        float positionScale = 1.0f;  // what the weight is multiplied by (snorm16's scale)
+        float normalScale = 1.0f;
+    };
+    struct TexelBuffer {
+        vk::Buffer buffer;
+        vk::BufferView view;
+    };
+
     uint32_t mTargetCount = 0;
     uint32_t mVertexCount = 0;
-    vk::Buffer mDeltas;
+    std::vector<Slots> mSlots;
+    uint32_t mFlags = 0;  // format and sparse bits of MorphPushConstants::flags
+    bool mPushable = false;
+    uint32_t mPushedNormalMask = 0;
+    uint64_t mDeltaBytes = 0;
+    TexelBuffer mDensePositions;
+    TexelBuffer mDenseNormals;
+    TexelBuffer mSparseIndex;
+    TexelBuffer mSparsePositions;
+    TexelBuffer mSparseNormals;
 };
 
 // A planted bug for the tests that prove the image checks see small geometry errors: while the

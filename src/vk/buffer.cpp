@@ -104,4 +104,15 @@ Buffer createBufferWithData(const Context& context, CommandRunner& commands,
     return buffer;
 }
 
+BufferView createBufferView(VkDevice device, const Buffer& buffer, VkFormat format) {
+    VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+    info.buffer = buffer.get();
+    info.format = format;
+    info.offset = 0;
+    info.range = VK_WHOLE_SIZE;
+    VkBufferView view = VK_NULL_HANDLE;
+    MORPH_VK_CHECK(vkCreateBufferView(device, &info, nullptr, &view));
+    return BufferView(device, view);
+}
+
 }  // namespace morph::vk

@@ -52,4 +52,8 @@ class CommandRunner;
 Buffer createBufferWithData(const Context& context, CommandRunner& commands,
                             VkBufferUsageFlags usage, const void* bytes, VkDeviceSize sizeInBytes);
 
+// A view of `buffer` as `format` texels, for uniform or storage texel buffers (the range is
+// VK_WHOLE_SIZE from offset 0). Throws vk::FatalError through MORPH_VK_CHECK on failure.
+BufferView createBufferView(VkDevice device, const Buffer& buffer, VkFormat format);
+
 }  // namespace morph::vk

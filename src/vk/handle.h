@@ -57,6 +57,7 @@ using QueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
 using ImageView = DeviceHandle<VkImageView, vkDestroyImageView>;
 using DeviceMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
 using BufferHandle = DeviceHandle<VkBuffer, vkDestroyBuffer>;
+using BufferView = DeviceHandle<VkBufferView, vkDestroyBufferView>;
 using ImageHandle = DeviceHandle<VkImage, vkDestroyImage>;
 
 }  // namespace morph::vk

@@ -149,8 +149,8 @@ TEST_F(RendererTest, instancesOfOneMeshKeepTheirOwnWeights) {
                                                 {weights[2], glm::mat4(1.0f)}};
         renderer->renderFrame(frames);
         ASSERT_EQ(renderer->lastPushConstants().size(), 3u);
-        EXPECT_EQ(renderer->lastPushConstants()[0].weightsInBuffer, 1u);
-        EXPECT_EQ(renderer->lastPushConstants()[1].weightsInBuffer, 0u);
+        EXPECT_EQ(renderer->lastPushConstants()[0].usesActiveList(), true);
+        EXPECT_EQ(renderer->lastPushConstants()[1].usesActiveList(), false);
         // The third instance's active list holds its 4 nonzero weights of 6.
         EXPECT_EQ(renderer->lastPushConstants()[2].targetCount, 4u);
         for (size_t i = 0; i < 3; ++i) {
