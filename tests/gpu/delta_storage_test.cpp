@@ -1,0 +1,194 @@
+// Every way MorphTargetBuffers stores deltas (dense, sparse, position-only, none; f32, f16,
+// snorm16) on every path equals the CPU reference blending the same quantized mesh: bit for bit
+// on lavapipe (the decodes are exact and the sums run in the same order), within 1e-5 elsewhere.
+#include <cmath>
+#include <random>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "core/delta_format.h"
+#include "core/morph.h"
+#include "gpu/gpu_test_support.h"
+#include "gpu/random_mesh.h"
+#include "render/morph_renderer.h"
+#include "render/morph_target_buffers.h"
+
+namespace morph::test {
+namespace {
+
+using render::MorphPath;
+using render::TargetStorage;
+
+// Target k by k % 5: 0 dense with normals; 1 dense, position only (a glTF POSITION-only
+// target); 2 a band of 10% of the vertices with normals; 3 scattered 5% of the vertices,
+// position only; 4 moves nothing.
+MorphMesh mixedMorphMesh(uint32_t vertexCount, uint32_t targetCount, uint32_t seed) {
+    MorphMesh mesh = randomMorphMesh(vertexCount, targetCount, seed);
+    std::mt19937 rng(seed + 1);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (uint32_t k = 0; k < targetCount; ++k) {
+        std::vector<VertexDelta>& deltas = mesh.targets[k].deltas;
+        const uint32_t kind = k % 5;
+        const uint32_t bandStart = std::uniform_int_distribution<uint32_t>(0, vertexCount - 1)(rng);
+        const uint32_t bandLength = std::max(1u, vertexCount / 10);
+        for (uint32_t v = 0; v < vertexCount; ++v) {
+            const bool inBand = (v + vertexCount - bandStart) % vertexCount < bandLength;
+            if (kind == 1 || kind == 3) {
+                deltas[v].normal = glm::vec3(0.0f);
+            }
+            if ((kind == 2 && !inBand) || (kind == 3 && unit(rng) >= 0.05f) || kind == 4) {
+                deltas[v] = VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)};
+            }
+        }
+    }
+    return mesh;
+}
+
+std::vector<float> someWeights(uint32_t targetCount, uint32_t trial) {
+    std::mt19937 rng(31 * trial + targetCount);
+    std::uniform_real_distribution<float> weight(-1.5f, 1.5f);
+    std::vector<float> weights(targetCount);
+    for (uint32_t k = 0; k < targetCount; ++k) {
+        weights[k] = (k + trial) % 3 == 0 ? 0.0f : weight(rng);
+    }
+    return weights;
+}
+
+class DeltaStorageTest : public GpuTest {
+protected:
+    // The read-back of `path` equals the CPU reference for a few weight sets.
+    void expectReadBackMatches(const MorphMesh& mesh, MorphPath path, TargetStorage storage) {
+        render::RendererOptions options;
+        options.width = options.height = 16;
+        options.path = path;
+        options.targetStorage = storage;
+        std::string error;
+        auto renderer = render::MorphRenderer::create(*mContext, mesh, options, &error);
+        ASSERT_TRUE(renderer) << error;
+        const float tolerance = isLavapipe() ? 0.0f : 1e-5f;
+        for (uint32_t trial = 0; trial < 3; ++trial) {
+            const std::vector<float> weights = someWeights(mesh.targetCount(), trial);
+            auto actual = renderer->readBackMorph(weights, &error);
+            ASSERT_TRUE(actual) << error;
+            std::vector<Vertex> expected(mesh.vertexCount());
+            blendMorphTargets(mesh, weights.data(), weights.size(), expected.data());
+            uint32_t mismatches = 0;
+            for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+                for (int c = 0; c < 3; ++c) {
+                    const bool same =
+                        std::abs((*actual)[v].position[c] - expected[v].position[c]) <= tolerance &&
+                        std::abs((*actual)[v].normal[c] - expected[v].normal[c]) <= tolerance;
+                    if (!same && mismatches++ < 3) {
+                        ADD_FAILURE() << "trial " << trial << ", vertex " << v << ", component "
+                                      << c << ": position " << (*actual)[v].position[c] << " vs "
+                                      << expected[v].position[c] << ", normal "
+                                      << (*actual)[v].normal[c] << " vs " << expected[v].normal[c];
+                    }
+                }
+            }
+            EXPECT_EQ(mismatches, 0u) << "trial " << trial;
+        }
+    }
+};
+
+class DeltaStoragePathTest : public DeltaStorageTest,
+                             public ::testing::WithParamInterface<
+                                 std::tuple<MorphPath, DeltaFormat, TargetStorage, uint32_t>> {};
+
+TEST_P(DeltaStoragePathTest, readBackEqualsCpuReference) {
+    const auto [path, format, storage, targetCount] = GetParam();
+    // 1003 vertices: not a multiple of the workgroup size.
+    MorphMesh mesh = mixedMorphMesh(1003, targetCount, 500 + targetCount);
+    std::string error;
+    ASSERT_TRUE(quantizeDeltas(mesh, format, &error)) << error;
+    expectReadBackMatches(mesh, path, storage);
+}
+
+const char* storageName(TargetStorage storage) {
+    switch (storage) {
+        case TargetStorage::Auto:
+            return "auto";
+        case TargetStorage::Dense:
+            return "dense";
+        case TargetStorage::Sparse:
+            return "sparse";
+    }
+    return "?";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllLayouts, DeltaStoragePathTest,
+    ::testing::Combine(::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
+                       ::testing::Values(DeltaFormat::F32, DeltaFormat::F16, DeltaFormat::Snorm16),
+                       ::testing::Values(TargetStorage::Auto, TargetStorage::Dense,
+                                         TargetStorage::Sparse),
+                       ::testing::Values(1u, 4u, 5u, 64u)),
+    [](const auto& param) {
+        return std::string(render::toString(std::get<0>(param.param))) + "_" +
+               toString(std::get<1>(param.param)) + "_" + storageName(std::get<2>(param.param)) +
+               "_K" + std::to_string(std::get<3>(param.param));
+    });
+
+TEST_F(DeltaStorageTest, eachTargetIsStoredTheCheapestWay) {
+    const MorphMesh mesh = mixedMorphMesh(2000, 10, 7);
+    vk::CommandRunner commands(*mContext);
+    std::string error;
+    auto automatic =
+        render::MorphTargetBuffers::create(*mContext, commands, mesh, TargetStorage::Auto, &error);
+    ASSERT_TRUE(automatic) << error;
+    for (uint32_t k = 0; k < mesh.targetCount(); ++k) {
+        SCOPED_TRACE("target " + std::to_string(k));
+        const uint32_t kind = k % 5;
+        EXPECT_EQ(automatic->isSparse(k), kind == 2 || kind == 3);
+        EXPECT_EQ(automatic->hasNormalDeltas(k), kind == 0 || kind == 2);
+    }
+    auto dense =
+        render::MorphTargetBuffers::create(*mContext, commands, mesh, TargetStorage::Dense, &error);
+    ASSERT_TRUE(dense) << error;
+    // Dense f32: 12 bytes per vertex for each of the 8 moving targets' positions, and for the
+    // normals of targets 0, 2, 5, 7 only.
+    EXPECT_EQ(dense->deltaBytes(), uint64_t{2000} * 12 * (8 + 4));
+    // Sparse storage of the 10% and 5% targets: their entries and the shared list heads cost
+    // far less than four dense arrays.
+    EXPECT_LT(automatic->deltaBytes(), dense->deltaBytes() * 2 / 3);
+
+    MorphMesh half = mesh;
+    ASSERT_TRUE(quantizeDeltas(half, DeltaFormat::F16, &error)) << error;
+    auto halfDense =
+        render::MorphTargetBuffers::create(*mContext, commands, half, TargetStorage::Dense, &error);
+    ASSERT_TRUE(halfDense) << error;
+    EXPECT_EQ(halfDense->deltaBytes(), uint64_t{2000} * 8 * (8 + 4));
+}
+
+// Above 128 MiB of deltas, the storage-buffer range of lavapipe that used to be a wall: 1.5 M
+// vertices x 8 position-only f32 targets are 144 MB of deltas.
+TEST_F(DeltaStorageTest, deltasBeyond128MiBMorphOnTheGpuPaths) {
+    constexpr uint32_t kVertices = 1'500'000;
+    constexpr uint32_t kTargets = 8;
+    MorphMesh mesh;
+    mesh.neutral.resize(kVertices);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> coordinate(-1.0f, 1.0f);
+    for (Vertex& v : mesh.neutral) {
+        v.position = {coordinate(rng), coordinate(rng), coordinate(rng)};
+        v.normal = {0.0f, 0.0f, 1.0f};
+    }
+    mesh.triangleIndices = {0, 1, 2};
+    mesh.targets.resize(kTargets);
+    for (MorphTarget& target : mesh.targets) {
+        target.deltas.resize(kVertices);
+        for (VertexDelta& d : target.deltas) {
+            d.position = {coordinate(rng), coordinate(rng), coordinate(rng)};
+            d.normal = glm::vec3(0.0f);
+        }
+    }
+    ASSERT_GT(uint64_t{kVertices} * kTargets * 12, uint64_t{128} << 20);
+    for (MorphPath path : {MorphPath::Compute, MorphPath::Vertex}) {
+        SCOPED_TRACE(render::toString(path));
+        expectReadBackMatches(mesh, path, TargetStorage::Auto);
+    }
+}
+
+}  // namespace
+}  // namespace morph::test
