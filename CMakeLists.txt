@@ -102,6 +102,7 @@ endfunction()
 vkmorph_library(morph_core
     src/core/mesh.cpp
     src/core/morph.cpp
+    src/core/cpu_morph.cpp
     src/core/delta_format.cpp
     src/core/timing.cpp
     src/core/camera.cpp
@@ -111,7 +112,16 @@ vkmorph_library(morph_core
     src/core/transform_track.cpp
     src/core/scene.cpp
     src/core/asset.cpp)
-target_link_libraries(morph_core PUBLIC glm::glm)
+find_package(Threads REQUIRED)
+target_link_libraries(morph_core PUBLIC glm::glm PRIVATE Threads::Threads)
+# CpuMorph must equal the reference bit for bit, so both must round every w * d before adding it:
+# GCC's default -ffp-contract=fast would fuse them into FMAs on any -march that has FMA.
+# -fno-math-errno lets GCC vectorize sqrtf in CpuMorph's renormalization; it changes no value
+# (only whether sqrt of a negative sets errno, and a sum of squares is never negative).
+set_source_files_properties(src/core/morph.cpp src/core/cpu_morph.cpp
+    PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
+set_property(SOURCE src/core/cpu_morph.cpp APPEND PROPERTY COMPILE_OPTIONS
+    "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
 
 vkmorph_library(morph_io
     src/io/obj_loader.cpp

@@ -1,0 +1,372 @@
+#include "core/cpu_morph.h"
+
+#include "core/morph.h"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+#include <new>
+
+#include <glm/geometric.hpp>
+
+// Bit-exactness needs the compiler to round each product before it is added, as the reference
+// does: CMakeLists.txt builds this file and morph.cpp with -ffp-contract=off, because GCC's
+// default (-ffp-contract=fast) fuses a * b + c into one FMA wherever the target has one (any
+// -march with FMA), and a fused term rounds once instead of twice. -ffast-math would also
+// re-associate the sums, so refuse it outright.
+#if defined(__FAST_MATH__)
+#error "cpu_morph.cpp must not be built with -ffast-math: it must round exactly as the reference"
+#endif
+
+namespace morph {
+
+namespace {
+
+// Layout. Every tile holds, one block after the other:
+//     [neutral positions][neutral normals][renormalized neutral normals]
+//     then for each target that moves the tile, in target order:
+//     [position deltas] (if any is nonzero) [normal deltas] (if any is nonzero)
+// and every block is structure-of-arrays: x[kTileVertices], y[...], z[...]. SoA keeps the
+// renormalization vectorizable across vertices (one lane per vertex), and for the sums it makes
+// no difference: sum[j] += w * delta[j] is one flat loop over a block whatever its order.
+//
+// Tile size: a tile's running sums (positions and normals, 2 blocks = 24 KiB at 1024 vertices)
+// stay in the 48 KiB L1 while the tile's deltas stream past them, so each delta byte crosses the
+// memory bus once and each output vertex is written once. 1024 measured best on the 2-core Zen 5
+// VM this was written on (N = 1e6, K = 8 position-only): 2048 and 4096 were 5-15% slower (the
+// sums spill to L2), and smaller tiles would break the 4 KiB block grid below.
+constexpr size_t kTileVertices = CpuMorph::kTileVertices;
+constexpr size_t kBlockFloats = 3 * kTileVertices;
+constexpr size_t kNeutralBlocks = 3;
+
+// 4 KiB aliasing: a load whose address matches a pending store's address in the low 12 bits
+// waits for that store as if they overlapped. The sums are loaded and stored while a delta block
+// is loaded in lockstep, so the stream keeps every block on a 4 KiB grid and the per-thread sums
+// sit half a page (2 KiB) off that grid: a delta load and a pending sum store are then never
+// within 2 KiB of each other modulo 4 KiB.
+constexpr size_t kPageBytes = 4096;
+constexpr size_t kPageFloats = kPageBytes / sizeof(float);
+constexpr size_t kScratchSkewFloats = kPageFloats / 2;
+static_assert(kBlockFloats * sizeof(float) % kPageBytes == 0,
+              "blocks must tile the 4 KiB grid; kTileVertices must be a multiple of 1024");
+constexpr size_t kScratchFloatsPerThread = 2 * kBlockFloats;  // position sums, normal sums
+
+float* allocateFloats(size_t count) {
+    void* memory =
+        ::operator new (std::max<size_t>(count, 1) * sizeof(float), std::align_val_t{kPageBytes});
+    float* floats = static_cast<float*>(memory);
+    std::fill(floats, floats + count, 0.0f);
+    return floats;
+}
+
+// A delta block may be left out when adding it is the same as adding nothing. Only +0.0 is
+// tested for (by bits, not ==): a -0.0 delta times a negative weight is +0.0, which turns a -0.0
+// sum into +0.0, so a block holding a -0.0 is stored like any nonzero block. (-0.0 deltas are
+// rare: target - neutral gives -0.0 only for -0.0 - +0.0.) Skipped +0.0 deltas are accounted for
+// in blendTile.
+bool isPositiveZero(float value) {
+    return std::bit_cast<uint32_t>(value) == 0;
+}
+
+bool isNegativeZero(float value) {
+    return std::bit_cast<uint32_t>(value) == 0x80000000u;
+}
+
+// The reference's renormalization, for the precomputed neutral normals.
+glm::vec3 renormalized(const glm::vec3& blended, const glm::vec3& neutral) {
+    const float lengthSquared = glm::dot(blended, blended);
+    return lengthSquared > kMinNormalLengthSquared ? blended / std::sqrt(lengthSquared) : neutral;
+}
+
+// Copies one attribute of a tile's vertices into an SoA block.
+template <typename Attribute>
+void scatterBlock(float* block, size_t vertexCount, Attribute attribute) {
+    for (size_t i = 0; i < vertexCount; ++i) {
+        const glm::vec3 value = attribute(i);
+        block[i] = value.x;
+        block[kTileVertices + i] = value.y;
+        block[2 * kTileVertices + i] = value.z;
+    }
+}
+
+template <typename Attribute>
+bool blockIsPositiveZero(size_t vertexCount, Attribute attribute) {
+    for (size_t i = 0; i < vertexCount; ++i) {
+        const glm::vec3 value = attribute(i);
+        if (!isPositiveZero(value.x) || !isPositiveZero(value.y) || !isPositiveZero(value.z)) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// The per-tile kernels. Fixed trip counts and __restrict let GCC vectorize them at -O2 (its
+// "very cheap" cost model vectorizes only loops that need no remainder and no alias check).
+
+// sums = neutral, or neutral + 0.0f, which is the same except that -0.0 becomes +0.0.
+void startSums(float* __restrict sums, const float* __restrict neutral, bool addPositiveZero) {
+    if (addPositiveZero) {
+        for (size_t j = 0; j < kBlockFloats; ++j) {
+            sums[j] = neutral[j] + 0.0f;
+        }
+    } else {
+        std::memcpy(sums, neutral, kBlockFloats * sizeof(float));
+    }
+}
+
+// One target's term, w * d rounded, then added: the reference's two roundings.
+void addScaled(float* __restrict sums, float weight, const float* __restrict deltas) {
+    for (size_t j = 0; j < kBlockFloats; ++j) {
+        sums[j] += weight * deltas[j];
+    }
+}
+
+// renormalized() across a block, one vertex per lane. The quotient is computed in every lane
+// and then selected; where the neutral is kept it may be inf or NaN, which is never used.
+void renormalizeSums(float* __restrict sums, const float* __restrict neutral) {
+    float* __restrict x = sums;
+    float* __restrict y = sums + kTileVertices;
+    float* __restrict z = sums + 2 * kTileVertices;
+    const float* __restrict nx = neutral;
+    const float* __restrict ny = neutral + kTileVertices;
+    const float* __restrict nz = neutral + 2 * kTileVertices;
+    for (size_t i = 0; i < kTileVertices; ++i) {
+        // glm::dot's order: (x*x + y*y) + z*z.
+        const float lengthSquared = x[i] * x[i] + y[i] * y[i] + z[i] * z[i];
+        const float length = std::sqrt(lengthSquared);
+        const bool keepSum = lengthSquared > kMinNormalLengthSquared;
+        x[i] = keepSum ? x[i] / length : nx[i];
+        y[i] = keepSum ? y[i] / length : ny[i];
+        z[i] = keepSum ? z[i] / length : nz[i];
+    }
+}
+
+}  // namespace
+
+void CpuMorph::FloatsDeleter::operator()(float* p) const {
+    ::operator delete (p, std::align_val_t{kPageBytes});
+}
+
+CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
+    : vertexCount_(mesh.vertexCount()), targetCount_(mesh.targetCount()) {
+    threadCount_ =
+        threadCount != 0 ? threadCount : std::max(1u, std::thread::hardware_concurrency());
+
+    const uint32_t tileCount =
+        static_cast<uint32_t>((size_t{vertexCount_} + kTileVertices - 1) / kTileVertices);
+    tiles_.resize(tileCount);
+    storedDeltaBytes_.assign(targetCount_, 0);
+    size_t streamFloats = 0;
+    for (uint32_t t = 0; t < tileCount; ++t) {
+        Tile& tile = tiles_[t];
+        tile.streamOffset = streamFloats;
+        tile.firstVertex = static_cast<uint32_t>(t * kTileVertices);
+        tile.vertexCount =
+            std::min(static_cast<uint32_t>(kTileVertices), vertexCount_ - tile.firstVertex);
+        tile.firstTarget = static_cast<uint32_t>(tileTargets_.size());
+        tile.neutralNormalHasNegativeZero = false;
+        for (uint32_t i = 0; i < tile.vertexCount; ++i) {
+            const glm::vec3& n = mesh.neutral[tile.firstVertex + i].normal;
+            tile.neutralNormalHasNegativeZero = tile.neutralNormalHasNegativeZero ||
+                                                isNegativeZero(n.x) || isNegativeZero(n.y) ||
+                                                isNegativeZero(n.z);
+        }
+        size_t blocks = kNeutralBlocks;
+        for (uint32_t k = 0; k < targetCount_; ++k) {
+            const VertexDelta* deltas = mesh.targets[k].deltas.data() + tile.firstVertex;
+            const bool hasPosition = !blockIsPositiveZero(
+                tile.vertexCount, [&](size_t i) { return deltas[i].position; });
+            const bool hasNormal =
+                !blockIsPositiveZero(tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
+            if (hasPosition || hasNormal) {
+                tileTargets_.push_back({k, hasPosition, hasNormal});
+                const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
+                blocks += stored;
+                storedDeltaBytes_[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
+            }
+        }
+        tile.storedTargetCount = static_cast<uint32_t>(tileTargets_.size()) - tile.firstTarget;
+        streamFloats += blocks * kBlockFloats;
+    }
+
+    // The padding vertices of the last tile stay zero: they are summed like the others (so the
+    // kernels keep fixed trip counts) and never written out.
+    stream_.reset(allocateFloats(streamFloats));
+    for (const Tile& tile : tiles_) {
+        const Vertex* neutral = mesh.neutral.data() + tile.firstVertex;
+        float* block = stream_.get() + tile.streamOffset;
+        scatterBlock(block, tile.vertexCount, [&](size_t i) { return neutral[i].position; });
+        block += kBlockFloats;
+        scatterBlock(block, tile.vertexCount, [&](size_t i) { return neutral[i].normal; });
+        block += kBlockFloats;
+        scatterBlock(block, tile.vertexCount,
+                     [&](size_t i) { return renormalized(neutral[i].normal, neutral[i].normal); });
+        block += kBlockFloats;
+        for (uint32_t e = 0; e < tile.storedTargetCount; ++e) {
+            const TileTarget& entry = tileTargets_[tile.firstTarget + e];
+            const VertexDelta* deltas = mesh.targets[entry.target].deltas.data() + tile.firstVertex;
+            if (entry.hasPosition) {
+                scatterBlock(block, tile.vertexCount, [&](size_t i) { return deltas[i].position; });
+                block += kBlockFloats;
+            }
+            if (entry.hasNormal) {
+                scatterBlock(block, tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
+                block += kBlockFloats;
+            }
+        }
+    }
+
+    weights_.assign(targetCount_, 0.0f);
+    scratch_.reset(allocateFloats(threadCount_ * kScratchFloatsPerThread + kPageFloats));
+    workers_.reserve(threadCount_ - 1);
+    for (unsigned worker = 1; worker < threadCount_; ++worker) {
+        workers_.emplace_back([this, worker] { workerLoop(worker); });
+    }
+}
+
+CpuMorph::~CpuMorph() {
+    {
+        std::lock_guard lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& worker : workers_) {
+        worker.join();
+    }
+}
+
+void CpuMorph::blend(std::span<const float> weights, Vertex* out) {
+    const size_t given = std::min<size_t>(weights.size(), targetCount_);
+    std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given),
+              weights_.begin());
+    std::fill(weights_.begin() + static_cast<std::ptrdiff_t>(given), weights_.end(), 0.0f);
+    positiveWeightCount_ = static_cast<uint32_t>(
+        std::count_if(weights_.begin(), weights_.end(), [](float w) { return w > 0.0f; }));
+    {
+        // The mutex also publishes weights_ and out_ to the workers.
+        std::lock_guard lock(mutex_);
+        out_ = out;
+        ++generation_;
+        pendingWorkers_ = static_cast<unsigned>(workers_.size());
+    }
+    wake_.notify_all();
+    blendTiles(0);
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [this] { return pendingWorkers_ == 0; });
+}
+
+void CpuMorph::workerLoop(unsigned worker) {
+    uint64_t seenGeneration = 0;
+    for (;;) {
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stopping_ || generation_ != seenGeneration; });
+            if (stopping_) {
+                return;
+            }
+            seenGeneration = generation_;
+        }
+        blendTiles(worker);
+        std::lock_guard lock(mutex_);
+        if (--pendingWorkers_ == 0) {
+            done_.notify_one();
+        }
+    }
+}
+
+// Static contiguous ranges: each thread streams its own part of the layout front to back, which
+// keeps the hardware prefetcher on one stream per core.
+void CpuMorph::blendTiles(unsigned worker) {
+    const size_t tileCount = tiles_.size();
+    const size_t begin = tileCount * worker / threadCount_;
+    const size_t end = tileCount * (worker + 1) / threadCount_;
+    float* scratch = scratch_.get() + kScratchSkewFloats + worker * kScratchFloatsPerThread;
+    for (size_t t = begin; t < end; ++t) {
+        blendTile(tiles_[t], scratch);
+    }
+}
+
+void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
+    const std::span<const TileTarget> entries(tileTargets_.data() + tile.firstTarget,
+                                              tile.storedTargetCount);
+
+    // Skipped blocks are all +0.0, and adding w * (+0.0) to a sum s changes s only when s is
+    // -0.0 and w > 0 (the term is then +0.0 and -0.0 + +0.0 = +0.0). Whatever the position of such
+    // a term among the others, the final bits are those of adding one +0.0 first: a zero term
+    // changes nothing once the sum is nonzero, and a zero sum's sign matters only until a nonzero
+    // term arrives. So a tile starts its sums at neutral + 0.0f when some target with w > 0 is
+    // skipped there, and the result is bit-exact, -0.0 included (the tests compare bits).
+    uint32_t positivePositionTerms = 0;
+    uint32_t positiveNormalTerms = 0;
+    bool normalsMove = false;
+    for (const TileTarget& entry : entries) {
+        const float w = weights_[entry.target];
+        if (w == 0.0f) {
+            continue;
+        }
+        positivePositionTerms += (w > 0.0f && entry.hasPosition) ? 1 : 0;
+        positiveNormalTerms += (w > 0.0f && entry.hasNormal) ? 1 : 0;
+        normalsMove = normalsMove || entry.hasNormal;
+    }
+    const bool positionsSkipPositiveZero = positiveWeightCount_ > positivePositionTerms;
+    const bool normalsSkipPositiveZero = positiveWeightCount_ > positiveNormalTerms;
+    // With no active target moving this tile's normals, the reference's normal is
+    // renormalized(n1 + zeros), which is the precomputed renormalized(n1) unless a skipped +0.0
+    // turns a -0.0 component of n1 into +0.0; only then are the normals summed after all.
+    const bool sumNormals =
+        normalsMove || (normalsSkipPositiveZero && tile.neutralNormalHasNegativeZero);
+
+    const float* block = stream_.get() + tile.streamOffset;
+    const float* neutralPosition = block;
+    const float* neutralNormal = block + kBlockFloats;
+    const float* restNormal = block + 2 * kBlockFloats;
+    block += kNeutralBlocks * kBlockFloats;
+    float* positionSum = scratch;
+    float* normalSum = scratch + kBlockFloats;
+
+    startSums(positionSum, neutralPosition, positionsSkipPositiveZero);
+    if (sumNormals) {
+        startSums(normalSum, neutralNormal, normalsSkipPositiveZero);
+    }
+    for (const TileTarget& entry : entries) {
+        const float w = weights_[entry.target];
+        if (entry.hasPosition) {
+            if (w != 0.0f) {
+                addScaled(positionSum, w, block);
+            }
+            block += kBlockFloats;
+        }
+        if (entry.hasNormal) {
+            if (w != 0.0f) {
+                addScaled(normalSum, w, block);
+            }
+            block += kBlockFloats;
+        }
+    }
+    if (sumNormals) {
+        renormalizeSums(normalSum, neutralNormal);
+    }
+
+    const float* normal = sumNormals ? normalSum : restNormal;
+    Vertex* out = out_ + tile.firstVertex;
+    for (size_t i = 0; i < tile.vertexCount; ++i) {
+        out[i].position = {positionSum[i], positionSum[kTileVertices + i],
+                           positionSum[2 * kTileVertices + i]};
+        out[i].normal = {normal[i], normal[kTileVertices + i], normal[2 * kTileVertices + i]};
+    }
+}
+
+uint64_t CpuMorph::bytesMoved(std::span<const float> weights) const {
+    uint64_t bytes = uint64_t{vertexCount_} * sizeof(Vertex) * 2;  // neutral in, output out
+    const size_t given = std::min<size_t>(weights.size(), targetCount_);
+    for (size_t k = 0; k < given; ++k) {
+        if (weights[k] != 0.0f) {
+            bytes += storedDeltaBytes_[k];
+        }
+    }
+    return bytes;
+}
+
+}  // namespace morph

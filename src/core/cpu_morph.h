@@ -1,0 +1,111 @@
+// The fast CPU morph: the same result as blendMorphTargets (core/morph.h), bit for bit, at close
+// to the machine's memory bandwidth on every core.
+//
+// The reference walks each target's full delta array, so a frame with K active targets reads
+// N * K deltas, zero or not, from K separate arrays. CpuMorph re-lays the mesh out once, in
+// tiles of vertices, so that a blend is one sequential stream through memory that holds only
+// the deltas that can change something:
+//   * a tile stores, in target order, each target's position deltas and normal deltas for its
+//     vertices, and leaves out a block whose deltas are all zero (a target that moves a region of
+//     the mesh costs only the tiles it touches; a position-only target carries no normals);
+//   * a tile's running sums fit in L1, so each delta is read from memory once and each output
+//     vertex written once.
+// Within a vertex the terms are added in target order exactly as the reference does; the SIMD
+// lanes run across vertices, never across one vertex's targets, so no sum is re-associated.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <thread>
+#include <vector>
+
+#include "core/mesh.h"
+
+namespace morph {
+
+// Prepared once per mesh (the layout conversion is O(N*K)); blend() is the per-frame work.
+class CpuMorph {
+public:
+    // Vertices per tile (see cpu_morph.cpp for how it was chosen).
+    static constexpr uint32_t kTileVertices = 1024;
+
+    // threadCount 0: std::thread::hardware_concurrency(). Workers are created here and live as
+    // long as the object: blend() creates no thread and allocates nothing. The mesh is copied
+    // into the tiled layout, so it need not outlive this object.
+    explicit CpuMorph(const MorphMesh& mesh, unsigned threadCount = 0);
+    ~CpuMorph();  // joins the workers
+    CpuMorph(const CpuMorph&) = delete;
+    CpuMorph& operator=(const CpuMorph&) = delete;
+
+    // Writes exactly (bit for bit) what blendMorphTargets(mesh, weights.data(),
+    // min(weights.size(), K), out) writes to out[0 .. vertexCount). weights.size() may be below
+    // or above K: missing weights are zero, extra ones are ignored. Weights must be finite (as
+    // morphStaysFinite requires of every path): an infinite weight times a zero delta is NaN in
+    // the reference, and this path skips zero deltas. Not reentrant: one blend at a time.
+    void blend(std::span<const float> weights, Vertex* out);
+
+    // The bytes this blend must move for these weights: neutral read + the stored deltas of the
+    // active (nonzero-weight) targets + output written. For benchmarks (effective bandwidth).
+    uint64_t bytesMoved(std::span<const float> weights) const;
+
+    unsigned threadCount() const { return threadCount_; }
+    uint32_t vertexCount() const { return vertexCount_; }
+    uint32_t targetCount() const { return targetCount_; }
+
+private:
+    // One target's blocks in one tile; the blocks themselves follow the tile's neutral blocks in
+    // the stream, in target order, position block before normal block.
+    struct TileTarget {
+        uint32_t target;
+        bool hasPosition;
+        bool hasNormal;
+    };
+    struct Tile {
+        size_t streamOffset;  // in floats, where the tile's neutral blocks start
+        uint32_t firstVertex;
+        uint32_t vertexCount;  // kTileVertices except in the last tile
+        uint32_t firstTarget;  // into tileTargets_
+        uint32_t storedTargetCount;
+        // Whether a neutral normal component is -0.0: only then can skipped zero normal deltas
+        // change the output's bits (see blendTile).
+        bool neutralNormalHasNegativeZero;
+    };
+    struct FloatsDeleter {
+        void operator()(float* p) const;
+    };
+    using AlignedFloats = std::unique_ptr<float[], FloatsDeleter>;
+
+    void blendTiles(unsigned worker);
+    void blendTile(const Tile& tile, float* scratch) const;
+    void workerLoop(unsigned worker);
+
+    uint32_t vertexCount_ = 0;
+    uint32_t targetCount_ = 0;
+    unsigned threadCount_ = 1;
+
+    AlignedFloats stream_;  // every tile's blocks, back to back
+    std::vector<Tile> tiles_;
+    std::vector<TileTarget> tileTargets_;
+    std::vector<uint64_t> storedDeltaBytes_;  // per target, over all tiles
+
+    // Per-blend state, written by blend() before it wakes the workers.
+    std::vector<float> weights_;  // targetCount_ entries, zero-padded
+    uint32_t positiveWeightCount_ = 0;
+    Vertex* out_ = nullptr;
+
+    AlignedFloats scratch_;  // one tile's running sums per thread
+
+    std::vector<std::thread> workers_;  // threadCount_ - 1; the calling thread is worker 0
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::condition_variable done_;
+    uint64_t generation_ = 0;  // bumped per blend; a worker runs when it sees a new one
+    unsigned pendingWorkers_ = 0;
+    bool stopping_ = false;
+};
+
+}  // namespace morph

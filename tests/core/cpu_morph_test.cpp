@@ -1,0 +1,383 @@
+#include "core/cpu_morph.h"
+
+#include "core/morph.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+// A counting global allocator: while gAllocationCounting is on, every operator new on any thread
+// (the workers' included) bumps gAllocations. GoogleTest allocates freely, so the tests turn
+// counting on only around the calls they measure.
+namespace {
+std::atomic<bool> gAllocationCounting{false};
+std::atomic<uint64_t> gAllocations{0};
+
+void* countedAllocate(size_t size, size_t alignment) {
+    if (gAllocationCounting.load(std::memory_order_relaxed)) {
+        gAllocations.fetch_add(1, std::memory_order_relaxed);
+    }
+    size = size == 0 ? 1 : size;
+    void* memory =
+        alignment <= alignof(std::max_align_t)
+            ? std::malloc(size)
+            : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
+    if (memory == nullptr) {
+        throw std::bad_alloc();
+    }
+    return memory;
+}
+}  // namespace
+
+void* operator new(size_t size) {
+    return countedAllocate(size, 0);
+}
+void* operator new[](size_t size) {
+    return countedAllocate(size, 0);
+}
+void* operator new(size_t size, std::align_val_t alignment) {
+    return countedAllocate(size, static_cast<size_t>(alignment));
+}
+void* operator new[](size_t size, std::align_val_t alignment) {
+    return countedAllocate(size, static_cast<size_t>(alignment));
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, size_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, size_t, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, size_t, std::align_val_t) noexcept {
+    std::free(p);
+}
+
+namespace morph {
+namespace {
+
+constexpr uint32_t kTile = CpuMorph::kTileVertices;
+
+// How a random target moves the mesh.
+enum class TargetShape {
+    Dense,               // every position and normal delta nonzero
+    PositionOnly,        // normal deltas all +0.0
+    Region,              // nonzero only for vertices in [regionBegin, regionEnd)
+    PositionOnlyRegion,  // both of the above
+};
+
+struct Region {
+    uint32_t begin = 0;
+    uint32_t end = 0;
+};
+
+// Never zero, so a target that is left out or added in the wrong place changes the result.
+float nonzero(std::mt19937& rng, float scale) {
+    std::uniform_real_distribution<float> magnitude(0.05f, 1.0f);
+    const float value = magnitude(rng) * scale;
+    return (rng() & 1) != 0 ? value : -value;
+}
+
+glm::vec3 nonzeroVec3(std::mt19937& rng, float scale) {
+    return {nonzero(rng, scale), nonzero(rng, scale), nonzero(rng, scale)};
+}
+
+// Neutral normals are deliberately not unit length, so the renormalization shows.
+MorphMesh randomMesh(uint32_t vertexCount, std::span<const TargetShape> shapes, Region region,
+                     std::mt19937& rng) {
+    MorphMesh mesh;
+    mesh.neutral.resize(vertexCount);
+    for (Vertex& v : mesh.neutral) {
+        v = {nonzeroVec3(rng, 10.0f), nonzeroVec3(rng, 2.0f)};
+    }
+    mesh.targets.resize(shapes.size());
+    for (size_t k = 0; k < shapes.size(); ++k) {
+        MorphTarget& target = mesh.targets[k];
+        target.name = "t" + std::to_string(k);
+        target.deltas.resize(vertexCount);
+        const bool positionOnly =
+            shapes[k] == TargetShape::PositionOnly || shapes[k] == TargetShape::PositionOnlyRegion;
+        const bool regional =
+            shapes[k] == TargetShape::Region || shapes[k] == TargetShape::PositionOnlyRegion;
+        for (uint32_t i = 0; i < vertexCount; ++i) {
+            const bool moves = !regional || (i >= region.begin && i < region.end);
+            VertexDelta& d = target.deltas[i];
+            d.position = moves ? nonzeroVec3(rng, 1.0f) : glm::vec3(0.0f);
+            d.normal = moves && !positionOnly ? nonzeroVec3(rng, 0.5f) : glm::vec3(0.0f);
+        }
+    }
+    return mesh;
+}
+
+// Zeros (both signs), negatives and positives; `count` may differ from the target count.
+std::vector<float> randomWeights(size_t count, std::mt19937& rng) {
+    std::vector<float> weights(count);
+    std::uniform_int_distribution<int> kind(0, 9);
+    std::uniform_real_distribution<float> value(-1.5f, 1.5f);
+    for (float& w : weights) {
+        const int k = kind(rng);
+        w = k == 0 ? 0.0f : k == 1 ? -0.0f : value(rng);
+    }
+    return weights;
+}
+
+std::vector<Vertex> reference(const MorphMesh& mesh, std::span<const float> weights) {
+    std::vector<Vertex> out(mesh.neutral.size());
+    blendMorphTargets(mesh, weights.data(), std::min<size_t>(weights.size(), mesh.targetCount()),
+                      out.data());
+    return out;
+}
+
+std::vector<Vertex> fast(CpuMorph& morph, std::span<const float> weights) {
+    // Filled with a pattern blend must overwrite everywhere.
+    std::vector<Vertex> out(morph.vertexCount(), Vertex{glm::vec3(-7.0f), glm::vec3(-7.0f)});
+    morph.blend(weights, out.data());
+    return out;
+}
+
+// Bits, not ==: CpuMorph promises the reference's exact output, so -0.0 against +0.0 counts
+// as a difference (and NaN would too, which == could not tell).
+std::array<uint32_t, 6> bitsOf(const Vertex& v) {
+    return std::bit_cast<std::array<uint32_t, 6>>(v);
+}
+
+// The number of vertices whose bits differ; reports the first few.
+size_t countDifferences(const std::vector<Vertex>& actual, const std::vector<Vertex>& expected,
+                        const std::string& context, bool report = true) {
+    EXPECT_EQ(actual.size(), expected.size()) << context;
+    size_t differences = 0;
+    for (size_t i = 0; i < std::min(actual.size(), expected.size()); ++i) {
+        if (bitsOf(actual[i]) != bitsOf(expected[i])) {
+            if (report && ++differences <= 3) {
+                ADD_FAILURE() << context << ": vertex " << i << " is (" << actual[i].position.x
+                              << ", " << actual[i].position.y << ", " << actual[i].position.z
+                              << " | " << actual[i].normal.x << ", " << actual[i].normal.y << ", "
+                              << actual[i].normal.z << "), expected (" << expected[i].position.x
+                              << ", " << expected[i].position.y << ", " << expected[i].position.z
+                              << " | " << expected[i].normal.x << ", " << expected[i].normal.y
+                              << ", " << expected[i].normal.z << ")";
+            } else if (!report) {
+                ++differences;
+            }
+        }
+    }
+    return differences;
+}
+
+void expectMatchesReference(const MorphMesh& mesh, CpuMorph& morph, std::span<const float> weights,
+                            const std::string& context) {
+    EXPECT_EQ(countDifferences(fast(morph, weights), reference(mesh, weights), context), 0u);
+}
+
+TEST(CpuMorphTest, MatchesReferenceBitForBitOnRandomMeshes) {
+    std::mt19937 rng(1234);
+    const uint32_t vertexCounts[] = {1,         7,         1000,          kTile - 1, kTile,
+                                     kTile + 1, 2 * kTile, 3 * kTile + 5, 5000};
+    const uint32_t targetCounts[] = {0, 1, 4, 5, 64};
+    for (const uint32_t n : vertexCounts) {
+        for (const uint32_t k : targetCounts) {
+            std::vector<TargetShape> shapes(k);
+            for (uint32_t t = 0; t < k; ++t) {
+                shapes[t] = static_cast<TargetShape>(rng() % 4);
+            }
+            // A region that starts and ends inside tiles, so some tiles are partly moved.
+            const Region region{n / 3, n / 3 + n / 4 + 1};
+            const MorphMesh mesh = randomMesh(n, shapes, region, rng);
+            for (const unsigned threads : {1u, 2u, 3u}) {
+                CpuMorph morph(mesh, threads);
+                ASSERT_EQ(morph.threadCount(), threads);
+                const std::string context = "N=" + std::to_string(n) + " K=" + std::to_string(k) +
+                                            " threads=" + std::to_string(threads);
+                for (const size_t weightCount : {size_t{k}, size_t{k / 2}, size_t{k + 3}}) {
+                    const std::vector<float> weights = randomWeights(weightCount, rng);
+                    expectMatchesReference(mesh, morph, weights,
+                                           context + " weights=" + std::to_string(weightCount));
+                }
+                const std::vector<float> zeros(k, 0.0f);
+                expectMatchesReference(mesh, morph, zeros, context + " all weights zero");
+                expectMatchesReference(mesh, morph, {}, context + " no weights");
+            }
+        }
+    }
+}
+
+// The test data must be able to fail: with nonzero deltas everywhere, leaving out the last
+// active target or swapping two targets changes the reference's bits.
+TEST(CpuMorphTest, RandomDataDetectsDroppedAndReorderedTargets) {
+    std::mt19937 rng(99);
+    const std::vector<TargetShape> shapes(5, TargetShape::Dense);
+    MorphMesh mesh = randomMesh(3000, shapes, {}, rng);
+    const std::vector<float> weights = {0.3f, -0.7f, 0.0f, 1.1f, 0.45f};
+    const std::vector<Vertex> expected = reference(mesh, weights);
+
+    std::vector<float> dropped = weights;
+    dropped.back() = 0.0f;
+    EXPECT_EQ(countDifferences(reference(mesh, dropped), expected, "dropped", false), 3000u);
+
+    MorphMesh reordered = mesh;
+    std::swap(reordered.targets[0], reordered.targets[3]);
+    std::vector<float> reorderedWeights = weights;
+    std::swap(reorderedWeights[0], reorderedWeights[3]);
+    EXPECT_GT(
+        countDifferences(reference(reordered, reorderedWeights), expected, "reordered", false),
+        100u);
+}
+
+// A -0.0 in the neutral stays -0.0 in the reference only if every term added to it is -0.0; a
+// skipped +0.0 term (w > 0 times a left-out zero delta) must still turn it into +0.0.
+TEST(CpuMorphTest, NegativeZeroNeutralComponentsKeepTheReferenceSign) {
+    std::mt19937 rng(7);
+    const std::vector<TargetShape> shapes = {TargetShape::PositionOnlyRegion, TargetShape::Region,
+                                             TargetShape::PositionOnly};
+    MorphMesh mesh = randomMesh(3 * kTile, shapes, {kTile, 2 * kTile}, rng);
+    for (size_t i = 0; i < mesh.neutral.size(); i += 3) {
+        mesh.neutral[i].position.y = -0.0f;
+        mesh.neutral[i].normal.x = -0.0f;
+    }
+    // A -0.0 delta is stored (it is not +0.0): with w < 0 it adds +0.0.
+    mesh.targets[2].deltas[5].position.y = -0.0f;
+    CpuMorph morph(mesh, 2);
+    const std::vector<std::vector<float>> weightSets = {
+        {0.0f, 0.0f, 0.0f},  {0.5f, 0.0f, 0.0f},    {-0.5f, 0.0f, 0.0f},
+        {0.0f, 0.5f, 0.0f},  {0.0f, -0.5f, 0.0f},   {0.0f, 0.0f, 0.5f},
+        {0.0f, 0.0f, -0.5f}, {-0.5f, -0.25f, 0.0f}, {0.5f, -0.25f, -1.0f}};
+    for (const std::vector<float>& weights : weightSets) {
+        const std::vector<Vertex> expected = reference(mesh, weights);
+        EXPECT_EQ(
+            countDifferences(fast(morph, weights), expected,
+                             "weights " + std::to_string(weights[0]) + " " +
+                                 std::to_string(weights[1]) + " " + std::to_string(weights[2])),
+            0u);
+    }
+    // The case the fix is for, spelled out: target 1 is skipped in tile 0, so only the +0.0
+    // start can turn vertex 0's -0.0 into the reference's +0.0.
+    const std::vector<float> weights = {0.0f, 0.5f, 0.0f};
+    EXPECT_EQ(std::bit_cast<uint32_t>(reference(mesh, weights)[0].position.y), 0u);
+    EXPECT_EQ(std::bit_cast<uint32_t>(fast(morph, weights)[0].position.y), 0u);
+}
+
+// Position-only targets leave the normal at renormalized(neutral normal), which for non-unit
+// neutral normals is not the neutral normal: the precomputed copy must be the normalized one.
+TEST(CpuMorphTest, PositionOnlyTargetsYieldRenormalizedNeutralNormals) {
+    std::mt19937 rng(3);
+    const std::vector<TargetShape> shapes(3, TargetShape::PositionOnly);
+    MorphMesh mesh = randomMesh(kTile + 10, shapes, {}, rng);
+    mesh.neutral[4].normal = glm::vec3(0.0f);  // degenerate: the reference keeps it
+    CpuMorph morph(mesh, 1);
+    const std::vector<float> weights = {0.25f, -1.0f, 0.75f};
+    const std::vector<Vertex> out = fast(morph, weights);
+    EXPECT_EQ(countDifferences(out, reference(mesh, weights), "position-only"), 0u);
+    for (const size_t i : {size_t{0}, size_t{kTile + 9}}) {
+        const glm::vec3 n = mesh.neutral[i].normal;
+        EXPECT_GT(std::abs(glm::length(n) - 1.0f), 0.01f) << "the test needs non-unit normals";
+        EXPECT_EQ(out[i].normal, n / std::sqrt(glm::dot(n, n)));
+    }
+    EXPECT_EQ(out[4].normal, glm::vec3(0.0f));
+}
+
+// Normals blended to exactly zero fall back to the neutral normal, not to its normalization.
+TEST(CpuMorphTest, CancellingNormalsFallBackToTheNeutralNormal) {
+    std::mt19937 rng(5);
+    const std::vector<TargetShape> shapes = {TargetShape::Dense, TargetShape::Dense};
+    MorphMesh mesh = randomMesh(2 * kTile + 3, shapes, {}, rng);
+    for (size_t i = 0; i < mesh.neutral.size(); i += 2) {
+        mesh.targets[1].deltas[i].normal = -mesh.neutral[i].normal;
+    }
+    CpuMorph morph(mesh, 3);
+    const std::vector<float> weights = {0.0f, 1.0f};
+    const std::vector<Vertex> out = fast(morph, weights);
+    EXPECT_EQ(countDifferences(out, reference(mesh, weights), "cancelling"), 0u);
+    EXPECT_EQ(out[0].normal, mesh.neutral[0].normal);
+    EXPECT_EQ(out[2 * kTile + 2].normal, mesh.neutral[2 * kTile + 2].normal);
+}
+
+TEST(CpuMorphTest, BytesMovedCountsOnlyStoredDeltasOfActiveTargets) {
+    std::mt19937 rng(11);
+    const uint32_t n = 5000;
+    const std::vector<TargetShape> shapes = {TargetShape::Dense, TargetShape::PositionOnly,
+                                             TargetShape::Region};
+    const MorphMesh mesh = randomMesh(n, shapes, {kTile, kTile + 100}, rng);  // inside tile 1
+    CpuMorph morph(mesh, 1);
+    const uint64_t vertexBytes = sizeof(glm::vec3);
+    const uint64_t neutralAndOutput = 2 * uint64_t{n} * sizeof(Vertex);
+    EXPECT_EQ(morph.bytesMoved({}), neutralAndOutput);
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{0.0f, -0.0f, 0.0f}), neutralAndOutput);
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{0.5f}), neutralAndOutput + 2 * n * vertexBytes);
+    // A position-only target moves half the bytes of a dense one.
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{0.0f, -0.5f}),
+              neutralAndOutput + n * vertexBytes);
+    // A regional target moves only the tile it touches.
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{0.0f, 0.0f, 1.0f}),
+              neutralAndOutput + 2 * kTile * vertexBytes);
+    // Extra weights are ignored.
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{0.5f, 0.5f, 0.0f, 9.0f}),
+              neutralAndOutput + 3 * n * vertexBytes);
+}
+
+TEST(CpuMorphTest, BlendAllocatesNothingAndCreatesNoThread) {
+    std::mt19937 rng(13);
+    const std::vector<TargetShape> shapes = {TargetShape::Dense, TargetShape::PositionOnly,
+                                             TargetShape::Region, TargetShape::PositionOnlyRegion};
+    const MorphMesh mesh = randomMesh(10 * kTile + 17, shapes, {kTile / 2, 4 * kTile}, rng);
+    CpuMorph morph(mesh, 3);
+    const std::vector<float> weights = {0.5f, -0.25f, 1.0f, 0.125f};
+    const std::vector<float> longer = {0.5f, -0.25f, 1.0f, 0.125f, 3.0f, 4.0f};
+    std::vector<Vertex> out(mesh.neutral.size());
+    morph.blend(weights, out.data());  // the first call is outside the window
+
+    gAllocations = 0;
+    gAllocationCounting = true;
+    for (int frame = 0; frame < 20; ++frame) {
+        morph.blend(frame % 2 == 0 ? std::span<const float>(weights) : longer, out.data());
+        morph.blend({}, out.data());
+    }
+    gAllocationCounting = false;
+    EXPECT_EQ(gAllocations.load(), 0u);
+    // The counter does count: a vector allocates.
+    gAllocationCounting = true;
+    std::vector<int>* probe = new std::vector<int>(4);
+    gAllocationCounting = false;
+    delete probe;
+    EXPECT_GE(gAllocations.load(), 1u);
+}
+
+TEST(CpuMorphTest, ThreadCountZeroMeansEveryCore) {
+    std::mt19937 rng(1);
+    const MorphMesh mesh = randomMesh(10, {}, {}, rng);
+    const CpuMorph morph(mesh);
+    EXPECT_EQ(morph.threadCount(), std::max(1u, std::thread::hardware_concurrency()));
+}
+
+TEST(CpuMorphTest, EmptyMeshBlendsNothing) {
+    const MorphMesh mesh;
+    CpuMorph morph(mesh, 2);
+    morph.blend(std::vector<float>{1.0f}, nullptr);
+    EXPECT_EQ(morph.bytesMoved(std::vector<float>{1.0f}), 0u);
+}
+
+}  // namespace
+}  // namespace morph
