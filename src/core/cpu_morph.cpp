@@ -117,14 +117,74 @@ void startSums(float* __restrict sums, const float* __restrict neutral, bool add
 }
 
 // One target's term, w * d rounded, then added: the reference's two roundings.
-void addScaled(float* __restrict sums, float weight, const float* __restrict deltas) {
+void addTerm(float* __restrict sums, float weight, const float* __restrict deltas) {
     for (size_t j = 0; j < kBlockFloats; ++j) {
         sums[j] += weight * deltas[j];
     }
 }
 
-// renormalized() across a block, one vertex per lane. The quotient is computed in every lane
-// and then selected; where the neutral is kept it may be inf or NaN, which is never used.
+// Four targets' terms in one pass, added in target order exactly as four addTerm calls would
+// (the sum stays in a register between them). A pass costs a load and a store of the sums per
+// vector besides the deltas' loads, so batching four terms cuts the L1 traffic per term from
+// three accesses to one and a half: with 4-wide SSE2 a tile's sums are otherwise the bottleneck,
+// not memory.
+void addFourTerms(float* __restrict sums, const float* weights, const float* __restrict d0,
+                  const float* __restrict d1, const float* __restrict d2,
+                  const float* __restrict d3) {
+    const float w0 = weights[0];
+    const float w1 = weights[1];
+    const float w2 = weights[2];
+    const float w3 = weights[3];
+    for (size_t j = 0; j < kBlockFloats; ++j) {
+        float sum = sums[j];
+        sum += w0 * d0[j];
+        sum += w1 * d1[j];
+        sum += w2 * d2[j];
+        sum += w3 * d3[j];
+        sums[j] = sum;
+    }
+}
+
+// The terms of one attribute in one tile, queued in target order and applied four at a time.
+class TermBatch {
+public:
+    explicit TermBatch(float* sums) : sums_(sums) {}
+
+    void add(float weight, const float* deltas) {
+        weights_[count_] = weight;
+        deltas_[count_] = deltas;
+        if (++count_ == kBatch) {
+            addFourTerms(sums_, weights_, deltas_[0], deltas_[1], deltas_[2], deltas_[3]);
+            count_ = 0;
+        }
+    }
+    // Applies the up to three terms still queued.
+    void finish() {
+        for (size_t c = 0; c < count_; ++c) {
+            addTerm(sums_, weights_[c], deltas_[c]);
+        }
+        count_ = 0;
+    }
+
+private:
+    static constexpr size_t kBatch = 4;
+    float* sums_;
+    float weights_[kBatch] = {};
+    const float* deltas_[kBatch] = {};
+    size_t count_ = 0;
+};
+
+// keep ? a : b without a branch. Written as a bit mask because GCC sinks the computation of an
+// operand used on one side of `?:` into that side, which turns the loop into control flow that it
+// then refuses to vectorize.
+float select(bool keep, float a, float b) {
+    const uint32_t mask = 0u - static_cast<uint32_t>(keep);
+    return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & mask) |
+                                (std::bit_cast<uint32_t>(b) & ~mask));
+}
+
+// renormalized() across a block, one vertex per lane. The quotients are computed in every lane
+// and then selected; where the neutral is kept they may be inf or NaN, and are never used.
 void renormalizeSums(float* __restrict sums, const float* __restrict neutral) {
     float* __restrict x = sums;
     float* __restrict y = sums + kTileVertices;
@@ -137,9 +197,9 @@ void renormalizeSums(float* __restrict sums, const float* __restrict neutral) {
         const float lengthSquared = x[i] * x[i] + y[i] * y[i] + z[i] * z[i];
         const float length = std::sqrt(lengthSquared);
         const bool keepSum = lengthSquared > kMinNormalLengthSquared;
-        x[i] = keepSum ? x[i] / length : nx[i];
-        y[i] = keepSum ? y[i] / length : ny[i];
-        z[i] = keepSum ? z[i] / length : nz[i];
+        x[i] = select(keepSum, x[i] / length, nx[i]);
+        y[i] = select(keepSum, y[i] / length, ny[i]);
+        z[i] = select(keepSum, z[i] / length, nz[i]);
     }
 }
 
@@ -330,21 +390,25 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     if (sumNormals) {
         startSums(normalSum, neutralNormal, normalsSkipPositiveZero);
     }
+    TermBatch positionTerms(positionSum);
+    TermBatch normalTerms(normalSum);
     for (const TileTarget& entry : entries) {
         const float w = weights_[entry.target];
         if (entry.hasPosition) {
             if (w != 0.0f) {
-                addScaled(positionSum, w, block);
+                positionTerms.add(w, block);
             }
             block += kBlockFloats;
         }
         if (entry.hasNormal) {
             if (w != 0.0f) {
-                addScaled(normalSum, w, block);
+                normalTerms.add(w, block);
             }
             block += kBlockFloats;
         }
     }
+    positionTerms.finish();
+    normalTerms.finish();
     if (sumNormals) {
         renormalizeSums(normalSum, neutralNormal);
     }
