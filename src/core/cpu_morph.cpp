@@ -32,11 +32,14 @@ namespace {
 // renormalization vectorizable across vertices (one lane per vertex), and for the sums it makes
 // no difference: sum[j] += w * delta[j] is one flat loop over a block whatever its order.
 //
-// Tile size: a tile's running sums (positions and normals, 2 blocks = 24 KiB at 1024 vertices)
-// stay in the 48 KiB L1 while the tile's deltas stream past them, so each delta byte crosses the
-// memory bus once and each output vertex is written once. 1024 measured best on the 2-core Zen 5
-// VM this was written on (N = 1e6, K = 8 position-only): 2048 and 4096 were 5-15% slower (the
-// sums spill to L2), and smaller tiles would break the 4 KiB block grid below.
+// Tile size: a tile's running sums (positions and normals, 2 blocks = 96 KiB at 4096 vertices)
+// stay in the 1 MiB L2 while the tile's deltas stream past them, so each delta byte crosses the
+// memory bus once and each output vertex is written once. Each pass over the sums reads up to
+// four delta blocks side by side (addFourTerms), so the tile length is also the length of each
+// sequential run the hardware prefetcher sees. Measured on the 2-core Zen 5 VM this was written
+// on (N = 1e6, K = 8 position-only, against a copy of as many bytes in the same run): 1024
+// vertices reached about 0.6 of the copy's speed, 2048 about 0.7, 4096 about 0.85, and 8192 or
+// 16384 no better; larger tiles would also make sparse targets coarser.
 constexpr size_t kTileVertices = CpuMorph::kTileVertices;
 constexpr size_t kBlockFloats = 3 * kTileVertices;
 constexpr size_t kNeutralBlocks = 3;
@@ -50,7 +53,7 @@ constexpr size_t kPageBytes = 4096;
 constexpr size_t kPageFloats = kPageBytes / sizeof(float);
 constexpr size_t kScratchSkewFloats = kPageFloats / 2;
 static_assert(kBlockFloats * sizeof(float) % kPageBytes == 0,
-              "blocks must tile the 4 KiB grid; kTileVertices must be a multiple of 1024");
+              "blocks must tile the 4 KiB grid: kTileVertices must be a multiple of 1024");
 constexpr size_t kScratchFloatsPerThread = 2 * kBlockFloats;  // position sums, normal sums
 
 float* allocateFloats(size_t count) {

@@ -8,7 +8,7 @@
 //   * a tile stores, in target order, each target's position deltas and normal deltas for its
 //     vertices, and leaves out a block whose deltas are all zero (a target that moves a region of
 //     the mesh costs only the tiles it touches; a position-only target carries no normals);
-//   * a tile's running sums fit in L1, so each delta is read from memory once and each output
+//   * a tile's running sums stay in L2, so each delta is read from memory once and each output
 //     vertex written once.
 // Within a vertex the terms are added in target order exactly as the reference does; the SIMD
 // lanes run across vertices, never across one vertex's targets, so no sum is re-associated.
@@ -31,7 +31,7 @@ namespace morph {
 class CpuMorph {
 public:
     // Vertices per tile (see cpu_morph.cpp for how it was chosen).
-    static constexpr uint32_t kTileVertices = 1024;
+    static constexpr uint32_t kTileVertices = 4096;
 
     // threadCount 0: std::thread::hardware_concurrency(). Workers are created here and live as
     // long as the object: blend() creates no thread and allocates nothing. The mesh is copied

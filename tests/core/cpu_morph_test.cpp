@@ -317,7 +317,7 @@ TEST(CpuMorphTest, CancellingNormalsFallBackToTheNeutralNormal) {
 
 TEST(CpuMorphTest, BytesMovedCountsOnlyStoredDeltasOfActiveTargets) {
     std::mt19937 rng(11);
-    const uint32_t n = 5000;
+    const uint32_t n = 3 * kTile + 10;
     const std::vector<TargetShape> shapes = {TargetShape::Dense, TargetShape::PositionOnly,
                                              TargetShape::Region};
     const MorphMesh mesh = randomMesh(n, shapes, {kTile, kTile + 100}, rng);  // inside tile 1
