@@ -151,30 +151,30 @@ void addFourTerms(float* __restrict sums, const float* weights, const float* __r
 // The terms of one attribute in one tile, queued in target order and applied four at a time.
 class TermBatch {
 public:
-    explicit TermBatch(float* sums) : sums_(sums) {}
+    explicit TermBatch(float* sums) : mSums(sums) {}
 
     void add(float weight, const float* deltas) {
-        weights_[count_] = weight;
-        deltas_[count_] = deltas;
-        if (++count_ == kBatch) {
-            addFourTerms(sums_, weights_, deltas_[0], deltas_[1], deltas_[2], deltas_[3]);
-            count_ = 0;
+        mWeights[mCount] = weight;
+        mDeltas[mCount] = deltas;
+        if (++mCount == kBatch) {
+            addFourTerms(mSums, mWeights, mDeltas[0], mDeltas[1], mDeltas[2], mDeltas[3]);
+            mCount = 0;
         }
     }
     // Applies the up to three terms still queued.
     void finish() {
-        for (size_t c = 0; c < count_; ++c) {
-            addTerm(sums_, weights_[c], deltas_[c]);
+        for (size_t c = 0; c < mCount; ++c) {
+            addTerm(mSums, mWeights[c], mDeltas[c]);
         }
-        count_ = 0;
+        mCount = 0;
     }
 
 private:
     static constexpr size_t kBatch = 4;
-    float* sums_;
-    float weights_[kBatch] = {};
-    const float* deltas_[kBatch] = {};
-    size_t count_ = 0;
+    float* mSums;
+    float mWeights[kBatch] = {};
+    const float* mDeltas[kBatch] = {};
+    size_t mCount = 0;
 };
 
 // keep ? a : b without a branch. Written as a bit mask because GCC sinks the computation of an
@@ -213,22 +213,22 @@ void CpuMorph::FloatsDeleter::operator()(float* p) const {
 }
 
 CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
-    : vertexCount_(mesh.vertexCount()), targetCount_(mesh.targetCount()) {
-    threadCount_ =
+    : mVertexCount(mesh.vertexCount()), mTargetCount(mesh.targetCount()) {
+    mThreadCount =
         threadCount != 0 ? threadCount : std::max(1u, std::thread::hardware_concurrency());
 
     const uint32_t tileCount =
-        static_cast<uint32_t>((size_t{vertexCount_} + kTileVertices - 1) / kTileVertices);
-    tiles_.resize(tileCount);
-    storedDeltaBytes_.assign(targetCount_, 0);
+        static_cast<uint32_t>((size_t{mVertexCount} + kTileVertices - 1) / kTileVertices);
+    mTiles.resize(tileCount);
+    mStoredDeltaBytes.assign(mTargetCount, 0);
     size_t streamFloats = 0;
     for (uint32_t t = 0; t < tileCount; ++t) {
-        Tile& tile = tiles_[t];
+        Tile& tile = mTiles[t];
         tile.streamOffset = streamFloats;
         tile.firstVertex = static_cast<uint32_t>(t * kTileVertices);
         tile.vertexCount =
-            std::min(static_cast<uint32_t>(kTileVertices), vertexCount_ - tile.firstVertex);
-        tile.firstTarget = static_cast<uint32_t>(tileTargets_.size());
+            std::min(static_cast<uint32_t>(kTileVertices), mVertexCount - tile.firstVertex);
+        tile.firstTarget = static_cast<uint32_t>(mTileTargets.size());
         tile.neutralNormalHasNegativeZero = false;
         for (uint32_t i = 0; i < tile.vertexCount; ++i) {
             const glm::vec3& n = mesh.neutral[tile.firstVertex + i].normal;
@@ -237,29 +237,29 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
                                                 isNegativeZero(n.z);
         }
         size_t blocks = kNeutralBlocks;
-        for (uint32_t k = 0; k < targetCount_; ++k) {
+        for (uint32_t k = 0; k < mTargetCount; ++k) {
             const VertexDelta* deltas = mesh.targets[k].deltas.data() + tile.firstVertex;
             const bool hasPosition = !blockIsPositiveZero(
                 tile.vertexCount, [&](size_t i) { return deltas[i].position; });
             const bool hasNormal =
                 !blockIsPositiveZero(tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
             if (hasPosition || hasNormal) {
-                tileTargets_.push_back({k, hasPosition, hasNormal});
+                mTileTargets.push_back({k, hasPosition, hasNormal});
                 const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
                 blocks += stored;
-                storedDeltaBytes_[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
+                mStoredDeltaBytes[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
             }
         }
-        tile.storedTargetCount = static_cast<uint32_t>(tileTargets_.size()) - tile.firstTarget;
+        tile.storedTargetCount = static_cast<uint32_t>(mTileTargets.size()) - tile.firstTarget;
         streamFloats += blocks * kBlockFloats;
     }
 
     // The padding vertices of the last tile stay zero: they are summed like the others (so the
     // kernels keep fixed trip counts) and never written out.
-    stream_.reset(allocateFloats(streamFloats));
-    for (const Tile& tile : tiles_) {
+    mStream.reset(allocateFloats(streamFloats));
+    for (const Tile& tile : mTiles) {
         const Vertex* neutral = mesh.neutral.data() + tile.firstVertex;
-        float* block = stream_.get() + tile.streamOffset;
+        float* block = mStream.get() + tile.streamOffset;
         scatterBlock(block, tile.vertexCount, [&](size_t i) { return neutral[i].position; });
         block += kBlockFloats;
         scatterBlock(block, tile.vertexCount, [&](size_t i) { return neutral[i].normal; });
@@ -268,7 +268,7 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
                      [&](size_t i) { return renormalized(neutral[i].normal, neutral[i].normal); });
         block += kBlockFloats;
         for (uint32_t e = 0; e < tile.storedTargetCount; ++e) {
-            const TileTarget& entry = tileTargets_[tile.firstTarget + e];
+            const TileTarget& entry = mTileTargets[tile.firstTarget + e];
             const VertexDelta* deltas = mesh.targets[entry.target].deltas.data() + tile.firstVertex;
             if (entry.hasPosition) {
                 scatterBlock(block, tile.vertexCount, [&](size_t i) { return deltas[i].position; });
@@ -281,60 +281,60 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
         }
     }
 
-    weights_.assign(targetCount_, 0.0f);
-    scratch_.reset(allocateFloats(threadCount_ * kScratchFloatsPerThread + kPageFloats));
-    workers_.reserve(threadCount_ - 1);
-    for (unsigned worker = 1; worker < threadCount_; ++worker) {
-        workers_.emplace_back([this, worker] { workerLoop(worker); });
+    mWeights.assign(mTargetCount, 0.0f);
+    mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
+    mWorkers.reserve(mThreadCount - 1);
+    for (unsigned worker = 1; worker < mThreadCount; ++worker) {
+        mWorkers.emplace_back([this, worker] { workerLoop(worker); });
     }
 }
 
 CpuMorph::~CpuMorph() {
     {
-        std::lock_guard lock(mutex_);
-        stopping_ = true;
+        std::lock_guard lock(mMutex);
+        mStopping = true;
     }
-    wake_.notify_all();
-    for (std::thread& worker : workers_) {
+    mWake.notify_all();
+    for (std::thread& worker : mWorkers) {
         worker.join();
     }
 }
 
 void CpuMorph::blend(std::span<const float> weights, Vertex* out) {
-    const size_t given = std::min<size_t>(weights.size(), targetCount_);
+    const size_t given = std::min<size_t>(weights.size(), mTargetCount);
     std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given),
-              weights_.begin());
-    std::fill(weights_.begin() + static_cast<std::ptrdiff_t>(given), weights_.end(), 0.0f);
-    positiveWeightCount_ = static_cast<uint32_t>(
-        std::count_if(weights_.begin(), weights_.end(), [](float w) { return w > 0.0f; }));
+              mWeights.begin());
+    std::fill(mWeights.begin() + static_cast<std::ptrdiff_t>(given), mWeights.end(), 0.0f);
+    mPositiveWeightCount = static_cast<uint32_t>(
+        std::count_if(mWeights.begin(), mWeights.end(), [](float w) { return w > 0.0f; }));
     {
-        // The mutex also publishes weights_ and out_ to the workers.
-        std::lock_guard lock(mutex_);
-        out_ = out;
-        ++generation_;
-        pendingWorkers_ = static_cast<unsigned>(workers_.size());
+        // The mutex also publishes mWeights and mOut to the workers.
+        std::lock_guard lock(mMutex);
+        mOut = out;
+        ++mGeneration;
+        mPendingWorkers = static_cast<unsigned>(mWorkers.size());
     }
-    wake_.notify_all();
+    mWake.notify_all();
     blendTiles(0);
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [this] { return pendingWorkers_ == 0; });
+    std::unique_lock lock(mMutex);
+    mDone.wait(lock, [this] { return mPendingWorkers == 0; });
 }
 
 void CpuMorph::workerLoop(unsigned worker) {
     uint64_t seenGeneration = 0;
     for (;;) {
         {
-            std::unique_lock lock(mutex_);
-            wake_.wait(lock, [&] { return stopping_ || generation_ != seenGeneration; });
-            if (stopping_) {
+            std::unique_lock lock(mMutex);
+            mWake.wait(lock, [&] { return mStopping || mGeneration != seenGeneration; });
+            if (mStopping) {
                 return;
             }
-            seenGeneration = generation_;
+            seenGeneration = mGeneration;
         }
         blendTiles(worker);
-        std::lock_guard lock(mutex_);
-        if (--pendingWorkers_ == 0) {
-            done_.notify_one();
+        std::lock_guard lock(mMutex);
+        if (--mPendingWorkers == 0) {
+            mDone.notify_one();
         }
     }
 }
@@ -342,17 +342,17 @@ void CpuMorph::workerLoop(unsigned worker) {
 // Static contiguous ranges: each thread streams its own part of the layout front to back, which
 // keeps the hardware prefetcher on one stream per core.
 void CpuMorph::blendTiles(unsigned worker) {
-    const size_t tileCount = tiles_.size();
-    const size_t begin = tileCount * worker / threadCount_;
-    const size_t end = tileCount * (worker + 1) / threadCount_;
-    float* scratch = scratch_.get() + kScratchSkewFloats + worker * kScratchFloatsPerThread;
+    const size_t tileCount = mTiles.size();
+    const size_t begin = tileCount * worker / mThreadCount;
+    const size_t end = tileCount * (worker + 1) / mThreadCount;
+    float* scratch = mScratch.get() + kScratchSkewFloats + worker * kScratchFloatsPerThread;
     for (size_t t = begin; t < end; ++t) {
-        blendTile(tiles_[t], scratch);
+        blendTile(mTiles[t], scratch);
     }
 }
 
 void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
-    const std::span<const TileTarget> entries(tileTargets_.data() + tile.firstTarget,
+    const std::span<const TileTarget> entries(mTileTargets.data() + tile.firstTarget,
                                               tile.storedTargetCount);
 
     // Skipped blocks are all +0.0, and adding w * (+0.0) to a sum s changes s only when s is
@@ -365,7 +365,7 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     uint32_t positiveNormalTerms = 0;
     bool normalsMove = false;
     for (const TileTarget& entry : entries) {
-        const float w = weights_[entry.target];
+        const float w = mWeights[entry.target];
         if (w == 0.0f) {
             continue;
         }
@@ -373,15 +373,15 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
         positiveNormalTerms += (w > 0.0f && entry.hasNormal) ? 1 : 0;
         normalsMove = normalsMove || entry.hasNormal;
     }
-    const bool positionsSkipPositiveZero = positiveWeightCount_ > positivePositionTerms;
-    const bool normalsSkipPositiveZero = positiveWeightCount_ > positiveNormalTerms;
+    const bool positionsSkipPositiveZero = mPositiveWeightCount > positivePositionTerms;
+    const bool normalsSkipPositiveZero = mPositiveWeightCount > positiveNormalTerms;
     // With no active target moving this tile's normals, the reference's normal is
     // renormalized(n1 + zeros), which is the precomputed renormalized(n1) unless a skipped +0.0
     // turns a -0.0 component of n1 into +0.0; only then are the normals summed after all.
     const bool sumNormals =
         normalsMove || (normalsSkipPositiveZero && tile.neutralNormalHasNegativeZero);
 
-    const float* block = stream_.get() + tile.streamOffset;
+    const float* block = mStream.get() + tile.streamOffset;
     const float* neutralPosition = block;
     const float* neutralNormal = block + kBlockFloats;
     const float* restNormal = block + 2 * kBlockFloats;
@@ -396,7 +396,7 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     TermBatch positionTerms(positionSum);
     TermBatch normalTerms(normalSum);
     for (const TileTarget& entry : entries) {
-        const float w = weights_[entry.target];
+        const float w = mWeights[entry.target];
         if (entry.hasPosition) {
             if (w != 0.0f) {
                 positionTerms.add(w, block);
@@ -417,7 +417,7 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     }
 
     const float* normal = sumNormals ? normalSum : restNormal;
-    Vertex* out = out_ + tile.firstVertex;
+    Vertex* out = mOut + tile.firstVertex;
     for (size_t i = 0; i < tile.vertexCount; ++i) {
         out[i].position = {positionSum[i], positionSum[kTileVertices + i],
                            positionSum[2 * kTileVertices + i]};
@@ -426,11 +426,11 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
 }
 
 uint64_t CpuMorph::bytesMoved(std::span<const float> weights) const {
-    uint64_t bytes = uint64_t{vertexCount_} * sizeof(Vertex) * 2;  // neutral in, output out
-    const size_t given = std::min<size_t>(weights.size(), targetCount_);
+    uint64_t bytes = uint64_t{mVertexCount} * sizeof(Vertex) * 2;  // neutral in, output out
+    const size_t given = std::min<size_t>(weights.size(), mTargetCount);
     for (size_t k = 0; k < given; ++k) {
         if (weights[k] != 0.0f) {
-            bytes += storedDeltaBytes_[k];
+            bytes += mStoredDeltaBytes[k];
         }
     }
     return bytes;

@@ -52,9 +52,9 @@ public:
     // active (nonzero-weight) targets + output written. For benchmarks (effective bandwidth).
     uint64_t bytesMoved(std::span<const float> weights) const;
 
-    unsigned threadCount() const { return threadCount_; }
-    uint32_t vertexCount() const { return vertexCount_; }
-    uint32_t targetCount() const { return targetCount_; }
+    unsigned threadCount() const { return mThreadCount; }
+    uint32_t vertexCount() const { return mVertexCount; }
+    uint32_t targetCount() const { return mTargetCount; }
 
 private:
     // One target's blocks in one tile; the blocks themselves follow the tile's neutral blocks in
@@ -68,7 +68,7 @@ private:
         size_t streamOffset;  // in floats, where the tile's neutral blocks start
         uint32_t firstVertex;
         uint32_t vertexCount;  // kTileVertices except in the last tile
-        uint32_t firstTarget;  // into tileTargets_
+        uint32_t firstTarget;  // into mTileTargets
         uint32_t storedTargetCount;
         // Whether a neutral normal component is -0.0: only then can skipped zero normal deltas
         // change the output's bits (see blendTile).
@@ -83,29 +83,29 @@ private:
     void blendTile(const Tile& tile, float* scratch) const;
     void workerLoop(unsigned worker);
 
-    uint32_t vertexCount_ = 0;
-    uint32_t targetCount_ = 0;
-    unsigned threadCount_ = 1;
+    uint32_t mVertexCount = 0;
+    uint32_t mTargetCount = 0;
+    unsigned mThreadCount = 1;
 
-    AlignedFloats stream_;  // every tile's blocks, back to back
-    std::vector<Tile> tiles_;
-    std::vector<TileTarget> tileTargets_;
-    std::vector<uint64_t> storedDeltaBytes_;  // per target, over all tiles
+    AlignedFloats mStream;  // every tile's blocks, back to back
+    std::vector<Tile> mTiles;
+    std::vector<TileTarget> mTileTargets;
+    std::vector<uint64_t> mStoredDeltaBytes;  // per target, over all tiles
 
     // Per-blend state, written by blend() before it wakes the workers.
-    std::vector<float> weights_;  // targetCount_ entries, zero-padded
-    uint32_t positiveWeightCount_ = 0;
-    Vertex* out_ = nullptr;
+    std::vector<float> mWeights;  // mTargetCount entries, zero-padded
+    uint32_t mPositiveWeightCount = 0;
+    Vertex* mOut = nullptr;
 
-    AlignedFloats scratch_;  // one tile's running sums per thread
+    AlignedFloats mScratch;  // one tile's running sums per thread
 
-    std::vector<std::thread> workers_;  // threadCount_ - 1; the calling thread is worker 0
-    std::mutex mutex_;
-    std::condition_variable wake_;
-    std::condition_variable done_;
-    uint64_t generation_ = 0;  // bumped per blend; a worker runs when it sees a new one
-    unsigned pendingWorkers_ = 0;
-    bool stopping_ = false;
+    std::vector<std::thread> mWorkers;  // mThreadCount - 1; the calling thread is worker 0
+    std::mutex mMutex;
+    std::condition_variable mWake;
+    std::condition_variable mDone;
+    uint64_t mGeneration = 0;  // bumped per blend; a worker runs when it sees a new one
+    unsigned mPendingWorkers = 0;
+    bool mStopping = false;
 };
 
 }  // namespace morph

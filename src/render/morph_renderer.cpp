@@ -126,10 +126,14 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         if (meshIndex == mMeshes.size()) {
             MeshGpu gpu;
             gpu.mesh = mesh;
+            const bool cpuMorph = mOptions.path == MorphPath::Cpu;
             gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
-                                                     mOptions.targetStorage, error);
+                                                     mOptions.targetStorage, error, !cpuMorph);
             if (!gpu.targets) {
                 return false;
+            }
+            if (cpuMorph) {
+                gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
             }
             gpu.neutral = vk::createBufferWithData(
                 mContext, mCommands,
@@ -460,10 +464,8 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         mLastPush[i] = pushConstants(instance, frames[i].weights, frames[i].model);
         if (mOptions.path == MorphPath::Cpu) {
             // The previous frame's fence was waited for, so nothing reads this buffer now.
-            const MorphMesh& mesh = meshOf(instance);
-            blendMorphTargets(mesh, frames[i].weights.data(),
-                              std::min<size_t>(frames[i].weights.size(), mesh.targetCount()),
-                              static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            mMeshes[instance.mesh].cpuMorph->blend(
+                frames[i].weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
         }
     }
 
@@ -555,9 +557,8 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     if (mOptions.path == MorphPath::Cpu) {
         // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
         // submitted work uses it now (every submission is waited for).
-        blendMorphTargets(mesh, weights.data(),
-                          std::min<size_t>(weights.size(), mesh.targetCount()),
-                          static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        mMeshes[instance.mesh].cpuMorph->blend(weights,
+                                               static_cast<Vertex*>(instance.cpuVertices.mapped()));
     }
     VkCommandBuffer cmd = mCommands.begin();
     if (mOptions.path == MorphPath::Cpu) {

@@ -2,7 +2,7 @@
 // share every input and output, so tests and benchmarks compare like with like:
 //   Vertex  - the vertex shader adds the weighted deltas (morph.vert)
 //   Compute - a compute shader writes morphed vertices that a plain vertex shader draws
-//   Cpu     - morph::blendMorphTargets on the CPU every frame, uploaded, then drawn
+//   Cpu     - morph::CpuMorph (bit-exact with blendMorphTargets) every frame, then drawn
 #pragma once
 
 #include <memory>
@@ -15,6 +15,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "core/camera.h"
+#include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
 #include "render/morph_target_buffers.h"
@@ -99,6 +100,7 @@ private:
         vk::Buffer neutral;  // vertex buffer (vertex path) and storage buffer (compute input)
         vk::Buffer indices;
         std::optional<MorphTargetBuffers> targets;
+        std::unique_ptr<CpuMorph> cpuMorph;  // the Cpu path's per-frame blend
     };
     // Per drawn instance: what differs between two draws of one mesh within a frame.
     struct InstanceGpu {

@@ -104,11 +104,9 @@ VkDeviceSize deviceLocalHeapBytes(const vk::Context& context) {
 
 }  // namespace
 
-std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& context,
-                                                             vk::CommandRunner& commands,
-                                                             const MorphMesh& mesh,
-                                                             TargetStorage storage,
-                                                             std::string* error) {
+std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
+    const vk::Context& context, vk::CommandRunner& commands, const MorphMesh& mesh,
+    TargetStorage storage, std::string* error, bool uploadDeltas) {
     MorphTargetBuffers result;
     const uint32_t vertexCount = mesh.vertexCount();
     const uint32_t targetCount = mesh.targetCount();
@@ -168,10 +166,10 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     }
 
     const uint64_t texelBytes = uint64_t{encoding.words} * 4;
-    const uint64_t densePositionTexels = uint64_t{densePositionSlots} * vertexCount;
-    const uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
-    const uint64_t sparseIndexTexels = sparseEntries == 0 ? 0 : vertexCount + 1 + sparseEntries;
-    const uint64_t sparseNormalTexels = sparseNormals ? sparseEntries : 0;
+    uint64_t densePositionTexels = uint64_t{densePositionSlots} * vertexCount;
+    uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
+    uint64_t sparseIndexTexels = sparseEntries == 0 ? 0 : vertexCount + 1 + sparseEntries;
+    uint64_t sparseNormalTexels = sparseNormals ? sparseEntries : 0;
     const uint64_t maxTexels = context.properties().limits.maxTexelBufferElements;
     const struct {
         const char* what;
@@ -194,7 +192,11 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
         sparseIndexTexels * 4;
     const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
     const VkDeviceSize heapBytes = deviceLocalHeapBytes(context);
-    if (heapBytes != 0 && result.mDeltaBytes + neutralBytes > heapBytes) {
+    if (!uploadDeltas) {
+        result.mDeltaBytes = 0;
+        densePositionTexels = denseNormalTexels = sparseEntries = sparseNormalTexels = 0;
+        sparseIndexTexels = 0;
+    } else if (heapBytes != 0 && result.mDeltaBytes + neutralBytes > heapBytes) {
         *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
                  " vertices need " + std::to_string(result.mDeltaBytes + neutralBytes) +
                  " bytes of device memory, more than the " + std::to_string(heapBytes) +
@@ -221,7 +223,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     packed.resize(densePositionTexels * words);  // zero: the planted unmorphed vertices
     for (uint32_t k = 0; k < targetCount; ++k) {
         const Slots& slots = result.mSlots[k];
-        if (slots.position < MORPH_SLOT_SPARSE) {
+        if (uploadDeltas && slots.position < MORPH_SLOT_SPARSE) {
             uint32_t* out = packed.data() + uint64_t{slots.position} * vertexCount * words;
             for (uint32_t v = unmorphed; v < vertexCount; ++v) {
                 encoding.encode(mesh.targets[k].deltas[v].position, mesh.targets[k].positionScale,
@@ -233,7 +235,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     packed.resize(denseNormalTexels * words);
     for (uint32_t k = 0; k < targetCount; ++k) {
         const Slots& slots = result.mSlots[k];
-        if (slots.normal < MORPH_SLOT_SPARSE) {
+        if (uploadDeltas && slots.normal < MORPH_SLOT_SPARSE) {
             uint32_t* out = packed.data() + uint64_t{slots.normal} * vertexCount * words;
             for (uint32_t v = unmorphed; v < vertexCount; ++v) {
                 encoding.encode(mesh.targets[k].deltas[v].normal, mesh.targets[k].normalScale,
@@ -247,7 +249,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(const vk::Context& 
     std::vector<uint32_t> index;
     std::vector<uint32_t> positions;
     std::vector<uint32_t> normals;
-    if (sparseEntries != 0) {
+    if (sparseEntries != 0 && uploadDeltas) {
         index.reserve(sparseIndexTexels);
         positions.resize(sparseEntries * words);
         normals.resize(sparseNormalTexels * words);

@@ -37,11 +37,12 @@ class MorphTargetBuffers {
 public:
     // Uploads the deltas of `mesh` (device-local where the device has it), in the mesh's
     // DeltaFormat. Fails with a clear message, before allocating, if they exceed the device's
-    // memory or its texel-buffer size.
+    // memory or its texel-buffer size. With `uploadDeltas` false (paths that morph on the CPU)
+    // only the weights' side is set up: the same push constants, no delta memory.
     static std::optional<MorphTargetBuffers> create(const vk::Context& context,
                                                     vk::CommandRunner& commands,
                                                     const MorphMesh& mesh, TargetStorage storage,
-                                                    std::string* error);
+                                                    std::string* error, bool uploadDeltas = true);
 
     // The descriptor bindings this scheme reads, for the stages given, and how many of each
     // descriptor type one set holds (for pool sizes).
