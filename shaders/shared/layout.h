@@ -6,7 +6,7 @@
 // Descriptor set 0.
 #define MORPH_BINDING_CAMERA 0   // uniform: view-projection, eye, light
 #define MORPH_BINDING_DELTAS 1   // uniform texel buffer: dense position deltas, target-major
-#define MORPH_BINDING_WEIGHTS 2  // storage, read-only: the active-target list, when K is large
+#define MORPH_BINDING_WEIGHTS 2  // uniform: the active-target list, when K is large
 #define MORPH_BINDING_NEUTRAL 3  // storage, read-only: neutral vertices (compute path input)
 #define MORPH_BINDING_OUTPUT 4   // storage: morphed vertices (compute output, vertex capture)
 #define MORPH_BINDING_DELTA_NORMALS 5     // uniform texel buffer: dense normal deltas
@@ -25,6 +25,13 @@
 #define MORPH_DELTA_F32 0u
 #define MORPH_DELTA_F16 1u
 #define MORPH_DELTA_SNORM16 2u
+
+// Entries of the active-target list, a uniform block of this many uvec4s: 16 KiB, the
+// uniform-buffer range every Vulkan device guarantees. A uniform block rather than a storage
+// buffer because lavapipe loads storage buffers one lane and one word at a time, while a uniform
+// entry indexed by the (uniform) loop counter is read once for the whole SIMD group: measured
+// 162 vs 256 ms for N = 1e6, K = 8 on the compute path.
+#define MORPH_MAX_ACTIVE_TARGETS 1024
 
 // Slot values in an active-list entry (16 bits each): the target stores no such delta, or it
 // is a sparse target whose deltas are in the per-vertex entry lists.

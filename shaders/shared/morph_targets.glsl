@@ -25,8 +25,8 @@ layout(set = 0, binding = MORPH_BINDING_SPARSE_NORMALS) uniform usamplerBuffer s
 // position and normal weights: w times the target's snorm16 scale (w itself otherwise), taken
 // once per frame on the host. pc.targetCount then counts the entries, so 1024 targets of which
 // 3 are active cost 3 iterations.
-layout(std430, set = 0, binding = MORPH_BINDING_WEIGHTS) readonly buffer ActiveTargetBlock {
-    uvec4 activeTargets[];
+layout(std140, set = 0, binding = MORPH_BINDING_WEIGHTS) uniform ActiveTargetBlock {
+    uvec4 activeTargets[MORPH_MAX_ACTIVE_TARGETS];
 };
 
 struct MorphTerm {

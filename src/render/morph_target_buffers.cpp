@@ -159,9 +159,10 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         slots.position = movesPositions || !movesNormals ? densePositionSlots++ : MORPH_SLOT_NONE;
         slots.normal = movesNormals ? denseNormalSlots++ : MORPH_SLOT_NONE;
     }
-    if (densePositionSlots >= MORPH_SLOT_SPARSE || denseNormalSlots >= MORPH_SLOT_SPARSE) {
-        *error = std::to_string(targetCount) + " morph targets are more than the " +
-                 std::to_string(MORPH_SLOT_SPARSE - 1) + " dense targets a mesh may have";
+    if (targetCount > MORPH_MAX_ACTIVE_TARGETS) {
+        *error = "a mesh has " + std::to_string(targetCount) + " morph targets, more than the " +
+                 std::to_string(MORPH_MAX_ACTIVE_TARGETS) +
+                 " the GPU paths blend (the active-target list is a 16 KiB uniform block)";
         return std::nullopt;
     }
 
@@ -299,14 +300,14 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
         bindings.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr});
     }
     bindings.push_back(
-        {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
+        {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
 }
 
 vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) const {
-    // Room for every target in the active list: one uvec4 entry each.
+    // The whole uniform block of the active list (the shader declares its full size).
     vk::Buffer buffer =
-        vk::createBuffer(context, 4 * sizeof(uint32_t) * std::max<uint32_t>(mTargetCount, 1),
-                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryKind::HostVisible);
+        vk::createBuffer(context, 4 * sizeof(uint32_t) * MORPH_MAX_ACTIVE_TARGETS,
+                         VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryKind::HostVisible);
     std::memset(buffer.mapped(), 0, buffer.sizeInBytes());
     return buffer;
 }
@@ -338,7 +339,7 @@ void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
     weightWrite.dstSet = set;
     weightWrite.dstBinding = MORPH_BINDING_WEIGHTS;
     weightWrite.descriptorCount = 1;
-    weightWrite.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    weightWrite.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     weightWrite.pBufferInfo = &weightInfo;
     vkUpdateDescriptorSets(device, kTexelBufferBindings + 1, writes, 0, nullptr);
 }
