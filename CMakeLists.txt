@@ -103,6 +103,7 @@ vkmorph_library(morph_core
     src/core/mesh.cpp
     src/core/morph.cpp
     src/core/delta_format.cpp
+    src/core/bench_mesh.cpp
     src/core/timing.cpp
     src/core/camera.cpp
     src/core/easing.cpp

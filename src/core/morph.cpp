@@ -142,6 +142,21 @@ void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weigh
     }
 }
 
+void blendSeed(const MorphMesh& mesh, const float* weights, size_t weightCount, Vertex* out) {
+    assert(weightCount <= mesh.targets.size());
+    const size_t vertexCount = mesh.neutral.size();
+    for (size_t i = 0; i < vertexCount; ++i) {
+        Vertex v = mesh.neutral[i];
+        for (size_t k = 0; k < weightCount; ++k) {
+            const VertexDelta& d = mesh.targets[k].deltas[i];
+            v.position += weights[k] * d.position;
+            v.normal += weights[k] * d.normal;
+        }
+        v.normal = renormalized(v.normal, mesh.neutral[i].normal);
+        out[i] = v;
+    }
+}
+
 namespace {
 
 std::string shortNumber(double value) {

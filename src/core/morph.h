@@ -35,6 +35,13 @@ inline constexpr float kMinNormalLengthSquared = 1e-12f;
 void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weightCount,
                        Vertex* out);
 
+// The lecture's textbook loop, kept as the baseline `vkmorph bench` measures the other paths
+// against: vertex-major and scalar, for each vertex, for each target p += w * d, zero weights
+// included (it does not know which targets are active). The additions per vertex happen in
+// target order, as in blendMorphTargets, and the normal is renormalized the same way, so the
+// result is identical; only the memory order (and so the speed) differs.
+void blendSeed(const MorphMesh& mesh, const float* weights, size_t weightCount, Vertex* out);
+
 // Whether the blend of `mesh` under `weights`, then `world` applied to the positions, stays
 // finite in float32 for every vertex, whichever path computes it (CPU reference, shaders,
 // export). Evaluated in double as a bound, per vertex and component c:

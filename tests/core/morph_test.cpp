@@ -228,6 +228,24 @@ TEST(BlendMorphTargets, blendVertexMatchesBlendMorphTargets) {
     }
 }
 
+TEST(BlendSeed, matchesBlendMorphTargetsBitForBit) {
+    const MorphMesh mesh = twoTargetTriangle();
+    // Zero weights too: the seed loop adds them, the reference skips them, and both must agree.
+    const std::vector<std::vector<float>> weightSets = {
+        {0.0f, 0.0f}, {1.0f, 0.0f}, {0.3f, 0.7f}, {0.0f, 0.1f}, {-0.4f, 1.3f}, {0.5f}, {},
+    };
+    for (const std::vector<float>& weights : weightSets) {
+        SCOPED_TRACE(testing::Message() << weights.size() << " weights");
+        const std::vector<Vertex> reference = blendAll(mesh, weights);
+        std::vector<Vertex> seed(mesh.vertexCount());
+        blendSeed(mesh, weights.data(), weights.size(), seed.data());
+        for (uint32_t i = 0; i < mesh.vertexCount(); ++i) {
+            expectVec3Eq(seed[i].position, reference[i].position);
+            expectVec3Eq(seed[i].normal, reference[i].normal);
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // buildMorphMesh
 
