@@ -149,7 +149,8 @@ vkmorph_library(morph_vk
     src/vk/buffer.cpp
     src/vk/image.cpp
     src/vk/pipeline.cpp
-    src/vk/commands.cpp)
+    src/vk/commands.cpp
+    src/vk/timestamp_queries.cpp)
 target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render

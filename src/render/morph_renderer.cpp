@@ -1,6 +1,7 @@
 #include "render/morph_renderer.h"
 
 #include <cassert>
+#include <chrono>
 #include <cstring>
 
 #include <glm/geometric.hpp>
@@ -23,6 +24,8 @@ constexpr VkShaderStageFlags kPushStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 // Four samples: every device that offers MSAA offers 4x, and lavapipe offers nothing else.
 constexpr VkSampleCountFlagBits kPreferredSamples = VK_SAMPLE_COUNT_4_BIT;
+// The timestamps of a frame, in the order they are written.
+enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
 }  // namespace
 
@@ -34,6 +37,10 @@ const char* toString(MorphPath path) {
             return "compute";
         case MorphPath::Cpu:
             return "cpu";
+        case MorphPath::Seed:
+            return "seed";
+        case MorphPath::Unmorphed:
+            return "unmorphed";
     }
     return "?";
 }
@@ -75,6 +82,44 @@ std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
     return create(context, instances, options, error);
 }
 
+bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
+                                      uint64_t targetCount, std::string* error) {
+    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
+    if (vertexBytes > limits.maxStorageBufferRange) {
+        *error = std::to_string(vertexCount) + " vertices exceed the storage-buffer range of " +
+                 context.gpu().name;
+        return false;
+    }
+    const uint64_t deltaBytes = vertexCount * targetCount * sizeof(VertexDelta);
+    if (deltaBytes > limits.maxStorageBufferRange) {
+        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
+                 " vertices need " + std::to_string(deltaBytes) +
+                 " bytes of difference vectors, more than the " +
+                 std::to_string(limits.maxStorageBufferRange) + "-byte storage-buffer range of " +
+                 context.gpu().name;
+        return false;
+    }
+    // The deltas, the neutral, the morphed output and the CPU paths' vertex buffer, against the
+    // largest device-local heap: an allocation beyond it would fail mid-upload instead.
+    const uint64_t neededBytes = deltaBytes + 3 * vertexBytes;
+    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
+    uint64_t heapBytes = 0;
+    for (uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
+        if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
+            heapBytes = std::max<uint64_t>(heapBytes, memory.memoryHeaps[h].size);
+        }
+    }
+    if (heapBytes > 0 && neededBytes > heapBytes) {
+        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
+                 " vertices need " + std::to_string(neededBytes >> 20) +
+                 " MiB of device memory, more than the " + std::to_string(heapBytes >> 20) +
+                 " MiB heap of " + context.gpu().name;
+        return false;
+    }
+    return true;
+}
+
 bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
     const uint32_t maxSide =
         std::min(kMaxImageSide, mContext.properties().limits.maxImageDimension2D);
@@ -94,10 +139,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             *error = "a mesh has no triangles to draw";
             return false;
         }
-        const uint64_t vertexBytes = uint64_t{mesh->vertexCount()} * sizeof(Vertex);
-        if (vertexBytes > mContext.properties().limits.maxStorageBufferRange) {
-            *error = std::to_string(mesh->vertexCount()) +
-                     " vertices exceed the storage-buffer range of " + mContext.gpu().name;
+        if (!checkDeviceLimits(mContext, mesh->vertexCount(), mesh->targetCount(), error)) {
             return false;
         }
     }
@@ -143,7 +185,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                                                 VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                             vk::MemoryKind::DeviceLocal);
-        if (mOptions.path == MorphPath::Cpu) {
+        if (blendsOnHost()) {
             // TRANSFER_SRC: readBackMorph copies it back on the device.
             instance.cpuVertices = vk::createBuffer(
                 mContext, vertexBytes,
@@ -159,6 +201,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     createTargets();
     createDescriptors();
     createPipelines();
+    mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
     // Frame the first instance's every pose; callers with several instances set their own.
     const MorphMesh& first = *instances.front();
     const glm::vec3 center = morphBounds(first).center();
@@ -445,22 +488,43 @@ Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4
     return renderFrame(std::span<const InstanceFrame>(&frame, 1));
 }
 
+void MorphRenderer::blendOnHost(const MorphMesh& mesh, std::span<const float> weights,
+                                Vertex* out) const {
+    const size_t count = std::min<size_t>(weights.size(), mesh.targetCount());
+    if (mOptions.path == MorphPath::Seed) {
+        blendSeed(mesh, weights.data(), count, out);
+    } else {
+        blendMorphTargets(mesh, weights.data(), count, out);
+    }
+}
+
 Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
+    Image image;
+    renderFrame(frames, image);
+    return image;
+}
+
+void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& image) {
     assert(frames.size() == mInstances.size());
     mLastPush.resize(mInstances.size());
+    mLastTimings = {};
     for (size_t i = 0; i < mInstances.size(); ++i) {
         const InstanceGpu& instance = mInstances[i];
         mLastPush[i] = pushConstants(instance, frames[i].weights, frames[i].model);
-        if (mOptions.path == MorphPath::Cpu) {
+        if (blendsOnHost()) {
             // The previous frame's fence was waited for, so nothing reads this buffer now.
-            const MorphMesh& mesh = meshOf(instance);
-            blendMorphTargets(mesh, frames[i].weights.data(),
-                              std::min<size_t>(frames[i].weights.size(), mesh.targetCount()),
-                              static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            const auto start = std::chrono::steady_clock::now();
+            blendOnHost(meshOf(instance), frames[i].weights,
+                        static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            mLastTimings.hostMorphMs +=
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
         }
     }
 
     VkCommandBuffer cmd = mCommands.begin();
+    mTimestamps.reset(cmd);
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
     if (mOptions.path == MorphPath::Compute) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
@@ -470,6 +534,8 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
                                   VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
         }
     }
+    // Bottom of pipe: written once every earlier command has finished.
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kMorphDone);
 
     beginRenderPass(cmd);
     vkCmdBindPipeline(
@@ -481,7 +547,7 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         VkBuffer vertexBuffer = mesh.neutral.get();
         if (mOptions.path == MorphPath::Compute) {
             vertexBuffer = instance.morphed.get();
-        } else if (mOptions.path == MorphPath::Cpu) {
+        } else if (blendsOnHost()) {
             vertexBuffer = instance.cpuVertices.get();
         }
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
@@ -493,6 +559,7 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);
     }
     vkCmdEndRenderPass(cmd);
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kDrawDone);
 
     VkBufferImageCopy region{};
     region.imageSubresource.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
@@ -505,13 +572,17 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
         vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
     mCommands.submitAndWait();
+    if (const std::optional<std::vector<double>> ms = mTimestamps.readMilliseconds()) {
+        if (mOptions.path == MorphPath::Compute) {
+            mLastTimings.gpuMorphMs = (*ms)[kMorphDone] - (*ms)[kFrameStart];
+        }
+        mLastTimings.gpuDrawMs = (*ms)[kDrawDone] - (*ms)[kMorphDone];
+    }
 
-    Image image;
     image.width = mOptions.width;
     image.height = mOptions.height;
     image.rgba.resize(size_t{mOptions.width} * mOptions.height * 4);
     std::memcpy(image.rgba.data(), mReadback.mapped(), image.rgba.size());
-    return image;
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
@@ -534,6 +605,10 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     const MorphMesh& mesh = meshOf(instance);
     const uint32_t vertexCount = mesh.vertexCount();
     std::vector<Vertex> vertices(vertexCount);
+    if (mOptions.path == MorphPath::Unmorphed) {
+        *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
+        return std::nullopt;
+    }
     if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
         *error = "device " + mContext.gpu().name +
                  " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
@@ -545,15 +620,13 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
     const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
-    if (mOptions.path == MorphPath::Cpu) {
+    if (blendsOnHost()) {
         // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
         // submitted work uses it now (every submission is waited for).
-        blendMorphTargets(mesh, weights.data(),
-                          std::min<size_t>(weights.size(), mesh.targetCount()),
-                          static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        blendOnHost(mesh, weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
     }
     VkCommandBuffer cmd = mCommands.begin();
-    if (mOptions.path == MorphPath::Cpu) {
+    if (blendsOnHost()) {
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
                           instance.cpuVertices, host);
     } else if (mOptions.path == MorphPath::Compute) {

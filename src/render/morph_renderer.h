@@ -3,6 +3,9 @@
 //   Vertex  - the vertex shader adds the weighted deltas (morph.vert)
 //   Compute - a compute shader writes morphed vertices that a plain vertex shader draws
 //   Cpu     - morph::blendMorphTargets on the CPU every frame, uploaded, then drawn
+// and two that only `vkmorph bench` uses, as its baseline and its floor:
+//   Seed      - morph::blendSeed, the lecture's scalar loop, on the CPU, uploaded, then drawn
+//   Unmorphed - the neutral mesh drawn with no morph at all
 #pragma once
 
 #include <memory>
@@ -21,13 +24,25 @@
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/image.h"
+#include "vk/timestamp_queries.h"
 
 namespace morph::render {
 
-enum class MorphPath { Vertex, Compute, Cpu };
+enum class MorphPath { Vertex, Compute, Cpu, Seed, Unmorphed };
 
 const char* toString(MorphPath path);
+// The user-facing paths of render and export only (vertex, compute, cpu); bench parses its own.
 std::optional<MorphPath> parseMorphPath(std::string_view name);
+
+// What the last renderFrame cost, as the host and the device measured it. The GPU times come
+// from timestamp queries and are nullopt where the queue has no timestamps.
+struct FrameTimings {
+    double hostMorphMs = 0.0;  // the CPU blend (Cpu, Seed); zero on the other paths
+    // The compute dispatches (Compute only): from the frame's start to the end of the morph.
+    std::optional<double> gpuMorphMs;
+    // The render pass: every draw, and on the Vertex path the morph that runs inside it.
+    std::optional<double> gpuDrawMs;
+};
 
 struct RendererOptions {
     uint32_t width = 512;
@@ -67,9 +82,19 @@ public:
 
     void setCamera(const Camera& camera);
 
+    // Whether meshes of this size fit the device's limits and memory, checked from the sizes
+    // alone so a caller can ask before it builds the mesh; create() runs the same check, so the
+    // message is the one create() gives. Estimates the current delta layout (f32 xyz position and
+    // normal per vertex and target).
+    static bool checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
+                                  uint64_t targetCount, std::string* error);
+
     // One frame: morph every instance, draw them all, and read back the resolved RGBA8 image.
     // frames.size() must equal the instance count.
     Image renderFrame(std::span<const InstanceFrame> frames);
+    // The same into `reuse`, whose storage is kept when the size matches: no allocation per
+    // frame, for loops that measure.
+    void renderFrame(std::span<const InstanceFrame> frames, Image& reuse);
     // The single-instance form.
     Image renderFrame(std::span<const float> weights, const glm::mat4& model);
 
@@ -85,6 +110,9 @@ public:
     // The push constants of the last renderFrame, one per instance: what the shaders received,
     // for --push-log and for tests that check the pushed transform and weights.
     const std::vector<MorphPushConstants>& lastPushConstants() const { return mLastPush; }
+
+    const FrameTimings& lastFrameTimings() const { return mLastTimings; }
+    bool hasTimestamps() const { return mTimestamps.supported(); }
 
     size_t instanceCount() const { return mInstances.size(); }
     MorphPath path() const { return mOptions.path; }
@@ -103,7 +131,7 @@ private:
         size_t mesh = 0;
         vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
         vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
-        vk::Buffer cpuVertices;  // host-visible vertex buffer the CPU path writes every frame
+        vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu/Seed path writes per frame
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
@@ -121,6 +149,10 @@ private:
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
                            VkAccessFlags writerAccess, const vk::Buffer& source,
                            const vk::Buffer& destination);
+    bool blendsOnHost() const {
+        return mOptions.path == MorphPath::Cpu || mOptions.path == MorphPath::Seed;
+    }
+    void blendOnHost(const MorphMesh& mesh, std::span<const float> weights, Vertex* out) const;
     const MorphMesh& meshOf(const InstanceGpu& instance) const {
         return *mMeshes[instance.mesh].mesh;
     }
@@ -130,6 +162,7 @@ private:
     VkSampleCountFlagBits mSamples = VK_SAMPLE_COUNT_1_BIT;
     VkFormat mDepthFormat = VK_FORMAT_D32_SFLOAT;
     std::vector<MorphPushConstants> mLastPush;
+    FrameTimings mLastTimings;
 
     vk::CommandRunner mCommands;
     std::vector<MeshGpu> mMeshes;
@@ -150,6 +183,7 @@ private:
     vk::Pipeline mMeshPipeline;     // mesh.vert + mesh.frag
     vk::Pipeline mCapturePipeline;  // morph.vert with its capture constant on, rasterizer discard
     vk::Pipeline mComputePipeline;  // morph.comp
+    vk::TimestampQueries mTimestamps;  // frame start, morph done, render pass done
 };
 
 }  // namespace morph::render
