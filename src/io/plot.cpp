@@ -117,16 +117,36 @@ std::string formatNumber(double v, double step = 0.0) {
 
 }  // namespace
 
-Image plotPanels(std::span<const double> xs, std::string_view xLabel,
-                 std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight) {
+namespace {
+
+// Log axes plot log10 of the values on a linear scale and label the ticks with 10^v.
+double toAxis(double v, bool log) {
+    return log ? (v > 0.0 ? std::log10(v) : NAN) : v;
+}
+
+}  // namespace
+
+Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
+                 std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight,
+                 bool logX) {
     Canvas canvas(width, panelHeight * static_cast<uint32_t>(std::max<size_t>(panels.size(), 1)));
-    if (xs.empty()) {
+    if (linearXs.empty()) {
         return canvas.take();
     }
+    std::vector<double> xs(linearXs.begin(), linearXs.end());
+    for (double& x : xs) {
+        x = toAxis(x, logX);
+    }
+    const auto xText = [&](double x) { return formatNumber(logX ? std::pow(10.0, x) : x); };
     const double xMin = xs.front();
     const double xMax = xs.back() > xs.front() ? xs.back() : xs.front() + 1.0;
     for (size_t p = 0; p < panels.size(); ++p) {
-        const PlotPanel& panel = panels[p];
+        PlotPanel panel = panels[p];
+        for (PlotSeries& s : panel.series) {
+            for (double& v : s.values) {
+                v = toAxis(v, panel.logY);
+            }
+        }
         const int top = static_cast<int>(p * panelHeight);
         const int plotLeft = kMarginLeft;
         const int plotRight = static_cast<int>(width) - kMarginRight;
@@ -169,7 +189,8 @@ Image plotPanels(std::span<const double> xs, std::string_view xLabel,
             const double gy = plotTop + i * (plotBottom - plotTop) / 4.0;
             canvas.line(plotLeft, gy, plotRight, gy, kGrid, 1.0);
             const double value = yMax - i * (yMax - yMin) / 4.0;
-            const std::string label = formatNumber(value, (yMax - yMin) / 4.0);
+            const std::string label = panel.logY ? formatNumber(std::pow(10.0, value))
+                                                 : formatNumber(value, (yMax - yMin) / 4.0);
             canvas.text(plotLeft - 8 - Canvas::textWidth(label), static_cast<int>(gy) - 6, label,
                         kAxis);
         }
@@ -182,8 +203,8 @@ Image plotPanels(std::span<const double> xs, std::string_view xLabel,
             canvas.line(legendX, top + 14, legendX + 20, top + 14, {it->red, it->green, it->blue});
             canvas.text(legendX + 26, top + 8, it->label, kAxis);
         }
-        canvas.text(plotLeft, plotBottom + 8, formatNumber(xMin), kAxis);
-        const std::string xMaxLabel = formatNumber(xMax);
+        canvas.text(plotLeft, plotBottom + 8, xText(xMin), kAxis);
+        const std::string xMaxLabel = xText(xMax);
         canvas.text(plotRight - Canvas::textWidth(xMaxLabel), plotBottom + 8, xMaxLabel, kAxis);
         const std::string xTitle(xLabel);
         canvas.text((plotLeft + plotRight - Canvas::textWidth(xTitle)) / 2, plotBottom + 8, xTitle,

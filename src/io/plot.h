@@ -25,11 +25,15 @@ struct PlotPanel {
     // Start the y axis at zero (for magnitudes such as speed), so that a nearly constant value
     // reads as a flat line instead of being stretched to fill the panel.
     bool includeZero = false;
+    // A log10 y axis (for times that span decades); values <= 0 are skipped.
+    bool logY = false;
 };
 
 // Draws every panel over xs (ascending) into one image of width x (panelHeight · panels).
-// Axes are labelled with their ranges; non-finite values are skipped.
+// Axes are labelled with their ranges; non-finite values are skipped. With logX the x axis is
+// log10 (xs must then be positive).
 Image plotPanels(std::span<const double> xs, std::string_view xLabel,
-                 std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight);
+                 std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight,
+                 bool logX = false);
 
 }  // namespace morph::io
