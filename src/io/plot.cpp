@@ -197,11 +197,18 @@ Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
         canvas.line(plotLeft, plotTop, plotLeft, plotBottom, kAxis, 1.5);
         canvas.line(plotLeft, plotBottom, plotRight, plotBottom, kAxis, 1.5);
         canvas.text(plotLeft, top + 8, panel.title, kAxis);
-        int legendX = plotRight;
-        for (auto it = panel.series.rbegin(); it != panel.series.rend(); ++it) {
-            legendX -= Canvas::textWidth(it->label) + 48;
-            canvas.line(legendX, top + 14, legendX + 20, top + 14, {it->red, it->green, it->blue});
-            canvas.text(legendX + 26, top + 8, it->label, kAxis);
+        // Right-aligned; where that would run into the title, packed tighter right after it.
+        int legendWidth = 0;
+        for (const PlotSeries& s : panel.series) {
+            legendWidth += Canvas::textWidth(s.label) + 48;
+        }
+        const int titleEnd = plotLeft + Canvas::textWidth(panel.title) + 24;
+        const bool packed = plotRight - legendWidth < titleEnd;
+        int legendX = packed ? titleEnd : plotRight - legendWidth;
+        for (const PlotSeries& s : panel.series) {
+            canvas.line(legendX, top + 14, legendX + 20, top + 14, {s.red, s.green, s.blue});
+            canvas.text(legendX + 26, top + 8, s.label, kAxis);
+            legendX += Canvas::textWidth(s.label) + (packed ? 36 : 48);
         }
         canvas.text(plotLeft, plotBottom + 8, xText(xMin), kAxis);
         const std::string xMaxLabel = xText(xMax);
