@@ -30,6 +30,7 @@ find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
@@ -173,8 +174,11 @@ vkmorph_library(morph_app
     src/app/render_command.cpp
     src/app/export_command.cpp
     src/app/plan_command.cpp
-    src/app/info_command.cpp)
-target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
+    src/app/info_command.cpp
+    src/app/bench_command.cpp
+    src/app/stream_bandwidth.cpp)
+target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11
+    PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(vkmorph src/app/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})

@@ -87,6 +87,20 @@ int runCommandLine(int argc, char** argv) {
         "Example: vkmorph plan assets/bounce.json --frames 36");
     plan.addOptions(planApp);
 
+    BenchCommand bench;
+    CLI::App* benchApp = app.add_subcommand(
+        "bench",
+        "Measure per-frame times of every morph path (seed, cpu, vertex, compute, unmorphed) "
+        "over generated grid meshes swept in N vertices, K targets, active targets, delta "
+        "density and delta format; or, given an input FILE (any input render takes), over the "
+        "file's frames (--frames N) or its pose (--time T, default the start; --weights "
+        "applies). median_ms and p95_ms time the path's morph as the device or host measures "
+        "it: compute = the dispatch, vertex = the draw (the morph runs inside it), unmorphed = "
+        "the draw, on GPU timestamps (wall time where the device has none); cpu and seed = the "
+        "host blend. wall_median_ms is the whole frame: morph, draw, submit, wait, read back. "
+        "Example: vkmorph bench --vertices 1e4,1e5 --targets 1,8 --json bench.json");
+    bench.addOptions(benchApp);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -109,6 +123,7 @@ int runCommandLine(int argc, char** argv) {
     exportCommand.source.args.limits = limits;
     info.source.args.limits = limits;
     plan.source.args.limits = limits;
+    bench.source.args.limits = limits;
     std::string error;
     // Each parsed command finishes its own options (numbers, sizes, names), then runs.
     const auto finishAndRun = [&](auto& command, auto run) {
@@ -130,6 +145,9 @@ int runCommandLine(int argc, char** argv) {
     }
     if (planApp->parsed()) {
         return finishAndRun(plan, [](const PlanCommand& c) { return runPlan(c); });
+    }
+    if (benchApp->parsed()) {
+        return finishAndRun(bench, [&](const BenchCommand& c) { return runBench(device, c); });
     }
     std::fputs(app.help().c_str(), stdout);
     return kExitUsage;

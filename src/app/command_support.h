@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -44,6 +45,10 @@ std::optional<Session> openSession(const DeviceOptions& device,
 int closeSession(std::optional<Session>& session, int exitCode);
 
 bool isPngPath(const std::string& path);
+
+// --size "WxH" with both sides in 1..maxSide; false with *error naming the option otherwise.
+bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
+               std::string* error);
 
 // Prepares --out: a directory for animations (created), a .png file for stills. Prints the
 // error and returns false when --out does not fit.

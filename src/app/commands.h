@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/morph_source.h"
+#include "core/mesh.h"
 #include "render/morph_renderer.h"
 
 namespace CLI {
@@ -40,7 +41,9 @@ struct SourceOptions {
     SourceArgs args;
 
     enum class Timing { TimeOnly, FramesOnly, TimeOrFrames };
-    void add(CLI::App* command, Timing timing);
+    // `bench` measures generated meshes when no INPUT is given, so its INPUT is optional.
+    enum class Input { Required, Optional };
+    void add(CLI::App* command, Timing timing, Input input = Input::Required);
     // Moves the parsed values into args (weights parsed and bounded). False with *error set
     // on a bad value.
     bool finish(std::string* error);
@@ -120,6 +123,42 @@ struct InfoCommand {
     bool finish(std::string* error);
 };
 int runInfo(const InfoCommand& command);
+
+// `vkmorph bench`: per-frame times of every morph path over a sweep of generated meshes (N
+// vertices, K targets, active targets, delta density, delta format), or over an input FILE's
+// frames; see bench_command.cpp for the definitions of every reported number.
+struct BenchCommand {
+    SourceOptions source;  // args.path empty: the generated sweep
+    std::vector<uint32_t> vertexCounts;
+    std::vector<uint32_t> targetCounts;
+    std::vector<uint32_t> activeCounts;  // empty: all K
+    std::vector<double> densities;
+    std::vector<DeltaFormat> deltaFormats;
+    std::vector<render::MorphPath> paths;
+    uint32_t repeat = 20;
+    uint32_t width = 64;
+    uint32_t height = 64;
+    std::string jsonPath;
+    std::string csvPath;
+    std::string plotPath;
+
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+
+private:
+    std::string mVerticesText = "1e4,1e5,1e6,4e6";
+    std::string mTargetsText = "1,8,64";
+    std::string mActiveText;
+    std::string mDensityText = "1";
+    std::string mDeltaFormatText = "f32";
+    std::string mPathsText = "seed,cpu,vertex,compute,unmorphed";
+    std::string mSizeText = "64x64";
+    CLI::Option* mVertices = nullptr;
+    CLI::Option* mTargets = nullptr;
+    CLI::Option* mActive = nullptr;
+    CLI::Option* mDensity = nullptr;
+};
+int runBench(const DeviceOptions& device, const BenchCommand& command);
 
 int listGpus();
 

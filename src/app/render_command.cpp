@@ -18,6 +18,8 @@ bool parseUnsigned(std::string_view text, uint32_t* value) {
     return ec == std::errc() && ptr == end && !text.empty();
 }
 
+}  // namespace
+
 // "WxH" with both sides in 1..maxSide.
 bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
                std::string* error) {
@@ -34,8 +36,6 @@ bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_
     }
     return true;
 }
-
-}  // namespace
 
 void addPathOption(CLI::App* command, std::string& pathText, const std::string& help) {
     using render::MorphPath;

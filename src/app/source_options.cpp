@@ -50,13 +50,13 @@ std::optional<std::vector<float>> parseWeights(std::string_view text, std::strin
 
 }  // namespace
 
-void SourceOptions::add(CLI::App* command, Timing timing) {
+void SourceOptions::add(CLI::App* command, Timing timing, Input input) {
     command
         ->add_option("input", args.path,
                      "The input, detected by content: a neutral OBJ mesh (its poses given with "
                      "--target), a scene file (JSON, docs/SCENES.md), or a glTF 2.0 asset "
                      "(.gltf or .glb)")
-        ->required()
+        ->required(input == Input::Required)
         ->type_name("NEUTRAL.obj|SCENE.json|FILE.gltf|FILE.glb");
     command
         ->add_option("--target", args.targetPaths,
