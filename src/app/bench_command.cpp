@@ -462,6 +462,12 @@ void runGenerated(BenchRun& run) {
                 if (actives.empty()) {
                     continue;  // every --active value exceeds this K
                 }
+                // The renderer's own limits first: its reason names the device limit.
+                std::string reason;
+                if (!render::MorphRenderer::checkDeviceLimits(run.context, n, k, &reason)) {
+                    skipAll(reason);
+                    continue;
+                }
                 // The mesh and, for a 16-bit format, its quantized copy live together.
                 const uint64_t hostBytes =
                     benchMeshBytes(spec) *
@@ -471,11 +477,6 @@ void runGenerated(BenchRun& run) {
                     skipAll("the generated mesh needs " + std::to_string(hostBytes >> 20) +
                             " MiB of host memory, more than 80% of the " +
                             std::to_string(available >> 20) + " MiB available");
-                    continue;
-                }
-                std::string reason;
-                if (!render::MorphRenderer::checkDeviceLimits(run.context, n, k, &reason)) {
-                    skipAll(reason);
                     continue;
                 }
                 const MorphMesh base = makeBenchMesh(spec);

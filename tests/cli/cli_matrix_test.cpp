@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_gpu_support.h"
 
@@ -34,7 +35,7 @@ const Input kInputs[] = {
     {"glb", Kind::Glb, false, "0.37"},
 };
 
-const char* const kCommands[] = {"render", "export", "plan", "info"};
+const char* const kCommands[] = {"render", "export", "plan", "info", "bench"};
 
 struct Option {
     const char* name;
@@ -49,7 +50,7 @@ struct Option {
 
 const std::set<Kind> kAllKinds = {Kind::Obj, Kind::Scene, Kind::SceneOnGltf, Kind::Gltf, Kind::Glb};
 const std::set<Kind> kGltfKinds = {Kind::Gltf, Kind::Glb};
-const std::set<std::string> kAllCommands = {"render", "export", "plan", "info"};
+const std::set<std::string> kAllCommands = {"render", "export", "plan", "info", "bench"};
 
 // The base pose is at t = 100.25 s, past the end of every time range: loops wrap it (OBJ to
 // 0.25 s of its 2 s period), open glTF animations clamp it to their end, so --loop, --time,
@@ -65,8 +66,12 @@ std::vector<Option> options(const Input& input) {
         {"--weights", {"--weights", input.weights}, kAllKinds, kAllCommands},
         {"--ping-pong", {"--ping-pong"}, {Kind::Obj}, kAllCommands},
         {"--period", {"--period", "1.5"}, {Kind::Obj}, kAllCommands},
-        {"--time", {"--time", "0.7"}, kAllKinds, {"render", "export", "info"}, input.animated},
-        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan"}},
+        {"--time",
+         {"--time", "0.7"},
+         kAllKinds,
+         {"render", "export", "info", "bench"},
+         input.animated},
+        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench"}},
     };
 }
 
@@ -115,7 +120,7 @@ protected:
                                       const fs::path& out) const {
         std::vector<std::string> args;
         const bool timing = option == "--time" || option == "--frames";
-        if ((command == "render" || command == "export") && !timing) {
+        if ((command == "render" || command == "export" || command == "bench") && !timing) {
             args = {"--time", kBaseTime};
         }
         if (command == "plan" && option != "--frames") {
@@ -128,6 +133,10 @@ protected:
         if (command == "export") {
             args.insert(args.end(), {"--out", out.string() + ".obj"});
         }
+        if (command == "bench") {
+            args.insert(args.end(), {"--repeat", "1", "--paths", "compute", "--size", "16x16",
+                                     "--json", out.string() + ".json"});
+        }
         return args;
     }
 
@@ -135,6 +144,17 @@ protected:
     // export comment lines left out (they name the time and weights even when the mesh is the
     // same).
     static std::string outputOf(const fs::path& out, const RunResult& r) {
+        if (fs::exists(out.string() + ".json")) {
+            // bench: its times differ on every run; what it measured (the frames' weights and
+            // transforms) is what an option must change. The times of the frames are left out
+            // like export's comments: a still of an unanimated asset is the same at any time.
+            nlohmann::json input =
+                nlohmann::json::parse(readFile(out.string() + ".json"), nullptr, false)["input"];
+            for (nlohmann::json& frame : input["frames"]) {
+                frame.erase("time");
+            }
+            return input.dump();
+        }
         std::string text = r.out;
         std::vector<fs::path> files;
         if (fs::is_directory(out)) {
@@ -180,7 +200,8 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         args.insert(args.end(), extra.begin(), extra.end());
         const std::vector<std::string> base = baseArgs(command, option, out);
         args.insert(args.end(), base.begin(), base.end());
-        return run(args);
+        // bench's bandwidth triad on small arrays: these runs compare no speeds.
+        return command == "bench" ? runWithEnv({"VKMORPH_BENCH_TRIAD_MIB=16"}, args) : run(args);
     };
 
     const fs::path baseOut = mDir / "base";
@@ -213,6 +234,7 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
             EXPECT_FALSE(fs::exists(out)) << out;
             EXPECT_FALSE(fs::exists(out.string() + ".png"));
             EXPECT_FALSE(fs::exists(out.string() + ".obj"));
+            EXPECT_FALSE(fs::exists(out.string() + ".json"));
             continue;
         }
         ++applied;

@@ -217,5 +217,40 @@ TEST_F(CliTest, planPrintsTheContractColumns) {
     EXPECT_TRUE(fs::exists(mDir / "plot.png"));
 }
 
+TEST_F(CliTest, benchBadValuesExitTwoWithOneLineNamingTheOption) {
+    const fs::path json = mDir / "bench.json";
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--vertices", "3"}, "--vertices"},
+        {{"--vertices", "1e4,abc"}, "--vertices"},
+        {{"--vertices", "1000.5"}, "--vertices"},
+        {{"--vertices", ""}, "--vertices"},
+        {{"--targets", "0"}, "--targets"},
+        {{"--targets", "1,5000"}, "--targets"},
+        {{"--active", "-1"}, "--active"},
+        {{"--density", "0"}, "--density"},
+        {{"--density", "1.5"}, "--density"},
+        {{"--density", "nan"}, "--density"},
+        {{"--delta-format", "f8"}, "--delta-format"},
+        {{"--paths", "vertex,gpu"}, "--paths"},
+        {{"--repeat", "0"}, "--repeat"},
+        {{"--size", "64"}, "--size"},
+        {{"--plot", (mDir / "plot.jpg").string()}, "--plot"},
+        {{"--csv", (mDir / "missing" / "b.csv").string()}, "--csv"},
+        {{"--time", "1"}, "--time"},
+        {{"--weights", "0.5"}, "--weights"},
+        {{"--target", asset("blob_cube.obj")}, "--target"},
+        {{asset("blob_neutral.obj"), "--vertices", "1000"}, "--vertices"},
+        {{asset("blob_neutral.obj"), "--density", "0.5"}, "--density"},
+        {{"--bogus"}, "--bogus"},
+    };
+    for (const auto& [args, option] : cases) {
+        std::vector<std::string> all = {"bench", "--json", json.string()};
+        all.insert(all.end(), args.begin(), args.end());
+        SCOPED_TRACE(all.back());
+        expectOneErrorLine(run(all), option);
+        EXPECT_FALSE(fs::exists(json));
+    }
+}
+
 }  // namespace
 }  // namespace morph::test
