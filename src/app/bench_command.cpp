@@ -618,6 +618,16 @@ int runFile(BenchRun& run) {
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     const Camera camera =
         source->sequenceCamera(animation ? std::nullopt : std::optional<double>(stillTime), aspect);
+    // The file's density from its own deltas, before any quantization flushes small ones to
+    // zero: every format's records share it, so they meet seed's for speedup_vs_seed.
+    uint64_t nonzero = 0;
+    uint64_t deltaSlots = 0;
+    for (const MorphMesh* mesh : instances) {
+        nonzero += meshTraffic(*mesh).nonzeroPositions;
+        deltaSlots += uint64_t{mesh->vertexCount()} * mesh->targetCount();
+    }
+    const double density =
+        deltaSlots > 0 ? static_cast<double>(nonzero) / static_cast<double>(deltaSlots) : 0.0;
     Progress progress(runsPerMesh(command));
     for (DeltaFormat format : meshFormats(command)) {
         std::vector<MorphMesh> quantized;
@@ -640,7 +650,7 @@ int runFile(BenchRun& run) {
                     std::find(meshes.begin(), meshes.end(), mesh) - meshes.begin())];
             }
             if (representable) {
-                run.quantization.push_back({vertices, targets, 0.0, format, maxError,
+                run.quantization.push_back({vertices, targets, density, format, maxError,
                                             diagonal > 0.0 ? maxError / diagonal : 0.0});
             }
         }
@@ -649,15 +659,9 @@ int runFile(BenchRun& run) {
             traffic.push_back(meshTraffic(*mesh));
         }
         std::vector<const MeshTraffic*> trafficOf;
-        uint64_t nonzero = 0;
-        uint64_t deltaSlots = 0;
-        for (size_t i = 0; i < traffic.size(); ++i) {
-            trafficOf.push_back(&traffic[i]);
-            nonzero += traffic[i].nonzeroPositions;
-            deltaSlots += uint64_t{drawn[i]->vertexCount()} * drawn[i]->targetCount();
+        for (const MeshTraffic& t : traffic) {
+            trafficOf.push_back(&t);
         }
-        const double density =
-            deltaSlots > 0 ? static_cast<double>(nonzero) / static_cast<double>(deltaSlots) : 0.0;
         // Work averaged over the frames, which the measured loop cycles through evenly.
         FrameWork work;
         for (const FrameInput& input : inputs) {

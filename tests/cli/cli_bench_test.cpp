@@ -167,6 +167,8 @@ TEST_F(CliBenchTest, benchFileMeasuresAnObjPoseSetAndAGltfAsset) {
     for (const Json& record : root["results"]) {
         EXPECT_EQ(record["vertices"], 2562);
         EXPECT_EQ(record["targets"], 2);
+        // seed ran on the same mesh, so every record, 16-bit ones included, has a speedup.
+        EXPECT_TRUE(record["speedup_vs_seed"].is_number()) << record.dump();
     }
 
     const fs::path gltfJson = mDir / "gltf.json";
