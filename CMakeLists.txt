@@ -30,6 +30,7 @@ find_package(glm REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
@@ -104,6 +105,7 @@ vkmorph_library(morph_core
     src/core/morph.cpp
     src/core/cpu_morph.cpp
     src/core/delta_format.cpp
+    src/core/bench_mesh.cpp
     src/core/timing.cpp
     src/core/camera.cpp
     src/core/easing.cpp
@@ -158,7 +160,8 @@ vkmorph_library(morph_vk
     src/vk/buffer.cpp
     src/vk/image.cpp
     src/vk/pipeline.cpp
-    src/vk/commands.cpp)
+    src/vk/commands.cpp
+    src/vk/timestamp_queries.cpp)
 target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render
@@ -181,8 +184,11 @@ vkmorph_library(morph_app
     src/app/render_command.cpp
     src/app/export_command.cpp
     src/app/plan_command.cpp
-    src/app/info_command.cpp)
-target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11)
+    src/app/info_command.cpp
+    src/app/bench_command.cpp
+    src/app/stream_bandwidth.cpp)
+target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11
+    PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(vkmorph src/app/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})

@@ -1,6 +1,7 @@
 #include "render/morph_renderer.h"
 
 #include <cassert>
+#include <chrono>
 #include <cstring>
 
 #include <glm/geometric.hpp>
@@ -23,6 +24,8 @@ constexpr VkShaderStageFlags kPushStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
 // Four samples: every device that offers MSAA offers 4x, and lavapipe offers nothing else.
 constexpr VkSampleCountFlagBits kPreferredSamples = VK_SAMPLE_COUNT_4_BIT;
+// The timestamps of a frame, in the order they are written.
+enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
 }  // namespace
 
@@ -34,6 +37,10 @@ const char* toString(MorphPath path) {
             return "compute";
         case MorphPath::Cpu:
             return "cpu";
+        case MorphPath::Seed:
+            return "seed";
+        case MorphPath::Unmorphed:
+            return "unmorphed";
     }
     return "?";
 }
@@ -73,6 +80,47 @@ std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
                                                      std::string* error) {
     const MorphMesh* const instances[] = {&mesh};
     return create(context, instances, options, error);
+}
+
+bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
+                                      uint64_t targetCount, std::string* error) {
+    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
+    if (vertexBytes > limits.maxStorageBufferRange) {
+        *error = std::to_string(vertexCount) + " vertices need " + std::to_string(vertexBytes) +
+                 " bytes of vertex storage, more than the " +
+                 std::to_string(limits.maxStorageBufferRange) + "-byte storage-buffer range of " +
+                 context.gpu().name;
+        return false;
+    }
+    // Dense position-only f32 targets, one 12-byte texel per vertex and target (what bench
+    // generates); MorphTargetBuffers::create checks the real mesh's layout exactly.
+    const uint64_t texels = vertexCount * targetCount;
+    if (texels > limits.maxTexelBufferElements) {
+        *error = std::to_string(texels) + " texels of dense position deltas (" +
+                 std::to_string(vertexCount) + " vertices, " + std::to_string(targetCount) +
+                 " targets) exceed the " + std::to_string(limits.maxTexelBufferElements) +
+                 "-texel buffer limit of " + context.gpu().name;
+        return false;
+    }
+    // The deltas, the neutral, the morphed output and the CPU paths' vertex buffer, against the
+    // largest device-local heap: an allocation beyond it would fail mid-upload instead.
+    const uint64_t neededBytes = texels * 12 + 3 * vertexBytes;
+    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
+    uint64_t heapBytes = 0;
+    for (uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
+        if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
+            heapBytes = std::max<uint64_t>(heapBytes, memory.memoryHeaps[h].size);
+        }
+    }
+    if (heapBytes > 0 && neededBytes > heapBytes) {
+        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
+                 " vertices need " + std::to_string(neededBytes) +
+                 " bytes of device memory, more than the " + std::to_string(heapBytes) +
+                 " bytes of " + context.gpu().name;
+        return false;
+    }
+    return true;
 }
 
 bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
@@ -126,13 +174,15 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         if (meshIndex == mMeshes.size()) {
             MeshGpu gpu;
             gpu.mesh = mesh;
-            const bool cpuMorph = mOptions.path == MorphPath::Cpu;
+            // Only the GPU paths read deltas on the device; the others need the weights' side.
+            const bool gpuMorph =
+                mOptions.path == MorphPath::Vertex || mOptions.path == MorphPath::Compute;
             gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
-                                                     mOptions.targetStorage, error, !cpuMorph);
+                                                     mOptions.targetStorage, error, gpuMorph);
             if (!gpu.targets) {
                 return false;
             }
-            if (cpuMorph) {
+            if (mOptions.path == MorphPath::Cpu) {
                 gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
             }
             gpu.neutral = vk::createBufferWithData(
@@ -153,7 +203,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                                                 VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                             vk::MemoryKind::DeviceLocal);
-        if (mOptions.path == MorphPath::Cpu) {
+        if (blendsOnHost()) {
             // TRANSFER_SRC: readBackMorph copies it back on the device.
             instance.cpuVertices = vk::createBuffer(
                 mContext, vertexBytes,
@@ -169,6 +219,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     createTargets();
     createDescriptors();
     createPipelines();
+    mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
     // Frame the first instance's every pose; callers with several instances set their own.
     const MorphMesh& first = *instances.front();
     const glm::vec3 center = morphBounds(first).center();
@@ -456,20 +507,44 @@ Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4
     return renderFrame(std::span<const InstanceFrame>(&frame, 1));
 }
 
+void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
+                                Vertex* out) const {
+    const MeshGpu& mesh = mMeshes[instance.mesh];
+    if (mOptions.path == MorphPath::Seed) {
+        const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
+        blendSeed(*mesh.mesh, weights.data(), count, out);
+    } else {
+        mesh.cpuMorph->blend(weights, out);
+    }
+}
+
 Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
+    Image image;
+    renderFrame(frames, image);
+    return image;
+}
+
+void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& image) {
     assert(frames.size() == mInstances.size());
     mLastPush.resize(mInstances.size());
+    mLastTimings = {};
     for (size_t i = 0; i < mInstances.size(); ++i) {
         const InstanceGpu& instance = mInstances[i];
         mLastPush[i] = pushConstants(instance, frames[i].weights, frames[i].model);
-        if (mOptions.path == MorphPath::Cpu) {
+        if (blendsOnHost()) {
             // The previous frame's fence was waited for, so nothing reads this buffer now.
-            mMeshes[instance.mesh].cpuMorph->blend(
-                frames[i].weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            const auto start = std::chrono::steady_clock::now();
+            blendOnHost(instance, frames[i].weights,
+                        static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            mLastTimings.hostMorphMs +=
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
         }
     }
 
     VkCommandBuffer cmd = mCommands.begin();
+    mTimestamps.reset(cmd);
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
     if (mOptions.path == MorphPath::Compute) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
@@ -479,6 +554,8 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
                                   VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
         }
     }
+    // Bottom of pipe: written once every earlier command has finished.
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kMorphDone);
 
     beginRenderPass(cmd);
     vkCmdBindPipeline(
@@ -490,7 +567,7 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         VkBuffer vertexBuffer = mesh.neutral.get();
         if (mOptions.path == MorphPath::Compute) {
             vertexBuffer = instance.morphed.get();
-        } else if (mOptions.path == MorphPath::Cpu) {
+        } else if (blendsOnHost()) {
             vertexBuffer = instance.cpuVertices.get();
         }
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
@@ -502,6 +579,7 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);
     }
     vkCmdEndRenderPass(cmd);
+    mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kDrawDone);
 
     VkBufferImageCopy region{};
     region.imageSubresource.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
@@ -514,13 +592,17 @@ Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
         cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
         vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
     mCommands.submitAndWait();
+    if (const std::optional<std::vector<double>> ms = mTimestamps.readMilliseconds()) {
+        if (mOptions.path == MorphPath::Compute) {
+            mLastTimings.gpuMorphMs = (*ms)[kMorphDone] - (*ms)[kFrameStart];
+        }
+        mLastTimings.gpuDrawMs = (*ms)[kDrawDone] - (*ms)[kMorphDone];
+    }
 
-    Image image;
     image.width = mOptions.width;
     image.height = mOptions.height;
     image.rgba.resize(size_t{mOptions.width} * mOptions.height * 4);
     std::memcpy(image.rgba.data(), mReadback.mapped(), image.rgba.size());
-    return image;
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
@@ -543,6 +625,10 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     const MorphMesh& mesh = meshOf(instance);
     const uint32_t vertexCount = mesh.vertexCount();
     std::vector<Vertex> vertices(vertexCount);
+    if (mOptions.path == MorphPath::Unmorphed) {
+        *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
+        return std::nullopt;
+    }
     if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
         *error = "device " + mContext.gpu().name +
                  " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
@@ -554,14 +640,13 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
     const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
-    if (mOptions.path == MorphPath::Cpu) {
+    if (blendsOnHost()) {
         // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
         // submitted work uses it now (every submission is waited for).
-        mMeshes[instance.mesh].cpuMorph->blend(weights,
-                                               static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        blendOnHost(instance, weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
     }
     VkCommandBuffer cmd = mCommands.begin();
-    if (mOptions.path == MorphPath::Cpu) {
+    if (blendsOnHost()) {
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
                           instance.cpuVertices, host);
     } else if (mOptions.path == MorphPath::Compute) {
