@@ -13,6 +13,8 @@
 #define MORPH_BINDING_SPARSE_INDEX 6      // uniform texel buffer: per-vertex entry lists
 #define MORPH_BINDING_SPARSE_POSITIONS 7  // uniform texel buffer: position delta per entry
 #define MORPH_BINDING_SPARSE_NORMALS 8    // uniform texel buffer: normal delta per entry
+#define MORPH_BINDING_WEIGHTS_OVERFLOW 9  // storage, read-only: active-list entries beyond the
+                                          // uniform block's MORPH_MAX_ACTIVE_TARGETS
 
 // MorphPush.flags. ACTIVE_LIST: the terms come from the active list in MORPH_BINDING_WEIGHTS
 // (else from pushedWeights); the delta format (bits 1-2); SPARSE: some targets are sparse.
@@ -30,7 +32,8 @@
 // uniform-buffer range every Vulkan device guarantees. A uniform block rather than a storage
 // buffer because lavapipe loads storage buffers one lane and one word at a time, while a uniform
 // entry indexed by the (uniform) loop counter is read once for the whole SIMD group: measured
-// 162 vs 256 ms for N = 1e6, K = 8 on the compute path.
+// 162 vs 256 ms for N = 1e6, K = 8 on the compute path. Entries beyond it (more than 1024
+// targets active at once) continue in a storage buffer, MORPH_BINDING_WEIGHTS_OVERFLOW.
 #define MORPH_MAX_ACTIVE_TARGETS 1024
 
 // Slot values in an active-list entry (16 bits each): the target stores no such delta, or it

@@ -28,6 +28,9 @@ layout(set = 0, binding = MORPH_BINDING_SPARSE_NORMALS) uniform usamplerBuffer s
 layout(std140, set = 0, binding = MORPH_BINDING_WEIGHTS) uniform ActiveTargetBlock {
     uvec4 activeTargets[MORPH_MAX_ACTIVE_TARGETS];
 };
+layout(std430, set = 0, binding = MORPH_BINDING_WEIGHTS_OVERFLOW) readonly buffer ActiveOverflow {
+    uvec4 overflowTargets[];
+};
 
 struct MorphTerm {
     uint target;
@@ -41,7 +44,9 @@ struct MorphTerm {
 MorphTerm morphTerm(uint i) {
     MorphTerm term;
     if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
-        uvec4 entry = activeTargets[i];
+        uvec4 entry = i < MORPH_MAX_ACTIVE_TARGETS
+                          ? activeTargets[i]
+                          : overflowTargets[i - MORPH_MAX_ACTIVE_TARGETS];
         term.target = entry.x;
         term.positionSlot = entry.y & 0xffffu;
         term.normalSlot = entry.y >> 16;

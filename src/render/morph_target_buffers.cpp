@@ -159,10 +159,9 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         slots.position = movesPositions || !movesNormals ? densePositionSlots++ : MORPH_SLOT_NONE;
         slots.normal = movesNormals ? denseNormalSlots++ : MORPH_SLOT_NONE;
     }
-    if (targetCount > MORPH_MAX_ACTIVE_TARGETS) {
+    if (densePositionSlots >= MORPH_SLOT_SPARSE || denseNormalSlots >= MORPH_SLOT_SPARSE) {
         *error = "a mesh has " + std::to_string(targetCount) + " morph targets, more than the " +
-                 std::to_string(MORPH_MAX_ACTIVE_TARGETS) +
-                 " the GPU paths blend (the active-target list is a 16 KiB uniform block)";
+                 std::to_string(MORPH_SLOT_SPARSE) + " dense ones an active-list entry can name";
         return std::nullopt;
     }
 
@@ -301,13 +300,16 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
     }
     bindings.push_back(
         {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
+    bindings.push_back(
+        {MORPH_BINDING_WEIGHTS_OVERFLOW, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
 }
 
 vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) const {
     // The whole uniform block of the active list (the shader declares its full size).
-    vk::Buffer buffer =
-        vk::createBuffer(context, 4 * sizeof(uint32_t) * MORPH_MAX_ACTIVE_TARGETS,
-                         VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::MemoryKind::HostVisible);
+    vk::Buffer buffer = vk::createBuffer(
+        context, kActiveEntryBytes * (MORPH_MAX_ACTIVE_TARGETS + overflowEntries()),
+        VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+        vk::MemoryKind::HostVisible);
     std::memset(buffer.mapped(), 0, buffer.sizeInBytes());
     return buffer;
 }
@@ -323,7 +325,7 @@ void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
                          {MORPH_BINDING_SPARSE_POSITIONS, &mSparsePositions},
                          {MORPH_BINDING_SPARSE_NORMALS, &mSparseNormals}};
     VkBufferView views[kTexelBufferBindings];
-    VkWriteDescriptorSet writes[kTexelBufferBindings + 1]{};
+    VkWriteDescriptorSet writes[kTexelBufferBindings + 2]{};
     for (uint32_t i = 0; i < kTexelBufferBindings; ++i) {
         views[i] = texelBindings[i].texels->view.get();
         writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -333,7 +335,11 @@ void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
         writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
         writes[i].pTexelBufferView = &views[i];
     }
-    const VkDescriptorBufferInfo weightInfo{weights.get(), 0, VK_WHOLE_SIZE};
+    // One buffer, two views: the uniform block, then the overflow entries after it (16 KiB in,
+    // a multiple of every device's storage-buffer offset alignment, at most 256).
+    constexpr VkDeviceSize kBlockBytes = kActiveEntryBytes * MORPH_MAX_ACTIVE_TARGETS;
+    const VkDescriptorBufferInfo weightInfo{weights.get(), 0, kBlockBytes};
+    const VkDescriptorBufferInfo overflowInfo{weights.get(), kBlockBytes, VK_WHOLE_SIZE};
     VkWriteDescriptorSet& weightWrite = writes[kTexelBufferBindings];
     weightWrite.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     weightWrite.dstSet = set;
@@ -341,7 +347,12 @@ void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
     weightWrite.descriptorCount = 1;
     weightWrite.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
     weightWrite.pBufferInfo = &weightInfo;
-    vkUpdateDescriptorSets(device, kTexelBufferBindings + 1, writes, 0, nullptr);
+    VkWriteDescriptorSet& overflowWrite = writes[kTexelBufferBindings + 1];
+    overflowWrite = weightWrite;
+    overflowWrite.dstBinding = MORPH_BINDING_WEIGHTS_OVERFLOW;
+    overflowWrite.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    overflowWrite.pBufferInfo = &overflowInfo;
+    vkUpdateDescriptorSets(device, kTexelBufferBindings + 2, writes, 0, nullptr);
 }
 
 void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushConstants& push,
@@ -375,7 +386,7 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         // Exact for snorm16: the scale is a power of two (core/delta_format.h).
         const float positionWeight = weights[k] * slots.positionScale;
         const float normalWeight = weights[k] * slots.normalScale;
-        uint32_t* entry = entries + 4 * active;
+        uint32_t* entry = entries + kActiveEntryBytes / sizeof(uint32_t) * active;
         entry[0] = static_cast<uint32_t>(k);
         entry[1] = slots.position | (slots.normal << 16);
         std::memcpy(&entry[2], &positionWeight, sizeof(float));

@@ -50,6 +50,7 @@ public:
                                      std::vector<VkDescriptorSetLayoutBinding>& bindings);
     static constexpr uint32_t kTexelBufferBindings = 5;
     static constexpr uint32_t kStorageBufferBindings = 1;
+    static constexpr uint32_t kActiveEntryBytes = 16;  // one uvec4
 
     // A host-visible buffer for one instance's active list. Each drawn instance has its own, so
     // two instances of one mesh can differ in one frame.
@@ -75,6 +76,12 @@ public:
     uint64_t deltaBytes() const { return mDeltaBytes; }
 
 private:
+    // Active-list entries beyond the uniform block (at least one: the view must not be empty).
+    uint32_t overflowEntries() const {
+        return mTargetCount > MORPH_MAX_ACTIVE_TARGETS ? mTargetCount - MORPH_MAX_ACTIVE_TARGETS
+                                                       : 1;
+    }
+
     struct Slots {
         uint32_t position = MORPH_SLOT_NONE;  // dense slot, MORPH_SLOT_SPARSE or MORPH_SLOT_NONE
         uint32_t normal = MORPH_SLOT_NONE;

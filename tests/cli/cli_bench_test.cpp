@@ -136,8 +136,9 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
 
 TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason) {
     const fs::path json = mDir / "bench.json";
-    // 1e6 vertices x 4096 targets: ~98 GB of deltas, far beyond any storage-buffer range; it
-    // must be skipped before the mesh is built, and the small one still runs.
+    // 1e6 vertices x 4096 targets: 4.1e9 position deltas, far beyond the texel-buffer limit of
+    // any device (2^27 texels on lavapipe); it must be skipped before the mesh is built, and the
+    // small one still runs.
     const RunResult r = bench({"--vertices", "1000,1e6", "--targets", "4096", "--active", "1",
                                "--paths", "vertex", "--repeat", "1", "--json", json.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -147,7 +148,7 @@ TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason
     EXPECT_EQ(root["results"][0]["vertices"], 1000);
     ASSERT_EQ(root["skipped"].size(), 1u);
     EXPECT_EQ(root["skipped"][0]["vertices"], 1000000);
-    EXPECT_NE(root["skipped"][0]["reason"].get<std::string>().find("storage-buffer range"),
+    EXPECT_NE(root["skipped"][0]["reason"].get<std::string>().find("texel buffer limit"),
               std::string::npos)
         << root["skipped"].dump();
     EXPECT_NE(r.out.find("skipped vertex N=1000000"), std::string::npos) << r.out;

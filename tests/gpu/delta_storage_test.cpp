@@ -45,12 +45,14 @@ MorphMesh mixedMorphMesh(uint32_t vertexCount, uint32_t targetCount, uint32_t se
     return mesh;
 }
 
-std::vector<float> someWeights(uint32_t targetCount, uint32_t trial) {
+// Every third weight zero, unless `allActive`.
+std::vector<float> someWeights(uint32_t targetCount, uint32_t trial, bool allActive = false) {
     std::mt19937 rng(31 * trial + targetCount);
-    std::uniform_real_distribution<float> weight(-1.5f, 1.5f);
+    std::uniform_real_distribution<float> weight(0.1f, 1.5f);
     std::vector<float> weights(targetCount);
     for (uint32_t k = 0; k < targetCount; ++k) {
-        weights[k] = (k + trial) % 3 == 0 ? 0.0f : weight(rng);
+        const float sign = (k + trial) % 2 == 0 ? 1.0f : -1.0f;
+        weights[k] = !allActive && (k + trial) % 3 == 0 ? 0.0f : sign * weight(rng);
     }
     return weights;
 }
@@ -58,7 +60,8 @@ std::vector<float> someWeights(uint32_t targetCount, uint32_t trial) {
 class DeltaStorageTest : public GpuTest {
 protected:
     // The read-back of `path` equals the CPU reference for a few weight sets.
-    void expectReadBackMatches(const MorphMesh& mesh, MorphPath path, TargetStorage storage) {
+    void expectReadBackMatches(const MorphMesh& mesh, MorphPath path, TargetStorage storage,
+                               bool allActive = false) {
         render::RendererOptions options;
         options.width = options.height = 16;
         options.path = path;
@@ -68,7 +71,7 @@ protected:
         ASSERT_TRUE(renderer) << error;
         const float tolerance = isLavapipe() ? 0.0f : 1e-5f;
         for (uint32_t trial = 0; trial < 3; ++trial) {
-            const std::vector<float> weights = someWeights(mesh.targetCount(), trial);
+            const std::vector<float> weights = someWeights(mesh.targetCount(), trial, allActive);
             auto actual = renderer->readBackMorph(weights, &error);
             ASSERT_TRUE(actual) << error;
             std::vector<Vertex> expected(mesh.vertexCount());
@@ -159,6 +162,16 @@ TEST_F(DeltaStorageTest, eachTargetIsStoredTheCheapestWay) {
         render::MorphTargetBuffers::create(*mContext, commands, half, TargetStorage::Dense, &error);
     ASSERT_TRUE(halfDense) << error;
     EXPECT_EQ(halfDense->deltaBytes(), uint64_t{2000} * 8 * (8 + 4));
+}
+
+// More active targets than the active list's uniform block holds (MORPH_MAX_ACTIVE_TARGETS):
+// the entries beyond it come from the overflow storage buffer, in the same target order.
+TEST_F(DeltaStorageTest, activeTargetsBeyondTheUniformBlockOverflowInOrder) {
+    const MorphMesh mesh = randomMorphMesh(120, MORPH_MAX_ACTIVE_TARGETS + 150, 21);
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute}) {
+        SCOPED_TRACE(render::toString(path));
+        expectReadBackMatches(mesh, path, TargetStorage::Dense, /*allActive=*/true);
+    }
 }
 
 // Above 128 MiB of deltas, the storage-buffer range of lavapipe that used to be a wall: 1.5 M
