@@ -592,11 +592,12 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
         cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
         vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
     mCommands.submitAndWait();
-    if (const std::optional<std::vector<double>> ms = mTimestamps.readMilliseconds()) {
+    double ms[kFrameTimestampCount];
+    if (mTimestamps.readMilliseconds(ms)) {
         if (mOptions.path == MorphPath::Compute) {
-            mLastTimings.gpuMorphMs = (*ms)[kMorphDone] - (*ms)[kFrameStart];
+            mLastTimings.gpuMorphMs = ms[kMorphDone] - ms[kFrameStart];
         }
-        mLastTimings.gpuDrawMs = (*ms)[kDrawDone] - (*ms)[kMorphDone];
+        mLastTimings.gpuDrawMs = ms[kDrawDone] - ms[kMorphDone];
     }
 
     image.width = mOptions.width;

@@ -42,30 +42,28 @@ void TimestampQueries::write(VkCommandBuffer cmd, VkPipelineStageFlagBits stage,
     }
 }
 
-std::optional<std::vector<double>> TimestampQueries::readMilliseconds() const {
-    if (!mPool) {
-        return std::nullopt;
+bool TimestampQueries::readMilliseconds(std::span<double> out) const {
+    if (!mPool || out.size() < mCount) {
+        return false;
     }
-    // Each result followed by its availability word.
-    std::vector<uint64_t> raw(size_t{mCount} * 2);
+    mRaw.resize(size_t{mCount} * 2);  // sized once; the same size every later frame
     const VkResult result = vkGetQueryPoolResults(
-        mDevice, mPool.get(), 0, mCount, raw.size() * sizeof(uint64_t), raw.data(),
+        mDevice, mPool.get(), 0, mCount, mRaw.size() * sizeof(uint64_t), mRaw.data(),
         2 * sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WITH_AVAILABILITY_BIT);
     if (result == VK_NOT_READY) {
-        return std::nullopt;
+        return false;
     }
     MORPH_VK_CHECK(result);
-    std::vector<double> ms(mCount);
-    const uint64_t first = raw[0] & mValidMask;
+    const uint64_t first = mRaw[0] & mValidMask;
     for (uint32_t i = 0; i < mCount; ++i) {
-        if (raw[2 * i + 1] == 0) {
-            return std::nullopt;
+        if (mRaw[2 * i + 1] == 0) {
+            return false;
         }
         // Modular difference: the counter may wrap within its valid bits.
-        const uint64_t ticks = ((raw[2 * i] & mValidMask) - first) & mValidMask;
-        ms[i] = static_cast<double>(ticks) * mNanosecondsPerTick * 1e-6;
+        const uint64_t ticks = ((mRaw[2 * i] & mValidMask) - first) & mValidMask;
+        out[i] = static_cast<double>(ticks) * mNanosecondsPerTick * 1e-6;
     }
-    return ms;
+    return true;
 }
 
 }  // namespace morph::vk

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "vk/context.h"
@@ -26,9 +27,10 @@ public:
     void reset(VkCommandBuffer cmd) const;
     // Writes timestamp `index` once every earlier command has passed `stage`.
     void write(VkCommandBuffer cmd, VkPipelineStageFlagBits stage, uint32_t index) const;
-    // After the submission was waited for: every timestamp in milliseconds since the first, or
-    // nullopt when unsupported or a result is not available.
-    std::optional<std::vector<double>> readMilliseconds() const;
+    // After the submission was waited for: writes every timestamp, in milliseconds since the
+    // first, to out[0 .. count); false when unsupported or a result is not available. Allocates
+    // nothing (it runs every frame).
+    bool readMilliseconds(std::span<double> out) const;
 
 private:
     VkDevice mDevice = VK_NULL_HANDLE;
@@ -36,6 +38,7 @@ private:
     uint32_t mCount = 0;
     double mNanosecondsPerTick = 0.0;
     uint64_t mValidMask = 0;
+    mutable std::vector<uint64_t> mRaw;  // each result followed by its availability word
 };
 
 }  // namespace morph::vk

@@ -17,65 +17,7 @@
 
 #include <glm/geometric.hpp>
 
-// A counting global allocator: while gAllocationCounting is on, every operator new on any thread
-// (the workers' included) bumps gAllocations. GoogleTest allocates freely, so the tests turn
-// counting on only around the calls they measure.
-namespace {
-std::atomic<bool> gAllocationCounting{false};
-std::atomic<uint64_t> gAllocations{0};
-
-void* countedAllocate(size_t size, size_t alignment) {
-    if (gAllocationCounting.load(std::memory_order_relaxed)) {
-        gAllocations.fetch_add(1, std::memory_order_relaxed);
-    }
-    size = size == 0 ? 1 : size;
-    void* memory =
-        alignment <= alignof(std::max_align_t)
-            ? std::malloc(size)
-            : std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment);
-    if (memory == nullptr) {
-        throw std::bad_alloc();
-    }
-    return memory;
-}
-}  // namespace
-
-void* operator new(size_t size) {
-    return countedAllocate(size, 0);
-}
-void* operator new[](size_t size) {
-    return countedAllocate(size, 0);
-}
-void* operator new(size_t size, std::align_val_t alignment) {
-    return countedAllocate(size, static_cast<size_t>(alignment));
-}
-void* operator new[](size_t size, std::align_val_t alignment) {
-    return countedAllocate(size, static_cast<size_t>(alignment));
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, size_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, size_t) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, size_t, std::align_val_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, size_t, std::align_val_t) noexcept {
-    std::free(p);
-}
+#include "counting_allocator.h"
 
 namespace morph {
 namespace {

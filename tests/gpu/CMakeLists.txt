@@ -25,3 +25,8 @@ foreach(spv ${VKMORPH_SHADER_SPVS})
     add_test(NAME spirv_val.${name} COMMAND ${SPIRV_VAL} --target-env vulkan1.1 ${spv})
     set_tests_properties(spirv_val.${name} PROPERTIES LABELS shaders)
 endforeach()
+
+# Its own executable: it replaces the global operator new to count allocations.
+vkmorph_test(gpu_allocation_tests
+    SOURCES frame_allocation_test.cpp
+    LIBS morph_render LABELS gpu)

@@ -1,0 +1,81 @@
+// After the first frame, MorphRenderer::renderFrame into a reused image allocates nothing on any
+// path: weights go to push constants or the mapped active list, the CPU path blends into mapped
+// memory with its preallocated workers, and the frame is read back into the image's storage.
+// (Allocations inside Vulkan calls, the validation layer's, are not counted: counting_allocator.h.)
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "counting_allocator.h"
+#include "gpu/gpu_test_support.h"
+#include "gpu/random_mesh.h"
+#include "render/morph_renderer.h"
+
+namespace morph::test {
+namespace {
+
+using render::MorphPath;
+
+class FrameAllocationTest : public GpuTest {};
+
+TEST_F(FrameAllocationTest, framesAfterTheFirstAllocateNothing) {
+    gIgnoreVulkanCalls = true;  // the validation layer allocates inside vkCmd* calls
+    {
+        // Warm backtrace's own lazy loading up before anything is counted.
+        void* frame[1];
+        backtrace(frame, 1);
+    }
+    // 2 targets travel in push constants, 9 in the active list; the 9-target mesh is drawn twice.
+    const MorphMesh small = randomMorphMesh(500, 2, 1);
+    const MorphMesh large = randomMorphMesh(700, 9, 2);
+    const MorphMesh* const instances[] = {&small, &large, &large};
+    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+        SCOPED_TRACE(render::toString(path));
+        render::RendererOptions options;
+        options.width = 40;
+        options.height = 24;
+        options.path = path;
+        std::string error;
+        auto renderer = render::MorphRenderer::create(*mContext, instances, options, &error);
+        ASSERT_TRUE(renderer) << error;
+        std::vector<std::vector<float>> weights = {std::vector<float>(2, 0.5f),
+                                                   std::vector<float>(9, 0.25f),
+                                                   std::vector<float>(9, -0.5f)};
+        std::vector<render::InstanceFrame> frames(3);
+        for (size_t i = 0; i < frames.size(); ++i) {
+            frames[i].weights = weights[i];
+        }
+        Image image;
+        renderer->renderFrame(frames, image);  // the first frame may size the image
+
+        gAllocations = 0;
+        gAllocationCounting = true;
+        for (int frame = 2; frame <= 10; ++frame) {
+            for (std::vector<float>& w : weights) {
+                for (size_t k = 0; k < w.size(); ++k) {
+                    // Weights change every frame, zeros included, so the active list changes.
+                    w[k] = (frame + static_cast<int>(k)) % 3 == 0
+                               ? 0.0f
+                               : 0.1f * static_cast<float>(frame);
+                }
+            }
+            frames[1].model[3][0] = 0.01f * static_cast<float>(frame);
+            renderer->renderFrame(frames, image);
+        }
+        gAllocationCounting = false;
+        EXPECT_EQ(gAllocations.load(), 0u) << "allocations in frames 2..10";
+        EXPECT_EQ(image.width, 40u);
+        EXPECT_EQ(image.rgba.size(), size_t{40} * 24 * 4);
+
+        // The counter itself works: a frame returned by value allocates its image.
+        gAllocations = 0;
+        gAllocationCounting = true;
+        const Image fresh = renderer->renderFrame(frames);
+        gAllocationCounting = false;
+        EXPECT_GE(gAllocations.load(), 1u);
+        EXPECT_EQ(fresh.rgba, image.rgba);
+    }
+}
+
+}  // namespace
+}  // namespace morph::test
