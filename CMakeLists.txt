@@ -47,10 +47,15 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 # Each entry: symbol, source, extra glslang flags (';'-free). morph_vert both draws and, by a
 # specialization constant, captures (so the tested binary is the drawn one);
 # morph_vert_no_stores is the same code without the capture store, for devices that lack
-# vertexPipelineStoresAndAtomics.
+# vertexPipelineStoresAndAtomics; morph_vert_streamsN read the first N position deltas as vertex
+# attributes (see morph.vert).
 set(VKMORPH_SHADERS
     "morph_vert|morph.vert|"
     "morph_vert_no_stores|morph.vert|-DMORPH_NO_VERTEX_STORES"
+    "morph_vert_streams1|morph.vert|-DMORPH_DELTA_STREAMS=1"
+    "morph_vert_streams2|morph.vert|-DMORPH_DELTA_STREAMS=2"
+    "morph_vert_streams4|morph.vert|-DMORPH_DELTA_STREAMS=4"
+    "morph_vert_streams8|morph.vert|-DMORPH_DELTA_STREAMS=8"
     "mesh_vert|mesh.vert|"
     "mesh_frag|mesh.frag|"
     "morph_comp|morph.comp|"

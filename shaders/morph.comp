@@ -23,7 +23,7 @@ void main() {
     uint base = v * MORPH_FLOATS_PER_VERTEX;
     vec3 position = vec3(neutral[base], neutral[base + 1u], neutral[base + 2u]);
     vec3 normal = vec3(neutral[base + 3u], neutral[base + 4u], neutral[base + 5u]);
-    applyMorphTargets(v, position, normal);
+    applyMorphTargets(v, 0u, position, normal);
     morphed[base] = position.x;
     morphed[base + 1u] = position.y;
     morphed[base + 2u] = position.z;

@@ -14,6 +14,21 @@
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
 
+// Delta streams (built with -DMORPH_DELTA_STREAMS=n): the position deltas of the first n terms
+// of the morph arrive as vertex attributes, each bound at its target's slot in the dense delta
+// buffer (render::MorphRenderer binds them per draw). lavapipe fetches vertex attributes in its
+// vertex-fetch stage, in bulk, while a texel fetch in its single-threaded vertex shader costs a
+// lookup per lane; a GPU's input assembler likewise prefetches attributes. The formats decode
+// exactly (R32G32B32_SFLOAT, R16G16B16A16_SFLOAT, R16G16B16A16_SSCALED for snorm16's codes), so
+// the sum is the same as through decodeDelta. The remaining terms, and every normal delta, are
+// read by applyMorphTargets.
+#ifndef MORPH_DELTA_STREAMS
+#define MORPH_DELTA_STREAMS 0
+#endif
+#if MORPH_DELTA_STREAMS > 0
+layout(location = 2) in vec3 inDeltaStreams[MORPH_DELTA_STREAMS];
+#endif
+
 layout(location = 0) out vec3 outWorldPosition;
 layout(location = 1) out vec3 outWorldNormal;
 
@@ -28,7 +43,15 @@ void main() {
     vec3 position = inPosition;
     vec3 normal = inNormal;
     uint v = uint(gl_VertexIndex);
-    applyMorphTargets(v, position, normal);
+    uint firstPositionTerm = 0u;
+#if MORPH_DELTA_STREAMS > 0
+    // The host binds streams only for terms that exist and are dense (pc.targetCount >= n).
+    for (uint j = 0u; j < uint(MORPH_DELTA_STREAMS); ++j) {
+        position += morphTerm(j).positionWeight * inDeltaStreams[j];
+    }
+    firstPositionTerm = uint(MORPH_DELTA_STREAMS);
+#endif
+    applyMorphTargets(v, firstPositionTerm, position, normal);
 
 #ifndef MORPH_NO_VERTEX_STORES
     if (kCapture) {

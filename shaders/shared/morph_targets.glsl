@@ -102,7 +102,10 @@ uint sparseTargetAt(uint entry, uint end) {
 // summed in target order exactly as morph::blendMorphTargets does on the CPU (which also skips
 // zero weights, and adds nothing but zeros where a target stores no delta, so both add the same
 // values in the same order).
-void applyMorphTargets(uint v, inout vec3 position, inout vec3 normal) {
+//
+// firstPositionTerm: the position deltas of the terms before it were added already (morph.vert's
+// delta streams); their normal deltas, and everything of the later terms, are added here.
+void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inout vec3 normal) {
     vec3 neutralNormal = normal;
     SparseCursor cursor = SparseCursor(0u, 0u, MORPH_SLOT_NONE);
     if ((pc.flags & MORPH_FLAG_SPARSE) != 0u) {
@@ -130,7 +133,7 @@ void applyMorphTargets(uint v, inout vec3 position, inout vec3 normal) {
             }
             continue;
         }
-        if (term.positionSlot != MORPH_SLOT_NONE) {
+        if (term.positionSlot != MORPH_SLOT_NONE && i >= firstPositionTerm) {
             position += term.positionWeight *
                         decodeDelta(texelFetch(deltaPositions,
                                                int(term.positionSlot * pc.vertexCount + v)));

@@ -12,6 +12,10 @@
 #include "shaders/morph_comp.h"
 #include "shaders/morph_vert.h"
 #include "shaders/morph_vert_no_stores.h"
+#include "shaders/morph_vert_streams1.h"
+#include "shaders/morph_vert_streams2.h"
+#include "shaders/morph_vert_streams4.h"
+#include "shaders/morph_vert_streams8.h"
 #include "vk/check.h"
 #include "vk/pipeline.h"
 
@@ -399,47 +403,108 @@ void MorphRenderer::createDescriptors() {
         vk::createPipelineLayout(device, setLayout, kPushStages, sizeof(MorphPushConstants));
 }
 
-void MorphRenderer::createPipelines() {
-    const VkDevice device = mContext.device();
-    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-
+vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
     vk::GraphicsPipelineDesc desc;
-    desc.fragmentShader = fragment.get();
     desc.bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
     desc.samples = mSamples;
     desc.layout = mPipelineLayout.get();
     desc.renderPass = mRenderPass.get();
+    return desc;
+}
 
+void MorphRenderer::createPipelines() {
+    const VkDevice device = mContext.device();
     if (mOptions.path == MorphPath::Vertex) {
-        // One binary draws and captures where the device allows vertex-stage stores, so the
-        // read-back tests test the drawn code; the capture only switches the store on.
-        const bool stores = mContext.vertexPipelineStores();
-        vk::ShaderModule vertex = vk::createShaderModule(
-            device, stores ? vk::spirvOf(morph_vert_spv) : vk::spirvOf(morph_vert_no_stores_spv));
-        desc.vertexShader = vertex.get();
-        mMorphPipeline = vk::createGraphicsPipeline(device, desc);
-        if (stores) {
-            const VkBool32 capture = VK_TRUE;
-            const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(capture)};
-            const VkSpecializationInfo specialization{1, &entry, sizeof(capture), &capture};
-            vk::GraphicsPipelineDesc captureDesc = desc;
-            captureDesc.vertexSpecialization = &specialization;
-            captureDesc.fragmentShader = VK_NULL_HANDLE;
-            captureDesc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-            captureDesc.rasterizerDiscard = true;
-            mCapturePipeline = vk::createGraphicsPipeline(device, captureDesc);
+        // Delta streams need the capture-capable binaries (the streams variants are built from
+        // them) and one attribute format for every mesh drawn.
+        uint32_t maxTargets = 0;
+        bool sameFormat = true;
+        for (const MeshGpu& mesh : mMeshes) {
+            maxTargets = std::max(maxTargets, mesh.targets->targetCount());
+            sameFormat = sameFormat && mesh.targets->streamFormat() != VK_FORMAT_UNDEFINED &&
+                         mesh.targets->streamFormat() == mMeshes[0].targets->streamFormat() &&
+                         mesh.targets->streamStride() == mMeshes[0].targets->streamStride();
+        }
+        if (mContext.vertexPipelineStores() && sameFormat) {
+            mStreamFormat = mMeshes[0].targets->streamFormat();
+            mStreamStride = mMeshes[0].targets->streamStride();
+            while (mMaxStreamVariant + 1 < kStreamVariantCount &&
+                   kStreamVariants[mMaxStreamVariant + 1] <= maxTargets) {
+                ++mMaxStreamVariant;
+            }
+        }
+        for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
+            mMorphPipelines[variant] = createMorphPipeline(variant, false);
         }
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
+        vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
+        vk::GraphicsPipelineDesc desc = vertexInputDesc();
         desc.vertexShader = vertex.get();
+        desc.fragmentShader = fragment.get();
         mMeshPipeline = vk::createGraphicsPipeline(device, desc);
     }
     if (mOptions.path == MorphPath::Compute) {
         vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
         mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
     }
+}
+
+vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture) const {
+    const VkDevice device = mContext.device();
+    const uint32_t streams = kStreamVariants[streamVariant];
+    // One binary draws and captures where the device allows vertex-stage stores, so the
+    // read-back tests test the drawn code; the capture only switches the store on.
+    const std::span<const uint32_t> spirv[] = {
+        mContext.vertexPipelineStores() ? vk::spirvOf(morph_vert_spv)
+                                        : vk::spirvOf(morph_vert_no_stores_spv),
+        vk::spirvOf(morph_vert_streams1_spv), vk::spirvOf(morph_vert_streams2_spv),
+        vk::spirvOf(morph_vert_streams4_spv), vk::spirvOf(morph_vert_streams8_spv)};
+    static_assert(std::size(spirv) == kStreamVariantCount);
+    vk::ShaderModule vertex = vk::createShaderModule(device, spirv[streamVariant]);
+    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
+
+    vk::GraphicsPipelineDesc desc = vertexInputDesc();
+    desc.vertexShader = vertex.get();
+    desc.fragmentShader = fragment.get();
+    for (uint32_t j = 0; j < streams; ++j) {
+        desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
+        desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
+    }
+    const VkBool32 captureOn = VK_TRUE;
+    const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(captureOn)};
+    const VkSpecializationInfo specialization{1, &entry, sizeof(captureOn), &captureOn};
+    if (capture) {
+        desc.vertexSpecialization = &specialization;
+        desc.fragmentShader = VK_NULL_HANDLE;
+        desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+        desc.rasterizerDiscard = true;
+    }
+    return vk::createGraphicsPipeline(device, desc);
+}
+
+size_t MorphRenderer::bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,
+                                             std::span<const float> weights) const {
+    const MeshGpu& mesh = mMeshes[instance.mesh];
+    VkBuffer buffers[1 + 8];
+    VkDeviceSize offsets[1 + 8];
+    static_assert(kStreamVariants[kStreamVariantCount - 1] == 8);
+    buffers[0] = mesh.neutral.get();
+    offsets[0] = 0;
+    const uint32_t leading = mesh.targets->leadingDenseTerms(
+        weights, std::span<VkDeviceSize>(offsets + 1, kStreamVariants[mMaxStreamVariant]));
+    size_t variant = mMaxStreamVariant;
+    while (kStreamVariants[variant] > leading) {
+        --variant;
+    }
+    const uint32_t streams = kStreamVariants[variant];
+    for (uint32_t j = 0; j < streams; ++j) {
+        buffers[1 + j] = mesh.targets->densePositions();
+    }
+    vkCmdBindVertexBuffers(cmd, 0, 1 + streams, buffers, offsets);
+    return variant;
 }
 
 void MorphRenderer::setCamera(const Camera& camera) {
@@ -558,9 +623,9 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kMorphDone);
 
     beginRenderPass(cmd);
-    vkCmdBindPipeline(
-        cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-        mOptions.path == MorphPath::Vertex ? mMorphPipeline.get() : mMeshPipeline.get());
+    if (mOptions.path != MorphPath::Vertex) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mMeshPipeline.get());
+    }
     for (size_t i = 0; i < mInstances.size(); ++i) {
         const InstanceGpu& instance = mInstances[i];
         const MeshGpu& mesh = mMeshes[instance.mesh];
@@ -573,8 +638,13 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
                                 &instance.set, 0, nullptr);
         pushAll(cmd, mLastPush[i]);
-        const VkDeviceSize offset = 0;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+        if (mOptions.path == MorphPath::Vertex) {
+            const size_t variant = bindMorphVertexBuffers(cmd, instance, frames[i].weights);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mMorphPipelines[variant].get());
+        } else {
+            const VkDeviceSize offset = 0;
+            vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+        }
         vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
         vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);
     }
@@ -630,7 +700,7 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
         return std::nullopt;
     }
-    if (mOptions.path == MorphPath::Vertex && !mCapturePipeline) {
+    if (mOptions.path == MorphPath::Vertex && !mContext.vertexPipelineStores()) {
         *error = "device " + mContext.gpu().name +
                  " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
                  "morph needs; use --path compute";
@@ -663,13 +733,14 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
                             vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
                                               VK_ACCESS_SHADER_WRITE_BIT));
         beginRenderPass(cmd);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipeline.get());
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
                                 &instance.set, 0, nullptr);
         pushAll(cmd, push);
-        const VkBuffer vertexBuffer = mMeshes[instance.mesh].neutral.get();
-        const VkDeviceSize offset = 0;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+        const size_t variant = bindMorphVertexBuffers(cmd, instance, weights);
+        if (!mCapturePipelines[variant]) {
+            mCapturePipelines[variant] = createMorphPipeline(variant, true);
+        }
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipelines[variant].get());
         // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
         // every vertex is captured, also those that no triangle references.
         vkCmdDraw(cmd, vertexCount, 1, 0, 0);

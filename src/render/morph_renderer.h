@@ -8,6 +8,8 @@
 //   Unmorphed - the neutral mesh drawn with no morph at all
 #pragma once
 
+#include <array>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <span>
@@ -25,6 +27,7 @@
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/image.h"
+#include "vk/pipeline.h"
 #include "vk/timestamp_queries.h"
 
 namespace morph::render {
@@ -143,6 +146,13 @@ private:
     void createTargets();
     void createDescriptors();
     void createPipelines();
+    // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
+    vk::GraphicsPipelineDesc vertexInputDesc() const;
+    vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture) const;
+    // Binds the vertex path's vertex buffers for one instance (the neutral vertices, then one
+    // stream per leading dense term) and returns the stream variant they fit.
+    size_t bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,
+                                  std::span<const float> weights) const;
     MorphPushConstants pushConstants(const InstanceGpu& instance, std::span<const float> weights,
                                      const glm::mat4& model) const;
     void recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
@@ -183,10 +193,19 @@ private:
     vk::DescriptorSetLayout mSetLayout;
     vk::DescriptorPool mDescriptorPool;
     vk::PipelineLayout mPipelineLayout;
-    vk::Pipeline mMorphPipeline;    // morph.vert + mesh.frag
-    vk::Pipeline mMeshPipeline;     // mesh.vert + mesh.frag
-    vk::Pipeline mCapturePipeline;  // morph.vert with its capture constant on, rasterizer discard
-    vk::Pipeline mComputePipeline;  // morph.comp
+    // The vertex path's pipelines, one per delta-stream count of kStreamVariants (morph.vert):
+    // a draw uses the largest that its leading dense terms fill. Drawing ones are built at
+    // create() for every count the meshes can use; capture ones (morph.vert with its capture
+    // constant on, rasterizer discard, for read-back) on first use.
+    static constexpr uint32_t kStreamVariants[] = {0, 1, 2, 4, 8};
+    static constexpr size_t kStreamVariantCount = std::size(kStreamVariants);
+    std::array<vk::Pipeline, kStreamVariantCount> mMorphPipelines;
+    std::array<vk::Pipeline, kStreamVariantCount> mCapturePipelines;
+    size_t mMaxStreamVariant = 0;  // index into kStreamVariants
+    VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
+    uint32_t mStreamStride = 0;
+    vk::Pipeline mMeshPipeline;        // mesh.vert + mesh.frag
+    vk::Pipeline mComputePipeline;     // morph.comp
     vk::TimestampQueries mTimestamps;  // frame start, morph done, render pass done
 };
 

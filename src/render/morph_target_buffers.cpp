@@ -206,14 +206,15 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
 
     // Pack and upload. Empty parts get one zero texel: every binding needs a valid view.
     const VkDevice device = context.device();
-    auto upload = [&](std::vector<uint32_t>& words, VkFormat format, uint32_t texelWords) {
+    auto upload = [&](std::vector<uint32_t>& words, VkFormat format, uint32_t texelWords,
+                      VkBufferUsageFlags extraUsage = 0) {
         if (words.empty()) {
             words.assign(texelWords, 0u);
         }
         TexelBuffer texels;
-        texels.buffer =
-            vk::createBufferWithData(context, commands, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
-                                     words.data(), words.size() * sizeof(uint32_t));
+        texels.buffer = vk::createBufferWithData(
+            context, commands, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | extraUsage, words.data(),
+            words.size() * sizeof(uint32_t));
         texels.view = vk::createBufferView(device, texels.buffer, format);
         std::vector<uint32_t>().swap(words);  // one packed copy in host memory at a time
         return texels;
@@ -231,7 +232,18 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
             }
         }
     }
-    result.mDensePositions = upload(packed, encoding.format, words);
+    // Also a vertex buffer: the vertex path's delta streams read it as attributes.
+    result.mDensePositions =
+        upload(packed, encoding.format, words, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    const VkFormat streamFormats[] = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                      VK_FORMAT_R16G16B16A16_SSCALED};
+    const VkFormat streamFormat = streamFormats[static_cast<int>(mesh.deltaFormat)];
+    VkFormatProperties streamProperties;
+    vkGetPhysicalDeviceFormatProperties(context.physicalDevice(), streamFormat, &streamProperties);
+    if (streamProperties.bufferFeatures & VK_FORMAT_FEATURE_VERTEX_BUFFER_BIT) {
+        result.mStreamFormat = streamFormat;
+        result.mStreamStride = words * 4;
+    }
     packed.resize(denseNormalTexels * words);
     for (uint32_t k = 0; k < targetCount; ++k) {
         const Slots& slots = result.mSlots[k];
@@ -394,6 +406,35 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         ++active;
     }
     push.targetCount = active;
+}
+
+uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,
+                                               std::span<VkDeviceSize> streamOffsets) const {
+    const uint64_t slotBytes = uint64_t{mVertexCount} * mStreamStride;
+    const size_t count = std::min<size_t>(weights.size(), mTargetCount);
+    uint32_t leading = 0;
+    if (mPushable) {
+        // Pushed terms are targets 0 .. K-1 in order, each dense at slot k (a zero weight adds
+        // zero through its stream, as it would through the texel fetch).
+        for (uint32_t k = 0; k < mTargetCount && leading < streamOffsets.size(); ++k) {
+            streamOffsets[leading++] = k * slotBytes;
+        }
+        return leading;
+    }
+    // The active list's order: setWeights' loop, stopping at the first term without a dense
+    // position slot.
+    for (size_t k = 0; k < count && leading < streamOffsets.size(); ++k) {
+        const Slots& slots = mSlots[k];
+        if (weights[k] == 0.0f ||
+            (slots.position == MORPH_SLOT_NONE && slots.normal == MORPH_SLOT_NONE)) {
+            continue;
+        }
+        if (slots.position >= MORPH_SLOT_SPARSE) {
+            break;
+        }
+        streamOffsets[leading++] = slots.position * slotBytes;
+    }
+    return leading;
 }
 
 }  // namespace morph::render

@@ -68,6 +68,17 @@ public:
     void setWeights(std::span<const float> weights, MorphPushConstants& push,
                     const vk::Buffer& weightBuffer) const;
 
+    // Delta streams (morph.vert): how many of the terms that setWeights put first have dense
+    // position deltas, up to streamOffsets.size(), and for each the byte offset of its slot in
+    // densePositions(), where the vertex path binds it as a vertex attribute stream.
+    uint32_t leadingDenseTerms(std::span<const float> weights,
+                               std::span<VkDeviceSize> streamOffsets) const;
+    VkBuffer densePositions() const { return mDensePositions.buffer.get(); }
+    // The vertex-attribute format that decodes one stored position delta exactly, and its
+    // stride; VK_FORMAT_UNDEFINED where the device cannot fetch it as a vertex attribute.
+    VkFormat streamFormat() const { return mStreamFormat; }
+    uint32_t streamStride() const { return mStreamStride; }
+
     uint32_t targetCount() const { return mTargetCount; }
     uint32_t vertexCount() const { return mVertexCount; }
     // How target k ended up stored, and the device bytes of all delta storage.
@@ -100,6 +111,8 @@ private:
     bool mPushable = false;
     uint32_t mPushedNormalMask = 0;
     uint64_t mDeltaBytes = 0;
+    VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
+    uint32_t mStreamStride = 0;
     TexelBuffer mDensePositions;
     TexelBuffer mDenseNormals;
     TexelBuffer mSparseIndex;
