@@ -730,7 +730,12 @@ void fillSpeedups(std::vector<Record>& records) {
 std::string driverText(const vk::GpuInfo& gpu) {
     char hex[16];
     std::snprintf(hex, sizeof(hex), "0x%x", gpu.driverVersion);
-    return vk::formatVersion(gpu.driverVersion) + " (" + hex + ")";
+    std::string text = vk::formatVersion(gpu.driverVersion) + " (" + hex + ")";
+    if (!gpu.driverInfo.empty()) {
+        // "Mesa 22.3.6 (LLVM 15.0.6) (llvmpipe, version 0.0.1 (0x1))"
+        text = gpu.driverInfo + " (" + gpu.driverName + ", version " + text + ")";
+    }
+    return text;
 }
 
 const char* const kRecordKeys[] = {

@@ -210,6 +210,24 @@ GpuInfo describe(VkPhysicalDevice device, uint32_t index) {
     info.driverVersion = properties.driverVersion;
     info.vendorId = properties.vendorID;
     info.deviceId = properties.deviceID;
+    // The driver's own name and version string: a query the device may answer without the
+    // extension being enabled, as long as it supports it.
+    uint32_t extensionCount = 0;
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &extensionCount, nullptr);
+    std::vector<VkExtensionProperties> extensions(extensionCount);
+    vkEnumerateDeviceExtensionProperties(device, nullptr, &extensionCount, extensions.data());
+    for (const VkExtensionProperties& extension : extensions) {
+        if (std::strcmp(extension.extensionName, VK_KHR_DRIVER_PROPERTIES_EXTENSION_NAME) == 0) {
+            VkPhysicalDeviceDriverPropertiesKHR driver{
+                VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES_KHR};
+            VkPhysicalDeviceProperties2 properties2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+            properties2.pNext = &driver;
+            vkGetPhysicalDeviceProperties2(device, &properties2);
+            info.driverName = driver.driverName;
+            info.driverInfo = driver.driverInfo;
+            break;
+        }
+    }
     return info;
 }
 

@@ -30,6 +30,10 @@ struct GpuInfo {
     std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
     uint32_t apiVersion = 0;
     uint32_t driverVersion = 0;
+    // From VK_KHR_driver_properties where the device has it (empty otherwise): e.g. "llvmpipe"
+    // and "Mesa 22.3.6", which say more than lavapipe's driverVersion 0.0.1.
+    std::string driverName;
+    std::string driverInfo;
     uint32_t vendorId = 0;
     uint32_t deviceId = 0;
 };
