@@ -36,6 +36,9 @@
 // targets active at once) continue in a storage buffer, MORPH_BINDING_WEIGHTS_OVERFLOW.
 #define MORPH_MAX_ACTIVE_TARGETS 1024
 
+// The sparse cursor's target past the end of a vertex's entries: above every target index.
+#define MORPH_NO_TARGET 0xffffffffu
+
 // Slot values in an active-list entry (16 bits each): the target stores no such delta, or it
 // is a sparse target whose deltas are in the per-vertex entry lists.
 #define MORPH_SLOT_NONE 65535u

@@ -90,12 +90,12 @@ vec3 decodeDelta(uvec4 texel) {
 struct SparseCursor {
     uint entry;
     uint end;
-    uint target;  // target of `entry`, or MORPH_SLOT_NONE past the end
+    uint target;  // target of `entry`, or MORPH_NO_TARGET past the end
 };
 
 uint sparseTargetAt(uint entry, uint end) {
     return entry < end ? texelFetch(sparseIndex, int(pc.vertexCount + 1u + entry)).x
-                       : MORPH_SLOT_NONE;
+                       : MORPH_NO_TARGET;
 }
 
 // p_out = p1 + sum_k w_k d_k, n_out = normalize(n1 + sum_k w_k dn_k): the blend of docs/FORMULAS.md,
@@ -107,7 +107,7 @@ uint sparseTargetAt(uint entry, uint end) {
 // delta streams); their normal deltas, and everything of the later terms, are added here.
 void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inout vec3 normal) {
     vec3 neutralNormal = normal;
-    SparseCursor cursor = SparseCursor(0u, 0u, MORPH_SLOT_NONE);
+    SparseCursor cursor = SparseCursor(0u, 0u, MORPH_NO_TARGET);
     if ((pc.flags & MORPH_FLAG_SPARSE) != 0u) {
         cursor.entry = texelFetch(sparseIndex, int(v)).x;
         cursor.end = texelFetch(sparseIndex, int(v + 1u)).x;

@@ -63,7 +63,9 @@ float decodedSnorm16(float value, float scale) {
     }
     const float code = std::nearbyint(value / scale);  // exact division: scale is 2^e
     constexpr float kMax = static_cast<float>(kSnorm16MaxCode);
-    return std::fmax(-kMax, std::fmin(kMax, code)) * scale;
+    // + 0.0f: a small negative delta rounds to code -0, which the int16 store keeps as 0; the
+    // GPU decodes +0, so the CPU must blend +0 too.
+    return std::fmax(-kMax, std::fmin(kMax, code)) * scale + 0.0f;
 }
 
 glm::vec3 componentMaxAbs(const glm::vec3& a, const glm::vec3& b) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <cstring>
 
 #include <glm/gtc/packing.hpp>
@@ -159,9 +160,12 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         slots.position = movesPositions || !movesNormals ? densePositionSlots++ : MORPH_SLOT_NONE;
         slots.normal = movesNormals ? denseNormalSlots++ : MORPH_SLOT_NONE;
     }
-    if (densePositionSlots >= MORPH_SLOT_SPARSE || denseNormalSlots >= MORPH_SLOT_SPARSE) {
+    // Targets are named by 16-bit slots in the active list and by a 32-bit index the sparse
+    // cursor compares with its end marker; the paths that morph on the CPU need neither.
+    if (uploadDeltas && targetCount >= MORPH_SLOT_SPARSE) {
         *error = "a mesh has " + std::to_string(targetCount) + " morph targets, more than the " +
-                 std::to_string(MORPH_SLOT_SPARSE) + " dense ones an active-list entry can name";
+                 std::to_string(MORPH_SLOT_SPARSE - 1) +
+                 " the GPU paths can name (16-bit slots in the active list)";
         return std::nullopt;
     }
 
@@ -170,7 +174,9 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
     uint64_t sparseIndexTexels = sparseEntries == 0 ? 0 : vertexCount + 1 + sparseEntries;
     uint64_t sparseNormalTexels = sparseNormals ? sparseEntries : 0;
-    const uint64_t maxTexels = context.properties().limits.maxTexelBufferElements;
+    // Capped at 2^31 - 1: the shaders address texels with a signed int.
+    const uint64_t maxTexels =
+        std::min<uint64_t>(context.properties().limits.maxTexelBufferElements, uint64_t{INT32_MAX});
     const struct {
         const char* what;
         uint64_t texels;
@@ -178,7 +184,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
                  {"dense normal deltas", denseNormalTexels},
                  {"sparse delta entries", sparseIndexTexels}};
     for (const auto& view : views) {
-        if (view.texels > maxTexels) {
+        if (uploadDeltas && view.texels > maxTexels) {
             *error = std::to_string(view.texels) + " texels of " + view.what + " (" +
                      std::to_string(vertexCount) + " vertices, " + std::to_string(targetCount) +
                      " targets) exceed the " + std::to_string(maxTexels) +
@@ -296,6 +302,8 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     result.mPushable = targetCount <= kMaxPushedWeights && !snorm;
     for (uint32_t k = 0; k < targetCount; ++k) {
         result.mPushable = result.mPushable && result.mSlots[k].position == k;
+    }
+    for (uint32_t k = 0; k < std::min(targetCount, kMaxPushedWeights); ++k) {
         if (result.mSlots[k].normal != MORPH_SLOT_NONE) {
             result.mPushedNormalMask |= 1u << k;
         }
@@ -414,8 +422,9 @@ uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,
     const size_t count = std::min<size_t>(weights.size(), mTargetCount);
     uint32_t leading = 0;
     if (mPushable) {
-        // Pushed terms are targets 0 .. K-1 in order, each dense at slot k (a zero weight adds
-        // zero through its stream, as it would through the texel fetch).
+        // Pushed terms are targets 0 .. K-1 in order, each dense at slot k. A zero weight adds
+        // w * d = 0 through its stream where the texel loop would skip the term: the same value
+        // (at most a -0 neutral coordinate turns +0, as the CPU reference's own + w * 0 does).
         for (uint32_t k = 0; k < mTargetCount && leading < streamOffsets.size(); ++k) {
             streamOffsets[leading++] = k * slotBytes;
         }

@@ -1,6 +1,7 @@
 // Every way MorphTargetBuffers stores deltas (dense, sparse, position-only, none; f32, f16,
-// snorm16) on every path equals the CPU reference blending the same quantized mesh: bit for bit
-// on lavapipe (the decodes are exact and the sums run in the same order), within 1e-5 elsewhere.
+// snorm16) on every path equals the CPU reference blending the same quantized mesh: every float
+// compares equal on lavapipe, as the decodes are exact and the sums run in the same order (a -0
+// may come back +0 where a path skips a zero term); within 1e-5 elsewhere.
 #include <cmath>
 #include <random>
 #include <tuple>
