@@ -96,17 +96,22 @@ protected:
     }
 };
 
-class DeltaStoragePathTest : public DeltaStorageTest,
-                             public ::testing::WithParamInterface<
-                                 std::tuple<MorphPath, DeltaFormat, TargetStorage, uint32_t>> {};
+// One context per (path, format, storage), every K inside: the context and its validation layer
+// are most of a test's time.
+class DeltaStoragePathTest
+    : public DeltaStorageTest,
+      public ::testing::WithParamInterface<std::tuple<MorphPath, DeltaFormat, TargetStorage>> {};
 
 TEST_P(DeltaStoragePathTest, readBackEqualsCpuReference) {
-    const auto [path, format, storage, targetCount] = GetParam();
-    // 1003 vertices: not a multiple of the workgroup size.
-    MorphMesh mesh = mixedMorphMesh(1003, targetCount, 500 + targetCount);
-    std::string error;
-    ASSERT_TRUE(quantizeDeltas(mesh, format, &error)) << error;
-    expectReadBackMatches(mesh, path, storage);
+    const auto [path, format, storage] = GetParam();
+    for (uint32_t targetCount : {1u, 4u, 5u, 64u}) {
+        SCOPED_TRACE("K = " + std::to_string(targetCount));
+        // 1003 vertices: not a multiple of the workgroup size.
+        MorphMesh mesh = mixedMorphMesh(1003, targetCount, 500 + targetCount);
+        std::string error;
+        ASSERT_TRUE(quantizeDeltas(mesh, format, &error)) << error;
+        expectReadBackMatches(mesh, path, storage);
+    }
 }
 
 const char* storageName(TargetStorage storage) {
@@ -121,18 +126,27 @@ const char* storageName(TargetStorage storage) {
     return "?";
 }
 
+auto layoutName = [](const auto& param) {
+    return std::string(render::toString(std::get<0>(param.param))) + "_" +
+           toString(std::get<1>(param.param)) + "_" + storageName(std::get<2>(param.param));
+};
+
 INSTANTIATE_TEST_SUITE_P(
-    AllLayouts, DeltaStoragePathTest,
-    ::testing::Combine(::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
+    GpuLayouts, DeltaStoragePathTest,
+    ::testing::Combine(::testing::Values(MorphPath::Vertex, MorphPath::Compute),
                        ::testing::Values(DeltaFormat::F32, DeltaFormat::F16, DeltaFormat::Snorm16),
                        ::testing::Values(TargetStorage::Auto, TargetStorage::Dense,
-                                         TargetStorage::Sparse),
-                       ::testing::Values(1u, 4u, 5u, 64u)),
-    [](const auto& param) {
-        return std::string(render::toString(std::get<0>(param.param))) + "_" +
-               toString(std::get<1>(param.param)) + "_" + storageName(std::get<2>(param.param)) +
-               "_K" + std::to_string(std::get<3>(param.param));
-    });
+                                         TargetStorage::Sparse)),
+    layoutName);
+
+// The CPU path blends the MorphMesh itself (CpuMorph); the GPU storage does not apply to it,
+// the quantized values do.
+INSTANTIATE_TEST_SUITE_P(CpuPath, DeltaStoragePathTest,
+                         ::testing::Combine(::testing::Values(MorphPath::Cpu),
+                                            ::testing::Values(DeltaFormat::F32, DeltaFormat::F16,
+                                                              DeltaFormat::Snorm16),
+                                            ::testing::Values(TargetStorage::Auto)),
+                         layoutName);
 
 TEST_F(DeltaStorageTest, eachTargetIsStoredTheCheapestWay) {
     const MorphMesh mesh = mixedMorphMesh(2000, 10, 7);
@@ -182,10 +196,14 @@ TEST_F(DeltaStorageTest, deltasBeyond128MiBMorphOnTheGpuPaths) {
     constexpr uint32_t kTargets = 8;
     MorphMesh mesh;
     mesh.neutral.resize(kVertices);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> coordinate(-1.0f, 1.0f);
+    // A cheap generator (the 12 M values would take seconds through <random> under ASan).
+    uint32_t state = 3;
+    auto coordinate = [&state] {
+        state = state * 1664525u + 1013904223u;
+        return static_cast<float>(state >> 8) * (2.0f / 16777216.0f) - 1.0f;
+    };
     for (Vertex& v : mesh.neutral) {
-        v.position = {coordinate(rng), coordinate(rng), coordinate(rng)};
+        v.position = {coordinate(), coordinate(), coordinate()};
         v.normal = {0.0f, 0.0f, 1.0f};
     }
     mesh.triangleIndices = {0, 1, 2};
@@ -193,7 +211,7 @@ TEST_F(DeltaStorageTest, deltasBeyond128MiBMorphOnTheGpuPaths) {
     for (MorphTarget& target : mesh.targets) {
         target.deltas.resize(kVertices);
         for (VertexDelta& d : target.deltas) {
-            d.position = {coordinate(rng), coordinate(rng), coordinate(rng)};
+            d.position = {coordinate(), coordinate(), coordinate()};
             d.normal = glm::vec3(0.0f);
         }
     }

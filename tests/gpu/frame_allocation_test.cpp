@@ -18,7 +18,26 @@ using render::MorphPath;
 
 class FrameAllocationTest : public GpuTest {};
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitized = true;
+#else
+constexpr bool kAddressSanitized = false;
+#endif
+#else
+constexpr bool kAddressSanitized = false;
+#endif
+
 TEST_F(FrameAllocationTest, framesAfterTheFirstAllocateNothing) {
+    if (kAddressSanitized) {
+        // AddressSanitizer replaces operator new itself; with this file's replacement too,
+        // memory that a shared library (the validation layer, libstdc++) allocates through
+        // ASan's operator new reaches this file's delete and is reported as a mismatch. The
+        // plain ctest stage runs this test.
+        GTEST_SKIP() << "the counting allocator cannot replace operator new under ASan";
+    }
     gIgnoreVulkanCalls = true;  // the validation layer allocates inside vkCmd* calls
     {
         // Warm backtrace's own lazy loading up before anything is counted.
