@@ -110,13 +110,7 @@ bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t verte
     // The deltas, the neutral, the morphed output and the CPU paths' vertex buffer, against the
     // largest device-local heap: an allocation beyond it would fail mid-upload instead.
     const uint64_t neededBytes = texels * 12 + 3 * vertexBytes;
-    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
-    uint64_t heapBytes = 0;
-    for (uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
-        if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
-            heapBytes = std::max<uint64_t>(heapBytes, memory.memoryHeaps[h].size);
-        }
-    }
+    const uint64_t heapBytes = vk::largestDeviceLocalHeap(context);
     if (heapBytes > 0 && neededBytes > heapBytes) {
         *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
                  " vertices need " + std::to_string(neededBytes) +

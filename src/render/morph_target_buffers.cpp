@@ -91,18 +91,6 @@ bool isZero(const glm::vec3& v) {
     return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
-// The largest device-local heap: where the deltas go.
-VkDeviceSize deviceLocalHeapBytes(const vk::Context& context) {
-    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
-    VkDeviceSize largest = 0;
-    for (uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
-        if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
-            largest = std::max(largest, memory.memoryHeaps[h].size);
-        }
-    }
-    return largest;
-}
-
 }  // namespace
 
 std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
@@ -197,7 +185,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
             texelBytes +
         sparseIndexTexels * 4;
     const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
-    const VkDeviceSize heapBytes = deviceLocalHeapBytes(context);
+    const VkDeviceSize heapBytes = vk::largestDeviceLocalHeap(context);
     if (!uploadDeltas) {
         result.mDeltaBytes = 0;
         densePositionTexels = denseNormalTexels = sparseEntries = sparseNormalTexels = 0;
@@ -226,18 +214,25 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         return texels;
     };
     const uint32_t words = encoding.words;
-    std::vector<uint32_t> packed;
-    packed.resize(densePositionTexels * words);  // zero: the planted unmorphed vertices
-    for (uint32_t k = 0; k < targetCount; ++k) {
-        const Slots& slots = result.mSlots[k];
-        if (uploadDeltas && slots.position < MORPH_SLOT_SPARSE) {
-            uint32_t* out = packed.data() + uint64_t{slots.position} * vertexCount * words;
+    // One attribute's dense slots, target-major; the planted unmorphed vertices stay zero.
+    auto packDense = [&](uint64_t texels, uint32_t Slots::*slotOf, glm::vec3 VertexDelta::*delta,
+                         float MorphTarget::*scale) {
+        std::vector<uint32_t> packed(texels * words);
+        for (uint32_t k = 0; k < targetCount; ++k) {
+            const uint32_t slot = result.mSlots[k].*slotOf;
+            if (!uploadDeltas || slot >= MORPH_SLOT_SPARSE) {
+                continue;
+            }
+            const MorphTarget& target = mesh.targets[k];
+            uint32_t* out = packed.data() + uint64_t{slot} * vertexCount * words;
             for (uint32_t v = unmorphed; v < vertexCount; ++v) {
-                encoding.encode(mesh.targets[k].deltas[v].position, mesh.targets[k].positionScale,
-                                out + uint64_t{v} * words);
+                encoding.encode(target.deltas[v].*delta, target.*scale, out + uint64_t{v} * words);
             }
         }
-    }
+        return packed;
+    };
+    std::vector<uint32_t> packed = packDense(densePositionTexels, &Slots::position,
+                                             &VertexDelta::position, &MorphTarget::positionScale);
     // Also a vertex buffer: the vertex path's delta streams read it as attributes.
     result.mDensePositions =
         upload(packed, encoding.format, words, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
@@ -250,17 +245,8 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         result.mStreamFormat = streamFormat;
         result.mStreamStride = words * 4;
     }
-    packed.resize(denseNormalTexels * words);
-    for (uint32_t k = 0; k < targetCount; ++k) {
-        const Slots& slots = result.mSlots[k];
-        if (uploadDeltas && slots.normal < MORPH_SLOT_SPARSE) {
-            uint32_t* out = packed.data() + uint64_t{slots.normal} * vertexCount * words;
-            for (uint32_t v = unmorphed; v < vertexCount; ++v) {
-                encoding.encode(mesh.targets[k].deltas[v].normal, mesh.targets[k].normalScale,
-                                out + uint64_t{v} * words);
-            }
-        }
-    }
+    packed = packDense(denseNormalTexels, &Slots::normal, &VertexDelta::normal,
+                       &MorphTarget::normalScale);
     result.mDenseNormals = upload(packed, encoding.format, words);
 
     // Sparse entries, vertex by vertex, targets in increasing order within a vertex.

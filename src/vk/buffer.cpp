@@ -104,6 +104,17 @@ Buffer createBufferWithData(const Context& context, CommandRunner& commands,
     return buffer;
 }
 
+VkDeviceSize largestDeviceLocalHeap(const Context& context) {
+    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
+    VkDeviceSize largest = 0;
+    for (uint32_t h = 0; h < memory.memoryHeapCount; ++h) {
+        if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) {
+            largest = std::max(largest, memory.memoryHeaps[h].size);
+        }
+    }
+    return largest;
+}
+
 BufferView createBufferView(VkDevice device, const Buffer& buffer, VkFormat format) {
     VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
     info.buffer = buffer.get();

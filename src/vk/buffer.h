@@ -21,6 +21,10 @@ DeviceMemory allocateMemory(const Context& context, const VkMemoryRequirements& 
                             VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
                             VkMemoryPropertyFlags* chosenFlags = nullptr);
 
+// The size of the device's largest device-local memory heap (0 if it reports none): the bound
+// the size checks that run before big allocations compare against.
+VkDeviceSize largestDeviceLocalHeap(const Context& context);
+
 class Buffer {
 public:
     Buffer() = default;
