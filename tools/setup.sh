@@ -24,6 +24,11 @@ vkmorph_setup_main() {
         # llvm for llvm-symbolizer, which turns the addresses in their reports into names.
         clang libclang-rt-14-dev llvm
         valgrind  # the memcheck test (tests/valgrind)
+        # The window (vkmorph view): GLFW and Dear ImGui (its GLFW and Vulkan backends are built
+        # from the sources the package ships under /usr/share/doc), and Xvfb, the X server the
+        # view tests open their window on.
+        libglfw3-dev libimgui-dev xvfb xauth
+        libgif-dev  # --gif output
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
         echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2
