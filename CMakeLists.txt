@@ -209,6 +209,12 @@ target_compile_options(vkmorph_make_gltf_assets PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::nlohmann_json)
 # tools/gltf_writer.h, shared with the io tests.
 target_include_directories(vkmorph_make_gltf_assets PRIVATE ${CMAKE_SOURCE_DIR})
+# The bad-input corpus generator: its output is committed in tests/corpus/, and the ctest
+# corpus.generatorReproducesCommittedFiles checks that it still writes exactly those files.
+add_executable(vkmorph_make_corpus tools/make_corpus.cpp)
+target_compile_options(vkmorph_make_corpus PRIVATE ${VKMORPH_WARNINGS})
+target_link_libraries(vkmorph_make_corpus PRIVATE morph_io nlohmann_json::nlohmann_json)
+target_include_directories(vkmorph_make_corpus PRIVATE ${CMAKE_SOURCE_DIR})
 
 if(VKMORPH_BUILD_TESTS)
     enable_testing()

@@ -37,7 +37,7 @@ seeds_for() {
 }
 
 # Seeds too big to commit: the corpus's generator scripts (tests/corpus/**/NAME.EXT.sh, see
-# run_case.sh's {gen:...}) write them, e.g. the 100,000-level JSON nesting for fuzz_gltf.
+# run_case.sh's {gen:...}) write them, e.g. the OBJ with a line over 1 MiB for fuzz_obj.
 generators_for() {
     shopt -s nullglob globstar
     case "$1" in

@@ -41,3 +41,9 @@ list(LENGTH vkmorph_corpus_names vkmorph_corpus_count)
 if(vkmorph_corpus_count LESS 60)
     message(FATAL_ERROR "tests/corpus/cases.txt: only ${vkmorph_corpus_count} cases")
 endif()
+
+# The committed corpus is what tools/make_corpus.cpp writes, byte for byte.
+add_test(NAME corpus.generatorReproducesCommittedFiles
+    COMMAND ${VKMORPH_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/check_generator.sh
+        $<TARGET_FILE:vkmorph_make_corpus> ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_tests_properties(corpus.generatorReproducesCommittedFiles PROPERTIES LABELS corpus TIMEOUT 60)
