@@ -166,7 +166,8 @@ vkmorph_library(morph_vk
     src/vk/image.cpp
     src/vk/pipeline.cpp
     src/vk/commands.cpp
-    src/vk/timestamp_queries.cpp)
+    src/vk/timestamp_queries.cpp
+    src/vk/swapchain.cpp)
 target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render
@@ -194,6 +195,34 @@ vkmorph_library(morph_app
     src/app/stream_bandwidth.cpp)
 target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11
     PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
+# `view`: GLFW and Dear ImGui from Debian (libglfw3-dev, libimgui-dev). The package ships
+# libimgui.a and the backends' headers; the GLFW and Vulkan backends themselves come as example
+# sources, built here from where the package puts them.
+find_package(glfw3 3.3 REQUIRED)
+set(VKMORPH_IMGUI_BACKENDS "/usr/share/doc/libimgui-dev/examples/backends" CACHE PATH
+    "Where libimgui-dev puts imgui_impl_glfw.cpp and imgui_impl_vulkan.cpp")
+find_path(VKMORPH_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
+find_library(VKMORPH_IMGUI_LIBRARY NAMES imgui REQUIRED)
+add_library(morph_imgui_backends STATIC
+    ${VKMORPH_IMGUI_BACKENDS}/imgui_impl_glfw.cpp
+    ${VKMORPH_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+target_include_directories(morph_imgui_backends SYSTEM PUBLIC
+    ${VKMORPH_IMGUI_INCLUDE} ${VKMORPH_IMGUI_INCLUDE}/backends)
+target_link_libraries(morph_imgui_backends PUBLIC ${VKMORPH_IMGUI_LIBRARY} glfw Vulkan::Vulkan)
+
+# The window's code is the app layer's (it uses the command helpers, and cli.cpp runs it), in a
+# library of its own so that only it sees the ImGui and GLFW headers. The two static libraries
+# refer to each other; CMake repeats them on the link line.
+vkmorph_library(morph_view
+    src/app/view/view_command.cpp
+    src/app/view/viewer.cpp
+    src/app/view/presenter.cpp
+    src/app/view/window.cpp
+    src/app/view/orbit_camera.cpp
+    src/app/view/view_script.cpp)
+target_link_libraries(morph_view PUBLIC morph_app PRIVATE morph_imgui_backends)
+target_link_libraries(morph_app PUBLIC morph_view)
 
 add_executable(vkmorph src/app/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})

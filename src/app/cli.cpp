@@ -87,6 +87,15 @@ int runCommandLine(int argc, char** argv) {
         "Example: vkmorph plan assets/bounce.json --frames 36");
     plan.addOptions(planApp);
 
+    ViewCommand view;
+    CLI::App* viewApp = app.add_subcommand(
+        "view",
+        "Open an OBJ pose set, a scene file or a glTF asset in a window (GLFW, Dear ImGui "
+        "panel): orbit, pan and zoom with the mouse, weight sliders, timeline, morph path "
+        "switch, frame times. Needs a display; `render` is the headless equivalent. Example: "
+        "vkmorph view assets/default.json");
+    view.addOptions(viewApp);
+
     BenchCommand bench;
     CLI::App* benchApp = app.add_subcommand(
         "bench",
@@ -124,6 +133,7 @@ int runCommandLine(int argc, char** argv) {
     info.source.args.limits = limits;
     plan.source.args.limits = limits;
     bench.source.args.limits = limits;
+    view.source.args.limits = limits;
     std::string error;
     // Each parsed command finishes its own options (numbers, sizes, names), then runs.
     const auto finishAndRun = [&](auto& command, auto run) {
@@ -145,6 +155,9 @@ int runCommandLine(int argc, char** argv) {
     }
     if (planApp->parsed()) {
         return finishAndRun(plan, [](const PlanCommand& c) { return runPlan(c); });
+    }
+    if (viewApp->parsed()) {
+        return finishAndRun(view, [&](const ViewCommand& c) { return runView(device, c); });
     }
     if (benchApp->parsed()) {
         return finishAndRun(bench, [&](const BenchCommand& c) { return runBench(device, c); });

@@ -175,7 +175,11 @@ int closeSession(std::optional<Session>& session, int exitCode) {
     }
     const std::shared_ptr<const vk::Context::DebugState> log = session->context->validationLog();
     session.reset();
-    const uint32_t messages = log->messageCount.load();
+    return validationVerdict(*log, exitCode);
+}
+
+int validationVerdict(const vk::Context::DebugState& log, int exitCode) {
+    const uint32_t messages = log.messageCount.load();
     if (messages > 0 && exitCode == kExitOk) {
         printError(std::to_string(messages) +
                    " validation message(s) reported, teardown included (see above)");

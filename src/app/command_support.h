@@ -43,6 +43,9 @@ std::optional<Session> openSession(const DeviceOptions& device,
 // exitCode, or kExitFailure with a message when exitCode was kExitOk and the layer reported
 // anything.
 int closeSession(std::optional<Session>& session, int exitCode);
+// The verdict of closeSession for a run that owned its device some other way (`view`): call it
+// once the Context is destroyed.
+int validationVerdict(const vk::Context::DebugState& log, int exitCode);
 
 bool isPngPath(const std::string& path);
 

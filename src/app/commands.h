@@ -160,6 +160,34 @@ private:
 };
 int runBench(const DeviceOptions& device, const BenchCommand& command);
 
+// `vkmorph view`: the input in a window (GLFW, Dear ImGui panel), drawn by the same renderer as
+// `render`; the automation options make it scriptable for tests (app/view/).
+struct ViewCommand {
+    SourceOptions source;  // --time T: where playback starts
+    render::MorphPath path = render::MorphPath::Vertex;
+    uint32_t width = 960;  // the window's initial size
+    uint32_t height = 640;
+    bool multisample = true;
+    bool vsync = true;
+    bool showPanel = true;
+    std::optional<uint32_t> frameCount;  // --frames N: run N frames, then exit
+    std::string screenshotPath;          // --screenshot FILE.png: the last frame
+    std::string scriptPath;              // --script FILE: timed events (app/view/view_script.h)
+
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+
+private:
+    std::string mSizeText = "960x640";
+    std::string mPathText = "vertex";
+    bool mNoMsaa = false;
+    bool mNoVsync = false;
+    bool mNoUi = false;
+    uint32_t mFrameCount = 0;
+    CLI::Option* mFrames = nullptr;
+};
+int runView(const DeviceOptions& device, const ViewCommand& command);
+
 int listGpus();
 
 // Prints "vkmorph: error: <message>" on stderr: the one line every failure ends with.

@@ -111,6 +111,11 @@ public:
         if (!mItems.empty()) {
             mTargetNames = mAsset.meshes[mItems.front().mesh].targetNames;
         }
+        for (size_t a = 0; a < mAsset.animations.size(); ++a) {
+            const std::string& name = mAsset.animations[a].name;
+            mAnimationNames.push_back(name.empty() ? "animation " + std::to_string(a) : name);
+        }
+        mAnimationIndex = mPose.animation;
         if (mPose.animation >= 0) {
             const AssetAnimation& animation = mAsset.animations[mPose.animation];
             mStartTime = animation.startTime();

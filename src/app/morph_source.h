@@ -80,6 +80,11 @@ public:
     const std::vector<std::string>& instanceNames() const { return mInstanceNames; }
     // Names of the targets where the input has them (OBJ file names, glTF targetNames).
     const std::vector<std::string>& targetNames() const { return mTargetNames; }
+    // The animations the input offers to choose from (glTF: each by name, or "animation N"
+    // where it has none), and the index of the one that plays (-1: none); empty for the kinds
+    // that have one timeline.
+    const std::vector<std::string>& animationNames() const { return mAnimationNames; }
+    int animationIndex() const { return mAnimationIndex; }
 
     // The time range: an animation covers [start, start + duration]; a loop repeats it.
     bool animated() const { return mDuration > 0.0; }
@@ -120,6 +125,8 @@ protected:
     std::vector<const MorphMesh*> mInstances;
     std::vector<std::string> mInstanceNames;
     std::vector<std::string> mTargetNames;
+    std::vector<std::string> mAnimationNames;
+    int mAnimationIndex = -1;
     double mStartTime = 0.0;
     double mDuration = 0.0;
     bool mLoop = false;

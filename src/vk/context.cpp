@@ -115,9 +115,17 @@ constexpr const char* kNoDeviceHint =
 
 // A bare instance for enumeration; the caller destroys it.
 VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance* instance,
-                        std::string* error) {
+                        std::string* error, const std::vector<std::string>& windowExtensions = {}) {
     std::vector<const char*> layers;
     std::vector<const char*> extensions;
+    for (const std::string& name : windowExtensions) {
+        if (!hasInstanceExtension(nullptr, name.c_str())) {
+            *error = "the Vulkan instance lacks " + name +
+                     ", which the window needs (no presentation support in the driver)";
+            return VK_ERROR_EXTENSION_NOT_PRESENT;
+        }
+        extensions.push_back(name.c_str());
+    }
     if (validation) {
         if (!hasLayer(kValidationLayer)) {
             *error = std::string("--validation needs ") + kValidationLayer +
@@ -232,19 +240,35 @@ GpuInfo describe(VkPhysicalDevice device, uint32_t index) {
 }
 
 // The first queue family with graphics and compute (the spec guarantees one exists on any
-// device that has graphics; such a family also supports transfers).
-std::optional<uint32_t> findQueueFamily(VkPhysicalDevice device) {
+// device that has graphics; such a family also supports transfers), and where a surface is given
+// one that also presents to it: one queue then serves the frame and its presentation.
+std::optional<uint32_t> findQueueFamily(VkPhysicalDevice device,
+                                        VkSurfaceKHR surface = VK_NULL_HANDLE) {
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
     std::vector<VkQueueFamilyProperties> families(count);
     vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
     for (uint32_t i = 0; i < count; ++i) {
         const VkQueueFlags needed = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-        if ((families[i].queueFlags & needed) == needed) {
+        if ((families[i].queueFlags & needed) != needed) {
+            continue;
+        }
+        VkBool32 presents = VK_TRUE;
+        if (surface != VK_NULL_HANDLE &&
+            vkGetPhysicalDeviceSurfaceSupportKHR(device, i, surface, &presents) != VK_SUCCESS) {
+            presents = VK_FALSE;
+        }
+        if (presents) {
             return i;
         }
     }
     return std::nullopt;
+}
+
+bool hasDeviceExtension(const std::vector<VkExtensionProperties>& extensions, const char* name) {
+    return std::any_of(extensions.begin(), extensions.end(), [&](const VkExtensionProperties& e) {
+        return std::strcmp(e.extensionName, name) == 0;
+    });
 }
 
 }  // namespace
@@ -272,11 +296,23 @@ std::optional<std::vector<GpuInfo>> Context::listGpus(std::string* error) {
 
 std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
                                                  std::string* error) {
+    ContextOptions headless = options;
+    headless.instanceExtensions.clear();
+    headless.createSurface = nullptr;
+    return create(headless, error);
+}
+
+std::unique_ptr<Context> Context::createPresenting(const ContextOptions& options,
+                                                   std::string* error) {
+    return create(options, error);
+}
+
+std::unique_ptr<Context> Context::create(const ContextOptions& options, std::string* error) {
     std::unique_ptr<Context> context(new Context());
     context->mDebug->print = options.printValidationMessages;
     context->mValidation = options.validation;
-    if (createInstance(options.validation, context->mDebug.get(), &context->mInstance, error) !=
-        VK_SUCCESS) {
+    if (createInstance(options.validation, context->mDebug.get(), &context->mInstance, error,
+                       options.instanceExtensions) != VK_SUCCESS) {
         context->mInstance = VK_NULL_HANDLE;
         return nullptr;
     }
@@ -291,6 +327,16 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
         }
     }
 
+    if (options.createSurface) {
+        const VkResult created = options.createSurface(context->mInstance, &context->mSurface);
+        if (created != VK_SUCCESS) {
+            context->mSurface = VK_NULL_HANDLE;
+            *error = std::string("cannot create a Vulkan surface for the window (") +
+                     toString(created) + ")";
+            return nullptr;
+        }
+    }
+    const VkSurfaceKHR surface = context->mSurface;
     const std::vector<VkPhysicalDevice> devices = enumerateDevices(context->mInstance);
     if (devices.empty()) {
         *error = kNoDeviceHint;
@@ -311,7 +357,7 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
             VkPhysicalDeviceProperties properties;
             vkGetPhysicalDeviceProperties(devices[i], &properties);
             const int rank = typeRank(properties.deviceType);
-            if (rank < bestRank && findQueueFamily(devices[i])) {
+            if (rank < bestRank && findQueueFamily(devices[i], surface)) {
                 bestRank = rank;
                 chosen = i;
             }
@@ -326,9 +372,10 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
                  formatVersion(context->mProperties.apiVersion) + "; vkmorph needs 1.1";
         return nullptr;
     }
-    const std::optional<uint32_t> family = findQueueFamily(context->mPhysicalDevice);
+    const std::optional<uint32_t> family = findQueueFamily(context->mPhysicalDevice, surface);
     if (!family) {
-        *error = "device " + context->mGpu.name + " has no queue with graphics and compute";
+        *error = "device " + context->mGpu.name + " has no queue with graphics and compute" +
+                 (surface != VK_NULL_HANDLE ? " that presents to the window" : "");
         return nullptr;
     }
     context->mQueueFamily = *family;
@@ -392,10 +439,16 @@ std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
     }
     extensions.resize(extensionCount);
     std::vector<const char*> deviceExtensions;
-    for (const VkExtensionProperties& e : extensions) {
-        if (std::strcmp(e.extensionName, "VK_KHR_portability_subset") == 0) {
-            deviceExtensions.push_back("VK_KHR_portability_subset");
+    if (hasDeviceExtension(extensions, "VK_KHR_portability_subset")) {
+        deviceExtensions.push_back("VK_KHR_portability_subset");
+    }
+    if (surface != VK_NULL_HANDLE) {
+        if (!hasDeviceExtension(extensions, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+            *error = "device " + context->mGpu.name + " lacks " + VK_KHR_SWAPCHAIN_EXTENSION_NAME +
+                     ", which the window needs";
+            return nullptr;
         }
+        deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     }
     deviceInfo.enabledExtensionCount = static_cast<uint32_t>(deviceExtensions.size());
     deviceInfo.ppEnabledExtensionNames = deviceExtensions.data();
@@ -426,6 +479,9 @@ Context::~Context() {
         // its result is ignored on purpose, destruction proceeds either way.
         (void)vkDeviceWaitIdle(mDevice);
         vkDestroyDevice(mDevice, nullptr);
+    }
+    if (mSurface != VK_NULL_HANDLE) {
+        vkDestroySurfaceKHR(mInstance, mSurface, nullptr);
     }
     if (mMessenger != VK_NULL_HANDLE) {
         auto destroyMessenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(

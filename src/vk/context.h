@@ -1,9 +1,11 @@
-// The Vulkan instance and logical device, headless: no surface extensions, and any device is
-// accepted, lavapipe (VK_PHYSICAL_DEVICE_TYPE_CPU) included, which is what CI renders on.
+// The Vulkan instance and logical device. Headless by default: no surface extensions, and any
+// device is accepted, lavapipe (VK_PHYSICAL_DEVICE_TYPE_CPU) included, which is what CI renders
+// on. A window (`view`) adds its surface through ContextOptions::createSurface.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -22,6 +24,13 @@ struct ContextOptions {
     int gpuIndex = -1;
     // Print validation messages to stderr (tests keep this on; it is what makes them readable).
     bool printValidationMessages = true;
+    // Presenting to a window: the instance extensions the window system asks for, and a
+    // function that creates the window's surface on the new instance. With it set, the device
+    // must have a queue family that draws, computes and presents to that surface, and
+    // VK_KHR_swapchain is enabled; the Context owns the surface and destroys it before the
+    // instance. Empty for every headless command.
+    std::vector<std::string> instanceExtensions;
+    std::function<VkResult(VkInstance, VkSurfaceKHR*)> createSurface;
 };
 
 struct GpuInfo {
@@ -46,6 +55,9 @@ public:
     // validation layer requested but not installed, --gpu out of range, ...).
     static std::unique_ptr<Context> createHeadless(const ContextOptions& options,
                                                    std::string* error);
+    // The same with the window options of ContextOptions in effect (createSurface set).
+    static std::unique_ptr<Context> createPresenting(const ContextOptions& options,
+                                                     std::string* error);
 
     // Lists the devices without creating one.
     static std::optional<std::vector<GpuInfo>> listGpus(std::string* error);
@@ -62,6 +74,8 @@ public:
     const VkPhysicalDeviceProperties& properties() const { return mProperties; }
     const VkPhysicalDeviceMemoryProperties& memoryProperties() const { return mMemoryProperties; }
     const GpuInfo& gpu() const { return mGpu; }
+    // The window's surface (createPresenting), VK_NULL_HANDLE when headless.
+    VkSurfaceKHR surface() const { return mSurface; }
 
     // Optional features that the device offered and that were enabled.
     bool vertexPipelineStores() const { return mVertexPipelineStores; }
@@ -95,9 +109,11 @@ public:
 
 private:
     Context() = default;
+    static std::unique_ptr<Context> create(const ContextOptions& options, std::string* error);
 
     VkInstance mInstance = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT mMessenger = VK_NULL_HANDLE;
+    VkSurfaceKHR mSurface = VK_NULL_HANDLE;
     VkPhysicalDevice mPhysicalDevice = VK_NULL_HANDLE;
     VkDevice mDevice = VK_NULL_HANDLE;
     VkQueue mQueue = VK_NULL_HANDLE;

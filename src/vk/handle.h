@@ -59,5 +59,7 @@ using DeviceMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
 using BufferHandle = DeviceHandle<VkBuffer, vkDestroyBuffer>;
 using BufferView = DeviceHandle<VkBufferView, vkDestroyBufferView>;
 using ImageHandle = DeviceHandle<VkImage, vkDestroyImage>;
+using Semaphore = DeviceHandle<VkSemaphore, vkDestroySemaphore>;
+using SwapchainHandle = DeviceHandle<VkSwapchainKHR, vkDestroySwapchainKHR>;
 
 }  // namespace morph::vk

@@ -1,0 +1,48 @@
+// The view's mouse camera: orbit, pan and zoom on top of a framing camera (the one `render` uses
+// for the same input and size), so with no input the window shows exactly the headless frame.
+// The orbit pivot is the framed sphere's centre, recovered from the framing projection: it looks
+// at the centre from distance d with near = d - 1.5 r and far = d + 1.5 r (core/camera.cpp), so
+// d = (near + far) / 2.
+#pragma once
+
+#include "core/camera.h"
+
+namespace morph::app::view {
+
+enum class UpAxis { Y, Z };
+
+class OrbitCamera {
+public:
+    // The framing camera; the user's orbit, pan and zoom are kept across calls (a resize
+    // re-frames for the new aspect ratio without losing them).
+    void setFraming(const Camera& framing);
+    // Back to the framing camera (the `R` key).
+    void reset();
+
+    // Mouse drags in pixels of a window `viewHeight` tall: a full-height drag turns by 180
+    // degrees, and pans by the height the pivot's plane shows.
+    void orbit(float dxPixels, float dyPixels, float viewHeight);
+    void pan(float dxPixels, float dyPixels, float viewHeight);
+    // Wheel steps: each step moves 10 % of the distance closer (positive) or farther.
+    void zoom(float steps);
+
+    // Z up: the world is turned so +Z points up the screen (a -90 degree turn about X).
+    void setUpAxis(UpAxis up) { mUp = up; }
+    UpAxis upAxis() const { return mUp; }
+
+    Camera camera() const;
+
+private:
+    Camera mFraming;
+    float mDistance = 1.0f;  // eye to pivot
+    float mNear = 0.1f;
+    float mFar = 10.0f;
+    float mYaw = 0.0f;    // radians about the up axis
+    float mPitch = 0.0f;  // radians about the view's x axis
+    float mPanX = 0.0f;   // view-space offsets of the pivot
+    float mPanY = 0.0f;
+    float mZoom = 1.0f;  // distance factor
+    UpAxis mUp = UpAxis::Y;
+};
+
+}  // namespace morph::app::view
