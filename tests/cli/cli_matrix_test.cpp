@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_gpu_support.h"
+#include "cli/xvfb_support.h"
 
 namespace morph::test {
 namespace {
@@ -35,7 +36,7 @@ const Input kInputs[] = {
     {"glb", Kind::Glb, false, "0.37"},
 };
 
-const char* const kCommands[] = {"render", "export", "plan", "info", "bench"};
+const char* const kCommands[] = {"render", "export", "plan", "info", "bench", "view"};
 
 struct Option {
     const char* name;
@@ -50,7 +51,7 @@ struct Option {
 
 const std::set<Kind> kAllKinds = {Kind::Obj, Kind::Scene, Kind::SceneOnGltf, Kind::Gltf, Kind::Glb};
 const std::set<Kind> kGltfKinds = {Kind::Gltf, Kind::Glb};
-const std::set<std::string> kAllCommands = {"render", "export", "plan", "info", "bench"};
+const std::set<std::string> kAllCommands = {"render", "export", "plan", "info", "bench", "view"};
 
 // The base pose is at t = 100.25 s, past the end of every time range: loops wrap it (OBJ to
 // 0.25 s of its 2 s period), open glTF animations clamp it to their end, so --loop, --time,
@@ -69,15 +70,25 @@ std::vector<Option> options(const Input& input) {
         {"--time",
          {"--time", "0.7"},
          kAllKinds,
-         {"render", "export", "info", "bench"},
+         {"render", "export", "info", "bench", "view"},
          input.animated},
-        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench"}},
+        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench", "view"}},
+        // view's own: the summary line names the present mode, the panel and the path, and
+        // --screenshot adds the file.
+        {"--no-vsync", {"--no-vsync"}, kAllKinds, {"view"}},
+        {"--no-ui", {"--no-ui"}, kAllKinds, {"view"}},
+        {"--script", {"--script", ""}, kAllKinds, {"view"}},
+        {"--screenshot", {"--screenshot", ""}, kAllKinds, {"view"}},
     };
 }
 
 class CliMatrixTest : public CliGpuTest,
                       public ::testing::WithParamInterface<std::tuple<const char*, Input>> {
 protected:
+    static void TearDownTestSuite() { sXvfb.reset(); }
+    // view's X server, started by the first view case.
+    static std::unique_ptr<XvfbServer> sXvfb;
+
     void SetUp() override {
         CliGpuTest::SetUp();
         if (IsSkipped() || HasFailure()) {
@@ -136,6 +147,12 @@ protected:
         if (command == "bench") {
             args.insert(args.end(), {"--repeat", "1", "--paths", "compute", "--size", "16x16",
                                      "--json", out.string() + ".json"});
+        }
+        if (command == "view") {
+            if (option != "--frames") {
+                args.insert(args.end(), {"--frames", "2"});
+            }
+            args.insert(args.end(), {"--size", "32x32", "--no-msaa"});
         }
         return args;
     }
@@ -200,9 +217,22 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         args.insert(args.end(), extra.begin(), extra.end());
         const std::vector<std::string> base = baseArgs(command, option, out);
         args.insert(args.end(), base.begin(), base.end());
+        if (command == "view") {
+            return runWithEnv({"DISPLAY=" + sXvfb->display()}, args);
+        }
         // bench's bandwidth triad on small arrays: these runs compare no speeds.
         return command == "bench" ? runWithEnv({"VKMORPH_BENCH_TRIAD_MIB=16"}, args) : run(args);
     };
+    if (command == "view" && !sXvfb) {
+        std::string reason;
+        sXvfb = XvfbServer::start(&reason);
+        if (!sXvfb) {
+            if (inContinuousIntegration()) {
+                FAIL() << "CI needs Xvfb for view: " << reason;
+            }
+            GTEST_SKIP() << "no X server for view's window: " << reason;
+        }
+    }
 
     const fs::path baseOut = mDir / "base";
     const RunResult base = runWith({}, "", baseOut);
@@ -220,12 +250,21 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         if (option.args[0] == "--target") {
             option.args[1] = asset("blob_star.obj");
         }
+        if (option.args[0] == "--script") {
+            option.args[1] = (mDir / "next_path.txt").string();
+            std::ofstream(option.args[1]) << "0 key p\n";
+        }
         const fs::path out = mDir / (std::string("with") + option.name);
+        if (option.args[0] == "--screenshot") {
+            option.args[1] = out.string() + ".png";
+        }
         const RunResult r = runWith(option.args, option.name, out);
         const bool applies =
             option.commands.count(command) > 0 && option.kinds.count(input.kind) > 0 &&
             // Only an animated asset has something for --animation and --loop to act on.
-            (input.animated || (option.args[0] != "--loop" && option.args[0] != "--frames")) &&
+            // view's --frames counts window frames, which a still has too.
+            (input.animated || option.args[0] != "--loop") &&
+            (input.animated || option.args[0] != "--frames" || command == "view") &&
             // An OBJ pose set moves only by its weights, so fixed --weights and frames (which
             // `plan` always has) exclude each other.
             !(input.kind == Kind::Obj && option.args[0] == "--weights" && command == "plan");
@@ -253,6 +292,8 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
     }
     EXPECT_GT(applied, 0u) << "no option applied: the matrix checked nothing";
 }
+
+std::unique_ptr<XvfbServer> CliMatrixTest::sXvfb;
 
 std::string caseName(const ::testing::TestParamInfo<CliMatrixTest::ParamType>& info) {
     return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param).name;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/cli_gpu_support.h"
+#include "cli/xvfb_support.h"
 
 namespace morph::test {
 namespace {
@@ -43,6 +44,10 @@ using CliReadmeTest = CliGpuTest;
 
 TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
     const std::vector<std::string> commands = readmeCommands();
+    // `view` examples open a window: they run on an Xvfb server started here, and since they
+    // wait for a person to close the window, with --frames 3 added where they give no count.
+    std::string xvfbReason;
+    const std::unique_ptr<XvfbServer> xvfb = XvfbServer::start(&xvfbReason);
     // README has examples for OBJ poses, scenes and glTF; fewer means the extraction broke.
     ASSERT_GE(commands.size(), 15u);
     size_t index = 0;
@@ -51,9 +56,23 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
         const fs::path dir = mDir / ("example" + std::to_string(index++));
         fs::create_directories(dir);
         fs::create_directory_symlink(fs::path(VKMORPH_SOURCE_DIR) / "assets", dir / "assets");
-        const std::string rest = command.substr(std::string("build/vkmorph").size());
-        const std::string shell = "cd " + quote(dir.string()) + " && " + quote(VKMORPH_EXE) +
-                                  " --validation" + rest + " >stdout.txt 2>stderr.txt";
+        std::string rest = command.substr(std::string("build/vkmorph").size());
+        std::string environment;
+        if (rest.rfind(" view ", 0) == 0) {
+            if (!xvfb) {
+                if (inContinuousIntegration()) {
+                    ADD_FAILURE() << "CI needs Xvfb for the view examples: " << xvfbReason;
+                }
+                continue;
+            }
+            environment = "DISPLAY=" + xvfb->display() + " ";
+            if (rest.find(" --frames ") == std::string::npos) {
+                rest += " --frames 3";
+            }
+        }
+        const std::string shell = "cd " + quote(dir.string()) + " && " + environment +
+                                  quote(VKMORPH_EXE) + " --validation" + rest +
+                                  " >stdout.txt 2>stderr.txt";
         const int status = std::system(shell.c_str());
         const std::string err = readFile(dir / "stderr.txt");
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;

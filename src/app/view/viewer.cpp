@@ -600,13 +600,16 @@ void Viewer::printSummary() const {
         weights += text;
     }
     const VkExtent2D extent = mPresenter->extent();
+    char time[48] = "a still";
+    if (mSource->animated()) {
+        std::snprintf(time, sizeof(time), "t=%.6g s", mLastPosedTime);
+    }
     std::printf(
         "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
-        "last frame: t=%.6g s, %s path, %ux%u, %s, %s, panel %s, weights [%s]\n",
-        mDrawn, mSkipped, mRebuilt, mLastPosedTime, render::toString(mPath), extent.width,
-        extent.height, mCommand.multisample ? "msaa" : "no msaa",
-        presentModeName(mPresenter->presentMode()), mShowPanel ? "shown" : "hidden",
-        weights.c_str());
+        "last frame: %s, %s path, %ux%u, %s, %s, panel %s, weights [%s]\n",
+        mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
+        mCommand.multisample ? "msaa" : "no msaa", presentModeName(mPresenter->presentMode()),
+        mShowPanel ? "shown" : "hidden", weights.c_str());
 }
 
 int Viewer::run() {
