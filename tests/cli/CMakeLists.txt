@@ -2,7 +2,7 @@
 vkmorph_test(cli_tests SOURCES cli_usage_test.cpp LIBS morph_io LABELS cli)
 vkmorph_test(cli_gpu_tests SOURCES cli_gpu_test.cpp cli_gltf_test.cpp cli_fault_test.cpp cli_matrix_test.cpp cli_readme_test.cpp cli_bench_test.cpp LIBS morph_vk morph_io nlohmann_json::nlohmann_json LABELS gpu)
 # `view` in a window on an Xvfb server the tests start (tests/cli/xvfb_support.h).
-vkmorph_test(cli_view_tests SOURCES cli_view_test.cpp LIBS morph_vk morph_io LABELS gpu)
+vkmorph_test(cli_view_tests SOURCES cli_view_test.cpp view_camera_test.cpp LIBS morph_view LABELS gpu)
 foreach(target cli_tests cli_gpu_tests cli_view_tests)
     target_compile_definitions(${target} PRIVATE VKMORPH_EXE="$<TARGET_FILE:vkmorph>")
     add_dependencies(${target} vkmorph)

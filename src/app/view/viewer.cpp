@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #define GLFW_INCLUDE_VULKAN
@@ -428,8 +429,10 @@ void Viewer::buildPanel() {
                 const std::vector<float>& w = animated.weights.front();
                 mWeights[k] = k < w.size() ? w[k] : 0.0f;
             }
-            const std::string label =
-                k < names.size() && !names[k].empty() ? names[k] : "target " + std::to_string(k);
+            // OBJ targets are named by their paths; the file name says it in a narrow panel.
+            const std::string label = k < names.size() && !names[k].empty()
+                                          ? std::filesystem::path(names[k]).filename().string()
+                                          : "target " + std::to_string(k);
             ImGui::PushID(static_cast<int>(k));
             if (ImGui::SliderFloat(label.c_str(), &mWeights[k], 0.0f, 1.0f, "%.3f")) {
                 mManualWeights = true;
