@@ -131,7 +131,9 @@ protected:
                                       const fs::path& out) const {
         std::vector<std::string> args;
         const bool timing = option == "--time" || option == "--frames";
-        if ((command == "render" || command == "export" || command == "bench") && !timing) {
+        if ((command == "render" || command == "export" || command == "bench" ||
+             command == "view") &&
+            !timing) {
             args = {"--time", kBaseTime};
         }
         if (command == "plan" && option != "--frames") {
