@@ -200,6 +200,26 @@ TEST_F(CliViewTest, pathSwitchMidRunKeepsThePicture) {
     EXPECT_TRUE(verdict.ok) << verdict.message;
 }
 
+TEST_F(CliViewTest, upAxisKeyTurnsTheModelAndTurnsItBack) {
+    const std::vector<std::string> input = inputArgs(kViewInputs[0]);
+    const std::string time = frameTime(input, kComparedFrame);
+    const Image reference = renderReference(input, "vertex", kSize);
+    auto shotWith = [&](const std::string& events, const std::string& name) {
+        const fs::path script = writeScript(name + ".txt", events);
+        const fs::path shot = mDir / (name + ".png");
+        std::vector<std::string> args = input;
+        args.insert(args.end(), {"--time", time, "--frames", "4", "--size", kSize, "--no-ui",
+                                 "--script", script.string(), "--screenshot", shot.string()});
+        expectCleanRun(view(args));
+        return readImage(shot);
+    };
+    // Z up turns the Y-up blob on its side; a second press (Y up again) is the render frame.
+    EXPECT_FALSE(goldenVerdict(reference, shotWith("0 key space\n1 key y\n", "z_up")).ok);
+    const ImageVerdict back =
+        goldenVerdict(reference, shotWith("0 key space\n1 key y\n2 key y\n", "y_up"));
+    EXPECT_TRUE(back.ok) << back.message;
+}
+
 TEST_F(CliViewTest, panelIsDrawnOverTheFrame) {
     const std::vector<std::string> input = inputArgs(kViewInputs[0]);
     const fs::path withPanel = mDir / "panel.png";
