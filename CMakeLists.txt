@@ -112,6 +112,7 @@ vkmorph_library(morph_core
     src/core/delta_format.cpp
     src/core/bench_mesh.cpp
     src/core/timing.cpp
+    src/core/messages.cpp
     src/core/camera.cpp
     src/core/easing.cpp
     src/core/curve.cpp
@@ -190,6 +191,7 @@ vkmorph_library(morph_app
     src/app/export_command.cpp
     src/app/plan_command.cpp
     src/app/info_command.cpp
+    src/app/diff_command.cpp
     src/app/bench_command.cpp
     src/app/stream_bandwidth.cpp)
 target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11

@@ -28,14 +28,14 @@ vkmorph_test(core_tests
     SOURCES core/morph_test.cpp core/cpu_morph_test.cpp core/mesh_test.cpp core/timing_test.cpp core/camera_test.cpp
         core/easing_test.cpp core/animation_test.cpp core/curve_test.cpp
         core/transform_track_test.cpp core/scene_test.cpp core/asset_test.cpp
-        core/bench_mesh_test.cpp core/delta_format_test.cpp
+        core/bench_mesh_test.cpp core/delta_format_test.cpp core/messages_test.cpp
     LIBS morph_core LABELS core)
 
 vkmorph_test(io_tests
     SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp io/scene_loader_test.cpp
         io/gltf_loader_test.cpp io/gltf_resources_test.cpp io/gltf_accessors_test.cpp
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
-        io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp
+        io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
     LIBS morph_io LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})

@@ -1,15 +1,94 @@
 #include "app/cli.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "core/messages.h"
 #include "vk/check.h"
 
 namespace morph::app {
 
 namespace {
+
+// Every name an option of `command` answers to: "--weights", "-h".
+void addOptionNames(const CLI::App& command, std::vector<std::string>* names) {
+    for (const CLI::Option* option : command.get_options()) {
+        for (const std::string& name : option->get_lnames()) {
+            names->push_back("--" + name);
+        }
+        for (const std::string& name : option->get_snames()) {
+            names->push_back("-" + name);
+        }
+    }
+}
+
+bool isNumber(const std::string& word) {
+    char* end = nullptr;
+    std::strtod(word.c_str(), &end);
+    return !word.empty() && end == word.c_str() + word.size();
+}
+
+// " (did you mean --weights?)" where a known name is a likely typo of `word`, else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
+    const std::string match = closestMatch(word, names);
+    return match.empty() ? std::string() : "; did you mean " + match + "?";
+}
+
+// The first word of the command line that names no command or option, as one message in the
+// user's own order, with the nearest known name where one is close; empty when every word is
+// known (the parse failed for another reason). Options of the program (--gpu, --validation, ..)
+// are known everywhere, since a command passes what it does not know up to them.
+std::string unknownWordMessage(CLI::App& app, int argc, char** argv) {
+    std::vector<std::string> globalNames;
+    addOptionNames(app, &globalNames);
+    std::vector<std::string> commandNames;
+    for (const CLI::App* command : app.get_subcommands({})) {
+        commandNames.push_back(command->get_name());
+    }
+    const CLI::App* command = nullptr;
+    std::vector<std::string> names = globalNames;
+    bool valueExpected = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word == "--") {
+            break;
+        }
+        if (valueExpected) {
+            valueExpected = false;
+            continue;
+        }
+        if (word.size() > 1 && word[0] == '-' && !isNumber(word)) {
+            const std::string name = word.substr(0, word.find('='));
+            if (std::find(names.begin(), names.end(), name) == names.end()) {
+                const std::string where = command ? " for " + command->get_name() : "";
+                return "unknown option " + name + where + suggestion(name, names);
+            }
+            const CLI::Option* option = command ? command->get_option_no_throw(name) : nullptr;
+            if (option == nullptr) {
+                option = app.get_option_no_throw(name);
+            }
+            valueExpected = option != nullptr && option->get_items_expected_min() > 0 &&
+                            name.size() == word.size();
+            continue;
+        }
+        if (command == nullptr) {
+            const auto found = std::find(commandNames.begin(), commandNames.end(), word);
+            if (found == commandNames.end()) {
+                return "unknown command '" + word + "'" + suggestion(word, commandNames);
+            }
+            command = app.get_subcommand(word);
+            names = globalNames;
+            addOptionNames(*command, &names);
+        }
+    }
+    return {};
+}
 
 // The whole command line; runCli adds the one catch for fatal Vulkan errors.
 int runCommandLine(int argc, char** argv) {
@@ -83,9 +162,21 @@ int runCommandLine(int argc, char** argv) {
     CLI::App* planApp = app.add_subcommand(
         "plan",
         "Print the per-frame timing of an OBJ pose set, a scene file or a glTF asset: frame, "
-        "time, x, y, z, qx, qy, qz, qw, f (then speed, stretch) of the first drawn instance. "
+        "time, x, y, z, qx, qy, qz, qw, f, then every target's weight w0..wK-1, speed (the "
+        "magnitude of the eased path's analytic derivative, one-sided at keys) and stretch, of "
+        "the first drawn instance. "
         "Example: vkmorph plan assets/bounce.json --frames 36");
     plan.addOptions(planApp);
+
+    DiffCommand diff;
+    CLI::App* diffApp = app.add_subcommand(
+        "diff",
+        "Compare two PNG images as the project's golden tests do: print the largest difference "
+        "per channel, the fraction of pixels that differ by more than --tolerance, and the "
+        "PSNR; --out writes a heat map. Exit 0 within tolerance, 1 outside it or when the sizes "
+        "differ, 2 on a missing or unreadable file. Example: vkmorph diff expected.png "
+        "actual.png --tolerance 8 --max-fraction 0.005 --out diff.png");
+    diff.addOptions(diffApp);
 
     BenchCommand bench;
     CLI::App* benchApp = app.add_subcommand(
@@ -110,7 +201,8 @@ int runCommandLine(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        printError(std::string(e.what()) + " (see vkmorph --help)");
+        const std::string unknown = unknownWordMessage(app, argc, argv);
+        printError((unknown.empty() ? std::string(e.what()) : unknown) + " (see vkmorph --help)");
         return kExitUsage;
     }
 
@@ -145,6 +237,9 @@ int runCommandLine(int argc, char** argv) {
     }
     if (planApp->parsed()) {
         return finishAndRun(plan, [](const PlanCommand& c) { return runPlan(c); });
+    }
+    if (diffApp->parsed()) {
+        return finishAndRun(diff, [](const DiffCommand& c) { return runDiff(c); });
     }
     if (benchApp->parsed()) {
         return finishAndRun(bench, [&](const BenchCommand& c) { return runBench(device, c); });

@@ -124,6 +124,22 @@ struct InfoCommand {
 };
 int runInfo(const InfoCommand& command);
 
+// `vkmorph diff EXPECTED.png ACTUAL.png`: compares two images as the golden tests do
+// (io::judgeImages) and prints the per-channel largest difference, the share of pixels beyond
+// --tolerance and the PSNR; --out writes a heat map. Exit 0 within tolerance, 1 outside it (a
+// size mismatch included: both images were read, they differ), 2 on bad input.
+struct DiffCommand {
+    std::string expectedPath;
+    std::string actualPath;
+    uint32_t tolerance = 0;    // per channel, 0..255
+    double maxFraction = 0.0;  // of pixels beyond tolerance, 0..1
+    std::string out;           // optional heat-map PNG
+
+    void addOptions(CLI::App* command);
+    bool finish(std::string* error);
+};
+int runDiff(const DiffCommand& command);
+
 // `vkmorph bench`: per-frame times of every morph path over a sweep of generated meshes (N
 // vertices, K targets, active targets, delta density, delta format), or over an input FILE's
 // frames; see bench_command.cpp for the definitions of every reported number.

@@ -1,12 +1,51 @@
-// `vkmorph info`: what an input holds (any kind), and with --time the weights and world
-// transform of every drawn instance at that time.
+// `vkmorph info`: what an input holds (any kind): every drawn instance by name, the world bounds
+// of the pose at --time T (default the start), and with --time the weights and origin of every
+// instance at that time.
 #include <cstdio>
+#include <limits>
+#include <optional>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "core/messages.h"
+#include "core/morph.h"
 
 namespace morph::app {
+
+namespace {
+
+struct Bounds {
+    glm::dvec3 min{std::numeric_limits<double>::infinity()};
+    glm::dvec3 max{-std::numeric_limits<double>::infinity()};
+};
+
+// The axis-aligned box around every drawn vertex at the frame: each instance's mesh blended on
+// the CPU (the reference every path matches) with its weights, carried by its model matrix.
+// Empty when nothing is drawn.
+std::optional<Bounds> worldBounds(const MorphSource& source, const FrameInput& frame) {
+    Bounds bounds;
+    bool any = false;
+    std::vector<Vertex> morphed;
+    const std::span<const MorphMesh* const> instances = source.instances();
+    for (size_t i = 0; i < instances.size() && i < frame.models.size(); ++i) {
+        const MorphMesh& mesh = *instances[i];
+        morphed.resize(mesh.vertexCount());
+        const std::vector<float>& weights = frame.weights[i];
+        blendMorphTargets(mesh, weights.data(), weights.size(), morphed.data());
+        const glm::dmat4 model(frame.models[i]);
+        for (const Vertex& v : morphed) {
+            const glm::dvec3 p(model * glm::dvec4(glm::dvec3(v.position), 1.0));
+            bounds.min = glm::min(bounds.min, p);
+            bounds.max = glm::max(bounds.max, p);
+            any = true;
+        }
+    }
+    return any ? std::optional<Bounds>(bounds) : std::nullopt;
+}
+
+}  // namespace
 
 void InfoCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOnly);
@@ -34,11 +73,24 @@ int runInfo(const InfoCommand& command) {
         std::printf("time range: %.6g s to %.6g s%s\n", source->startTime(),
                     source->startTime() + source->duration(), source->loops() ? ", looping" : "");
     }
-    std::printf("instances: %zu\n", source->instances().size());
+    const std::vector<std::string>& names = source->instanceNames();
+    const std::span<const MorphMesh* const> instances = source->instances();
+    std::printf("instances: %zu\n", instances.size());
+    for (size_t i = 0; i < instances.size(); ++i) {
+        std::printf("  instance %zu%s: %s, %s\n", i,
+                    i < names.size() ? (" " + names[i]).c_str() : "",
+                    plural(instances[i]->vertexCount(), "vertex", "vertices").c_str(),
+                    plural(instances[i]->targetCount(), "target", "targets").c_str());
+    }
+    const FrameInput atT = source->frameAt(t);
+    if (const std::optional<Bounds> bounds = worldBounds(*source, atT)) {
+        std::printf("world bounds at t = %.9g s: min (%.6g, %.6g, %.6g), max (%.6g, %.6g, %.6g)\n",
+                    t, bounds->min.x, bounds->min.y, bounds->min.z, bounds->max.x, bounds->max.y,
+                    bounds->max.z);
+    }
     if (args.time || args.weights) {
-        const FrameInput frame = source->frameAt(t);
+        const FrameInput& frame = atT;
         std::printf("at t = %.9g s:\n", t);
-        const std::vector<std::string>& names = source->instanceNames();
         for (size_t i = 0; i < frame.models.size(); ++i) {
             std::string weights;
             for (float w : frame.weights[i]) {

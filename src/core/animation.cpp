@@ -104,11 +104,11 @@ glm::dmat3 SquashStretch::matrix() const {
 //       Acceleration up to the track's reference level is ordinary flight (gravity, easing,
 //       curving) and does not squash; beyond it, it does: with k = 1, s = 1/2 at twice the
 //       reference acceleration. An impact is a short spike far above that level.
-//       The whole |a| counts, not only its component against v: with finite-difference
-//       derivatives v at the impact sample is the mean of the incoming and outgoing velocity,
-//       so for a ball bouncing along a V-shaped path it is perpendicular to the spike (the
-//       component against it is 0), and just after the bottom of a vertical bounce it already
-//       points along the spike. The spike opposes the incoming motion in both cases.
+//       The whole |a| counts, not only its component against v: at the impact sample v is
+//       the outgoing velocity (one-sided at the key) and a carries the key's velocity jump
+//       spread over a frame (TransformTrack::sample), so at the bottom of a vertical bounce v
+//       already points along the spike, and on a V-shaped path it is oblique to it. The spike
+//       opposes the incoming motion in both cases.
 //   net = S - I
 //       net >= 0: axis = v / |v|, s = 1 + net             (flight: stretch along the motion)
 //       net <  0: axis = a / |a|, s = 1 / (1 - net)       (impact: squash along the push)

@@ -67,7 +67,7 @@ struct TrackSettings {
     std::vector<Ease> ease{Ease::Linear};  // one for every segment, or one per segment
     bool loop = false;  // time wraps over [t_0, t_n]; needs the last key to repeat the first
     SquashStretchSettings squashStretch;
-    double frameRate = 30.0;  // sets the finite-difference step for velocity and acceleration
+    double frameRate = 30.0;  // one frame is the width over which a key's velocity jump acts
     std::vector<BezierControls> bezierControls;  // optional, one per segment (Bezier only)
 };
 
@@ -102,14 +102,22 @@ public:
     TransformSample sample(double t) const;
 
 private:
-    // Position and the eased fraction at a time already wrapped/clamped.
+    // Position, the eased fraction and the path's derivatives at a time already wrapped/clamped.
     void evaluate(double t, TransformSample& out) const;
+    // The analytic velocity and acceleration of the eased path in segment i at the
+    // in-interval fraction f (docs/FORMULAS.md, "Derivatives of the eased path").
+    void pathDerivatives(size_t i, double f, glm::dvec3* velocity, glm::dvec3* acceleration) const;
+    // The sum over keys of each key's velocity jump spread over one frame (a hat of half-width h
+    // and area 1 centred on the key): the impulse of an impact, as a frame sees it.
+    glm::dvec3 keyImpulses(double t, double h) const;
 
     std::vector<Keyframe> mKeyframes;
     TrackSettings mSettings;
     std::optional<Curve> mCurve;
     std::optional<ArcLength> mArcLength;
     std::vector<double> mSegmentTimes;  // key times, retimed by arc length with constantSpeed
+    // Per key, the outgoing minus the incoming velocity (zero at an open track's ends).
+    std::vector<glm::dvec3> mKeyJumps;
     double mReferenceSpeed = 1.0;
     double mReferenceAcceleration = 1.0;
 };

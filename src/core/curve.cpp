@@ -277,6 +277,13 @@ glm::dvec3 Curve::derivative(size_t segment, double u) const {
     return 3.0 * (v * v * (b[1] - b[0]) + 2.0 * u * v * (b[2] - b[1]) + u * u * (b[3] - b[2]));
 }
 
+glm::dvec3 Curve::secondDerivative(size_t segment, double u) const {
+    assert(segment < segmentCount());
+    const dvec3* b = &mBezier[4 * std::min(segment, segmentCount() - 1)];
+    // C''(u) = 6 ((1 - u)(b_2 - 2 b_1 + b_0) + u (b_3 - 2 b_2 + b_1)).
+    return 6.0 * ((1.0 - u) * (b[2] - 2.0 * b[1] + b[0]) + u * (b[3] - 2.0 * b[2] + b[1]));
+}
+
 // ---------------------------------------------------------------------------------------------
 
 namespace {

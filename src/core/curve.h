@@ -45,9 +45,10 @@ public:
     size_t segmentCount() const;
     const std::vector<glm::dvec3>& points() const { return mPoints; }
 
-    // Position and first derivative with respect to u, in segment `segment`.
+    // Position, first and second derivative with respect to u, in segment `segment`.
     glm::dvec3 evaluate(size_t segment, double u) const;
     glm::dvec3 derivative(size_t segment, double u) const;
+    glm::dvec3 secondDerivative(size_t segment, double u) const;
 
 private:
     PathKind mKind = PathKind::Linear;

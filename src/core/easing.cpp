@@ -98,6 +98,25 @@ double easeDerivative(Ease ease, double u) {
     return 1.0;
 }
 
+double easeSecondDerivative(Ease ease, double u) {
+    u = std::clamp(u, 0.0, 1.0);
+    switch (ease) {
+        case Ease::Linear:
+            return 0.0;
+        case Ease::In:
+            return kHalfPi * kHalfPi * std::cos(u * kHalfPi);
+        case Ease::Out:
+            return -kHalfPi * kHalfPi * std::sin(u * kHalfPi);
+        case Ease::InOut:
+            return kHalfPi * kPi * std::cos(u * kPi);
+        case Ease::Smoothstep:
+            return 6.0 - 12.0 * u;
+        case Ease::Cubic:
+            return u < 0.5 ? 24.0 * u : -12.0 * (-2.0 * u + 2.0);
+    }
+    return 0.0;
+}
+
 std::vector<double> inbetweenFrameTimes(double t1, double t2, uint32_t n, Ease ease) {
     std::vector<double> times;
     times.reserve(n);

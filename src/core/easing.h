@@ -28,6 +28,10 @@ double applyEase(Ease ease, double u);
 // dE/du at u in [0, 1] (one-sided at the ends).
 double easeDerivative(Ease ease, double u);
 
+// d²E/du² at u in [0, 1] (one-sided at the ends; cubic's jumps at u = 1/2, where the value for
+// u >= 1/2 is returned).
+double easeSecondDerivative(Ease ease, double u);
+
 // In-between frame times for n frames between keys at t1 and t2:
 //   t_i = t1 + (t2 - t1) · E(i / (n + 1)),  i = 1..n
 // With E = linear this is the constant spacing Δt = (t2 - t1) / (n + 1).

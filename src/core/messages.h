@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -32,5 +33,16 @@ inline bool fail(std::string* error, std::string message) {
     }
     return false;
 }
+
+// The optimal-string-alignment edit distance: the fewest single-character insertions,
+// deletions, substitutions and swaps of two adjacent characters that turn a into b, with no
+// substring edited twice ("wieghts" -> "weights" is 1). O(|a|·|b|) time.
+size_t editDistance(std::string_view a, std::string_view b);
+
+// The candidate nearest `word` by editDistance, if it is near enough to be a likely typo: at
+// most 2 edits, and at most a third of the longer word's length rounded up (so "ab" is not taken
+// for "cd"), leading dashes left out of both. Ties go to the first candidate. Empty when none
+// qualifies.
+std::string closestMatch(std::string_view word, std::span<const std::string> candidates);
 
 }  // namespace morph

@@ -22,9 +22,12 @@
 //
 // Sampling (sample): a looping track wraps t into [start, end); an open one clamps t to
 // [start, end] and reports the state at the clamped time (so past the end, the arrival velocity).
-// Velocity and acceleration are finite differences of the position over one frame
-// (h = 1/frameRate): central, wrapping across the seam for loops, and at open ends one-sided
-// (the stencil stays inside [start, end]).
+// Velocity and acceleration are the analytic derivatives of the eased path (pathDerivatives,
+// docs/FORMULAS.md): at a key, one-sided, from the interval the key starts (at an open track's
+// end, the interval it ends), so a reversal keeps its full speed instead of a difference across
+// it cancelling. Where the velocity jumps at a key (an impact, a corner), the acceleration adds
+// the jump spread over one frame (h = 1/frameRate): the impulse a frame-rate camera sees, which
+// squash and stretch squashes along.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -161,6 +164,22 @@ std::optional<TransformTrack> TransformTrack::create(std::vector<Keyframe> keyfr
     track.mSegmentTimes.front() = start;
     track.mSegmentTimes.back() = track.endTime();
 
+    // The velocity jump at every key: out of the interval it starts minus into the interval it
+    // ends (for a loop, key 0 is entered from the last interval across the seam).
+    const size_t keyCount = track.mKeyframes.size();
+    track.mKeyJumps.assign(keyCount, glm::dvec3(0.0));
+    for (size_t k = 0; k + 1 < keyCount; ++k) {
+        if (k == 0 && !track.mSettings.loop) {
+            continue;
+        }
+        glm::dvec3 outgoing{0.0};
+        glm::dvec3 incoming{0.0};
+        glm::dvec3 unused{0.0};
+        track.pathDerivatives(k, 0.0, &outgoing, &unused);
+        track.pathDerivatives(k == 0 ? keyCount - 2 : k - 1, 1.0, &incoming, &unused);
+        track.mKeyJumps[k] = outgoing - incoming;
+    }
+
     track.mReferenceSpeed = length > 0.0 ? length / duration : 1.0;
     // The mean |a| over the track, sampled at interval midpoints. sample() uses the reference
     // only for squash and stretch, which is not read here.
@@ -210,6 +229,68 @@ void TransformTrack::evaluate(double t, TransformSample& out) const {
     out.orientation = slerpShortest(mKeyframes[i].orientation, mKeyframes[i + 1].orientation, u);
     out.segment = i;
     out.fraction = u;
+    pathDerivatives(i, f, &out.velocity, &out.acceleration);
+}
+
+// With u = E(f), f = (t - t_i) / T_i and T_i = t_{i+1} - t_i:
+//   du/dt = E'(f) / T_i,  d²u/dt² = E''(f) / T_i²
+// Along the curve parameter: p = C_i(u), so
+//   v = C'(u) du/dt,  a = C''(u) (du/dt)² + C'(u) d²u/dt²
+// With constantSpeed the eased u runs along arc length, s = s_i + u L_i, p = C(σ(s)); with the
+// unit tangent τ = C'/|C'| and the curvature vector κ = (C'' - (C''·τ) τ) / |C'|²:
+//   v = τ ds/dt,  a = κ (ds/dt)² + τ d²s/dt²,  ds/dt = L_i du/dt,  d²s/dt² = L_i d²u/dt²
+void TransformTrack::pathDerivatives(size_t i, double f, glm::dvec3* velocity,
+                                     glm::dvec3* acceleration) const {
+    *velocity = glm::dvec3(0.0);
+    *acceleration = glm::dvec3(0.0);
+    const double span = mSegmentTimes[i + 1] - mSegmentTimes[i];
+    if (!(span > 0.0)) {
+        return;  // a zero-length segment under constantSpeed takes no time
+    }
+    const Ease ease = mSettings.ease.size() == 1 ? mSettings.ease.front() : mSettings.ease[i];
+    const double u = applyEase(ease, f);
+    const double du = easeDerivative(ease, f) / span;
+    const double d2u = easeSecondDerivative(ease, f) / (span * span);
+    const double length = mArcLength->totalLength();
+    if (mSettings.constantSpeed && length > 0.0) {
+        const double s0 = mArcLength->lengthAtSegmentStart(i);
+        const double segmentLength = mArcLength->lengthAtSegmentStart(i + 1) - s0;
+        const ArcLength::Location at = mArcLength->locate(*mCurve, s0 + u * segmentLength);
+        const glm::dvec3 c1 = mCurve->derivative(at.segment, at.u);
+        const glm::dvec3 c2 = mCurve->secondDerivative(at.segment, at.u);
+        const double rate = glm::length(c1);
+        if (!(rate > 0.0)) {
+            return;
+        }
+        const glm::dvec3 tangent = c1 / rate;
+        const glm::dvec3 curvature = (c2 - glm::dot(c2, tangent) * tangent) / (rate * rate);
+        const double ds = segmentLength * du;
+        const double d2s = segmentLength * d2u;
+        *velocity = tangent * ds;
+        *acceleration = curvature * (ds * ds) + tangent * d2s;
+        return;
+    }
+    const glm::dvec3 c1 = mCurve->derivative(i, u);
+    const glm::dvec3 c2 = mCurve->secondDerivative(i, u);
+    *velocity = c1 * du;
+    *acceleration = c2 * (du * du) + c1 * d2u;
+}
+
+glm::dvec3 TransformTrack::keyImpulses(double t, double h) const {
+    const double duration = this->duration();
+    glm::dvec3 sum{0.0};
+    for (size_t k = 0; k < mKeyJumps.size(); ++k) {
+        double distance = t - mSegmentTimes[k];
+        if (mSettings.loop) {
+            // The nearest copy of the key in a looping track, across the seam.
+            distance -= duration * std::round(distance / duration);
+        }
+        const double weight = 1.0 - std::abs(distance) / h;
+        if (weight > 0.0) {
+            sum += mKeyJumps[k] * (weight / h);
+        }
+    }
+    return sum;
 }
 
 TransformSample TransformTrack::sample(double t) const {
@@ -225,33 +306,13 @@ TransformSample TransformTrack::sample(double t) const {
         }
         return wrapLoopTime(time, start, duration);
     };
-    const auto positionAt = [&](double time) {
-        TransformSample at;
-        evaluate(time, at);
-        return at.position;
-    };
 
     TransformSample out;
     out.time = wrap(t);
     evaluate(out.time, out);
-
-    // One frame, but at most half the track so the stencil fits inside an open track.
+    // One frame, but at most half the track.
     const double h = std::min(1.0 / mSettings.frameRate, 0.5 * duration);
-    if (mSettings.loop) {
-        const glm::dvec3 before = positionAt(wrap(out.time - h));
-        const glm::dvec3 after = positionAt(wrap(out.time + h));
-        out.velocity = (after - before) / (2.0 * h);
-        out.acceleration = (after - 2.0 * out.position + before) / (h * h);
-    } else {
-        const double tBefore = std::max(out.time - h, start);
-        const double tAfter = std::min(out.time + h, end);
-        out.velocity = (positionAt(tAfter) - positionAt(tBefore)) / (tAfter - tBefore);
-        // The three-point stencil moved inward at the ends: one-sided there.
-        const double tCenter = std::clamp(out.time, start + h, end - h);
-        out.acceleration =
-            (positionAt(tCenter + h) - 2.0 * positionAt(tCenter) + positionAt(tCenter - h)) /
-            (h * h);
-    }
+    out.acceleration += keyImpulses(out.time, h);
     out.squashStretch = computeSquashStretch(out.velocity, out.acceleration, mReferenceSpeed,
                                              mReferenceAcceleration, mSettings.squashStretch);
     return out;

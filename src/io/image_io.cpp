@@ -4,8 +4,10 @@
 #include <cassert>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <system_error>
 
@@ -107,6 +109,7 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
     std::vector<uint32_t> blockCounts(size_t{blocksPerRow} * blockRows, 0);
     result.minX = expected.width;
     result.minY = expected.height;
+    double squaredSum = 0.0;
     for (size_t pixel = 0; pixel < pixelCount; ++pixel) {
         uint32_t difference = 0;
         for (size_t channel = 0; channel < 4; ++channel) {
@@ -115,6 +118,13 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
             difference = std::max(difference, static_cast<uint32_t>(a > b ? a - b : b - a));
         }
         result.maxChannelDifference = std::max(result.maxChannelDifference, difference);
+        for (size_t channel = 0; channel < 4; ++channel) {
+            const int a = expected.rgba[pixel * 4 + channel];
+            const int b = actual.rgba[pixel * 4 + channel];
+            const uint32_t d = static_cast<uint32_t>(a > b ? a - b : b - a);
+            result.channelMax[channel] = std::max(result.channelMax[channel], d);
+            squaredSum += double(d) * double(d);
+        }
         uint8_t* out = &result.diff.rgba[pixel * 4];
         if (difference > channelTolerance) {
             ++result.differingPixels;
@@ -128,9 +138,13 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
                                           x / kComparisonBlockSize];
             ++block;
             result.maxBlockDifferingPixels = std::max(result.maxBlockDifferingPixels, block);
+            // The heat ramp beyond tolerance: r = (d - tol) / (255 - tol) in (0, 1], red to
+            // yellow over the first half, yellow to white over the second.
+            const double ramp = static_cast<double>(difference - channelTolerance) /
+                                static_cast<double>(255 - channelTolerance);
             out[0] = 255;
-            out[1] = 0;
-            out[2] = 0;
+            out[1] = static_cast<uint8_t>(std::lround(255.0 * std::min(1.0, 2.0 * ramp)));
+            out[2] = static_cast<uint8_t>(std::lround(255.0 * std::max(0.0, 2.0 * ramp - 1.0)));
         } else {
             // Scaled so that differences just within tolerance still show.
             const uint32_t grey =
@@ -145,7 +159,25 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
     if (result.differingPixels == 0) {
         result.minX = result.minY = 0;
     }
+    const double meanSquare =
+        pixelCount == 0 ? 0.0 : squaredSum / (4.0 * static_cast<double>(pixelCount));
+    result.psnr = meanSquare > 0.0 ? 10.0 * std::log10(255.0 * 255.0 / meanSquare)
+                                   : std::numeric_limits<double>::infinity();
     return result;
+}
+
+std::optional<ImageJudgement> judgeImages(const Image& expected, const Image& actual,
+                                          const ImageTolerance& tolerance) {
+    std::optional<ImageComparison> comparison = compareImages(expected, actual, tolerance.channel);
+    if (!comparison) {
+        return std::nullopt;
+    }
+    ImageJudgement judgement;
+    judgement.within = comparison->differingFraction <= tolerance.maxFraction &&
+                       (!tolerance.maxBlockPixels ||
+                        comparison->maxBlockDifferingPixels <= *tolerance.maxBlockPixels);
+    judgement.comparison = std::move(*comparison);
+    return judgement;
 }
 
 std::string describeComparison(const ImageComparison& comparison, uint32_t channelTolerance) {

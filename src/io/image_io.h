@@ -27,17 +27,43 @@ std::optional<Image> readPng(const std::filesystem::path& path, std::string* err
 inline constexpr uint32_t kComparisonBlockSize = 8;
 
 struct ImageComparison {
-    uint32_t maxChannelDifference = 0;  // largest |a - b| over all channels of all pixels
-    uint64_t differingPixels = 0;       // pixels with some channel differing by > tolerance
-    double differingFraction = 0.0;     // differingPixels / pixel count
+    uint32_t maxChannelDifference = 0;      // largest |a - b| over all channels of all pixels
+    uint32_t channelMax[4] = {0, 0, 0, 0};  // largest |a - b| per channel: R, G, B, A
+    // Peak signal-to-noise ratio over all four channels of all pixels, in dB:
+    // 10 log10(255² / MSE), MSE the mean of (a - b)²; +infinity for identical images.
+    double psnr = 0.0;
+    uint64_t differingPixels = 0;    // pixels with some channel differing by > tolerance
+    double differingFraction = 0.0;  // differingPixels / pixel count
     // The most differing pixels in any kComparisonBlockSize-square block (aligned to the image's
     // top-left corner): the structural measure that sees a localized cluster, which a global
     // fraction dilutes.
     uint32_t maxBlockDifferingPixels = 0;
     // The bounding box of the differing pixels, inclusive; meaningful when differingPixels > 0.
     uint32_t minX = 0, minY = 0, maxX = 0, maxY = 0;
-    Image diff;  // per pixel: red where over tolerance, grey = scaled difference elsewhere
+    // A heat map of the largest channel difference d per pixel: within tolerance, grey scaled
+    // from black (equal) to mid grey (d = tolerance); beyond it, red (just over) through yellow
+    // to white (d = 255).
+    Image diff;
 };
+
+// What an image comparison may show and still pass: at most maxFraction of the pixels differ by
+// more than `channel` in some channel, and, where maxBlockPixels is set, no
+// kComparisonBlockSize-square block holds more than that many such pixels.
+struct ImageTolerance {
+    uint32_t channel = 0;
+    double maxFraction = 0.0;
+    std::optional<uint32_t> maxBlockPixels;
+};
+
+// Compares and judges in one step: nullopt where the sizes differ, else the comparison and
+// whether it is within the tolerance. `vkmorph diff` and the project's golden tests both judge
+// images with this.
+struct ImageJudgement {
+    ImageComparison comparison;
+    bool within = false;
+};
+std::optional<ImageJudgement> judgeImages(const Image& expected, const Image& actual,
+                                          const ImageTolerance& tolerance);
 
 // One line for a failure message: "12 pixels (0.02%) differ by more than 8 (max 158), at most
 // 9 in one 8x8 block, within x 40..47, y 100..110".

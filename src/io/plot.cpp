@@ -124,7 +124,68 @@ double toAxis(double v, bool log) {
     return log ? (v > 0.0 ? std::log10(v) : NAN) : v;
 }
 
+// The largest step 1, 2 or 5 × 10^k not above span / intervals, so the range holds at least
+// `intervals` steps (and fewer than 2.5 times as many).
+double roundStep(double span, int intervals) {
+    const double raw = span / intervals;
+    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+    double step = decade;
+    for (double m : {2.0, 5.0}) {
+        if (m * decade <= raw * (1.0 + 1e-9)) {
+            step = m * decade;
+        }
+    }
+    return step;
+}
+
+std::vector<double> linearTicks(double lo, double hi) {
+    std::vector<double> ticks;
+    if (!(hi > lo) || !std::isfinite(hi - lo)) {
+        if (std::isfinite(lo)) {
+            ticks.push_back(lo);
+        }
+        return ticks;
+    }
+    const double step = roundStep(hi - lo, 4);
+    // k · step, not a running sum, so each tick is the round value itself; -0 prints as 0.
+    for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0) {
+        const double tick = k * step;
+        ticks.push_back(tick == 0.0 ? 0.0 : tick);
+    }
+    return ticks;
+}
+
 }  // namespace
+
+std::vector<double> axisTicks(double lo, double hi, bool log) {
+    if (!log) {
+        return linearTicks(lo, hi);
+    }
+    if (!(lo > 0.0) || !(hi > lo)) {
+        return linearTicks(lo, hi);
+    }
+    std::vector<double> decades;
+    std::vector<double> roundValues;
+    for (int k = static_cast<int>(std::floor(std::log10(lo))); k <= std::ceil(std::log10(hi));
+         ++k) {
+        for (double m : {1.0, 2.0, 5.0}) {
+            const double v = m * std::pow(10.0, k);
+            if (v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12)) {
+                roundValues.push_back(v);
+                if (m == 1.0) {
+                    decades.push_back(v);
+                }
+            }
+        }
+    }
+    if (decades.size() >= 2) {
+        return decades;
+    }
+    if (roundValues.size() >= 2) {
+        return roundValues;
+    }
+    return linearTicks(lo, hi);
+}
 
 Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
                  std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight,
@@ -137,7 +198,6 @@ Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
     for (double& x : xs) {
         x = toAxis(x, logX);
     }
-    const auto xText = [&](double x) { return formatNumber(logX ? std::pow(10.0, x) : x); };
     const double xMin = xs.front();
     const double xMax = xs.back() > xs.front() ? xs.back() : xs.front() + 1.0;
     for (size_t p = 0; p < panels.size(); ++p) {
@@ -185,12 +245,14 @@ Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
             return plotBottom - (y - yMin) / (yMax - yMin) * (plotBottom - plotTop);
         };
 
-        for (int i = 0; i <= 4; ++i) {
-            const double gy = plotTop + i * (plotBottom - plotTop) / 4.0;
+        const auto fromAxis = [](double v, bool log) { return log ? std::pow(10.0, v) : v; };
+        const std::vector<double> yTicks =
+            axisTicks(fromAxis(yMin, panel.logY), fromAxis(yMax, panel.logY), panel.logY);
+        const double yStep = yTicks.size() >= 2 ? yTicks[1] - yTicks[0] : 0.0;
+        for (double tick : yTicks) {
+            const double gy = toY(toAxis(tick, panel.logY));
             canvas.line(plotLeft, gy, plotRight, gy, kGrid, 1.0);
-            const double value = yMax - i * (yMax - yMin) / 4.0;
-            const std::string label = panel.logY ? formatNumber(std::pow(10.0, value))
-                                                 : formatNumber(value, (yMax - yMin) / 4.0);
+            const std::string label = formatNumber(tick, panel.logY ? 0.0 : yStep);
             canvas.text(plotLeft - 8 - Canvas::textWidth(label), static_cast<int>(gy) - 6, label,
                         kAxis);
         }
@@ -210,12 +272,25 @@ Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
             canvas.text(legendX + 26, top + 8, s.label, kAxis);
             legendX += Canvas::textWidth(s.label) + (packed ? 36 : 48);
         }
-        canvas.text(plotLeft, plotBottom + 8, xText(xMin), kAxis);
-        const std::string xMaxLabel = xText(xMax);
-        canvas.text(plotRight - Canvas::textWidth(xMaxLabel), plotBottom + 8, xMaxLabel, kAxis);
+        // The x title sits mid-axis, so tick labels that would run into it are left out.
         const std::string xTitle(xLabel);
-        canvas.text((plotLeft + plotRight - Canvas::textWidth(xTitle)) / 2, plotBottom + 8, xTitle,
-                    kAxis);
+        const int titleLeft = (plotLeft + plotRight - Canvas::textWidth(xTitle)) / 2;
+        const int titleRight = titleLeft + Canvas::textWidth(xTitle);
+        const std::vector<double> xTicks =
+            axisTicks(fromAxis(xMin, logX), fromAxis(xMax, logX), logX);
+        const double xStep = xTicks.size() >= 2 ? xTicks[1] - xTicks[0] : 0.0;
+        for (double tick : xTicks) {
+            const double gx = toX(toAxis(tick, logX));
+            canvas.line(gx, plotBottom, gx, plotBottom + 4, kAxis, 1.0);
+            const std::string label = formatNumber(tick, logX ? 0.0 : xStep);
+            const int labelWidth = Canvas::textWidth(label);
+            const int left = std::clamp(static_cast<int>(gx) - labelWidth / 2, plotLeft - labelWidth / 2,
+                                        plotRight - labelWidth);
+            if (left + labelWidth + 6 < titleLeft || left > titleRight + 6) {
+                canvas.text(left, plotBottom + 8, label, kAxis);
+            }
+        }
+        canvas.text(titleLeft, plotBottom + 8, xTitle, kAxis);
 
         for (const PlotSeries& s : panel.series) {
             const Rgb color{s.red, s.green, s.blue};

@@ -29,9 +29,16 @@ struct PlotPanel {
     bool logY = false;
 };
 
+// Tick values for an axis over [lo, hi] (in data units; for a log axis, lo and hi are the
+// values, not their logs). Linear: every multiple of a step of 1, 2 or 5 × 10^k inside the range,
+// the step chosen for 4 to 10 intervals. Log: the powers of ten inside the range where there are
+// at least two, else the values 1, 2 and 5 × 10^k inside it where there are at least two, else
+// the linear ticks.
+std::vector<double> axisTicks(double lo, double hi, bool log);
+
 // Draws every panel over xs (ascending) into one image of width x (panelHeight · panels).
-// Axes are labelled with their ranges; non-finite values are skipped. With logX the x axis is
-// log10 (xs must then be positive).
+// Both axes carry ticks at round values (axisTicks); non-finite values are skipped. With logX the x
+// axis is log10 (xs must then be positive).
 Image plotPanels(std::span<const double> xs, std::string_view xLabel,
                  std::span<const PlotPanel> panels, uint32_t width, uint32_t panelHeight,
                  bool logX = false);

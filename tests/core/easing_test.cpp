@@ -211,6 +211,25 @@ TEST(EaseDerivative, cubicIsC1WhereItsPiecesMeet) {
     EXPECT_NEAR(above, 3.0, 1e-12);
 }
 
+TEST(EaseSecondDerivative, matchesACentralDifferenceOfTheDerivative) {
+    const double h = 1e-6;
+    for (Ease ease : kAllEases) {
+        for (int i = 1; i < 200; ++i) {
+            const double u = i / 200.0;
+            if (ease == Ease::Cubic && u == 0.5) {
+                continue;  // E'' jumps where the two cubic pieces meet
+            }
+            const double numeric =
+                (easeDerivative(ease, u + h) - easeDerivative(ease, u - h)) / (2.0 * h);
+            EXPECT_NEAR(easeSecondDerivative(ease, u), numeric, 1e-6)
+                << toString(ease) << " u=" << u;
+        }
+    }
+    EXPECT_NEAR(easeSecondDerivative(Ease::In, 0.0), kPi * kPi / 4.0, 1e-15);
+    EXPECT_NEAR(easeSecondDerivative(Ease::Out, 1.0), -kPi * kPi / 4.0, 1e-15);
+    EXPECT_EQ(easeSecondDerivative(Ease::Linear, 0.3), 0.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // The lecture's in-between frame times
 

@@ -338,6 +338,83 @@ TEST(TransformTrackSample, accelerationOfAnEasedMotion) {
     EXPECT_NEAR(s.acceleration.x, w * w * std::cos(0.5 * w), 1e-4);
 }
 
+// The bundled bounce (assets/bounce.json): 2.5 -> 1.0 in 0.6 s with ease "in", back up with
+// "out", looping. At the impact the speed is the full analytic speed, 1.5 · E'(1) / 0.6 with
+// E'(1) = π/2, not the ~0 a difference across the reversal gives.
+TEST(TransformTrackSample, speedAtABounceImpactIsTheAnalyticSpeed) {
+    TrackSettings settings;
+    settings.ease = {Ease::In, Ease::Out};
+    settings.loop = true;
+    settings.squashStretch.enabled = true;
+    const TransformTrack track = makeTrack({{0.0, dvec3(0, 2.5, 0), dquat(1, 0, 0, 0)},
+                                            {0.6, dvec3(0, 1.0, 0), dquat(1, 0, 0, 0)},
+                                            {1.2, dvec3(0, 2.5, 0), dquat(1, 0, 0, 0)}},
+                                           settings);
+    const double halfPi = std::numbers::pi / 2.0;
+    const double impactSpeed = 1.5 * halfPi / 0.6;
+    const TransformSample impact = track.sample(0.6);
+    EXPECT_NEAR(glm::length(impact.velocity), impactSpeed, 1e-6 * impactSpeed);
+    // One-sided at the key: the interval the key starts, so the ball is already going up.
+    EXPECT_GT(impact.velocity.y, 0.0);
+    // Just before the impact, falling at the analytic speed 1.5 · (π/2) sin(f·π/2) / 0.6.
+    const double f = (0.6 - 1e-3) / 0.6;
+    const double fallingSpeed = 1.5 * halfPi * std::sin(f * halfPi) / 0.6;
+    const TransformSample falling = track.sample(0.6 - 1e-3);
+    EXPECT_NEAR(falling.velocity.y, -fallingSpeed, 1e-6 * fallingSpeed);
+    // The top of the bounce, the loop's seam, is at rest.
+    EXPECT_NEAR(glm::length(track.sample(0.0).velocity), 0.0, 1e-12);
+    // Squash and stretch reads the same derivatives: squashed along y at the impact.
+    EXPECT_LT(impact.squashStretch.stretch, 1.0);
+    EXPECT_NEAR(std::abs(impact.squashStretch.axis.y), 1.0, 1e-9);
+}
+
+TEST(TransformTrackSample, speedAtALinearTurnaroundIsTheAnalyticSpeed) {
+    // 0 -> 4 -> 0 in x, one second each way, linear path and ease: speed 4 everywhere, the
+    // turnaround and the open end included.
+    const TransformTrack track = makeTrack({{0.0, dvec3(0), dquat(1, 0, 0, 0)},
+                                            {1.0, dvec3(4, 0, 0), dquat(1, 0, 0, 0)},
+                                            {2.0, dvec3(0), dquat(1, 0, 0, 0)}},
+                                           {});
+    for (double t : {0.0, 0.5, 1.0 - 1e-9, 1.0, 1.5, 2.0}) {
+        EXPECT_NEAR(glm::length(track.sample(t).velocity), 4.0, 4e-6) << t;
+    }
+    EXPECT_LT(track.sample(1.0).velocity.x, 0.0);  // the key starts the way back
+    EXPECT_GT(track.sample(1.0 - 1e-9).velocity.x, 0.0);
+}
+
+TEST(TransformTrackSample, analyticDerivativesMatchFineDifferencesInsideIntervals) {
+    // Every path kind, with and without constant speed, under a non-trivial ease: v and a
+    // against central differences of the positions over 1e-5 s, away from keys.
+    for (PathKind path : {PathKind::Linear, PathKind::CatmullRom, PathKind::Bezier}) {
+        for (bool constantSpeed : {false, true}) {
+            TrackSettings settings;
+            settings.path = path;
+            settings.constantSpeed = constantSpeed;
+            settings.ease = {Ease::InOut};
+            // A key's velocity jump acts only within 1/frameRate of it: far from every sample.
+            settings.frameRate = 1e4;
+            const TransformTrack track = makeTrack(keysThrough(kZigZag, 3.0), settings);
+            const double h = 1e-4;
+            for (double t : {0.2, 0.7, 1.3, 2.2, 2.8}) {
+                const TransformSample s = track.sample(t);
+                const dvec3 before = track.sample(t - h).position;
+                const dvec3 after = track.sample(t + h).position;
+                const dvec3 v = (after - before) / (2.0 * h);
+                const dvec3 a = (after - 2.0 * s.position + before) / (h * h);
+                const std::string which = std::string(toString(path)) +
+                                          (constantSpeed ? " constant speed" : "") +
+                                          " t=" + std::to_string(t);
+                // Central differences err by O(h²) (and the arc-length inversion adds its own
+                // rounding under constant speed): far below these bounds.
+                EXPECT_LT(glm::length(s.velocity - v), 1e-5 * std::max(1.0, glm::length(v)))
+                    << which;
+                EXPECT_LT(glm::length(s.acceleration - a), 1e-3 * std::max(1.0, glm::length(a)))
+                    << which;
+            }
+        }
+    }
+}
+
 TEST(TransformTrackSample, squashStretchFollowsTheSettings) {
     TrackSettings settings;
     settings.path = PathKind::CatmullRom;

@@ -31,18 +31,23 @@ struct ImageVerdict {
     io::ImageComparison comparison;
 };
 
+// The golden tolerance, as `vkmorph diff --tolerance 8 --max-fraction 0.005` judges it, plus the
+// block criterion.
+inline io::ImageTolerance goldenTolerance() {
+    return {kGoldenChannelTolerance, kGoldenMaxDifferingFraction, kMaxGoldenBlockPixels};
+}
+
 inline ImageVerdict goldenVerdict(const Image& golden, const Image& actual) {
     ImageVerdict verdict;
-    const std::optional<io::ImageComparison> comparison =
-        io::compareImages(golden, actual, kGoldenChannelTolerance);
-    if (!comparison) {
+    std::optional<io::ImageJudgement> judgement =
+        io::judgeImages(golden, actual, goldenTolerance());
+    if (!judgement) {
         verdict.message = "the sizes differ";
         return verdict;
     }
-    verdict.comparison = *comparison;
-    verdict.ok = comparison->differingFraction <= kGoldenMaxDifferingFraction &&
-                 comparison->maxBlockDifferingPixels <= kMaxGoldenBlockPixels;
-    verdict.message = io::describeComparison(*comparison, kGoldenChannelTolerance);
+    verdict.ok = judgement->within;
+    verdict.message = io::describeComparison(judgement->comparison, kGoldenChannelTolerance);
+    verdict.comparison = std::move(judgement->comparison);
     return verdict;
 }
 
@@ -50,17 +55,19 @@ inline ImageVerdict goldenVerdict(const Image& golden, const Image& actual) {
 inline ImageVerdict crossPathVerdict(const Image& reference, const Image& actual, bool exact) {
     ImageVerdict verdict;
     const uint32_t tolerance = exact ? 0 : kCrossPathChannelTolerance;
-    const std::optional<io::ImageComparison> comparison =
-        io::compareImages(reference, actual, tolerance);
-    if (!comparison) {
+    const double pixelCount = static_cast<double>(reference.width) * reference.height;
+    const double maxFraction =
+        exact || pixelCount == 0.0 ? 0.0 : static_cast<double>(kMaxCrossPathPixels) / pixelCount;
+    std::optional<io::ImageJudgement> judgement = io::judgeImages(
+        reference, actual,
+        {tolerance, maxFraction, exact ? std::nullopt : std::optional(kMaxCrossPathBlockPixels)});
+    if (!judgement) {
         verdict.message = "the sizes differ";
         return verdict;
     }
-    verdict.comparison = *comparison;
-    verdict.ok = exact ? comparison->differingPixels == 0
-                       : comparison->differingPixels <= kMaxCrossPathPixels &&
-                             comparison->maxBlockDifferingPixels <= kMaxCrossPathBlockPixels;
-    verdict.message = io::describeComparison(*comparison, tolerance);
+    verdict.ok = judgement->within;
+    verdict.message = io::describeComparison(judgement->comparison, tolerance);
+    verdict.comparison = std::move(judgement->comparison);
     return verdict;
 }
 

@@ -1,5 +1,6 @@
 #include "io/image_io.h"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -105,10 +106,17 @@ TEST(ImageIo, compareCountsDifferencesOverTolerance) {
     EXPECT_DOUBLE_EQ(result->differingFraction, 0.5);
     ASSERT_EQ(result->diff.width, 2u);
     ASSERT_EQ(result->diff.height, 2u);
-    expectPixel(result->diff, 0, 0, 0, 0, 0, 255);    // equal: black
-    expectPixel(result->diff, 1, 0, 255, 0, 0, 255);  // over tolerance: red
-    expectPixel(result->diff, 0, 1, 255, 0, 0, 255);
+    expectPixel(result->diff, 0, 0, 0, 0, 0, 255);  // equal: black
+    // Over tolerance, the heat ramp r = (d - 2) / 253: red with green 255 · 2r.
+    expectPixel(result->diff, 1, 0, 255, 2, 0, 255);   // d = 3
+    expectPixel(result->diff, 0, 1, 255, 16, 0, 255);  // d = 10
     expectPixel(result->diff, 1, 1, 64, 64, 64, 255);  // 1 of tolerance 2: half of mid grey
+    EXPECT_EQ(result->channelMax[0], 1u);
+    EXPECT_EQ(result->channelMax[1], 3u);
+    EXPECT_EQ(result->channelMax[2], 0u);
+    EXPECT_EQ(result->channelMax[3], 10u);
+    // MSE over 16 channel values: (3² + 10² + 1²) / 16.
+    EXPECT_NEAR(result->psnr, 10.0 * std::log10(255.0 * 255.0 / (110.0 / 16.0)), 1e-9);
 
     const std::optional<ImageComparison> loose = compareImages(expected, actual, 10);
     ASSERT_TRUE(loose);
@@ -129,6 +137,37 @@ TEST(ImageIo, compareIdenticalImages) {
     EXPECT_EQ(result->maxChannelDifference, 0u);
     EXPECT_EQ(result->differingPixels, 0u);
     EXPECT_EQ(result->differingFraction, 0.0);
+    EXPECT_TRUE(std::isinf(result->psnr));
+}
+
+TEST(ImageIo, heatMapReachesWhiteAtTheLargestDifference) {
+    const Image black = solidImage(1, 1, 0, 0, 0, 255);
+    const Image white = solidImage(1, 1, 255, 255, 255, 255);
+    const std::optional<ImageComparison> result = compareImages(black, white, 0);
+    ASSERT_TRUE(result);
+    expectPixel(result->diff, 0, 0, 255, 255, 255, 255);
+}
+
+TEST(ImageIo, judgeAppliesTheFractionAndTheBlockCriteria) {
+    // 16x16 with 4 differing pixels (1.5625 %), all in one 8x8 block.
+    const Image expected = solidImage(16, 16, 50, 50, 50, 255);
+    Image actual = expected;
+    for (int i = 0; i < 4; ++i) {
+        actual.rgba[size_t(i) * 4] = 90;
+    }
+    const auto judge = [&](ImageTolerance tolerance) {
+        const std::optional<ImageJudgement> judgement = judgeImages(expected, actual, tolerance);
+        EXPECT_TRUE(judgement);
+        return judgement && judgement->within;
+    };
+    EXPECT_FALSE(judge({0, 0.0, std::nullopt}));
+    EXPECT_TRUE(judge({40, 0.0, std::nullopt}));  // no channel differs by more than 40
+    EXPECT_FALSE(judge({39, 0.0, std::nullopt}));
+    EXPECT_TRUE(judge({0, 4.0 / 256.0, std::nullopt}));  // the fraction exactly at the cap
+    EXPECT_FALSE(judge({0, 3.0 / 256.0, std::nullopt}));
+    EXPECT_TRUE(judge({0, 0.5, 4u}));
+    EXPECT_FALSE(judge({0, 0.5, 3u}));  // the block criterion alone fails it
+    EXPECT_FALSE(judgeImages(expected, solidImage(16, 8, 50, 50, 50, 255), {}));
 }
 
 TEST(ImageIo, compareSizeMismatchIsNullopt) {
