@@ -154,7 +154,8 @@ int runCommandLine(int argc, char** argv) {
     CLI::App* infoApp = app.add_subcommand(
         "info",
         "Describe an OBJ pose set, a scene file or a glTF asset: meshes, targets, animations, "
-        "timing, and with --time the weights at T. Example: vkmorph info "
+        "timing, every drawn instance by name, the world bounds at --time T (default the "
+        "start), and with --time the weights at T. Example: vkmorph info "
         "assets/gltf/weights_animation.gltf --time 0.5");
     info.addOptions(infoApp);
 

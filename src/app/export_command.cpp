@@ -2,6 +2,7 @@
 // then carried to world space and written as OBJ (one `o` group per instance where the input
 // names its instances, as glTF does).
 #include <cstdio>
+#include <filesystem>
 
 #include <CLI/CLI.hpp>
 #include <glm/geometric.hpp>
@@ -25,6 +26,11 @@ bool ExportCommand::finish(std::string* error) {
         return false;
     }
     path = *render::parseMorphPath(mPathText);
+    const std::string ext = std::filesystem::path(out).extension().string();
+    if (ext != ".obj" && ext != ".OBJ") {
+        *error = "--out " + out + ": export writes an OBJ mesh; name it .obj";
+        return false;
+    }
     return true;
 }
 

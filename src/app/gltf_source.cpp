@@ -231,7 +231,7 @@ std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation
     std::string error;
     std::optional<Asset> asset = io::loadGltf(args.path, &error, args.limits.gltf);
     if (!asset) {
-        printError(error);
+        printError(withKindFound(args.path, error));
         return nullptr;
     }
     for (const std::string& warning : asset->warnings) {

@@ -66,6 +66,9 @@ int runInfo(const InfoCommand& command) {
         return kExitUsage;
     }
     std::printf("%s\n", args.path.c_str());
+    if (const std::string note = kindFoundNote(args.path); !note.empty()) {
+        std::printf("%s\n", note.c_str());
+    }
     for (const std::string& line : source->describeLines()) {
         std::printf("%s\n", line.c_str());
     }

@@ -145,6 +145,56 @@ InputKind detectInputKind(const std::string& path) {
     return ext == ".json" ? InputKind::Scene : InputKind::Obj;
 }
 
+std::string kindFoundNote(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    const char* content = nullptr;
+    InputKind kind = InputKind::Obj;
+    switch (sniffContent(path)) {
+        case Content::Glb:
+            content = "the content is binary glTF (GLB)";
+            kind = InputKind::Gltf;
+            break;
+        case Content::GltfJson:
+            content = "the content is glTF JSON (it has an \"asset\" object)";
+            kind = InputKind::Gltf;
+            break;
+        case Content::OtherJson:
+            content = "the content is JSON without an \"asset\" object";
+            kind = ext == ".gltf" ? InputKind::Gltf : InputKind::Scene;
+            break;
+        case Content::Text:
+            kind = detectInputKind(path);
+            if (kind != InputKind::Obj) {
+                // The name decided: say that the content does not fit it.
+                return "read as " + std::string("a ") + describe(kind) +
+                       " by its name, but the content is text, not JSON";
+            }
+            content = "the content is text, not JSON";
+            break;
+        case Content::Unknown:
+            return {};
+    }
+    const bool nameAgrees = (kind == InputKind::Obj && ext == ".obj") ||
+                            (kind == InputKind::Scene && ext == ".json") ||
+                            (kind == InputKind::Gltf && (ext == ".gltf" || ext == ".glb"));
+    if (nameAgrees) {
+        return {};
+    }
+    return "read by content as " + std::string(kind == InputKind::Obj ? "an " : "a ") +
+           describe(kind) + ": " + content;
+}
+
+std::string withKindFound(const std::string& path, const std::string& error) {
+    const std::string note = kindFoundNote(path);
+    if (note.empty()) {
+        return error;
+    }
+    if (error.rfind(path, 0) == 0) {
+        return path + " (" + note + ")" + error.substr(path.size());
+    }
+    return path + " (" + note + "): " + error;
+}
+
 double MorphSource::frameTime(uint32_t frame, uint32_t frameCount) const {
     return sequenceFrameTime(frame, frameCount, mStartTime, mDuration, mLoop);
 }
@@ -266,8 +316,9 @@ bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
 bool rejectOption(const SourceArgs& args, InputKind kind, bool given, const char* option,
                   const char* appliesTo) {
     if (given) {
-        printError(args.path + " is a " + describe(kind) + ": " + option + " applies to " +
-                   appliesTo);
+        const std::string note = kindFoundNote(args.path);
+        printError(args.path + " is a " + describe(kind) + (note.empty() ? "" : " (" + note + ")") +
+                   ": " + option + " applies to " + appliesTo);
     }
     return given;
 }

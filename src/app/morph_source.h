@@ -36,6 +36,17 @@ const char* describe(InputKind kind);
 // the loader that reports the problem is the one the user meant.
 InputKind detectInputKind(const std::string& path);
 
+// Where the content decided a kind that the file's name does not say (JSON named .obj, a glTF
+// named .bin, OBJ text named .json), the words for messages: "read by content as a scene file:
+// the content is JSON", or, where the name decided against the content, "read as a scene file
+// by its name, but the content is text, not JSON"; empty where name and content agree or the
+// content decides nothing.
+std::string kindFoundNote(const std::string& path);
+
+// A loader's error about `path`, with kindFoundNote after the path where there is one:
+// "x.obj (read by content as a scene file: the content is JSON): not valid JSON: ...".
+std::string withKindFound(const std::string& path, const std::string& error);
+
 // What the command line says about the input and its timing, for every command alike. Which of
 // these apply depends on the kind (see openSource); the command decides between --time and
 // --frames.

@@ -73,7 +73,7 @@ std::unique_ptr<MorphSource> openObjSource(const SourceArgs& args) {
     std::optional<MorphMesh> mesh =
         io::loadObjMorphSet(args.path, args.targetPaths, &error, args.limits.obj);
     if (!mesh) {
-        printError(error);
+        printError(withKindFound(args.path, error));
         return nullptr;
     }
     return std::make_unique<ObjSource>(args, std::move(*mesh));

@@ -93,7 +93,7 @@ std::unique_ptr<MorphSource> openSceneSource(const SourceArgs& args) {
     std::string error;
     std::optional<io::SceneFile> scene = io::loadScene(args.path, &error);
     if (!scene) {
-        printError(error);
+        printError(withKindFound(args.path, error));
         return nullptr;
     }
     std::unique_ptr<MorphSource> body;

@@ -20,9 +20,8 @@ protected:
         image.height = height;
         for (uint32_t y = 0; y < height; ++y) {
             for (uint32_t x = 0; x < width; ++x) {
-                image.rgba.insert(image.rgba.end(),
-                                  {static_cast<uint8_t>(10 * x), static_cast<uint8_t>(20 * y),
-                                   100, 255});
+                image.rgba.insert(image.rgba.end(), {static_cast<uint8_t>(10 * x),
+                                                     static_cast<uint8_t>(20 * y), 100, 255});
             }
         }
         return image;

@@ -254,6 +254,48 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
     EXPECT_GT(applied, 0u) << "no option applied: the matrix checked nothing";
 }
 
+// `diff` takes two PNG images, not an input: every input option is a one-line usage error naming
+// it, and its own options change its output (or, --out, write the heat map). The input commands
+// in turn reject diff's options by name.
+using CliMatrixDiffTest = CliTest;
+
+TEST_F(CliMatrixDiffTest, diffTakesItsOwnOptionsAndRejectsTheInputOnes) {
+    const std::string expected = asset("golden/default/cube_256x256.png");
+    const std::string actual = asset("golden/default/star_twist_256x256.png");
+    const RunResult base = run({"diff", expected, actual});
+    ASSERT_EQ(base.exitCode, 1) << base.err;  // two different poses: outside tolerance 0
+    const Input anyInput = kInputs[0];
+    for (Option option : options(anyInput)) {
+        SCOPED_TRACE(option.name);
+        if (option.args[0] == "--target") {
+            option.args[1] = asset("blob_star.obj");
+        }
+        std::vector<std::string> args = {"diff", expected, actual};
+        args.insert(args.end(), option.args.begin(), option.args.end());
+        expectOneErrorLine(run(args), option.name);
+    }
+    const std::vector<std::vector<std::string>> own = {{"--tolerance", "200"},
+                                                       {"--max-fraction", "0.9"}};
+    for (const std::vector<std::string>& option : own) {
+        SCOPED_TRACE(option[0]);
+        std::vector<std::string> args = {"diff", expected, actual};
+        args.insert(args.end(), option.begin(), option.end());
+        const RunResult r = run(args);
+        EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+        EXPECT_NE(r.out, base.out) << "the option left the output unchanged";
+    }
+    const fs::path heat = mDir / "heat.png";
+    const RunResult withOut = run({"diff", expected, actual, "--out", heat.string()});
+    EXPECT_EQ(withOut.exitCode, 1);
+    EXPECT_TRUE(fs::exists(heat));
+    for (const char* command : kCommands) {
+        for (const char* option : {"--tolerance", "--max-fraction"}) {
+            SCOPED_TRACE(std::string(command) + " " + option);
+            expectOneErrorLine(run({command, asset("bounce.json"), option, "1"}), option);
+        }
+    }
+}
+
 std::string caseName(const ::testing::TestParamInfo<CliMatrixTest::ParamType>& info) {
     return std::string(std::get<0>(info.param)) + "_" + std::get<1>(info.param).name;
 }

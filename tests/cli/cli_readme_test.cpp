@@ -1,6 +1,7 @@
 // Every `build/vkmorph ...` example in README.md runs, as written, on the bundled assets: each
-// in a fresh folder that holds `assets` (a link to the repository's), with `build/vkmorph`
-// replaced by the binary under test and --validation added, so a validation message fails it.
+// in a fresh folder that holds `assets` (a link to the repository's), with every `build/vkmorph`
+// of the line replaced by the binary under test and --validation added, so a validation message
+// fails it.
 #include <fstream>
 #include <sstream>
 
@@ -51,9 +52,16 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
         const fs::path dir = mDir / ("example" + std::to_string(index++));
         fs::create_directories(dir);
         fs::create_directory_symlink(fs::path(VKMORPH_SOURCE_DIR) / "assets", dir / "assets");
-        const std::string rest = command.substr(std::string("build/vkmorph").size());
-        const std::string shell = "cd " + quote(dir.string()) + " && " + quote(VKMORPH_EXE) +
-                                  " --validation" + rest + " >stdout.txt 2>stderr.txt";
+        // Every call in the line, so an example may chain them (render, then diff the result).
+        std::string line = command;
+        const std::string program = "build/vkmorph ";
+        const std::string replacement = quote(VKMORPH_EXE) + " --validation ";
+        for (size_t at = 0; (at = line.find(program, at)) != std::string::npos;
+             at += replacement.size()) {
+            line.replace(at, program.size(), replacement);
+        }
+        const std::string shell =
+            "cd " + quote(dir.string()) + " && { " + line + "; } >stdout.txt 2>stderr.txt";
         const int status = std::system(shell.c_str());
         const std::string err = readFile(dir / "stderr.txt");
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;
