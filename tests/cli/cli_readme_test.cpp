@@ -61,7 +61,8 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
             line.replace(at, program.size(), replacement);
         }
         const std::string shell =
-            "cd " + quote(dir.string()) + " && { " + line + "; } >stdout.txt 2>stderr.txt";
+            // A newline ends the group, since a line may end in a # comment.
+            "cd " + quote(dir.string()) + " && { " + line + "\n} >stdout.txt 2>stderr.txt";
         const int status = std::system(shell.c_str());
         const std::string err = readFile(dir / "stderr.txt");
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << err;
