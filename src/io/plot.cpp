@@ -284,8 +284,8 @@ Image plotPanels(std::span<const double> linearXs, std::string_view xLabel,
             canvas.line(gx, plotBottom, gx, plotBottom + 4, kAxis, 1.0);
             const std::string label = formatNumber(tick, logX ? 0.0 : xStep);
             const int labelWidth = Canvas::textWidth(label);
-            const int left = std::clamp(static_cast<int>(gx) - labelWidth / 2, plotLeft - labelWidth / 2,
-                                        plotRight - labelWidth);
+            const int left = std::clamp(static_cast<int>(gx) - labelWidth / 2,
+                                        plotLeft - labelWidth / 2, plotRight - labelWidth);
             if (left + labelWidth + 6 < titleLeft || left > titleRight + 6) {
                 canvas.text(left, plotBottom + 8, label, kAxis);
             }
