@@ -113,6 +113,7 @@ vkmorph_library(morph_core
     src/core/bench_mesh.cpp
     src/core/timing.cpp
     src/core/camera.cpp
+    src/core/image.cpp
     src/core/easing.cpp
     src/core/curve.cpp
     src/core/animation.cpp
@@ -185,6 +186,7 @@ vkmorph_library(morph_app
     src/app/scene_source.cpp
     src/app/gltf_source.cpp
     src/app/source_options.cpp
+    src/app/view_options.cpp
     src/app/command_support.cpp
     src/app/render_command.cpp
     src/app/export_command.cpp

@@ -441,9 +441,18 @@ OutputFile makeWeightsAnimation() {
     mesh["name"] = "animated_grid";
     mesh["primitives"] = Json::array({std::move(primitive)});
 
+    // A perspective camera (no zfar: infinite) 3.5 in front of the grid, turned 8 degrees about
+    // Y so that it looks back at the grid's centre from x = 0.5: `render --gltf-camera 0`.
+    root["cameras"] = Json::array({{{"name", "front"},
+                                    {"type", "perspective"},
+                                    {"perspective", {{"yfov", 0.6}, {"znear", 0.05}}}}});
     root["scene"] = 0;
-    root["scenes"] = oneScene({0});
-    root["nodes"] = Json::array({{{"name", "animated_grid"}, {"mesh", 0}}});
+    root["scenes"] = oneScene({0, 1});
+    root["nodes"] = Json::array({{{"name", "animated_grid"}, {"mesh", 0}},
+                                 {{"name", "front_camera"},
+                                  {"camera", 0},
+                                  {"translation", {0.5, 0.3, 3.5}},
+                                  {"rotation", {0.0, 0.0697565, 0.0, 0.9975641}}}});
     root["meshes"] = Json::array({std::move(mesh)});
     root["animations"] = Json::array({std::move(cubic), std::move(step)});
     return {"weights_animation.gltf", builder.finishEmbedded(root)};
@@ -710,11 +719,11 @@ std::vector<OutputFile> makeStripsFans() {
             {"strips_fans.bin", std::string(bin.begin(), bin.end())}};
 }
 
-// g. A GLB with scene roots [2, 1]: node 2 (mesh 0, at (1, 0, 0)) has children [3, 4]; node 3
+// g. A GLB with scene roots [2, 1, 5]: node 2 (mesh 0, at (1, 0, 0)) has children [3, 4]; node 3
 // (mesh 1, at (0, 2, 0)) has child 0 (mesh 2, at (0, 0, 3)); node 4 (mesh 2) scales by 2; node 1
 // (mesh 1) sits at (-5, 0, 0). Draw order: nodes 2, 3, 0, 4, 1. Meshes: 0 a triangle (3
 // vertices), 1 a 2 x 2 grid (4), 2 a 3 x 3 grid (9); each one dense target moving every vertex
-// by (0, 0, 0.5 (mesh + 1)).
+// by (0, 0, 0.5 (mesh + 1)). Node 5 carries an orthographic camera.
 OutputFile makeHierarchy() {
     Builder builder;
     Json root = makeRoot();
@@ -750,9 +759,15 @@ OutputFile makeHierarchy() {
     nodes.push_back(
         {{"name", "child_a1"}, {"mesh", 1}, {"children", {0}}, {"translation", {0.0, 2.0, 0.0}}});
     nodes.push_back({{"name", "child_a2"}, {"mesh", 2}, {"scale", {2.0, 2.0, 2.0}}});
+    // An orthographic camera in front of the whole hierarchy, looking down -Z.
+    nodes.push_back({{"name", "ortho_camera"}, {"camera", 0}, {"translation", {-1.5, 1.5, 20.0}}});
+    root["cameras"] = Json::array(
+        {{{"name", "ortho"},
+          {"type", "orthographic"},
+          {"orthographic", {{"xmag", 5.0}, {"ymag", 5.0}, {"znear", 0.1}, {"zfar", 50.0}}}}});
 
     root["scene"] = 0;
-    root["scenes"] = oneScene({2, 1});
+    root["scenes"] = oneScene({2, 1, 5});
     root["nodes"] = std::move(nodes);
     root["meshes"] = std::move(meshes);
     const Bytes bin = builder.finish(root, "");

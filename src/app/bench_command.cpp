@@ -616,8 +616,7 @@ int runFile(BenchRun& run) {
     run.input["frames"] = frames;
 
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
-    const Camera camera =
-        source->sequenceCamera(animation ? std::nullopt : std::optional<double>(stillTime), aspect);
+    const Camera camera = source->viewCamera(ViewArgs{}, times, aspect);
     // The file's density from its own deltas, before any quantization flushes small ones to
     // zero: every format's records share it, so they meet seed's for speedup_vs_seed.
     uint64_t nonzero = 0;

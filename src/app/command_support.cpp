@@ -248,6 +248,7 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     options.height = command.height;
     options.path = command.path;
     options.multisample = command.multisample;
+    options.background = command.view.background;
     return options;
 }
 

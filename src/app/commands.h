@@ -6,6 +6,7 @@
 // 1 runtime failure (Vulkan, I/O), 2 bad input or usage.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -59,6 +60,31 @@ private:
     CLI::Option* mPeriod = nullptr;
 };
 
+// How `render` sees its input (core/camera.h does the math): --up, --camera, --look-at, --fov,
+// --background and --gltf-camera. Every number is checked: finite, yaw any angle, pitch in
+// [-90, 90], distance > 0, fov in (0, 180), colour components in [0, 1], EYE != TARGET.
+struct ViewOptions {
+    ViewArgs view;
+    // The image's background, R, G, B, A in [0, 1] as written to the PNG (0.5 -> 128).
+    std::array<float, 4> background = render::kDefaultBackground;
+
+    void add(CLI::App* command);
+    // Moves the parsed values into view, background and the source's up axis and camera.
+    bool finish(SourceArgs& source, std::string* error);
+
+private:
+    std::string mUpText = "y";
+    std::string mCameraText;
+    std::string mLookAtText;
+    std::string mBackgroundText;
+    float mFovDegrees = kDefaultFovDegrees;
+    int mGltfCamera = -1;
+    CLI::Option* mCamera = nullptr;
+    CLI::Option* mLookAt = nullptr;
+    CLI::Option* mBackground = nullptr;
+    CLI::Option* mGltfCameraOption = nullptr;
+};
+
 // --path vertex|compute|cpu, for render and export: the names are render's own
 // (render::toString), so the list cannot drift.
 void addPathOption(CLI::App* command, std::string& pathText, const std::string& help);
@@ -67,6 +93,7 @@ void addPathOption(CLI::App* command, std::string& pathText, const std::string& 
 // folder of frames with a contact sheet.
 struct RenderCommand {
     SourceOptions source;
+    ViewOptions view;
     render::MorphPath path = render::MorphPath::Vertex;
     uint32_t width = 512;
     uint32_t height = 512;

@@ -1,6 +1,7 @@
 // glTF and GLB input: the asset is posed by core's evaluateAsset (the chosen animation, weight
 // precedence, node hierarchy), and every triangle primitive of the chosen scene is one instance,
 // drawn with its node's world matrix and its mesh's weights.
+#include <algorithm>
 #include <cassert>
 #include <charconv>
 #include <cstdio>
@@ -94,11 +95,14 @@ std::string formatted(const char* format, double a, double b, double c) {
 
 class GltfSource final : public MorphSource {
 public:
-    GltfSource(const std::string& path, Asset asset, AssetPose pose, std::vector<DrawItem> items)
+    GltfSource(const std::string& path, Asset asset, AssetPose pose, std::vector<DrawItem> items,
+               int cameraIndex)
         : MorphSource(InputKind::Gltf, path),
           mAsset(std::move(asset)),
           mPose(std::move(pose)),
-          mItems(std::move(items)) {
+          mItems(std::move(items)),
+          mCameraIndex(cameraIndex) {
+        mUsesFileCamera = cameraIndex >= 0;
         for (const DrawItem& item : mItems) {
             mInstances.push_back(&meshOf(item));
             const AssetNode& node = mAsset.nodes[item.node];
@@ -123,6 +127,21 @@ public:
     std::vector<std::string> describeLines() const override;
 
 protected:
+    std::optional<std::pair<AssetCamera, glm::dmat4>> fileCamera(double t) const override {
+        AssetPose pose = mPose;
+        pose.time = t;
+        std::string error;
+        std::vector<CameraItem> cameras;
+        evaluateAsset(mAsset, pose, &error, &cameras);
+        // The first node that carries the camera, in draw order; openGltf checked there is one.
+        for (const CameraItem& item : cameras) {
+            if (item.camera == mCameraIndex) {
+                return std::make_pair(mAsset.cameras[static_cast<size_t>(item.camera)], item.world);
+            }
+        }
+        return std::nullopt;
+    }
+
     FrameInput evaluate(double t) const override {
         AssetPose pose = mPose;
         pose.time = t;
@@ -148,6 +167,7 @@ private:
     Asset mAsset;
     AssetPose mPose;
     std::vector<DrawItem> mItems;  // at the first evaluation; the list is the same at any time
+    int mCameraIndex = -1;         // --gltf-camera
 };
 
 std::vector<std::string> GltfSource::describeLines() const {
@@ -203,6 +223,19 @@ std::vector<std::string> GltfSource::describeLines() const {
             }
         }
     }
+    for (size_t c = 0; c < asset.cameras.size(); ++c) {
+        const AssetCamera& camera = asset.cameras[c];
+        lines.push_back("camera " + std::to_string(c) + " '" + camera.name + "': " +
+                        (camera.orthographic
+                             ? formatted("orthographic, xmag %.6g, ymag %.6g, znear %.6g",
+                                         camera.xmag, camera.ymag, camera.znear) +
+                                   formatted(", zfar %.6g", *camera.zfar, 0.0, 0.0)
+                             : formatted("perspective, yfov %.6g rad, znear %.6g", camera.yfov,
+                                         camera.znear, 0.0) +
+                                   (camera.zfar ? formatted(", zfar %.6g", *camera.zfar, 0.0, 0.0)
+                                                : std::string(", no zfar (infinite)"))) +
+                        " (render --gltf-camera " + std::to_string(c) + ")");
+    }
     for (size_t a = 0; a < asset.animations.size(); ++a) {
         const AssetAnimation& animation = asset.animations[a];
         lines.push_back("animation " + std::to_string(a) + " '" + animation.name + "': " +
@@ -223,6 +256,27 @@ std::vector<std::string> GltfSource::describeLines() const {
         lines.push_back("warning: " + warning);
     }
     return lines;
+}
+
+// --gltf-camera N names one of the file's cameras that a node of the chosen scene carries.
+bool checkCamera(const Asset& asset, const SourceArgs& args, std::span<const CameraItem> placed) {
+    const std::string option = "--gltf-camera " + std::to_string(args.gltfCamera);
+    if (asset.cameras.empty()) {
+        printError(args.path + ": " + option + ": the glTF asset has no cameras");
+        return false;
+    }
+    if (static_cast<size_t>(args.gltfCamera) >= asset.cameras.size()) {
+        printError(args.path + ": " + option + " is out of range (the asset has " +
+                   std::to_string(asset.cameras.size()) + " camera(s), 0.." +
+                   std::to_string(asset.cameras.size() - 1) + ")");
+        return false;
+    }
+    if (std::none_of(placed.begin(), placed.end(),
+                     [&](const CameraItem& item) { return item.camera == args.gltfCamera; })) {
+        printError(args.path + ": " + option + ": no node of the scene carries that camera");
+        return false;
+    }
+    return true;
 }
 
 // Loads the asset and evaluates the pose once, which checks the scene, the animation and
@@ -247,13 +301,17 @@ std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation
     if (pose.animation >= 0) {
         pose.time = asset->animations[pose.animation].startTime();
     }
-    std::optional<std::vector<DrawItem>> items = evaluateAsset(*asset, pose, &error);
+    std::vector<CameraItem> cameras;
+    std::optional<std::vector<DrawItem>> items = evaluateAsset(*asset, pose, &error, &cameras);
     if (!items) {
         printError(args.path + ": " + error);
         return nullptr;
     }
+    if (args.gltfCamera >= 0 && !checkCamera(*asset, args, cameras)) {
+        return nullptr;
+    }
     return std::make_unique<GltfSource>(args.path, std::move(*asset), std::move(pose),
-                                        std::move(*items));
+                                        std::move(*items), args.gltfCamera);
 }
 
 }  // namespace

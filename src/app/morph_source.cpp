@@ -169,32 +169,27 @@ FrameInput MorphSource::frameAt(double t) const {
                                     mWeightsOverride->begin() + static_cast<ptrdiff_t>(count));
         }
     }
+    if (mUpRotation != glm::mat4(1.0f)) {
+        for (glm::mat4& model : input.models) {
+            model = mUpRotation * model;
+        }
+    }
     return input;
 }
 
 void MorphSource::finishInstances() {
-    mSpheres.clear();
     mMagnitudes.clear();
-    // Per distinct mesh: its bounding sphere and largest magnitudes, shared by its instances.
-    struct Known {
-        const MorphMesh* mesh;
-        Sphere sphere;
-        std::shared_ptr<const MorphMagnitudes> magnitudes;
-    };
-    std::vector<Known> known;
+    // Per distinct mesh: its largest magnitudes, shared by its instances.
+    std::vector<std::pair<const MorphMesh*, std::shared_ptr<const MorphMagnitudes>>> known;
     for (const MorphMesh* mesh : mInstances) {
         auto found = std::find_if(known.begin(), known.end(),
-                                  [&](const Known& entry) { return entry.mesh == mesh; });
+                                  [&](const auto& entry) { return entry.first == mesh; });
         if (found == known.end()) {
-            Sphere sphere;
-            sphere.center = morphBounds(*mesh).center();
-            sphere.radius = morphRadius(*mesh, sphere.center);
-            known.push_back(
-                {mesh, sphere, std::make_shared<const MorphMagnitudes>(morphMagnitudes(*mesh))});
+            known.emplace_back(mesh,
+                               std::make_shared<const MorphMagnitudes>(morphMagnitudes(*mesh)));
             found = known.end() - 1;
         }
-        mSpheres.push_back(found->sphere);
-        mMagnitudes.push_back(found->magnitudes);
+        mMagnitudes.push_back(found->second);
     }
 }
 
@@ -220,33 +215,52 @@ bool MorphSource::framesStayFinite(std::span<const double> times) const {
     return true;
 }
 
-Camera MorphSource::frameCamera(std::span<const double> times, float aspectRatio) const {
-    std::vector<glm::vec3> centers;
-    std::vector<float> radii;
-    for (double t : times) {
-        const FrameInput input = evaluate(t);
-        for (size_t i = 0; i < input.models.size() && i < mSpheres.size(); ++i) {
-            const glm::mat4& model = input.models[i];
-            // The largest axis scale carries the radius through squash and stretch and node
-            // scales.
-            float scale = 0.0f;
-            for (int c = 0; c < 3; ++c) {
-                scale = std::max(scale, glm::length(glm::vec3(model[c])));
-            }
-            centers.push_back(glm::vec3(model * glm::vec4(mSpheres[i].center, 1.0f)));
-            radii.push_back(mSpheres[i].radius * scale);
-        }
-    }
-    return frameSpheres(centers, radii, aspectRatio);
+std::optional<std::pair<AssetCamera, glm::dmat4>> MorphSource::fileCamera(double) const {
+    return std::nullopt;
 }
 
-Camera MorphSource::sequenceCamera(std::optional<double> stillTime, float aspectRatio) const {
-    if (stillTime) {
-        const double times[] = {*stillTime};
-        return frameCamera(times, aspectRatio);
+Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> times,
+                               float aspectRatio) const {
+    const double firstTime = times.empty() ? mStartTime : times.front();
+    if (mUsesFileCamera) {
+        if (const auto placed = fileCamera(firstTime)) {
+            const auto& [camera, node] = *placed;
+            // The image's aspect ratio, not the camera's aspectRatio: the picture is never
+            // stretched (glTF 2.0 §3.10.1 lets the viewport decide). An orthographic camera keeps
+            // its ymag and widens or narrows xmag to match.
+            const glm::dmat4 world = glm::dmat4(mUpRotation) * node;
+            return camera.orthographic
+                       ? orthographicAt(world, std::abs(camera.ymag) * aspectRatio,
+                                        std::abs(camera.ymag), camera.znear, *camera.zfar)
+                       : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
+        }
     }
-    constexpr uint32_t kCameraSamples = 64;
-    return frameCamera(frameTimes(kCameraSamples), aspectRatio);
+    const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
+                                        : orbitBasis(view.yawDegrees, view.pitchDegrees);
+    // Every vertex that is drawn, morphed by the CPU reference at each frame's weights and carried
+    // by its instance's world matrix.
+    FramingPoints points(basis);
+    std::vector<Vertex> morphed;
+    for (double t : times) {
+        const FrameInput input = frameAt(t);
+        for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
+            const MorphMesh& mesh = *mInstances[i];
+            morphed.resize(mesh.vertexCount());
+            blendMorphTargets(mesh, input.weights[i].data(), input.weights[i].size(),
+                              morphed.data());
+            const glm::mat4& model = input.models[i];
+            for (const Vertex& v : morphed) {
+                points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+            }
+        }
+    }
+    if (view.lookAt) {
+        return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
+    }
+    if (view.distance) {
+        return orbitAtDistance(points, *view.distance, view.fovDegrees, aspectRatio);
+    }
+    return fitPerspective(points, view.fovDegrees, aspectRatio);
 }
 
 namespace {
@@ -279,6 +293,8 @@ bool rejectOptionsForKind(const SourceArgs& args, InputKind kind) {
                                                      : "OBJ input (a glTF file holds its targets)";
     return (!obj && rejectOption(args, kind, !args.targetPaths.empty(), "--target", sceneMesh)) ||
            (!gltf && rejectOption(args, kind, args.gltfScene >= 0, "--scene", "glTF input")) ||
+           (!gltf && rejectOption(args, kind, args.gltfCamera >= 0, "--gltf-camera",
+                                  "glTF input (the file's own cameras)")) ||
            (!gltf &&
             rejectOption(args, kind, !args.animation.empty(), "--animation", "glTF input")) ||
            (!gltf && rejectOption(args, kind, args.loop, "--loop",
@@ -318,6 +334,7 @@ std::unique_ptr<MorphSource> openSource(const SourceArgs& args) {
     if (!source) {
         return nullptr;
     }
+    source->setUpAxis(args.up);
     // Options that apply to the kind but find nothing to act on in this file.
     const std::span<const MorphMesh* const> instances = source->instances();
     const bool morphed = std::any_of(instances.begin(), instances.end(),

@@ -16,6 +16,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "core/animation.h"
+#include "core/asset.h"
 #include "core/camera.h"
 #include "core/mesh.h"
 #include "core/morph.h"
@@ -50,7 +51,19 @@ struct SourceArgs {
     std::optional<double> periodSeconds;        // --period (OBJ); default 2
     std::optional<double> time;                 // --time T
     std::optional<uint32_t> frameCount;         // --frames N
+    UpAxis up = UpAxis::PositiveY;              // --up (render): turns every frame to Y-up
+    int gltfCamera = -1;                        // --gltf-camera N (glTF); -1: a framed camera
     InputLimits limits;
+};
+
+// How `render` places its camera (--camera, --look-at, --fov). Without --look-at the camera
+// orbits the drawn bounds at yaw and pitch; without a distance it is fitted to what is drawn.
+struct ViewArgs {
+    double yawDegrees = kDefaultYawDegrees;
+    double pitchDegrees = kDefaultPitchDegrees;
+    std::optional<float> distance;
+    std::optional<std::pair<glm::dvec3, glm::dvec3>> lookAt;  // eye, target
+    float fovDegrees = kDefaultFovDegrees;
 };
 
 // What one frame draws: per instance, its weights and its object -> world transform.
@@ -90,14 +103,18 @@ public:
     double frameTime(uint32_t frame, uint32_t frameCount) const;
     std::vector<double> frameTimes(uint32_t frameCount) const;
 
-    // Every instance's weights and model matrix at time t, with --weights applied.
+    // --up: every frame's models are turned by upAxisRotation (core/camera.h).
+    void setUpAxis(UpAxis up) { mUpRotation = upAxisRotation(up); }
+
+    // Every instance's weights and model matrix at time t, with --weights and --up applied.
     FrameInput frameAt(double t) const;
 
-    // A camera that holds every instance at each of the given times: each mesh's bounding sphere
-    // over all its poses (computed once per mesh), carried by the instance's transform.
-    Camera frameCamera(std::span<const double> times, float aspectRatio) const;
-    // The camera for the whole sequence: the still's time, or 64 samples over the range.
-    Camera sequenceCamera(std::optional<double> stillTime, float aspectRatio) const;
+    // The one camera of a render, for every input kind: the glTF camera of --gltf-camera (its
+    // node at the first of `times`), else a camera placed by `view` that sees every morphed
+    // vertex of every instance at each of `times` (the frames that are drawn), computed once.
+    // Framed (no --look-at, no distance), it fits those points exactly (core/camera.h,
+    // fitPerspective) for the image's aspect ratio, whatever the weights.
+    Camera viewCamera(const ViewArgs& view, std::span<const double> times, float aspectRatio) const;
 
     // Whether every instance of the frame at each time stays finite in float32 on every path
     // (core/morph.h, morphStaysFinite): finite inputs can still overflow, e.g. weights of 1000 on
@@ -114,8 +131,11 @@ protected:
     MorphSource(InputKind kind, std::string path) : mKind(kind), mPath(std::move(path)) {}
     // Weights and transforms at t, before --weights is applied.
     virtual FrameInput evaluate(double t) const = 0;
-    // Called once after the instances are set: caches each mesh's bounding sphere.
+    // Called once after the instances are set: caches each mesh's largest magnitudes.
     void finishInstances();
+    // The world matrix of the --gltf-camera node at t, and the camera (glTF sources only; the
+    // source checked the index when it opened).
+    virtual std::optional<std::pair<AssetCamera, glm::dmat4>> fileCamera(double t) const;
 
     std::vector<const MorphMesh*> mInstances;
     std::vector<std::string> mInstanceNames;
@@ -124,16 +144,12 @@ protected:
     double mDuration = 0.0;
     bool mLoop = false;
     std::optional<std::vector<float>> mWeightsOverride;
+    glm::mat4 mUpRotation{1.0f};
+    bool mUsesFileCamera = false;
 
 private:
-    struct Sphere {
-        glm::vec3 center{0.0f};
-        float radius = 0.0f;
-    };
-
     InputKind mKind;
     std::string mPath;
-    std::vector<Sphere> mSpheres;  // per instance, in object space
     std::vector<std::shared_ptr<const MorphMagnitudes>> mMagnitudes;  // per instance
 };
 

@@ -40,6 +40,10 @@ public:
         for (size_t k = 0; k < mTargetNames.size(); ++k) {
             lines.push_back("  target " + std::to_string(k) + " '" + mTargetNames[k] + "'");
         }
+        if (mMesh.targetCount() == 0) {
+            lines.push_back("timing: none (a mesh without targets is drawn as it is)");
+            return lines;
+        }
         char timing[128];
         std::snprintf(timing, sizeof(timing), "timing: a loop of %.6g s through the targets%s",
                       mPeriodSeconds, mPingPong ? ", ping-pong" : "");

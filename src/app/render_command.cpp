@@ -48,6 +48,7 @@ void addPathOption(CLI::App* command, std::string& pathText, const std::string& 
 
 void RenderCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOrFrames);
+    view.add(command);
     command->add_option("--push-log", pushLog, "Write the push constants of every frame as CSV")
         ->type_name("FILE.csv");
     addPathOption(command, mPathText,
@@ -60,7 +61,7 @@ void RenderCommand::addOptions(CLI::App* command) {
 }
 
 bool RenderCommand::finish(std::string* error) {
-    if (!source.finish(error) ||
+    if (!source.finish(error) || !view.finish(source.args, error) ||
         !parseSize(mSizeText, render::kMaxImageSide, &width, &height, error)) {
         return false;
     }
@@ -94,8 +95,8 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
         return openExitCode;
     }
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
-    session->renderer->setCamera(source->sequenceCamera(
-        animation ? std::nullopt : std::optional<double>(stillTime), aspect));
+    // Framed once on every frame that is drawn.
+    session->renderer->setCamera(source->viewCamera(command.view.view, times, aspect));
     const int exitCode = animation ? renderAnimation(*session, command, *source, *args.frameCount)
                                    : renderStill(*session, command, source->frameAt(stillTime));
     return closeSession(session, exitCode);

@@ -313,7 +313,8 @@ void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, f
 }
 
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
-                                                   std::string* error) {
+                                                   std::string* error,
+                                                   std::vector<CameraItem>* cameras) {
     const int sceneIndex = pose.scene == -1 ? asset.defaultScene : pose.scene;
     if (sceneIndex < 0 || static_cast<size_t>(sceneIndex) >= asset.scenes.size()) {
         fail(error, outOfRange("scene", sceneIndex, asset.scenes.size()));
@@ -366,6 +367,9 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
                 items.push_back({index, node.mesh, static_cast<int>(p), world, weights});
             }
+        }
+        if (node.camera != -1 && cameras != nullptr) {
+            cameras->push_back({index, node.camera, world});
         }
         stack.push_back({index, world, 0});
         return true;

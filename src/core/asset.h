@@ -55,6 +55,7 @@ struct AssetNode {
     glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
     glm::dvec3 scale{1.0};
     int mesh = -1;
+    int camera = -1;  // an index into Asset::cameras, or -1
     std::vector<int> children;
     std::vector<float> weights;  // node.weights (empty = none given)
 };
@@ -85,8 +86,21 @@ struct AssetAnimation {
     double endTime() const;    // the largest
 };
 
+// A glTF camera (§3.10 "Cameras"), as the loader validated it: yfov in (0, pi), znear > 0 and
+// zfar > znear (or none) for a perspective camera; xmag, ymag non-zero and zfar > znear >= 0 for
+// an orthographic one.
+struct AssetCamera {
+    std::string name;
+    bool orthographic = false;
+    double yfov = 0.0;              // radians (perspective)
+    double xmag = 0.0, ymag = 0.0;  // half extents of the view volume (orthographic)
+    double znear = 0.0;
+    std::optional<double> zfar;  // empty: infinite (perspective only)
+};
+
 struct Asset {
     std::vector<AssetNode> nodes;
+    std::vector<AssetCamera> cameras;
     std::vector<AssetMesh> meshes;
     std::vector<std::vector<int>> scenes;  // root nodes of each scene
     int defaultScene = 0;                  // glTF `scene`, or 0
@@ -114,6 +128,13 @@ struct DrawItem {
     std::vector<float> weights;  // one per target of the mesh
 };
 
+// A camera node of the evaluated scene: which camera, on which node, with the node's world matrix.
+struct CameraItem {
+    int node = 0;
+    int camera = 0;
+    glm::dmat4 world{1.0};
+};
+
 struct AssetPose {
     int scene = -1;      // -1: the asset's default scene
     int animation = -1;  // -1: none
@@ -128,8 +149,10 @@ struct AssetPose {
 // animation, or an override whose length differs from a mesh's target count. The asset must be
 // as the loader validates it (strict trees, every index in range, samplers matched to their
 // channels, weight arrays matched to their meshes); that is asserted, not re-checked.
+// With `cameras`, also lists the scene's camera nodes in the same order.
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
-                                                   std::string* error);
+                                                   std::string* error,
+                                                   std::vector<CameraItem>* cameras = nullptr);
 
 // The CPU reference for an extra attribute: neutral + sum_k w_k delta_k, COLOR clamped to [0, 1],
 // TANGENT xyz renormalized and w kept. Writes vertexCount * components floats.

@@ -175,9 +175,6 @@ bool checkExtensions(Context& ctx) {
     if (!ctx.model.skins.empty()) {
         ctx.warn("skins are not applied");
     }
-    if (!ctx.model.cameras.empty()) {
-        ctx.warn("cameras are ignored (vkmorph frames the scene itself)");
-    }
     return true;
 }
 
@@ -293,7 +290,7 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
     // In dependency order: nodes refer to meshes, animations to nodes and meshes.
     const bool converted = checkAsset(ctx) && checkExtensions(ctx) &&
                            gltf::checkBuffers(ctx, glbBinBytes) && gltf::convertMeshes(ctx) &&
-                           gltf::convertNodes(ctx) && gltf::convertScenes(ctx) &&
+                           gltf::convertCameras(ctx) && gltf::convertNodes(ctx) && gltf::convertScenes(ctx) &&
                            gltf::convertAnimations(ctx);
     if (!converted) {
         return fail(ctx.problem);

@@ -544,7 +544,8 @@ void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& i
 
 void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
     VkClearValue clears[2];
-    clears[0].color = {{0.11f, 0.12f, 0.15f, 1.0f}};
+    clears[0].color = {{mOptions.background[0], mOptions.background[1], mOptions.background[2],
+                        mOptions.background[3]}};
     clears[1].depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
     begin.renderPass = mRenderPass.get();
@@ -668,6 +669,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     image.height = mOptions.height;
     image.rgba.resize(size_t{mOptions.width} * mOptions.height * 4);
     std::memcpy(image.rgba.data(), mReadback.mapped(), image.rgba.size());
+    unmixBackground(image, mOptions.background);
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,

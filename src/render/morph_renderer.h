@@ -48,6 +48,9 @@ struct FrameTimings {
     std::optional<double> gpuDrawMs;
 };
 
+// The clear colour, RGBA in [0, 1] as stored in the UNORM image: a dark slate, opaque.
+inline constexpr std::array<float, 4> kDefaultBackground = {0.11f, 0.12f, 0.15f, 1.0f};
+
 struct RendererOptions {
     uint32_t width = 512;
     uint32_t height = 512;
@@ -56,6 +59,9 @@ struct RendererOptions {
     bool multisample = true;
     // How the GPU paths store each target (render/morph_target_buffers.h); Auto picks per target.
     TargetStorage targetStorage = TargetStorage::Auto;
+    // Where alpha is below 1, the frame read back has straight (not premultiplied) alpha: see
+    // unmixBackground.
+    std::array<float, 4> background = kDefaultBackground;
 };
 
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).

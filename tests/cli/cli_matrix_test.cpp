@@ -72,6 +72,14 @@ std::vector<Option> options(const Input& input) {
          {"render", "export", "info", "bench"},
          input.animated},
         {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench"}},
+        // The view options are render's; every input kind has a picture to turn, orbit or
+        // clear, and the glTF files of the matrix carry a camera each (tools/make_gltf_assets).
+        {"--up", {"--up", "z"}, kAllKinds, {"render"}},
+        {"--camera", {"--camera", "120,35"}, kAllKinds, {"render"}},
+        {"--look-at", {"--look-at", "2,3,9:0,0,0"}, kAllKinds, {"render"}},
+        {"--fov", {"--fov", "90"}, kAllKinds, {"render"}},
+        {"--background", {"--background", "1,1,1,0"}, kAllKinds, {"render"}},
+        {"--gltf-camera", {"--gltf-camera", "0"}, kGltfKinds, {"render"}},
     };
 }
 

@@ -103,6 +103,86 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
     }
 }
 
+// The view options of `render`: every malformed or out-of-range value, every combination that
+// contradicts itself, and every input that has no camera to give, is one line naming the option.
+TEST_F(CliTest, viewOptionBadValuesExitTwoWithOneLineNamingTheOption) {
+    const std::string n = asset("blob_neutral.obj");
+    const std::string gltf = (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf").string();
+    const std::string png = (mDir / "x.png").string();
+    const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+        {{"--up", "x"}, "--up"},
+        {{"--up", "Z"}, "--up"},
+        {{"--camera", "30"}, "--camera"},
+        {{"--camera", "30,20,5,1"}, "--camera"},
+        {{"--camera", "a,20"}, "--camera '"},
+        {{"--camera", "30,"}, "--camera"},
+        {{"--camera", "nan,20"}, "not a finite number"},
+        {{"--camera", "inf,20"}, "not a finite number"},
+        {{"--camera", "1e7,20"}, "YAW"},
+        {{"--camera", "30,90.5"}, "PITCH"},
+        {{"--camera", "30,-91"}, "PITCH"},
+        {{"--camera", "30,20,0"}, "DISTANCE"},
+        {{"--camera", "30,20,-2"}, "DISTANCE"},
+        {{"--camera", "30,20,1e300"}, "DISTANCE"},
+        {{"--look-at", "1,2,3"}, "--look-at"},
+        {{"--look-at", "1,2,3:4,5,6:7,8,9"}, "--look-at"},
+        {{"--look-at", "1,2:3,4,5"}, "EYE"},
+        {{"--look-at", "1,2,3:4,5,x"}, "TARGET"},
+        {{"--look-at", "1,2,3:1,2,3"}, "the same point"},
+        {{"--look-at", "1e16,0,0:0,0,0"}, "--look-at"},
+        {{"--camera", "30,20", "--look-at", "0,0,5:0,0,0"}, "--camera"},
+        {{"--fov", "0"}, "--fov"},
+        {{"--fov", "180"}, "--fov"},
+        {{"--fov", "-10"}, "--fov"},
+        {{"--fov", "nan"}, "--fov"},
+        {{"--fov", "wide"}, "--fov"},
+        {{"--background", "1,1"}, "--background"},
+        {{"--background", "1,1,1,1,1"}, "--background"},
+        {{"--background", "1.5,0,0"}, "outside 0..1"},
+        {{"--background", "0,-0.1,0"}, "outside 0..1"},
+        {{"--background", "0,0,0,2"}, "outside 0..1"},
+        {{"--background", "0,0,x"}, "--background"},
+        {{"--gltf-camera", "-1"}, "--gltf-camera"},
+        {{"--gltf-camera", "x"}, "--gltf-camera"},
+        {{"--gltf-camera", "0"}, "--gltf-camera applies to glTF input"},
+        {{"--gltf-camera", "0", "--fov", "30"}, "--gltf-camera"},
+        {{"--gltf-camera", "0", "--camera", "1,2"}, "--gltf-camera"},
+    };
+    for (const auto& [extra, needle] : cases) {
+        std::vector<std::string> args = {"render", n, "--time", "0", "--out", png};
+        args.insert(args.end(), extra.begin(), extra.end());
+        std::string joined;
+        for (const std::string& a : extra) {
+            joined += a + " ";
+        }
+        SCOPED_TRACE(joined);
+        expectOneErrorLine(run(args), needle);
+        EXPECT_FALSE(fs::exists(png));
+    }
+    // A camera index the file cannot give: out of range, or a file without cameras.
+    expectOneErrorLine(run({"render", gltf + "/weights_animation.gltf", "--time", "0",
+                            "--gltf-camera", "1", "--out", png}),
+                       "--gltf-camera 1 is out of range (the asset has 1 camera(s), 0..0)");
+    expectOneErrorLine(run({"render", gltf + "/node_weights.gltf", "--time", "0", "--gltf-camera",
+                            "0", "--out", png}),
+                       "--gltf-camera 0: the glTF asset has no cameras");
+    EXPECT_FALSE(fs::exists(png));
+    // The view options are render's: the other commands reject them by name.
+    const std::string obj = (mDir / "x.obj").string();
+    const std::vector<std::vector<std::string>> commands = {
+        {"export", n, "--time", "0", "--out", obj}, {"plan", n, "--frames", "2"}, {"info", n}};
+    for (const std::vector<std::string>& command : commands) {
+        for (const char* option :
+             {"--up", "--camera", "--look-at", "--fov", "--background", "--gltf-camera"}) {
+            SCOPED_TRACE(command[0] + " " + option);
+            std::vector<std::string> args = command;
+            args.insert(args.end(), {option, "1"});
+            expectOneErrorLine(run(args), option);
+            EXPECT_FALSE(fs::exists(obj));
+        }
+    }
+}
+
 // --max-file-mib, --max-vertices and --max-targets bound what a file may ask for; a file over a
 // limit is an input error like any other. Only commands that stop before a device is needed run
 // here (a rejected input, or `info`), so this needs no GPU.

@@ -142,19 +142,23 @@ TEST(GltfAssets, stripsAndFansTriangulateAndPointsAreSkipped) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// hierarchy.glb: scene roots [2, 1]; node 2 (mesh 0, at (1, 0, 0)) has children [3, 4], node 3
+// hierarchy.glb: scene roots [2, 1, 5]; node 2 (mesh 0, at (1, 0, 0)) has children [3, 4], node 3
 // (mesh 1, at (0, 2, 0)) has child 0 (mesh 2, at (0, 0, 3)), node 4 (mesh 2) scales by 2, node 1
 // (mesh 1) sits at (-5, 0, 0). Meshes: a triangle, a 2 x 2 grid, a 3 x 3 grid (spacing 0.5),
-// each with one target moving every vertex by (0, 0, 0.5 (mesh + 1)) and weight 1.
+// each with one target moving every vertex by (0, 0, 0.5 (mesh + 1)) and weight 1. Node 5, at
+// (-1.5, 1.5, 20), carries camera 0, orthographic.
 
 TEST(GltfAssets, glbHierarchyDrawsDepthFirstInSceneOrder) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("hierarchy.glb", &error);
     ASSERT_TRUE(asset.has_value()) << error;
     ASSERT_EQ(asset->scenes.size(), 1u);
-    EXPECT_EQ(asset->scenes[0], (std::vector<int>{2, 1}));
+    EXPECT_EQ(asset->scenes[0], (std::vector<int>{2, 1, 5}));
     EXPECT_EQ(asset->defaultScene, 0);
-    ASSERT_EQ(asset->nodes.size(), 5u);
+    ASSERT_EQ(asset->nodes.size(), 6u);
+    ASSERT_EQ(asset->cameras.size(), 1u);
+    EXPECT_TRUE(asset->cameras[0].orthographic);
+    EXPECT_EQ(asset->nodes[5].camera, 0);
     ASSERT_EQ(asset->meshes.size(), 3u);
 
     const uint32_t vertexCounts[3] = {3, 4, 9};
@@ -173,6 +177,15 @@ TEST(GltfAssets, glbHierarchyDrawsDepthFirstInSceneOrder) {
         }
     }
     expectGrid(asset->meshes[2].primitives[0].mesh, 3, 0.5, "grid3");
+
+    AssetPose pose;
+    std::vector<CameraItem> cameras;
+    ASSERT_TRUE(evaluateAsset(*asset, pose, &error, &cameras)) << error;
+    ASSERT_EQ(cameras.size(), 1u);
+    EXPECT_EQ(cameras[0].node, 5);
+    EXPECT_EQ(cameras[0].camera, 0);
+    expectMatrix(cameras[0].world, glm::translate(glm::dmat4(1.0), glm::dvec3(-1.5, 1.5, 20.0)),
+                 "camera world");
 
     const std::vector<DrawItem> items = evaluate(*asset, -1, 0.0);
     ASSERT_EQ(items.size(), 5u);

@@ -118,6 +118,12 @@ TEST(GltfAssets, weightsAnimationCubicSplineAndStep) {
     std::string error;
     const std::optional<Asset> asset = loadAsset("weights_animation.gltf", &error);
     ASSERT_TRUE(asset.has_value()) << error;
+    // Node 1 carries a perspective camera without zfar (an infinite projection).
+    ASSERT_EQ(asset->cameras.size(), 1u);
+    EXPECT_FALSE(asset->cameras[0].orthographic);
+    EXPECT_DOUBLE_EQ(asset->cameras[0].yfov, 0.6);
+    EXPECT_FALSE(asset->cameras[0].zfar.has_value());
+    EXPECT_EQ(asset->nodes.at(1).camera, 0);
     ASSERT_EQ(asset->meshes.size(), 1u);
     const AssetMesh& mesh = asset->meshes[0];
     EXPECT_EQ(mesh.targetCount, 3u);

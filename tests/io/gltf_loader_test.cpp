@@ -56,7 +56,7 @@ TEST(GltfExtensions, requiredExtensions) {
     EXPECT_TRUE(hasWarning(*asset, "KHR_draco_mesh_compression")) << allWarnings(*asset);
 }
 
-TEST(GltfExtensions, skinsAndCamerasAreWarnings) {
+TEST(GltfExtensions, skinsAreWarningsAndCamerasAreLoaded) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
     doc.nodes = R"([{"mesh": 0, "skin": 0, "camera": 0}])";
@@ -66,7 +66,62 @@ TEST(GltfExtensions, skinsAndCamerasAreWarnings) {
     const auto asset = loadDoc("skins", doc, blob, &error);
     ASSERT_TRUE(asset) << error;
     EXPECT_TRUE(hasWarning(*asset, "skins are not applied")) << allWarnings(*asset);
-    EXPECT_TRUE(hasWarning(*asset, "cameras are ignored")) << allWarnings(*asset);
+    EXPECT_EQ(asset->warnings.size(), 1u) << allWarnings(*asset);
+    ASSERT_EQ(asset->cameras.size(), 1u);
+    EXPECT_FALSE(asset->cameras[0].orthographic);
+    EXPECT_DOUBLE_EQ(asset->cameras[0].yfov, 1.0);
+    EXPECT_DOUBLE_EQ(asset->cameras[0].znear, 0.1);
+    EXPECT_FALSE(asset->cameras[0].zfar.has_value());  // absent: an infinite projection
+    EXPECT_EQ(asset->nodes[0].camera, 0);
+}
+
+TEST(GltfCameras, orthographicCameraKeepsItsVolume) {
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0}, {"camera": 0, "translation": [0, 0, 5]}])";
+    doc.more = R"(, "cameras": [{"type": "orthographic",
+                   "orthographic": {"xmag": 2, "ymag": 1.5, "znear": 0, "zfar": 10}}])";
+    std::string error;
+    const auto asset = loadDoc("ortho", doc, blob, &error);
+    ASSERT_TRUE(asset) << error;
+    ASSERT_EQ(asset->cameras.size(), 1u);
+    EXPECT_TRUE(asset->cameras[0].orthographic);
+    EXPECT_DOUBLE_EQ(asset->cameras[0].xmag, 2.0);
+    EXPECT_DOUBLE_EQ(asset->cameras[0].ymag, 1.5);
+    EXPECT_EQ(asset->cameras[0].zfar, std::optional<double>(10.0));
+}
+
+TEST(GltfCameras, badCamerasAreErrorsThatNameTheField) {
+    const std::pair<const char*, const char*> cases[] = {
+        {R"({"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}})",
+         "cameras[0].perspective.yfov"},
+        {R"({"type": "perspective", "perspective": {"yfov": 4, "znear": 0.1}})",
+         "cameras[0].perspective.yfov"},
+        {R"({"type": "perspective", "perspective": {"yfov": 1, "znear": 1, "zfar": 0.5}})",
+         "cameras[0].perspective.zfar"},
+        {R"({"type": "orthographic", "orthographic": {"xmag": 0, "ymag": 1, "znear": 0,
+             "zfar": 1}})",
+         "cameras[0].orthographic.xmag"},
+        {R"({"type": "orthographic", "orthographic": {"xmag": 1, "ymag": 1, "znear": 2,
+             "zfar": 1}})",
+         "cameras[0].orthographic.zfar"},
+    };
+    for (const auto& [camera, field] : cases) {
+        SCOPED_TRACE(camera);
+        Blob blob = triangleBlob();
+        Doc doc = triangleDoc();
+        doc.nodes = R"([{"mesh": 0, "camera": 0}])";
+        doc.more = std::string(R"(, "cameras": [)") + camera + "]";
+        std::string error;
+        EXPECT_FALSE(loadDoc("badcam", doc, blob, &error));
+        EXPECT_NE(error.find(field), std::string::npos) << error;
+    }
+    Blob blob = triangleBlob();
+    Doc doc = triangleDoc();
+    doc.nodes = R"([{"mesh": 0, "camera": 3}])";
+    std::string error;
+    EXPECT_FALSE(loadDoc("nocam", doc, blob, &error));
+    EXPECT_NE(error.find("camera 3 does not exist"), std::string::npos) << error;
 }
 
 // ---------------------------------------------------------------------------------------------

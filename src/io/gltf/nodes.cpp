@@ -73,6 +73,63 @@ bool checkHierarchy(Context& ctx) {
 
 }  // namespace
 
+// Cameras (§3.10, §5.12-5.14): what a renderer needs to use one, each value checked.
+
+bool convertCameras(Context& ctx) {
+    for (size_t i = 0; i < ctx.model.cameras.size(); ++i) {
+        const tinygltf::Camera& camera = ctx.model.cameras[i];
+        const std::string json = "cameras[" + str(i) + "]";
+        AssetCamera out;
+        out.name = camera.name;
+        const auto bad = [&](const std::string& field, double value, const char* expected) {
+            return ctx.fail(json + "." + field + ": VALUE_NOT_IN_RANGE: " + formatNumber(value) +
+                            "; expected " + expected);
+        };
+        if (camera.type == "perspective") {
+            const tinygltf::PerspectiveCamera& p = camera.perspective;
+            if (!(p.yfov > 0.0 && p.yfov < 3.14159265358979)) {
+                return bad("perspective.yfov", p.yfov, "a field of view in (0, pi) radians");
+            }
+            if (!(p.znear > 0.0) || !std::isfinite(p.znear)) {
+                return bad("perspective.znear", p.znear, "a positive distance");
+            }
+            // tinygltf reads an absent zfar as 0: an infinite projection (§3.10.2).
+            if (p.zfar != 0.0 && !(p.zfar > p.znear && std::isfinite(p.zfar))) {
+                return bad("perspective.zfar", p.zfar, "a distance beyond znear");
+            }
+            out.yfov = p.yfov;
+            out.znear = p.znear;
+            if (p.zfar != 0.0) {
+                out.zfar = p.zfar;
+            }
+        } else if (camera.type == "orthographic") {
+            const tinygltf::OrthographicCamera& o = camera.orthographic;
+            if (!(o.xmag != 0.0 && std::isfinite(o.xmag))) {
+                return bad("orthographic.xmag", o.xmag, "a non-zero magnification");
+            }
+            if (!(o.ymag != 0.0 && std::isfinite(o.ymag))) {
+                return bad("orthographic.ymag", o.ymag, "a non-zero magnification");
+            }
+            if (!(o.znear >= 0.0 && std::isfinite(o.znear))) {
+                return bad("orthographic.znear", o.znear, "a distance of 0 or more");
+            }
+            if (!(o.zfar > o.znear && std::isfinite(o.zfar))) {
+                return bad("orthographic.zfar", o.zfar, "a distance beyond znear");
+            }
+            out.orthographic = true;
+            out.xmag = o.xmag;
+            out.ymag = o.ymag;
+            out.znear = o.znear;
+            out.zfar = o.zfar;
+        } else {
+            return ctx.fail(json + ".type: VALUE_NOT_IN_LIST: '" + camera.type +
+                            "'; expected perspective or orthographic");
+        }
+        ctx.asset.cameras.push_back(std::move(out));
+    }
+    return true;
+}
+
 // Nodes (§3.5).
 
 bool convertNodes(Context& ctx) {
@@ -149,6 +206,11 @@ bool convertNodes(Context& ctx) {
                             " does not exist (the file has " + str(ctx.asset.meshes.size()) + ")");
         }
         out.mesh = node.mesh < 0 ? -1 : node.mesh;
+        if (node.camera >= 0 && static_cast<size_t>(node.camera) >= ctx.asset.cameras.size()) {
+            return ctx.fail(name + ": UNRESOLVED_REFERENCE: camera " + std::to_string(node.camera) +
+                            " does not exist (the file has " + str(ctx.asset.cameras.size()) + ")");
+        }
+        out.camera = node.camera < 0 ? -1 : node.camera;
         for (int child : node.children) {
             if (child < 0 || static_cast<size_t>(child) >= nodeCount) {
                 return ctx.fail(name + ": UNRESOLVED_REFERENCE: child " + std::to_string(child) +

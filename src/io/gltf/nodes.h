@@ -7,6 +7,9 @@
 
 namespace morph::io::gltf {
 
+// Fills ctx.asset.cameras; before the nodes, which refer to them.
+bool convertCameras(Context& ctx);
+
 // Fills ctx.asset.nodes after the meshes (node weights are checked against their mesh's
 // targets), then checks the hierarchy.
 bool convertNodes(Context& ctx);
