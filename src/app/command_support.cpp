@@ -115,7 +115,9 @@ private:
 
 }  // namespace
 
-// Box filter by an integer factor: each output pixel averages factor x factor input pixels.
+// Box filter by an integer factor: each output pixel averages factor x factor input pixels. The
+// colour is weighted by alpha (sum c a / sum a), so a transparent pixel's colour, which shows
+// nowhere, does not tint the thumbnail's edges; opaque images average plainly.
 Image downscale(const Image& image, uint32_t factor) {
     if (factor <= 1) {
         return image;
@@ -126,21 +128,27 @@ Image downscale(const Image& image, uint32_t factor) {
     out.rgba.resize(size_t{out.width} * out.height * 4);
     for (uint32_t y = 0; y < out.height; ++y) {
         for (uint32_t x = 0; x < out.width; ++x) {
-            for (uint32_t c = 0; c < 4; ++c) {
-                uint32_t sum = 0;
-                uint32_t count = 0;
-                for (uint32_t dy = 0; dy < factor && y * factor + dy < image.height; ++dy) {
-                    for (uint32_t dx = 0; dx < factor && x * factor + dx < image.width; ++dx) {
-                        sum +=
-                            image.rgba[(size_t{y * factor + dy} * image.width + x * factor + dx) *
-                                           4 +
-                                       c];
-                        ++count;
+            uint64_t sums[4] = {0, 0, 0, 0};
+            uint64_t plain[3] = {0, 0, 0};
+            uint32_t count = 0;
+            for (uint32_t dy = 0; dy < factor && y * factor + dy < image.height; ++dy) {
+                for (uint32_t dx = 0; dx < factor && x * factor + dx < image.width; ++dx) {
+                    const uint8_t* p =
+                        &image.rgba[(size_t{y * factor + dy} * image.width + x * factor + dx) * 4];
+                    for (uint32_t c = 0; c < 3; ++c) {
+                        sums[c] += uint64_t{p[c]} * p[3];
+                        plain[c] += p[c];
                     }
+                    sums[3] += p[3];
+                    ++count;
                 }
-                out.rgba[(size_t{y} * out.width + x) * 4 + c] =
-                    static_cast<uint8_t>((sum + count / 2) / count);
             }
+            uint8_t* o = &out.rgba[(size_t{y} * out.width + x) * 4];
+            for (uint32_t c = 0; c < 3; ++c) {
+                o[c] = static_cast<uint8_t>(sums[3] > 0 ? (sums[c] + sums[3] / 2) / sums[3]
+                                                        : (plain[c] + count / 2) / count);
+            }
+            o[3] = static_cast<uint8_t>((sums[3] + count / 2) / count);
         }
     }
     return out;

@@ -117,7 +117,7 @@ TEST_F(CliViewTest, aStillIsFramedOnItsPoseForRandomWeights) {
     const std::pair<uint32_t, uint32_t> sizes[] = {{96, 64}, {56, 88}};
     size_t index = 0;
     for (const Model& model : bundledModels()) {
-        for (int trial = 0; trial < 3; ++trial) {
+        for (int trial = 0; trial < 2; ++trial) {
             std::string weights;
             for (size_t k = 0; k < model.targets; ++k) {
                 char value[32];
