@@ -59,8 +59,9 @@ int runCommandLine(int argc, char** argv) {
     CLI::App* renderApp = app.add_subcommand(
         "render",
         "Render a still (--time or --weights) or an animation with a contact sheet (--frames) "
-        "of an OBJ pose set, a scene file or a glTF asset. Example: vkmorph render "
-        "assets/default.json --frames 144 --out out/default");
+        "of an OBJ pose set, a scene file or a glTF asset, framed on what is drawn (--up, "
+        "--camera, --look-at, --fov, --background and --gltf-camera change the view). Example: "
+        "vkmorph render assets/default.json --frames 144 --out out/default");
     render.addOptions(renderApp);
 
     ExportCommand exportCommand;

@@ -126,6 +126,61 @@ void markHull(const std::vector<glm::dvec3>& points, int axis, std::vector<char>
     }
 }
 
+// Marks the points whose (u, v) = (p[axis], p.z) is not strictly inside the polygon of the
+// points extreme along the directions k * 45 degrees (which, in angular order, is convex and
+// counter-clockwise, and lies inside the convex hull).
+void markOutsideOctagon(const std::vector<glm::dvec3>& points, int axis,
+                        std::vector<char>& outside) {
+    if (points.empty()) {
+        return;
+    }
+    constexpr double h = 0.70710678118654752;
+    const glm::dvec2 directions[8] = {{1, 0},  {h, h},   {0, 1},  {-h, h},
+                                      {-1, 0}, {-h, -h}, {0, -1}, {h, -h}};
+    const auto uv = [&](size_t i) { return glm::dvec2(points[i][axis], points[i].z); };
+    size_t extreme[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    double best[8];
+    for (int k = 0; k < 8; ++k) {
+        best[k] = glm::dot(uv(0), directions[k]);
+    }
+    for (size_t i = 1; i < points.size(); ++i) {
+        const glm::dvec2 q = uv(i);
+        for (int k = 0; k < 8; ++k) {
+            const double d = glm::dot(q, directions[k]);
+            if (d > best[k]) {
+                best[k] = d;
+                extreme[k] = i;
+            }
+        }
+    }
+    std::vector<glm::dvec2> polygon;
+    for (int k = 0; k < 8; ++k) {
+        const glm::dvec2 v = uv(extreme[k]);
+        if (polygon.empty() || v != polygon.back()) {
+            polygon.push_back(v);
+        }
+    }
+    while (polygon.size() > 1 && polygon.back() == polygon.front()) {
+        polygon.pop_back();
+    }
+    if (polygon.size() < 3) {
+        std::fill(outside.begin(), outside.end(), char{1});
+        return;
+    }
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (outside[i] != 0) {
+            continue;
+        }
+        const glm::dvec2 q = uv(i);
+        for (size_t e = 0; e < polygon.size(); ++e) {
+            if (cross2(polygon[e], polygon[(e + 1) % polygon.size()], q) <= 0.0) {
+                outside[i] = 1;
+                break;
+            }
+        }
+    }
+}
+
 // Vulkan's clip conventions: depth in [0, 1], framebuffer Y down.
 glm::mat4 vulkanPerspective(double yfov, double aspect, double znear, std::optional<double> zfar) {
     glm::dmat4 p;
@@ -237,6 +292,19 @@ void FramingPoints::add(const glm::vec3& worldPoint) {
 }
 
 void FramingPoints::reduce() {
+    // A linear pass first (Akl and Toussaint's heuristic): per plane, the points extreme along
+    // eight directions span a polygon inside the hull, and a point strictly inside it is no hull
+    // vertex. It leaves few points of a dense mesh for the sort of the exact hulls.
+    std::vector<char> outside(mPoints.size(), 0);
+    markOutsideOctagon(mPoints, 0, outside);
+    markOutsideOctagon(mPoints, 1, outside);
+    size_t candidates = 0;
+    for (size_t i = 0; i < mPoints.size(); ++i) {
+        if (outside[i] != 0) {
+            mPoints[candidates++] = mPoints[i];
+        }
+    }
+    mPoints.resize(candidates);
     std::vector<char> keep(mPoints.size(), 0);
     markHull(mPoints, 0, keep);
     markHull(mPoints, 1, keep);
