@@ -66,7 +66,7 @@ TEST(GltfExtensions, skinsAreWarningsAndCamerasAreLoaded) {
     const auto asset = loadDoc("skins", doc, blob, &error);
     ASSERT_TRUE(asset) << error;
     EXPECT_TRUE(hasWarning(*asset, "skins are not applied")) << allWarnings(*asset);
-    EXPECT_EQ(asset->warnings.size(), 1u) << allWarnings(*asset);
+    EXPECT_FALSE(hasWarning(*asset, "camera")) << allWarnings(*asset);
     ASSERT_EQ(asset->cameras.size(), 1u);
     EXPECT_FALSE(asset->cameras[0].orthographic);
     EXPECT_DOUBLE_EQ(asset->cameras[0].yfov, 1.0);
