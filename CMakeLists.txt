@@ -114,6 +114,7 @@ vkmorph_library(morph_core
     src/core/timing.cpp
     src/core/messages.cpp
     src/core/camera.cpp
+    src/core/image.cpp
     src/core/easing.cpp
     src/core/curve.cpp
     src/core/animation.cpp
@@ -187,6 +188,7 @@ vkmorph_library(morph_app
     src/app/scene_source.cpp
     src/app/gltf_source.cpp
     src/app/source_options.cpp
+    src/app/view_options.cpp
     src/app/command_support.cpp
     src/app/render_command.cpp
     src/app/export_command.cpp
