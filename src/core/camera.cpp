@@ -240,6 +240,16 @@ Camera makeCamera(const ViewBasis& basis, const glm::dvec3& eye, std::span<const
     camera.view = viewMatrix(basis, eye);
     camera.projection =
         vulkanPerspective(glm::radians(static_cast<double>(fovDegrees)), aspectRatio, znear, zfar);
+    if (!points.empty()) {
+        const double eyeDepth = glm::dot(eye, basis.forward);
+        double nearest = std::numeric_limits<double>::infinity();
+        double farthest = -nearest;
+        for (const glm::dvec3& p : points) {
+            nearest = std::min(nearest, p.z - eyeDepth);
+            farthest = std::max(farthest, p.z - eyeDepth);
+        }
+        camera.focusDistance = static_cast<float>(0.5 * (nearest + farthest));
+    }
     return camera;
 }
 

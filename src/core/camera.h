@@ -18,6 +18,9 @@ struct Camera {
     glm::mat4 view{1.0f};
     glm::mat4 projection{1.0f};
     glm::vec3 eye{0.0f};
+    // How far ahead of the eye, along the view axis, the framed points' depths are centred: the
+    // pivot an interactive camera orbits (0 where no points were framed).
+    float focusDistance = 0.0f;
 
     glm::mat4 viewProjection() const { return projection * view; }
 };

@@ -3,11 +3,13 @@
 // last one back from the swapchain (--screenshot) and must match `render` of the same frame
 // within the golden-image tolerance; resizes, a minimize/restore and path switches come from a
 // --script of timed events.
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "app/view/orbit_camera.h"
 #include "cli/cli_gpu_support.h"
 #include "cli/xvfb_support.h"
 #include "gpu/image_checks.h"
@@ -29,9 +31,10 @@ const ViewInput kViewInputs[] = {
 
 const char* const kViewPaths[] = {"vertex", "compute", "cpu"};
 
-// The frames the comparisons use: `render --frames 4` frame 1 against `view` paused at its time.
-constexpr uint32_t kRenderFrames = 4;
-constexpr uint32_t kComparedFrame = 1;
+// The frames the comparisons use: `render --frames N` frame N/4 against `view` paused at its
+// time, with N the frame count the view frames its camera on (so both see the same camera).
+constexpr uint32_t kRenderFrames = morph::app::view::kViewFramingFrames;
+constexpr uint32_t kComparedFrame = kRenderFrames / 4;
 constexpr const char* kSize = "96x96";
 
 class CliViewTest : public CliGpuTest {
@@ -102,7 +105,9 @@ protected:
                                  "--path", path, "--out", out.string()});
         const RunResult r = run(args);
         EXPECT_EQ(r.exitCode, 0) << r.err;
-        return readImage(out / "frame_0001.png");
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04u.png", kComparedFrame);
+        return readImage(out / name);
     }
 
     static Image readImage(const fs::path& path) {

@@ -16,7 +16,9 @@ void OrbitCamera::setFraming(const Camera& framing) {
     const float p32 = framing.projection[3][2];
     mNear = p32 / p22;
     mFar = p32 / (p22 + 1.0f);
-    mDistance = 0.5f * (mNear + mFar);
+    // The pivot: the framed points' depth centre; a camera framed on nothing (an empty mesh)
+    // turns about the middle of its depth range instead.
+    mDistance = framing.focusDistance > 0.0f ? framing.focusDistance : 0.5f * (mNear + mFar);
 }
 
 void OrbitCamera::reset() {

@@ -1,15 +1,19 @@
 // The view's mouse camera: orbit, pan and zoom on top of a framing camera (the one `render` uses
 // for the same input and size), so with no input the window shows exactly the headless frame.
-// The orbit pivot is the framed sphere's centre, recovered from the framing projection: it looks
-// at the centre from distance d with near = d - 1.5 r and far = d + 1.5 r (core/camera.cpp), so
-// d = (near + far) / 2.
+// The orbit pivot lies on the framing camera's view axis at its focusDistance (the framed
+// points' depth centre, core/camera.h). The view frames the union of the frames that
+// `render --frames kViewFramingFrames` draws, so the animation stays in view while it plays.
 #pragma once
+
+#include <cstdint>
 
 #include "core/camera.h"
 
 namespace morph::app::view {
 
 enum class UpAxis { Y, Z };
+
+inline constexpr uint32_t kViewFramingFrames = 32;
 
 class OrbitCamera {
 public:

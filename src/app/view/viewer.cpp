@@ -207,8 +207,10 @@ bool Viewer::open(int* exitCode) {
 void Viewer::reframe() {
     const VkExtent2D extent = mPresenter->extent();
     const float aspect = static_cast<float>(extent.width) / static_cast<float>(extent.height);
-    // The camera `render --frames` uses for the whole sequence: the animation stays in view.
-    mCamera.setFraming(mSource->sequenceCamera(std::nullopt, aspect));
+    // The camera `render --frames kViewFramingFrames` uses: framed once on the union of those
+    // frames, so the whole animation stays in view while it plays or is scrubbed.
+    const std::vector<double> times = mSource->frameTimes(kViewFramingFrames);
+    mCamera.setFraming(mSource->viewCamera(ViewArgs{}, times, aspect));
 }
 
 render::MorphRenderer& Viewer::renderer() {
