@@ -33,6 +33,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(ZLIB REQUIRED)
+find_package(GIF REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # ---------------------------------------------------------------------------------------------
@@ -134,6 +136,10 @@ vkmorph_library(morph_io
     src/io/obj_loader.cpp
     src/io/obj_writer.cpp
     src/io/image_io.cpp
+    src/io/gif_writer.cpp
+    src/io/png_write_queue.cpp
+    src/io/y4m_writer.cpp
+    src/io/bitmap_font.cpp
     src/io/atomic_file.cpp
     src/io/file_read.cpp
     src/io/messages.cpp
@@ -155,7 +161,7 @@ vkmorph_library(morph_io
     src/io/gltf/nodes.cpp
     src/io/gltf/animation.cpp
     src/io/tinygltf_impl.cpp)
-target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
+target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB ZLIB::ZLIB GIF::GIF nlohmann_json::nlohmann_json Threads::Threads)
 
 vkmorph_library(morph_vk
     src/vk/check.cpp
@@ -186,6 +192,8 @@ vkmorph_library(morph_app
     src/app/gltf_source.cpp
     src/app/source_options.cpp
     src/app/command_support.cpp
+    src/app/animation_output.cpp
+    src/app/progress.cpp
     src/app/render_command.cpp
     src/app/export_command.cpp
     src/app/plan_command.cpp

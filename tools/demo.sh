@@ -4,11 +4,13 @@
 # (CSV and plot) into out/default/ under the repository root.
 # Extra arguments are passed on to `vkmorph render` (e.g. --size 1024x1024, --path compute);
 # relative paths in them are taken from the current directory. Giving --out replaces out/default,
-# --frames replaces 144, and --time T (with --out FILE.png) renders one still instead.
+# --frames replaces 144, and --time T (with --out FILE.png) renders one still instead. Into its
+# own out/default it passes --overwrite, so a run replaces the frames of the last one.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/tools/setup.sh"
+# Only the binary the demo runs; the test command (tools/test.sh) builds the test targets.
+bash "$root/tools/setup.sh" vkmorph
 
 vkmorph="$root/build/vkmorph"
 
@@ -37,6 +39,7 @@ echo "$gpus"
 out="$root/out/default"
 out_given=0
 frames_given=0
+overwrite_given=0
 still=0
 args=("$@")
 for ((i = 0; i < ${#args[@]}; i++)); do
@@ -45,6 +48,7 @@ for ((i = 0; i < ${#args[@]}; i++)); do
     --out=*) out="${args[i]#--out=}"; out_given=1 ;;
     --frames | --frames=*) frames_given=1 ;;
     --time | --time=*) frames_given=1; still=1 ;;
+    --overwrite) overwrite_given=1 ;;
     esac
 done
 defaults=()
@@ -53,6 +57,10 @@ if ((frames_given == 0)); then
 fi
 if ((out_given == 0)); then
     defaults+=(--out "$out")
+    # out/default is the demo's own folder: a second run replaces the frames of the first.
+    if ((still == 0 && overwrite_given == 0)); then
+        defaults+=(--overwrite)
+    fi
 fi
 
 # The bundled default animation is a scene (assets/default.json): the blob morphs through the

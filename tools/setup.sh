@@ -3,7 +3,8 @@
 #   1. installs the Debian packages below that are missing (apt-get, only when something is missing),
 #   2. configures build/ with CMake + Ninja (only when build/build.ninja does not exist yet, or
 #      when VKMORPH_WERROR=ON|OFF differs from how build/ was configured),
-#   3. builds everything (a no-op when nothing changed).
+#   3. builds the CMake targets named as arguments, or everything without any (a no-op when
+#      nothing changed): tools/demo.sh builds only `vkmorph`, tools/test.sh everything.
 # Run it (`bash tools/setup.sh`) or source it; it works from any current directory. Sourcing runs
 # it in a subshell, so the caller's shell options are left alone; a failure still returns non-zero.
 
@@ -29,6 +30,7 @@ vkmorph_setup_main() {
         # view tests open their window on.
         libglfw3-dev libimgui-dev xvfb xauth
         libgif-dev  # --gif output
+        zlib1g-dev  # PNG output (deflate)
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
         echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2
@@ -84,10 +86,13 @@ vkmorph_setup_main() {
     fi
 
     # -- 3. build ---------------------------------------------------------------------------------
-    local jobs
+    local jobs targets=()
     jobs="$(nproc)"
-    echo "vkmorph setup: building $build with $jobs jobs"
-    cmake --build "$build" -j"$jobs"
+    if (($# > 0)); then
+        targets=(--target "$@")
+    fi
+    echo "vkmorph setup: building ${*:-everything} in $build with $jobs jobs"
+    cmake --build "$build" -j"$jobs" "${targets[@]}"
     echo "vkmorph setup: build is up to date"
 }
 

@@ -22,8 +22,6 @@
 //                      null where seed was not run.
 // cpu and seed blend the f32 deltas, and unmorphed reads none, so those three run once per
 // (N, K, active, density) with delta_format "f32"; vertex and compute run per format.
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -38,6 +36,7 @@
 
 #include "app/command_support.h"
 #include "app/commands.h"
+#include "app/progress.h"
 #include "app/stream_bandwidth.h"
 #include "core/bench_mesh.h"
 #include "core/delta_format.h"
@@ -343,33 +342,19 @@ float boundsDiagonal(const MorphMesh& mesh) {
     return bounds.empty() ? 0.0f : glm::length(bounds.max - bounds.min);
 }
 
-// One line on stderr that rewrites itself, only for a person watching a terminal.
+// The progress line (app/progress.h) in frames: each measured configuration draws its warm-up and
+// its --repeat frames; a skipped one counts as done.
 class Progress {
 public:
-    explicit Progress(size_t total) : mTotal(total), mEnabled(isatty(STDERR_FILENO) == 1) {}
-    ~Progress() {
-        if (mEnabled && mShown) {
-            std::fputs("\r\033[K", stderr);
-        }
-    }
-    Progress(const Progress&) = delete;
-    Progress& operator=(const Progress&) = delete;
+    Progress(size_t configurations, const BenchCommand& command)
+        : mFramesPerStep(kWarmupFrames + command.repeat),
+          mLine("bench", configurations * mFramesPerStep, command.quiet) {}
 
-    void step(const std::string& what) {
-        ++mDone;
-        if (mEnabled) {
-            std::fprintf(stderr, "\r\033[Kbench [%zu/%zu] %s", std::min(mDone, mTotal), mTotal,
-                         what.c_str());
-            std::fflush(stderr);
-            mShown = true;
-        }
-    }
+    void step(const std::string& what) { mLine.advance(mFramesPerStep, what); }
 
 private:
-    size_t mTotal;
-    size_t mDone = 0;
-    bool mEnabled;
-    bool mShown = false;
+    uint64_t mFramesPerStep;
+    ProgressLine mLine;
 };
 
 struct BenchRun {
@@ -433,7 +418,8 @@ std::string describeConfig(MorphPath path, uint32_t n, uint32_t k, double densit
 void runGenerated(BenchRun& run) {
     const BenchCommand& command = run.command;
     Progress progress(command.vertexCounts.size() * command.targetCounts.size() *
-                      command.densities.size() * runsPerMesh(command));
+                          command.densities.size() * runsPerMesh(command),
+                      command);
     const std::vector<DeltaFormat> formats = meshFormats(command);
     for (uint32_t n : command.vertexCounts) {
         for (uint32_t k : command.targetCounts) {
@@ -628,7 +614,7 @@ int runFile(BenchRun& run) {
     }
     const double density =
         deltaSlots > 0 ? static_cast<double>(nonzero) / static_cast<double>(deltaSlots) : 0.0;
-    Progress progress(runsPerMesh(command));
+    Progress progress(runsPerMesh(command), command);
     for (DeltaFormat format : meshFormats(command)) {
         std::vector<MorphMesh> quantized;
         quantized.reserve(meshes.size());
@@ -998,6 +984,7 @@ void BenchCommand::addOptions(CLI::App* command) {
                      "path), vertex, compute, unmorphed (the draw without a morph: the floor)")
         ->type_name("P,..")
         ->capture_default_str();
+    command->add_flag("--quiet", quiet, "No progress line on the terminal");
     command
         ->add_option("--repeat", repeat,
                      "Measured frames per configuration, after " + std::to_string(kWarmupFrames) +

@@ -6,6 +6,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/animation_output.h"
+#include "app/progress.h"
 #include "core/morph.h"
 #include "io/atomic_file.h"
 #include "io/image_io.h"
@@ -15,50 +17,6 @@ namespace morph::app {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The contact sheet shows at most this many frames (evenly sampled) and is at most this wide,
-// so a 10,000-frame render still gets a sheet a person can open.
-constexpr uint32_t kMaxSheetFrames = 48;
-constexpr uint32_t kMaxSheetWidth = 2048;
-
-// Writes frame_NNNN.png files and, at the end, contact_sheet.png from evenly sampled frames.
-class AnimationWriter {
-public:
-    AnimationWriter(fs::path dir, uint32_t frameCount, uint32_t frameWidth)
-        : mDir(std::move(dir)),
-          mFrameCount(frameCount),
-          mSheetFrames(std::min(frameCount, kMaxSheetFrames)),
-          mColumns(static_cast<uint32_t>(std::ceil(std::sqrt(static_cast<double>(mSheetFrames))))),
-          mFactor(std::max<uint32_t>(
-              1, (frameWidth * mColumns + kMaxSheetWidth - 1) / kMaxSheetWidth)) {}
-
-    bool addFrame(uint32_t frame, const Image& image, std::string* error) {
-        char name[32];
-        std::snprintf(name, sizeof(name), "frame_%04u.png", frame);
-        if (!io::writePng(mDir / name, image, error)) {
-            return false;
-        }
-        if (mThumbnails.size() < mSheetFrames &&
-            frame == uint64_t{mThumbnails.size()} * mFrameCount / mSheetFrames) {
-            mThumbnails.push_back(downscale(image, mFactor));
-        }
-        return true;
-    }
-
-    bool finish(std::string* error) {
-        return io::writePng(sheetPath(), io::makeContactSheet(mThumbnails, mColumns), error);
-    }
-
-    fs::path sheetPath() const { return mDir / "contact_sheet.png"; }
-
-private:
-    fs::path mDir;
-    uint32_t mFrameCount;
-    uint32_t mSheetFrames;
-    uint32_t mColumns;
-    uint32_t mFactor;
-    std::vector<Image> mThumbnails;
-};
 
 // --push-log: the 128-byte push block of every frame, decoded, so what the shaders received can
 // be compared with `vkmorph plan` (and between paths).
@@ -268,29 +226,42 @@ Image renderInput(const Session& session, const FrameInput& input) {
     return session.renderer->renderFrame(frames);
 }
 
-// Renders frameCount frames into command.out (frames, contact sheet, push log).
+// Renders the frames of command.out's span (all frameCount without --frame-range): frames,
+// contact sheet, animated outputs, push log.
 int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
                     uint32_t frameCount) {
     std::string error;
-    AnimationWriter writer(command.out, frameCount, command.width);
-    PushLog pushLog(command.pushLog);
-    for (uint32_t frame = 0; frame < frameCount; ++frame) {
-        const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
-        const Image image = renderInput(session, input);
-        pushLog.add(frame, input.time, session.renderer->lastPushConstants());
-        if (!writer.addFrame(frame, image, &error)) {
-            printError(error);
-            return kExitFailure;
-        }
-    }
-    if (!writer.finish(&error) || !pushLog.finish(&error)) {
+    const FrameSpan span = frameSpan(command, frameCount);
+    AnimationOutputs outputs(command, span, playbackRate(command, source, frameCount));
+    if (!outputs.open(&error)) {
         printError(error);
         return kExitFailure;
     }
-    std::printf("wrote %u frames and %s (%s path, %ux%u, %s, %ux MSAA)\n", frameCount,
-                writer.sheetPath().string().c_str(), render::toString(command.path), command.width,
-                command.height, session.context->gpu().name.c_str(),
-                static_cast<unsigned>(session.renderer->samples()));
+    PushLog pushLog(command.pushLog);
+    ProgressLine progress("render", span.end - span.first, command.quiet);
+    for (uint32_t frame = span.first; frame < span.end; ++frame) {
+        const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
+        Image image = renderInput(session, input);
+        pushLog.add(frame, input.time, session.renderer->lastPushConstants());
+        if (!outputs.addFrame(frame, input.time, std::move(image), &error)) {
+            printError(error);
+            return kExitFailure;
+        }
+        progress.advance(1);
+    }
+    progress.finish();
+    if (!outputs.finish(&error) || !pushLog.finish(&error)) {
+        printError(error);
+        return kExitFailure;
+    }
+    if (!command.quiet) {
+        // With the video on standard output, the summary goes beside the progress line.
+        std::fprintf(command.y4mPath == "-" ? stderr : stdout,
+                     "wrote %s (%s path, %ux%u, %s, %ux MSAA)\n", outputs.summary().c_str(),
+                     render::toString(command.path), command.width, command.height,
+                     session.context->gpu().name.c_str(),
+                     static_cast<unsigned>(session.renderer->samples()));
+    }
     return kExitOk;
 }
 
@@ -299,11 +270,14 @@ int renderStill(const Session& session, const RenderCommand& command, const Fram
     const Image image = renderInput(session, input);
     PushLog pushLog(command.pushLog);
     pushLog.add(0, input.time, session.renderer->lastPushConstants());
-    if (!io::writePng(command.out, image, &error) || !pushLog.finish(&error)) {
+    if (!io::writePng(command.out, image, &error, command.pngCompression) ||
+        !pushLog.finish(&error)) {
         printError(error);
         return kExitFailure;
     }
-    std::printf("wrote %s\n", command.out.c_str());
+    if (!command.quiet) {
+        std::printf("wrote %s\n", command.out.c_str());
+    }
     return kExitOk;
 }
 

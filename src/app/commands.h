@@ -13,6 +13,7 @@
 
 #include "app/morph_source.h"
 #include "core/mesh.h"
+#include "io/image_io.h"
 #include "render/morph_renderer.h"
 
 namespace CLI {
@@ -64,7 +65,7 @@ private:
 void addPathOption(CLI::App* command, std::string& pathText, const std::string& help);
 
 // `vkmorph render`: a still (--time or --weights) as FILE.png, or an animation (--frames) as a
-// folder of frames with a contact sheet.
+// folder of frames with a contact sheet, and optionally as an animated GIF and y4m video.
 struct RenderCommand {
     SourceOptions source;
     render::MorphPath path = render::MorphPath::Vertex;
@@ -73,6 +74,15 @@ struct RenderCommand {
     bool multisample = true;
     std::string out;      // FILE.png for a still, a directory for --frames
     std::string pushLog;  // optional CSV of the push constants of every frame
+    int pngCompression = io::kDefaultPngCompression;  // --png-compression, zlib's 0..9
+    std::string gifPath;                              // --gif FILE.gif
+    std::string y4mPath;                              // --y4m FILE.y4m, or "-" for standard output
+    std::optional<double> fps;  // --fps for --gif and --y4m; default: the input's rate
+    bool writeFrames = true;    // false with --no-frames
+    bool overwrite = false;     // --overwrite: remove frames of another render first
+    bool quiet = false;         // --quiet: no progress line, no summary
+    // --frame-range A:B: frames A..B-1 of the --frames sequence.
+    std::optional<std::pair<uint32_t, uint32_t>> frameRange;
 
     void addOptions(CLI::App* command);
     bool finish(std::string* error);
@@ -80,7 +90,11 @@ struct RenderCommand {
 private:
     std::string mSizeText = "512x512";
     std::string mPathText = "vertex";
+    std::string mFrameRangeText;
+    double mFps = 0.0;
     bool mNoMsaa = false;
+    bool mNoFrames = false;
+    CLI::Option* mFpsOption = nullptr;
 };
 int runRender(const DeviceOptions& device, const RenderCommand& command);
 
@@ -141,6 +155,7 @@ struct BenchCommand {
     std::string jsonPath;
     std::string csvPath;
     std::string plotPath;
+    bool quiet = false;  // --quiet: no progress line
 
     void addOptions(CLI::App* command);
     bool finish(std::string* error);

@@ -86,6 +86,8 @@ public:
     double startTime() const { return mStartTime; }
     double duration() const { return mDuration; }
     bool loops() const { return mLoop; }
+    // The rate the input declares for playback (a scene's frame_rate); nullopt where it has none.
+    std::optional<double> frameRate() const { return mFrameRate; }
     // Frame j of frameCount over the range (core/timing.h's sequenceFrameTime), and all of them.
     double frameTime(uint32_t frame, uint32_t frameCount) const;
     std::vector<double> frameTimes(uint32_t frameCount) const;
@@ -123,6 +125,7 @@ protected:
     double mStartTime = 0.0;
     double mDuration = 0.0;
     bool mLoop = false;
+    std::optional<double> mFrameRate;
     std::optional<std::vector<float>> mWeightsOverride;
 
 private:

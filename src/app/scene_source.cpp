@@ -31,6 +31,7 @@ public:
         mStartTime = sceneStartTime(animation);
         mDuration = animation.duration;
         mLoop = animation.loop;
+        mFrameRate = animation.frameRate;
         mWeightsOverride = std::move(weightsOverride);
         finishInstances();
     }

@@ -30,7 +30,9 @@ std::string temporaryPathFor(const std::filesystem::path& path) {
            suffix;
 }
 
-bool writeAll(int fd, std::string_view bytes) {
+}  // namespace
+
+bool writeToDescriptor(int fd, std::string_view bytes) {
     while (!bytes.empty()) {
         const ssize_t written = ::write(fd, bytes.data(), bytes.size());
         if (written < 0) {
@@ -44,42 +46,71 @@ bool writeAll(int fd, std::string_view bytes) {
     return true;
 }
 
-}  // namespace
+AtomicFileWriter::AtomicFileWriter(std::filesystem::path path) : mPath(std::move(path)) {}
 
-bool writeFileAtomically(const std::filesystem::path& path, std::string_view bytes,
-                         std::string* error) {
-    auto fail = [&](const std::string& reason) {
-        if (error != nullptr) {
-            *error = path.string() + ": cannot write: " + reason;
-        }
-        return false;
-    };
-    const std::string temporary = temporaryPathFor(path);
+AtomicFileWriter::~AtomicFileWriter() {
+    if (mFd >= 0) {
+        ::close(mFd);
+    }
+    if (!mTemporary.empty()) {
+        std::error_code ignored;
+        std::filesystem::remove(mTemporary, ignored);
+    }
+}
+
+bool AtomicFileWriter::fail(const std::string& reason, std::string* error) {
+    if (!mFailed && error != nullptr) {
+        *error = mPath.string() + ": cannot write: " + reason;
+    }
+    mFailed = true;
+    return false;
+}
+
+bool AtomicFileWriter::open(std::string* error) {
+    mTemporary = temporaryPathFor(mPath);
     // O_EXCL: never truncate a file that happens to have our temporary name.
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0) {
-        return fail(std::strerror(errno));
+    mFd = ::open(mTemporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (mFd < 0) {
+        mTemporary.clear();
+        return fail(std::strerror(errno), error);
+    }
+    return true;
+}
+
+bool AtomicFileWriter::append(std::string_view bytes, std::string* error) {
+    if (mFailed || mFd < 0) {
+        return fail("the file is not open", error);
+    }
+    return writeToDescriptor(mFd, bytes) || fail(std::strerror(errno), error);
+}
+
+bool AtomicFileWriter::commit(std::string* error) {
+    if (mFailed || mFd < 0) {
+        return fail("the file is not open", error);
     }
     // fsync before the rename, so that after a crash the target holds either the old or the
     // whole new content, never a renamed but empty file.
-    bool ok = writeAll(fd, bytes) && ::fsync(fd) == 0;
-    int savedErrno = ok ? 0 : errno;
-    if (::close(fd) != 0 && ok) {
-        ok = false;
-        savedErrno = errno;
-    }
-    std::error_code ignored;
-    if (!ok) {
-        std::filesystem::remove(temporary, ignored);
-        return fail(std::strerror(savedErrno));
+    const bool synced = ::fsync(mFd) == 0;
+    const int syncErrno = errno;
+    const bool closed = ::close(mFd) == 0;
+    const int closeErrno = errno;
+    mFd = -1;
+    if (!synced || !closed) {
+        return fail(std::strerror(synced ? closeErrno : syncErrno), error);
     }
     std::error_code renameError;
-    std::filesystem::rename(temporary, path, renameError);
+    std::filesystem::rename(mTemporary, mPath, renameError);
     if (renameError) {
-        std::filesystem::remove(temporary, ignored);
-        return fail(renameError.message());
+        return fail(renameError.message(), error);
     }
+    mTemporary.clear();
     return true;
+}
+
+bool writeFileAtomically(const std::filesystem::path& path, std::string_view bytes,
+                         std::string* error) {
+    AtomicFileWriter writer(path);
+    return writer.open(error) && writer.append(bytes, error) && writer.commit(error);
 }
 
 }  // namespace morph::io

@@ -5,16 +5,22 @@
 #include <cerrno>
 #include <climits>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string_view>
 #include <system_error>
 
-// Debian's libstb carries the implementations; defining STB_*_IMPLEMENTATION here would
-// duplicate them.
+#include <zlib.h>
+
+// Debian's libstb carries the implementation; defining STB_IMAGE_IMPLEMENTATION here would
+// duplicate it. PNG writing is our own (encodePng, on zlib): stb's encoder takes its compression
+// level from a process-wide variable, so threads could not each pick one, and its deflate is
+// several times slower than zlib's (docs/PERFORMANCE.md).
 #include <stb_image.h>
-#include <stb_image_write.h>
 
 #include "io/atomic_file.h"
+#include "io/bitmap_font.h"
 #include "io/file_read.h"
 
 namespace morph::io {
@@ -23,6 +29,8 @@ namespace {
 // The contact sheet's border: dark, so the frames (usually on a lighter clear colour) stand out.
 constexpr uint8_t kBorderGrey = 32;
 constexpr uint32_t kBorderPixels = 2;
+// Cells at least this wide get labels at twice the font's size.
+constexpr uint32_t kLargeLabelCellWidth = 160;
 
 // The grey of a pixel within tolerance tops out at mid grey, so red marks stay the loudest.
 constexpr uint32_t kMaxDiffGrey = 128;
@@ -34,32 +42,183 @@ bool failWith(const std::filesystem::path& path, const std::string& problem, std
     return false;
 }
 
-void appendToString(void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
-                                               static_cast<size_t>(size));
+}  // namespace
+
+namespace {
+
+void appendBigEndian32(std::string& out, uint32_t value) {
+    out.push_back(static_cast<char>(value >> 24));
+    out.push_back(static_cast<char>(value >> 16));
+    out.push_back(static_cast<char>(value >> 8));
+    out.push_back(static_cast<char>(value));
+}
+
+// A PNG chunk: length, type, data, and the CRC-32 of type and data.
+void appendChunk(std::string& out, const char type[4], std::string_view data) {
+    appendBigEndian32(out, static_cast<uint32_t>(data.size()));
+    const size_t typeAt = out.size();
+    out.append(type, 4);
+    out.append(data);
+    const uLong crc = ::crc32(0, reinterpret_cast<const Bytef*>(out.data() + typeAt),
+                              static_cast<uInt>(data.size() + 4));
+    appendBigEndian32(out, static_cast<uint32_t>(crc));
+}
+
+// The Paeth predictor of the PNG specification: of a (left), b (up) and c (up-left), the one
+// closest to p = a + b - c, ties going to a, then b.
+inline int paeth(int a, int b, int c) {
+    const int pa = std::abs(b - c);          // |p - a|
+    const int pb = std::abs(a - c);          // |p - b|
+    const int pc = std::abs(a + b - 2 * c);  // |p - c|
+    if (pa <= pb && pa <= pc) {
+        return a;
+    }
+    return pb <= pc ? b : c;
+}
+
+// PNG's filters: the byte minus its prediction from a (left), b (up) and c (up-left).
+enum Filter : uint8_t { kNone = 0, kSub = 1, kUp = 2, kAverage = 3, kPaeth = 4 };
+constexpr int kFilterCount = 5;
+constexpr size_t kPixelBytes = 4;
+
+inline int predict(int filter, int a, int b, int c) {
+    switch (filter) {
+        case kSub:
+            return a;
+        case kUp:
+            return b;
+        case kAverage:
+            return (a + b) >> 1;
+        case kPaeth:
+            return paeth(a, b, c);
+        default:
+            return 0;
+    }
+}
+
+inline uint32_t magnitude(int residual) {
+    return static_cast<uint32_t>(std::abs(static_cast<int>(static_cast<int8_t>(residual))));
+}
+
+// The filter the PNG specification recommends for a row: the one whose residuals, read as signed
+// bytes, have the smallest sum of magnitudes (ties to the lower type). All five sums come from
+// one pass over the row. `previous` is the unfiltered row above (zeros for the first row).
+int chooseFilter(const uint8_t* row, const uint8_t* previous, size_t bytes) {
+    uint32_t cost[kFilterCount] = {0, 0, 0, 0, 0};
+    const auto add = [&](int x, int a, int b, int c) {
+        cost[kNone] += magnitude(x);
+        cost[kSub] += magnitude(x - a);
+        cost[kUp] += magnitude(x - b);
+        cost[kAverage] += magnitude(x - ((a + b) >> 1));
+        cost[kPaeth] += magnitude(x - paeth(a, b, c));
+    };
+    // The first pixel has nothing to its left (a = c = 0); the rest need no such test.
+    for (size_t i = 0; i < std::min(bytes, kPixelBytes); ++i) {
+        add(row[i], 0, previous[i], 0);
+    }
+    for (size_t i = kPixelBytes; i < bytes; ++i) {
+        add(row[i], row[i - kPixelBytes], previous[i], previous[i - kPixelBytes]);
+    }
+    int best = kNone;
+    for (int f = 1; f < kFilterCount; ++f) {
+        if (cost[f] < cost[best]) {
+            best = f;
+        }
+    }
+    return best;
+}
+
+// One loop per filter, so the filter is not decided again for every byte.
+template <int kFilter>
+void filterRowWith(const uint8_t* row, const uint8_t* previous, size_t bytes, uint8_t* out) {
+    for (size_t i = 0; i < std::min(bytes, kPixelBytes); ++i) {
+        out[i] = static_cast<uint8_t>(row[i] - predict(kFilter, 0, previous[i], 0));
+    }
+    for (size_t i = kPixelBytes; i < bytes; ++i) {
+        out[i] = static_cast<uint8_t>(row[i] - predict(kFilter, row[i - kPixelBytes], previous[i],
+                                                       previous[i - kPixelBytes]));
+    }
+}
+
+void filterRow(int filter, const uint8_t* row, const uint8_t* previous, size_t bytes,
+               uint8_t* out) {
+    switch (filter) {
+        case kSub:
+            return filterRowWith<kSub>(row, previous, bytes, out);
+        case kUp:
+            return filterRowWith<kUp>(row, previous, bytes, out);
+        case kAverage:
+            return filterRowWith<kAverage>(row, previous, bytes, out);
+        case kPaeth:
+            return filterRowWith<kPaeth>(row, previous, bytes, out);
+        default:
+            std::memcpy(out, row, bytes);
+    }
 }
 
 }  // namespace
 
-bool writePng(const std::filesystem::path& path, const Image& image, std::string* error) {
+std::optional<std::string> encodePng(const Image& image, int compressionLevel, std::string* error) {
+    const auto fail = [&](const std::string& problem) -> std::optional<std::string> {
+        if (error != nullptr) {
+            *error = problem;
+        }
+        return std::nullopt;
+    };
     if (image.empty()) {
-        return failWith(path, "cannot write an empty image as PNG", error);
+        return fail("cannot write an empty image as PNG");
     }
     if (image.width > INT_MAX / 4 || image.height > INT_MAX ||
         image.rgba.size() != uint64_t{image.width} * image.height * 4) {
-        return failWith(path,
-                        "cannot write PNG: " + std::to_string(image.width) + "x" +
-                            std::to_string(image.height) + " image holds " +
-                            std::to_string(image.rgba.size()) + " bytes",
-                        error);
+        return fail("cannot write PNG: " + std::to_string(image.width) + "x" +
+                    std::to_string(image.height) + " image holds " +
+                    std::to_string(image.rgba.size()) + " bytes");
     }
-    std::string bytes;
-    const int width = static_cast<int>(image.width);
-    if (stbi_write_png_to_func(&appendToString, &bytes, width, static_cast<int>(image.height), 4,
-                               image.rgba.data(), width * 4) == 0) {
-        return failWith(path, "cannot encode PNG", error);
+    if (compressionLevel < kMinPngCompression || compressionLevel > kMaxPngCompression) {
+        return fail("PNG compression level " + std::to_string(compressionLevel) + " is outside " +
+                    std::to_string(kMinPngCompression) + ".." + std::to_string(kMaxPngCompression));
     }
-    return writeFileAtomically(path, bytes, error);
+    // Each row: one filter-type byte, then the filtered bytes. Level 0 stores the data
+    // uncompressed, where filtering only costs time, so it keeps filter 0.
+    const size_t rowBytes = size_t{image.width} * 4;
+    std::vector<uint8_t> filtered((rowBytes + 1) * image.height);
+    std::vector<uint8_t> zeros(rowBytes, 0);
+    for (size_t y = 0; y < image.height; ++y) {
+        const uint8_t* row = &image.rgba[y * rowBytes];
+        const uint8_t* previous = y == 0 ? zeros.data() : &image.rgba[(y - 1) * rowBytes];
+        uint8_t* out = &filtered[y * (rowBytes + 1)];
+        const int filter = compressionLevel == 0 ? kNone : chooseFilter(row, previous, rowBytes);
+        out[0] = static_cast<uint8_t>(filter);
+        filterRow(filter, row, previous, rowBytes, out + 1);
+    }
+    uLongf compressedSize = ::compressBound(static_cast<uLong>(filtered.size()));
+    std::string compressed(compressedSize, '\0');
+    if (::compress2(reinterpret_cast<Bytef*>(compressed.data()), &compressedSize, filtered.data(),
+                    static_cast<uLong>(filtered.size()), compressionLevel) != Z_OK) {
+        return fail("cannot encode PNG: zlib failed");
+    }
+    compressed.resize(compressedSize);
+
+    std::string png("\x89PNG\r\n\x1a\n", 8);
+    std::string header;
+    appendBigEndian32(header, image.width);
+    appendBigEndian32(header, image.height);
+    header +=
+        std::string("\x08\x06\x00\x00\x00", 5);  // 8 bits, RGBA, deflate, adaptive, no interlace
+    appendChunk(png, "IHDR", header);
+    appendChunk(png, "IDAT", compressed);
+    appendChunk(png, "IEND", {});
+    return png;
+}
+
+bool writePng(const std::filesystem::path& path, const Image& image, std::string* error,
+              int compressionLevel) {
+    std::string problem;
+    const std::optional<std::string> bytes = encodePng(image, compressionLevel, &problem);
+    if (!bytes) {
+        return failWith(path, problem, error);
+    }
+    return writeFileAtomically(path, *bytes, error);
 }
 
 std::optional<Image> readPng(const std::filesystem::path& path, std::string* error) {
@@ -166,7 +325,8 @@ std::string describeComparison(const ImageComparison& comparison, uint32_t chann
     return out;
 }
 
-Image makeContactSheet(std::span<const Image> frames, uint32_t columns) {
+Image makeContactSheet(std::span<const Image> frames, uint32_t columns,
+                       std::span<const std::string> labels) {
     assert(columns > 0);
     Image sheet;
     if (frames.empty() || frames[0].empty()) {
@@ -199,6 +359,11 @@ Image makeContactSheet(std::span<const Image> frames, uint32_t columns) {
         for (size_t y = 0; y < frameHeight; ++y) {
             std::memcpy(&sheet.rgba[((y0 + y) * sheet.width + x0) * 4], &frame.rgba[y * rowBytes],
                         rowBytes);
+        }
+        if (index < labels.size()) {
+            const uint32_t scale = frameWidth >= kLargeLabelCellWidth ? 2 : 1;
+            drawLabel(&sheet, labels[index], static_cast<uint32_t>(x0), static_cast<uint32_t>(y0),
+                      scale, frameWidth, frameHeight);
         }
     }
     return sheet;

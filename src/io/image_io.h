@@ -1,4 +1,5 @@
-// RGBA8 images: PNG write (atomic) and read via stb, comparison for golden tests, contact sheets.
+// RGBA8 images: PNG write (atomic, zlib) and read (stb), comparison for golden tests, contact
+// sheets.
 #pragma once
 
 #include <cstdint>
@@ -15,8 +16,20 @@ namespace morph::io {
 // The image type lives in core so the renderer can return it without depending on io.
 using morph::Image;
 
+// zlib's levels: 0 stores, 1 is fastest, 9 smallest. The default is zlib's own balance.
+inline constexpr int kMinPngCompression = 0;
+inline constexpr int kMaxPngCompression = 9;
+inline constexpr int kDefaultPngCompression = 6;
+
+// The PNG file of an RGBA8 image: 8-bit RGBA, each row's filter chosen by the smallest sum of
+// magnitudes, deflated by zlib at compressionLevel. Deterministic: the same image and level give
+// the same bytes on every call and thread. nullopt with *error set for an empty or inconsistent
+// image or a level outside 0..9.
+std::optional<std::string> encodePng(const Image& image, int compressionLevel, std::string* error);
+
 // Encodes and writes under a temporary name, then renames (see atomic_file.h).
-bool writePng(const std::filesystem::path& path, const Image& image, std::string* error);
+bool writePng(const std::filesystem::path& path, const Image& image, std::string* error,
+              int compressionLevel = kDefaultPngCompression);
 
 // Any PNG stb can decode, converted to RGBA8.
 std::optional<Image> readPng(const std::filesystem::path& path, std::string* error);
@@ -49,6 +62,9 @@ std::optional<ImageComparison> compareImages(const Image& expected, const Image&
 
 // Tiles frames of equal size left to right, top to bottom, `columns` per row, separated and
 // surrounded by a 2-pixel dark border. Frames that differ in size are a caller bug (asserted).
-Image makeContactSheet(std::span<const Image> frames, uint32_t columns);
+// labels, when given, holds one per frame, drawn in the cell's top-left corner (bitmap_font.h),
+// at twice the font's size in cells 160 pixels wide or more, clipped to the cell.
+Image makeContactSheet(std::span<const Image> frames, uint32_t columns,
+                       std::span<const std::string> labels = {});
 
 }  // namespace morph::io

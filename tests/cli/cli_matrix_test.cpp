@@ -46,6 +46,11 @@ struct Option {
     // Whether the output must change. --scene 0 names the default scene, and --time moves
     // nothing in an asset without animation (but `info` prints the pose it asks for).
     bool changesOutput = true;
+    // Options that shape an animation's outputs: they apply only to animated inputs, and both
+    // runs compared (with and without the option) add `base`. "@OUT@" in an argument stands for
+    // the run's output path.
+    bool needsAnimation = false;
+    std::vector<std::string> base = {};
 };
 
 const std::set<Kind> kAllKinds = {Kind::Obj, Kind::Scene, Kind::SceneOnGltf, Kind::Gltf, Kind::Glb};
@@ -56,6 +61,7 @@ const std::set<std::string> kAllCommands = {"render", "export", "plan", "info", 
 // 0.25 s of its 2 s period), open glTF animations clamp it to their end, so --loop, --time,
 // --period and --ping-pong each move the pose.
 const char* const kBaseTime = "100.25";
+const std::vector<std::string> kAnimation = {"--frames", "3"};
 
 std::vector<Option> options(const Input& input) {
     return {
@@ -71,8 +77,31 @@ std::vector<Option> options(const Input& input) {
          kAllKinds,
          {"render", "export", "info", "bench"},
          input.animated},
-        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench"}},
+        {"--frames", {"--frames", "5"}, kAllKinds, {"render", "plan", "bench"}, true, true},
+        {"--png-compression", {"--png-compression", "0"}, kAllKinds, {"render"}},
+        // render's --quiet drops the summary line; bench's only the progress line, which a test
+        // never sees (it is drawn on terminals: CliOutputTest checks it on a pseudo-terminal).
+        {"--quiet", {"--quiet"}, kAllKinds, {"render", "bench"}},
+        {"--gif", {"--gif", "@OUT@.gif"}, kAllKinds, {"render"}, true, true, kAnimation},
+        {"--y4m", {"--y4m", "@OUT@.y4m"}, kAllKinds, {"render"}, true, true, kAnimation},
+        {"--fps",
+         {"--fps", "7"},
+         kAllKinds,
+         {"render"},
+         true,
+         true,
+         {"--frames", "3", "--gif", "@OUT@.gif"}},
+        {"--no-frames", {"--no-frames"}, kAllKinds, {"render"}, true, true, kAnimation},
+        {"--frame-range", {"--frame-range", "1:3"}, kAllKinds, {"render"}, true, true, kAnimation},
+        // On a fresh folder there is nothing to remove (CliOutputTest removes stale frames).
+        {"--overwrite", {"--overwrite"}, kAllKinds, {"render"}, false, true, kAnimation},
     };
+}
+
+// Whether an option makes `render` write an animation (a folder) rather than a still.
+bool rendersAnimation(const std::string& option) {
+    return option == "--frames" || option == "--gif" || option == "--y4m" || option == "--fps" ||
+           option == "--no-frames" || option == "--frame-range" || option == "--overwrite";
 }
 
 class CliMatrixTest : public CliGpuTest,
@@ -119,7 +148,7 @@ protected:
     std::vector<std::string> baseArgs(const std::string& command, const std::string& option,
                                       const fs::path& out) const {
         std::vector<std::string> args;
-        const bool timing = option == "--time" || option == "--frames";
+        const bool timing = option == "--time" || rendersAnimation(option);
         if ((command == "render" || command == "export" || command == "bench") && !timing) {
             args = {"--time", kBaseTime};
         }
@@ -127,8 +156,9 @@ protected:
             args = {"--frames", "3"};
         }
         if (command == "render") {
-            args.insert(args.end(), {"--size", "24x24", "--no-msaa", "--out",
-                                     option == "--frames" ? out.string() : out.string() + ".png"});
+            args.insert(args.end(),
+                        {"--size", "24x24", "--no-msaa", "--out",
+                         rendersAnimation(option) ? out.string() : out.string() + ".png"});
         }
         if (command == "export") {
             args.insert(args.end(), {"--out", out.string() + ".obj"});
@@ -156,22 +186,23 @@ protected:
             return input.dump();
         }
         std::string text = r.out;
-        std::vector<fs::path> files;
+        // Frames by name; the files beside the folder by their role, since each run names its
+        // own.
+        std::vector<std::pair<std::string, fs::path>> files;
         if (fs::is_directory(out)) {
             for (const auto& entry : fs::directory_iterator(out)) {
-                files.push_back(entry.path());
+                files.emplace_back(entry.path().filename().string(), entry.path());
             }
         }
-        for (const char* ext : {".png", ".obj"}) {
+        for (const char* ext : {".png", ".obj", ".gif", ".y4m"}) {
             if (fs::exists(out.string() + ext)) {
-                files.push_back(out.string() + ext);
+                files.emplace_back(std::string("file") + ext, out.string() + ext);
             }
         }
         std::sort(files.begin(), files.end());
-        for (const fs::path& file : files) {
+        for (const auto& [label, file] : files) {
             std::istringstream lines(readFile(file));
-            // Frames by name; the single output file by its role, since each run names its own.
-            text += "\n== " + (fs::is_directory(out) ? file.filename().string() : "file") + "\n";
+            text += "\n== " + label + "\n";
             for (std::string line; std::getline(lines, line);) {
                 if (line.rfind("#", 0) != 0) {
                     text += line + "\n";
@@ -179,7 +210,8 @@ protected:
             }
         }
         // The paths of this run's outputs appear in "wrote ..." lines; compare content only.
-        for (std::string stem : {out.string() + ".png", out.string() + ".obj", out.string()}) {
+        for (std::string stem : {out.string() + ".png", out.string() + ".obj",
+                                 out.string() + ".gif", out.string() + ".y4m", out.string()}) {
             for (size_t at; (at = text.find(stem)) != std::string::npos;) {
                 text.replace(at, stem.size(), "OUT");
             }
@@ -221,30 +253,53 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
             option.args[1] = asset("blob_star.obj");
         }
         const fs::path out = mDir / (std::string("with") + option.name);
-        const RunResult r = runWith(option.args, option.name, out);
+        const auto withOut = [](std::vector<std::string> args, const fs::path& path) {
+            for (std::string& a : args) {
+                if (a.rfind("@OUT@", 0) == 0) {
+                    a = path.string() + a.substr(5);
+                }
+            }
+            return args;
+        };
         const bool applies =
             option.commands.count(command) > 0 && option.kinds.count(input.kind) > 0 &&
-            // Only an animated asset has something for --animation and --loop to act on.
-            (input.animated || (option.args[0] != "--loop" && option.args[0] != "--frames")) &&
+            // Only an animated asset has something for --animation, --loop and the options of
+            // animations to act on.
+            (input.animated || (option.args[0] != "--loop" && !option.needsAnimation)) &&
             // An OBJ pose set moves only by its weights, so fixed --weights and frames (which
             // `plan` always has) exclude each other.
             !(input.kind == Kind::Obj && option.args[0] == "--weights" && command == "plan");
         if (!applies) {
+            const RunResult r = runWith(withOut(option.args, out), option.name, out);
             expectOneErrorLine(r, option.name);
             EXPECT_FALSE(fs::exists(out)) << out;
-            EXPECT_FALSE(fs::exists(out.string() + ".png"));
-            EXPECT_FALSE(fs::exists(out.string() + ".obj"));
-            EXPECT_FALSE(fs::exists(out.string() + ".json"));
+            for (const char* ext : {".png", ".obj", ".json", ".gif", ".y4m"}) {
+                EXPECT_FALSE(fs::exists(out.string() + ext)) << ext;
+            }
             continue;
         }
         ++applied;
+        std::string comparedOutput = baseOutput;
+        std::vector<std::string> args = option.args;
+        if (!option.base.empty()) {
+            const fs::path optionBaseOut = mDir / (std::string("without") + option.name);
+            const RunResult optionBase =
+                runWith(withOut(option.base, optionBaseOut), option.name, optionBaseOut);
+            ASSERT_EQ(optionBase.exitCode, 0) << optionBase.err;
+            comparedOutput = outputOf(optionBaseOut, optionBase);
+            args.insert(args.begin(), option.base.begin(), option.base.end());
+        }
+        const RunResult r = runWith(withOut(args, out), option.name, out);
         ASSERT_EQ(r.exitCode, 0) << r.err;
         const std::string output = outputOf(out, r);
         // `info` shows the pose only when asked for one, so --time always adds to its output.
-        if (option.changesOutput || (option.args[0] == "--time" && command == "info")) {
-            EXPECT_NE(output, baseOutput) << "the option left the output unchanged";
+        const bool changes = (option.changesOutput && !(option.args[0] == "--quiet" &&
+                                                        command == "bench")) ||
+                             (option.args[0] == "--time" && command == "info");
+        if (changes) {
+            EXPECT_NE(output, comparedOutput) << "the option left the output unchanged";
         } else {
-            EXPECT_EQ(output, baseOutput);
+            EXPECT_EQ(output, comparedOutput);
         }
         if (option.args[0] == "--frames" && command == "render") {
             EXPECT_TRUE(fs::exists(out / "frame_0004.png"));
