@@ -96,7 +96,7 @@ bool split(const Histogram& histogram, Box* box, Box* upper) {
     });
     uint64_t running = 0;
     uint32_t cut = box->lo[axis];
-    for (; cut < box->hi[axis]; ++cut) {
+    for (; cut + 1 < box->hi[axis]; ++cut) {
         running += slab[cut];
         if (2 * running >= box->count) {
             break;
@@ -126,10 +126,21 @@ std::vector<std::array<uint8_t, 3>> medianCutPalette(const Image& image, uint32_
     std::vector<Box> boxes(1);
     shrink(histogram, &boxes[0]);
     std::vector<bool> atomic(1, false);  // boxes that cannot be cut further
+    // The box cut next is the one with the most pixels times its longest side: by pixels alone,
+    // a crowded box of near-equal colours would be cut again and again while a sparse box
+    // spanning very different colours kept one mean colour for all of them.
+    const auto priority = [](const Box& box) {
+        uint32_t side = 0;
+        for (int a = 0; a < 3; ++a) {
+            side = std::max(side, box.hi[a] - box.lo[a]);
+        }
+        return box.count * side;
+    };
     while (boxes.size() < maxColors && boxes[0].count > 0) {
         size_t best = boxes.size();
         for (size_t i = 0; i < boxes.size(); ++i) {
-            if (!atomic[i] && (best == boxes.size() || boxes[i].count > boxes[best].count)) {
+            if (!atomic[i] &&
+                (best == boxes.size() || priority(boxes[i]) > priority(boxes[best]))) {
                 best = i;
             }
         }
@@ -232,11 +243,16 @@ bool GifWriter::addFrame(const Image& frame, std::string* error) {
         const std::array<uint8_t, 3> c = i < palette.size() ? palette[i] : palette.back();
         map->Colors[i] = {c[0], c[1], c[2]};
     }
-    // Each pixel takes the palette colour nearest (in RGB distance) to the mean of its bin,
-    // looked up once per bin.
-    std::vector<int16_t> nearest(kBinCount, -1);
+    // Each pixel takes the palette colour nearest (in RGB distance) to it, looked up once per
+    // colour at 6 bits per channel: finer than the palette's 5-bit bins, so neighbouring shades
+    // in one bin can still map to different palette colours.
+    constexpr uint32_t kLookupBits = 6;
+    std::vector<int16_t> nearest(size_t{1} << (3 * kLookupBits), -1);
     const auto lookup = [&](const uint8_t* pixel) {
-        const uint32_t bin = binOf(pixel);
+        constexpr uint32_t shift = 8 - kLookupBits;
+        const uint32_t bin = (uint32_t{pixel[0]} >> shift) << (2 * kLookupBits) |
+                             (uint32_t{pixel[1]} >> shift) << kLookupBits |
+                             (uint32_t{pixel[2]} >> shift);
         if (nearest[bin] < 0) {
             int best = 0;
             int bestDistance = std::numeric_limits<int>::max();

@@ -293,9 +293,9 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         ASSERT_EQ(r.exitCode, 0) << r.err;
         const std::string output = outputOf(out, r);
         // `info` shows the pose only when asked for one, so --time always adds to its output.
-        const bool changes = (option.changesOutput && !(option.args[0] == "--quiet" &&
-                                                        command == "bench")) ||
-                             (option.args[0] == "--time" && command == "info");
+        const bool changes =
+            (option.changesOutput && !(option.args[0] == "--quiet" && command == "bench")) ||
+            (option.args[0] == "--time" && command == "info");
         if (changes) {
             EXPECT_NE(output, comparedOutput) << "the option left the output unchanged";
         } else {

@@ -23,8 +23,8 @@ namespace {
 // A small, cheap sequence of the bundled default scene (24 frames per second).
 std::vector<std::string> sceneRender(const std::string& scene, const fs::path& out,
                                      const char* frames = "6") {
-    return {"--validation", "render", scene,  "--frames", frames, "--size",
-            "32x24",        "--no-msaa", "--out", out.string()};
+    return {"--validation", "render", scene,       "--frames", frames,
+            "--size",       "32x24",  "--no-msaa", "--out",    out.string()};
 }
 
 std::vector<std::string> plus(std::vector<std::string> args, const std::vector<std::string>& more) {
@@ -112,7 +112,8 @@ TEST_F(CliOutputTest, threadedFramesAreTheSingleThreadedEncodingOfTheirPixels) {
             std::string error;
             const std::optional<Image> image = io::readPng(out / name, &error);
             ASSERT_TRUE(image) << error;
-            const std::optional<std::string> single = io::encodePng(*image, std::atoi(level), &error);
+            const std::optional<std::string> single =
+                io::encodePng(*image, std::atoi(level), &error);
             ASSERT_TRUE(single) << error;
             EXPECT_EQ(bytes, *single) << name;
         }
@@ -139,8 +140,9 @@ TEST_F(CliOutputTest, frameRangeSlicesConcatenateToTheWholeRender) {
     const fs::path one = mDir / "one";
     const RunResult r = run(plus(sceneRender(scene(), one, "7"), {"--frame-range", "5:6"}));
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_EQ(framesIn(one), (std::map<std::string, std::string>{
-                                 {"frame_0005.png", expected.at("frame_0005.png")}}));
+    EXPECT_EQ(
+        framesIn(one),
+        (std::map<std::string, std::string>{{"frame_0005.png", expected.at("frame_0005.png")}}));
 }
 
 TEST_F(CliOutputTest, staleFramesAreRefusedWithoutOverwriteAndRemovedWithIt) {
@@ -205,16 +207,16 @@ TEST_F(CliOutputTest, gifDecodesToTheFramesSizeAndRate) {
     ASSERT_TRUE(comparison);
     EXPECT_LT(comparison->differingFraction, 0.01) << io::describeComparison(*comparison, 24);
 
-    const RunResult fps = run(
-        plus(sceneRender(scene(), mDir / "fps"), {"--gif", (mDir / "fps.gif").string(), "--fps", "20"}));
+    const RunResult fps = run(plus(sceneRender(scene(), mDir / "fps"),
+                                   {"--gif", (mDir / "fps.gif").string(), "--fps", "20"}));
     ASSERT_EQ(fps.exitCode, 0) << fps.err;
     EXPECT_EQ(decodeGif(mDir / "fps.gif").delays, std::vector<int>(6, 5));
 }
 
 TEST_F(CliOutputTest, y4mHeaderAndFramesToAFileAndToStandardOutput) {
     const fs::path y4m = mDir / "video.y4m";
-    const RunResult r = run(plus(sceneRender(scene(), mDir / "frames"),
-                                 {"--y4m", y4m.string(), "--fps", "30"}));
+    const RunResult r =
+        run(plus(sceneRender(scene(), mDir / "frames"), {"--y4m", y4m.string(), "--fps", "30"}));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const std::string bytes = readFile(y4m);
     const std::string header = "YUV4MPEG2 W32 H24 F30:1 Ip A1:1 C420jpeg\n";
@@ -226,8 +228,8 @@ TEST_F(CliOutputTest, y4mHeaderAndFramesToAFileAndToStandardOutput) {
     }
 
     // "-": the same stream on standard output, the summary on stderr.
-    const RunResult piped = run(plus(sceneRender(scene(), mDir / "piped"),
-                                     {"--y4m", "-", "--fps", "30", "--no-frames"}));
+    const RunResult piped = run(
+        plus(sceneRender(scene(), mDir / "piped"), {"--y4m", "-", "--fps", "30", "--no-frames"}));
     ASSERT_EQ(piped.exitCode, 0) << piped.err;
     EXPECT_EQ(piped.out, bytes);
     EXPECT_NE(piped.err.find("y4m video on standard output"), std::string::npos) << piped.err;
@@ -235,8 +237,8 @@ TEST_F(CliOutputTest, y4mHeaderAndFramesToAFileAndToStandardOutput) {
 
 TEST_F(CliOutputTest, noFramesWritesOnlyTheAnimatedOutputsAndTheSheet) {
     const fs::path out = mDir / "frames";
-    const RunResult r = run(plus(sceneRender(scene(), out), {"--no-frames", "--gif",
-                                                            (mDir / "a.gif").string()}));
+    const RunResult r =
+        run(plus(sceneRender(scene(), out), {"--no-frames", "--gif", (mDir / "a.gif").string()}));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(framesIn(out).empty());
     EXPECT_TRUE(fs::exists(out / "contact_sheet.png"));
@@ -262,11 +264,18 @@ TEST_F(CliOutputTest, progressLineOnATerminalOnlyAndNotWithQuiet) {
     ASSERT_EQ(piped.exitCode, 0) << piped.err;
     EXPECT_TRUE(piped.err.empty()) << piped.err;
 
-    const std::vector<std::string> bench = {"--validation", "bench", asset("blob_neutral.obj"),
-                                            "--target", asset("blob_cube.obj"), "--frames", "2",
-                                            "--repeat", "1", "--paths", "cpu"};
-    const std::string benchTerminal =
-        runOnTerminal(bench, &exitCode);
+    const std::vector<std::string> bench = {"--validation",
+                                            "bench",
+                                            asset("blob_neutral.obj"),
+                                            "--target",
+                                            asset("blob_cube.obj"),
+                                            "--frames",
+                                            "2",
+                                            "--repeat",
+                                            "1",
+                                            "--paths",
+                                            "cpu"};
+    const std::string benchTerminal = runOnTerminal(bench, &exitCode);
     EXPECT_EQ(exitCode, 0) << benchTerminal;
     EXPECT_NE(benchTerminal.find("bench ["), std::string::npos) << benchTerminal;
     EXPECT_NE(benchTerminal.find(" fps"), std::string::npos) << benchTerminal;
@@ -279,8 +288,9 @@ TEST_F(CliOutputTest, progressLineOnATerminalOnlyAndNotWithQuiet) {
 
 TEST_F(CliOutputTest, badOutputOptionsAreOneLineUsageErrors) {
     const fs::path out = mDir / "frames";
-    const std::vector<std::string> still = {"render", scene(), "--time", "0.5", "--size", "16x16",
-                                            "--out", (mDir / "still.png").string()};
+    const std::vector<std::string> still = {
+        "render", scene(), "--time", "0.5",
+        "--size", "16x16", "--out",  (mDir / "still.png").string()};
     const struct {
         std::vector<std::string> args;
         const char* needle;

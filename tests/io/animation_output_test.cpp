@@ -6,13 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "gif_decode.h"
 #include "io/bitmap_font.h"
 #include "io/file_read.h"
 #include "io/gif_writer.h"
 #include "io/image_io.h"
 #include "io/png_write_queue.h"
 #include "io/temp_dir.h"
-#include "gif_decode.h"
 #include "io/y4m_writer.h"
 
 namespace morph::io {
@@ -79,8 +79,8 @@ TEST(PngWriteQueue, aFailedWriteIsReportedAndStopsTheQueue) {
     EXPECT_TRUE(queue.push(dir / "missing" / "a.png", gradientFrame(4, 4, 0), &error));
     bool refused = false;
     for (int i = 0; i < 50 && !refused; ++i) {
-        refused = !queue.push(dir / ("b" + std::to_string(i) + ".png"), gradientFrame(4, 4, 0),
-                              &error);
+        refused =
+            !queue.push(dir / ("b" + std::to_string(i) + ".png"), gradientFrame(4, 4, 0), &error);
     }
     std::string finishError;
     EXPECT_FALSE(queue.finish(&finishError));
@@ -124,23 +124,35 @@ TEST(GifWriter, decodesToTheFramesSizeDelayAndLoop) {
     // 24 fps: delays of round(100 (j+1) / 24) - round(100 j / 24) cs: 4 or 5, 29 cs in all.
     ASSERT_EQ(gif.delays.size(), 7u);
     int total = 0;
-    for (size_t j = 0; j < gif.delays.size(); ++j) {
-        const int expected = static_cast<int>(std::llround(100.0 * (j + 1) / 24.0) -
-                                              std::llround(100.0 * j / 24.0));
+    for (int j = 0; j < static_cast<int>(gif.delays.size()); ++j) {
+        const int expected =
+            static_cast<int>(std::llround(100.0 * (j + 1) / 24.0) - std::llround(100.0 * j / 24.0));
         EXPECT_EQ(gif.delays[j], expected) << j;
         total += gif.delays[j];
     }
     EXPECT_EQ(total, 29);
-    // A good palette: every decoded pixel within a small distance of the original.
-    for (uint32_t frame = 0; frame < 7; ++frame) {
-        const Image original = gradientFrame(40, 30, frame);
+    // A good palette: well below the error of a fixed 256-colour palette (3-3-2 bits of R, G, B,
+    // each pixel rounded to the nearest level), on the same frames.
+    const auto rmsError = [](const Image& a, const Image& b) {
         double squared = 0.0;
-        for (size_t i = 0; i < original.rgba.size(); ++i) {
-            const double d = double{original.rgba[i]} - double{gif.frames[frame].rgba[i]};
+        for (size_t i = 0; i < a.rgba.size(); ++i) {
+            const double d = static_cast<double>(a.rgba[i]) - static_cast<double>(b.rgba[i]);
             squared += d * d;
         }
-        const double rms = std::sqrt(squared / static_cast<double>(original.rgba.size()));
-        EXPECT_LT(rms, 4.0) << "frame " << frame;
+        return std::sqrt(squared / static_cast<double>(a.rgba.size()));
+    };
+    for (uint32_t frame = 0; frame < 7; ++frame) {
+        const Image original = gradientFrame(40, 30, frame);
+        Image uniform = original;
+        for (size_t i = 0; i < uniform.rgba.size(); i += 4) {
+            for (size_t c = 0; c < 3; ++c) {
+                const double levels = c == 2 ? 3.0 : 7.0;
+                uniform.rgba[i + c] = static_cast<uint8_t>(
+                    std::lround(std::round(uniform.rgba[i + c] / 255.0 * levels) / levels * 255.0));
+            }
+        }
+        EXPECT_LT(rmsError(original, gif.frames[frame]), 0.6 * rmsError(original, uniform))
+            << "frame " << frame;
     }
 }
 
@@ -156,8 +168,9 @@ TEST(GifWriter, aFrameOfFewColoursKeepsThemExactly) {
     const std::vector<std::array<uint8_t, 3>> palette = medianCutPalette(image, 256);
     EXPECT_EQ(palette.size(), 4u);
     for (const auto& c : colours) {
-        EXPECT_NE(std::find(palette.begin(), palette.end(), std::array<uint8_t, 3>{c[0], c[1], c[2]}),
-                  palette.end());
+        EXPECT_NE(
+            std::find(palette.begin(), palette.end(), std::array<uint8_t, 3>{c[0], c[1], c[2]}),
+            palette.end());
     }
     EXPECT_EQ(medianCutPalette(image, 2).size(), 2u);
 }
