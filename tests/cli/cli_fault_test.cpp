@@ -196,7 +196,11 @@ TEST_F(CliDeviceFaultTest, validationMessagesAtTeardownFailTheCommand) {
         EXPECT_NE(leaked.err.find("validation message(s) reported, teardown included"),
                   std::string::npos)
             << leaked.err;
-        // The same command without the planted leak passes: the failure is the leak's.
+        // The same command without the planted leak passes: the failure is the leak's. An
+        // animation replaces the frames the leaking run left (--overwrite).
+        if (std::find(args.begin(), args.end(), "--frames") != args.end()) {
+            args.push_back("--overwrite");
+        }
         const RunResult clean = run(args);
         EXPECT_EQ(clean.exitCode, 0) << clean.err;
     }

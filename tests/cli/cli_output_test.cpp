@@ -227,6 +227,18 @@ TEST_F(CliOutputTest, y4mHeaderAndFramesToAFileAndToStandardOutput) {
         EXPECT_EQ(bytes.substr(header.size() + i * frameBytes, 6), "FRAME\n") << i;
     }
 
+    // Where ffmpeg is installed (not a dependency), its reader agrees on the stream.
+    if (std::system("command -v ffprobe >/dev/null 2>&1") == 0) {
+        const fs::path probe = mDir / "probe.txt";
+        const std::string command =
+            "ffprobe -v error -count_frames -show_entries "
+            "stream=width,height,pix_fmt,r_frame_rate,nb_read_frames -of default=nw=1 " +
+            quote(y4m.string()) + " >" + quote(probe.string());
+        ASSERT_EQ(std::system(command.c_str()), 0);
+        EXPECT_EQ(readFile(probe),
+                  "width=32\nheight=24\npix_fmt=yuv420p\nr_frame_rate=30/1\nnb_read_frames=6\n");
+    }
+
     // "-": the same stream on standard output, the summary on stderr.
     const RunResult piped = run(
         plus(sceneRender(scene(), mDir / "piped"), {"--y4m", "-", "--fps", "30", "--no-frames"}));
