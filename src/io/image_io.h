@@ -16,10 +16,12 @@ namespace morph::io {
 // The image type lives in core so the renderer can return it without depending on io.
 using morph::Image;
 
-// zlib's levels: 0 stores, 1 is fastest, 9 smallest. The default is zlib's own balance.
+// zlib's levels: 0 stores, 1 is fastest, 9 smallest. The default is the fastest: on rendered
+// frames its files are about as small as stb's default ones were, at a fraction of the time
+// (docs/PERFORMANCE.md), and a render's time goes mostly to its frames.
 inline constexpr int kMinPngCompression = 0;
 inline constexpr int kMaxPngCompression = 9;
-inline constexpr int kDefaultPngCompression = 6;
+inline constexpr int kDefaultPngCompression = 1;
 
 // The PNG file of an RGBA8 image: 8-bit RGBA, each row's filter chosen by the smallest sum of
 // magnitudes, deflated by zlib at compressionLevel. Deterministic: the same image and level give
