@@ -111,7 +111,8 @@ TEST_F(CliGltfTest, weightsOverrideReachesThePushConstants) {
           (mDir / "still.png").string()},
          "1,0",
          {1, 0, 0, 0}},
-        {{"render", generated("weights_animation.gltf"), "--frames", "3", "--out",
+        // Both runs render into one folder: the second replaces the first's frames.
+        {{"render", generated("weights_animation.gltf"), "--frames", "3", "--overwrite", "--out",
           (mDir / "frames").string()},
          "0,1,0.25",
          {0, 1, 0.25, 0}},
