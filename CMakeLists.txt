@@ -58,8 +58,7 @@ set(VKMORPH_SHADERS
     "morph_vert_streams8|morph.vert|-DMORPH_DELTA_STREAMS=8"
     "mesh_vert|mesh.vert|"
     "mesh_frag|mesh.frag|"
-    "morph_comp|morph.comp|"
-    "morph_extra_comp|morph_extra.comp|")
+    "morph_comp|morph.comp|")
 set(VKMORPH_SHADER_HEADERS)
 set(VKMORPH_SHADER_SPVS)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -166,13 +165,14 @@ vkmorph_library(morph_vk
     src/vk/image.cpp
     src/vk/pipeline.cpp
     src/vk/commands.cpp
-    src/vk/timestamp_queries.cpp)
+    src/vk/timestamp_queries.cpp
+    src/vk/descriptor_writer.cpp)
 target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render
     src/render/morph_target_buffers.cpp
     src/render/morph_renderer.cpp
-    src/render/extra_attribute_morph.cpp)
+    src/render/offscreen_target.cpp)
 add_dependencies(morph_render vkmorph_shaders)
 target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}
     PUBLIC ${CMAKE_SOURCE_DIR}/shaders)

@@ -1,17 +1,39 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Draws vertices that are already morphed (by the compute shader or by the CPU): only the
-// keyframe transform from push constants and the camera are applied.
+// keyframe transform from push constants and the camera are applied. TEXCOORD_0 and COLOR_0
+// come from the morphed extra attributes that the same pass or the CPU wrote.
 #include "morph_common.glsl"
+#include "morph_targets.glsl"
+#include "draw_attributes.glsl"
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
 
-layout(location = 0) out vec3 outWorldPosition;
-layout(location = 1) out vec3 outWorldNormal;
+layout(std430, set = 0, binding = MORPH_BINDING_EXTRA_OUTPUT) readonly buffer ExtraBlock {
+    float morphedExtras[];
+};
+
+// Extra attribute a of vertex v as the morph wrote it; components past its count are 0.
+vec4 morphedExtra(uint a, uint v) {
+    ExtraLayout extra = extraLayout(a);
+    uint first = extraValueIndex(extra, v);
+    vec4 value = vec4(0.0);
+    for (uint c = 0u; c < min(extra.components, 4u); ++c) {
+        value[c] = morphedExtras[first + c];
+    }
+    return value;
+}
 
 void main() {
     outWorldPosition = objectToWorld(inPosition);
     outWorldNormal = normalToWorld(inNormal);
     gl_Position = camera.viewProjection * vec4(outWorldPosition, 1.0);
+    uint v = uint(gl_VertexIndex);
+    uint texcoord = extraIndexOf(MORPH_EXTRA_TEXCOORD0);
+    uint color = extraIndexOf(MORPH_EXTRA_COLOR0);
+    writeDrawAttributes(texcoord != MORPH_NO_EXTRA ? morphedExtra(texcoord, v).xy : vec2(0.0),
+                        color != MORPH_NO_EXTRA,
+                        color != MORPH_NO_EXTRA ? morphedExtra(color, v) : vec4(1.0),
+                        color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The compute morph path: one invocation per vertex writes the morphed vertex into a buffer
-// that mesh.vert then draws as its vertex buffer (a barrier in between orders the two).
+// that mesh.vert then draws as its vertex buffer, and every extra attribute into the extra
+// output that mesh.vert reads (a barrier in between orders the two).
 #include "morph_common.glsl"
 #include "morph_targets.glsl"
 
@@ -13,6 +14,10 @@ layout(std430, set = 0, binding = MORPH_BINDING_NEUTRAL) readonly buffer Neutral
 
 layout(std430, set = 0, binding = MORPH_BINDING_OUTPUT) writeonly buffer OutputBlock {
     float morphed[];
+};
+
+layout(std430, set = 0, binding = MORPH_BINDING_EXTRA_OUTPUT) writeonly buffer ExtraOutputBlock {
+    float morphedExtras[];
 };
 
 void main() {
@@ -30,4 +35,13 @@ void main() {
     morphed[base + 3u] = normal.x;
     morphed[base + 4u] = normal.y;
     morphed[base + 5u] = normal.z;
+    uint extraCount = extraAttributeCount();
+    for (uint a = 0u; a < extraCount; ++a) {
+        vec4 value = morphExtra(a, v);
+        ExtraLayout extra = extraLayout(a);
+        uint first = extraValueIndex(extra, v);
+        for (uint c = 0u; c < min(extra.components, 4u); ++c) {
+            morphedExtras[first + c] = value[c];
+        }
+    }
 }

@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // The vertex-shader morph path: the neutral vertex arrives as vertex attributes, the difference
-// vectors are fetched by gl_VertexIndex, and the weights come from push constants.
+// vectors are fetched by gl_VertexIndex, and the weights come from push constants or the active
+// list. TEXCOORD_0 and COLOR_0 are morphed here too, for the fragment shader.
 //
 // One binary draws and captures: the specialization constant kCapture (MORPH_SPEC_CAPTURE) adds
 // a store of what the shader computed, for `vkmorph export --path vertex` and the read-back
@@ -29,13 +30,15 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec3 inDeltaStreams[MORPH_DELTA_STREAMS];
 #endif
 
-layout(location = 0) out vec3 outWorldPosition;
-layout(location = 1) out vec3 outWorldNormal;
+#include "draw_attributes.glsl"
 
 #ifndef MORPH_NO_VERTEX_STORES
 layout(constant_id = MORPH_SPEC_CAPTURE) const bool kCapture = false;
 layout(std430, set = 0, binding = MORPH_BINDING_OUTPUT) writeonly buffer CaptureBlock {
     float captured[];
+};
+layout(std430, set = 0, binding = MORPH_BINDING_EXTRA_OUTPUT) writeonly buffer ExtraCaptureBlock {
+    float capturedExtras[];
 };
 #endif
 
@@ -62,6 +65,15 @@ void main() {
         captured[base + 3u] = normal.x;
         captured[base + 4u] = normal.y;
         captured[base + 5u] = normal.z;
+        uint extraCount = extraAttributeCount();
+        for (uint a = 0u; a < extraCount; ++a) {
+            vec4 value = morphExtra(a, v);
+            ExtraLayout extra = extraLayout(a);
+            uint first = extraValueIndex(extra, v);
+            for (uint c = 0u; c < min(extra.components, 4u); ++c) {
+                capturedExtras[first + c] = value[c];
+            }
+        }
         gl_PointSize = 1.0;  // the capture draws one point per vertex
     }
 #endif
@@ -69,4 +81,11 @@ void main() {
     outWorldPosition = objectToWorld(position);
     outWorldNormal = normalToWorld(normal);
     gl_Position = camera.viewProjection * vec4(outWorldPosition, 1.0);
+    // Only the attributes the fragment shader reads are morphed for drawing.
+    uint texcoord = extraIndexOf(MORPH_EXTRA_TEXCOORD0);
+    uint color = extraIndexOf(MORPH_EXTRA_COLOR0);
+    writeDrawAttributes(texcoord != MORPH_NO_EXTRA ? morphExtra(texcoord, v).xy : vec2(0.0),
+                        color != MORPH_NO_EXTRA, color != MORPH_NO_EXTRA ? morphExtra(color, v)
+                                                                         : vec4(1.0),
+                        color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
 }

@@ -4,17 +4,24 @@
 #define MORPH_SHARED_LAYOUT_H
 
 // Descriptor set 0.
-#define MORPH_BINDING_CAMERA 0   // uniform: view-projection, eye, light
-#define MORPH_BINDING_DELTAS 1   // uniform texel buffer: dense position deltas, target-major
-#define MORPH_BINDING_WEIGHTS 2  // uniform: the active-target list, when K is large
-#define MORPH_BINDING_NEUTRAL 3  // storage, read-only: neutral vertices (compute path input)
-#define MORPH_BINDING_OUTPUT 4   // storage: morphed vertices (compute output, vertex capture)
-#define MORPH_BINDING_DELTA_NORMALS 5     // uniform texel buffer: dense normal deltas
-#define MORPH_BINDING_SPARSE_INDEX 6      // uniform texel buffer: per-vertex entry lists
+#define MORPH_BINDING_CAMERA 0         // uniform: view-projection, eye, light
+#define MORPH_BINDING_DELTAS 1         // uniform texel buffer: dense position deltas, target-major
+#define MORPH_BINDING_WEIGHTS 2        // uniform: the active-target list, when K is large
+#define MORPH_BINDING_NEUTRAL 3        // storage, read-only: neutral vertices (compute path input)
+#define MORPH_BINDING_OUTPUT 4         // storage: morphed vertices (compute output, vertex capture)
+#define MORPH_BINDING_DELTA_NORMALS 5  // uniform texel buffer: dense normal deltas
+#define MORPH_BINDING_SPARSE_INDEX 6   // uniform texel buffer: per-vertex entry lists
 #define MORPH_BINDING_SPARSE_POSITIONS 7  // uniform texel buffer: position delta per entry
 #define MORPH_BINDING_SPARSE_NORMALS 8    // uniform texel buffer: normal delta per entry
-#define MORPH_BINDING_WEIGHTS_OVERFLOW 9  // storage, read-only: active-list entries beyond the
-                                          // uniform block's MORPH_MAX_ACTIVE_TARGETS
+#define MORPH_BINDING_WEIGHTS_OVERFLOW \
+    9                                   // storage, read-only: active-list entries beyond the
+                                        // uniform block's MORPH_MAX_ACTIVE_TARGETS
+#define MORPH_BINDING_EXTRA_TABLE 10    // uniform texel buffer: where the extra attributes live
+#define MORPH_BINDING_EXTRA_NEUTRAL 11  // uniform texel buffer: neutral extra attribute values
+#define MORPH_BINDING_EXTRA_DELTAS 12   // uniform texel buffer: extra deltas per target/attribute
+#define MORPH_BINDING_EXTRA_OUTPUT \
+    13  // storage: morphed extra attributes (compute output,
+        // vertex capture, the CPU paths' blend)
 
 // MorphPush.flags. ACTIVE_LIST: the terms come from the active list in MORPH_BINDING_WEIGHTS
 // (else from pushedWeights); the delta format (bits 1-2); SPARSE: some targets are sparse.
@@ -22,12 +29,38 @@
 #define MORPH_FLAG_FORMAT_SHIFT 1u
 #define MORPH_FLAG_FORMAT_MASK 3u
 #define MORPH_FLAG_SPARSE 8u
+// EXTRAS: the mesh has extra attributes (TANGENT, TEXCOORD_n, COLOR_n), laid out as the extra
+// table says; without it the shaders read none of the extra bindings.
+#define MORPH_FLAG_EXTRAS 16u
+
+// The extra table, one uint per texel, for A attributes and K targets:
+//   [0] A; [1] the attribute index of TEXCOORD_0 and [2] of COLOR_0, or MORPH_NO_EXTRA; [3] 0;
+//   [4 + 2a] components | kind << 8, [5 + 2a] the attribute's first value in the neutral and
+//   output arrays (per-attribute offsets: attribute a, vertex v, component c is value
+//   first_a + v * components_a + c);
+//   [4 + 2A + k * A + a] where target k's deltas of attribute a start in the delta array (laid
+//   out like the values), or MORPH_NO_EXTRA when target k does not move attribute a.
+#define MORPH_EXTRA_TABLE_HEADER 4u
+#define MORPH_EXTRA_TEXCOORD0 1u
+#define MORPH_EXTRA_COLOR0 2u
+#define MORPH_NO_EXTRA 0xffffffffu
+// Kinds: what follows the blend (morph::blendExtraAttribute).
+#define MORPH_EXTRA_KIND_PLAIN 0u    // TEXCOORD_n and anything else: the sum as it is
+#define MORPH_EXTRA_KIND_COLOR 1u    // COLOR_n: every component clamped to [0, 1]
+#define MORPH_EXTRA_KIND_TANGENT 2u  // TANGENT: xyz renormalized, w kept
 
 // The stored delta formats (core::DeltaFormat, in this order).
 #define MORPH_DELTA_F32 0u
 #define MORPH_DELTA_F16 1u
 #define MORPH_DELTA_SNORM16 2u
 
+// The active-target list. With pushed weights there is none. Otherwise entries
+// [0, MorphPush.targetCount) are the position/normal terms; when the mesh has extra attributes,
+// the extra terms follow: (target, 0, weight bits, 0) for each target with a nonzero weight that
+// moves an extra attribute, in target order, ended by an entry whose target is MORPH_NO_TARGET.
+// The extra terms carry the plain weight, where the position/normal terms carry it times the
+// snorm16 scale.
+//
 // Entries of the active-target list, a uniform block of this many uvec4s: 16 KiB, the
 // uniform-buffer range every Vulkan device guarantees. A uniform block rather than a storage
 // buffer because lavapipe loads storage buffers one lane and one word at a time, while a uniform

@@ -12,6 +12,9 @@
 // Sparse targets: per vertex v, sparseIndex[v] .. sparseIndex[v + 1] are its entries, sorted
 // by target; entry e's target is sparseIndex[vertexCount + 1 + e], its deltas are
 // sparsePositions[e] and sparseNormals[e]. The cost is one entry per moved vertex.
+// Extra attributes (TANGENT, TEXCOORD_n, COLOR_n): f32 values in one neutral array and one
+// delta array, each attribute and each (target, attribute) block at the offset the extra table
+// gives (layout.h); only the blocks of targets that move an attribute are stored.
 
 layout(set = 0, binding = MORPH_BINDING_DELTAS) uniform usamplerBuffer deltaPositions;
 layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS) uniform usamplerBuffer deltaNormals;
@@ -31,6 +34,14 @@ layout(std140, set = 0, binding = MORPH_BINDING_WEIGHTS) uniform ActiveTargetBlo
 layout(std430, set = 0, binding = MORPH_BINDING_WEIGHTS_OVERFLOW) readonly buffer ActiveOverflow {
     uvec4 overflowTargets[];
 };
+layout(set = 0, binding = MORPH_BINDING_EXTRA_TABLE) uniform usamplerBuffer extraTable;
+layout(set = 0, binding = MORPH_BINDING_EXTRA_NEUTRAL) uniform usamplerBuffer extraNeutral;
+layout(set = 0, binding = MORPH_BINDING_EXTRA_DELTAS) uniform usamplerBuffer extraDeltas;
+
+uvec4 activeEntry(uint i) {
+    return i < MORPH_MAX_ACTIVE_TARGETS ? activeTargets[i]
+                                        : overflowTargets[i - MORPH_MAX_ACTIVE_TARGETS];
+}
 
 struct MorphTerm {
     uint target;
@@ -44,9 +55,7 @@ struct MorphTerm {
 MorphTerm morphTerm(uint i) {
     MorphTerm term;
     if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
-        uvec4 entry = i < MORPH_MAX_ACTIVE_TARGETS
-                          ? activeTargets[i]
-                          : overflowTargets[i - MORPH_MAX_ACTIVE_TARGETS];
+        uvec4 entry = activeEntry(i);
         term.target = entry.x;
         term.positionSlot = entry.y & 0xffffu;
         term.normalSlot = entry.y >> 16;
@@ -147,4 +156,104 @@ void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inou
     float lengthSquared = dot(normal, normal);
     normal = lengthSquared > MORPH_MIN_NORMAL_LENGTH_SQ ? normal / sqrt(lengthSquared)
                                                         : neutralNormal;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Extra attributes.
+
+uint extraTableAt(uint i) {
+    return texelFetch(extraTable, int(i)).x;
+}
+
+uint extraAttributeCount() {
+    return (pc.flags & MORPH_FLAG_EXTRAS) != 0u ? extraTableAt(0u) : 0u;
+}
+
+// The attribute index that header slot MORPH_EXTRA_TEXCOORD0 or MORPH_EXTRA_COLOR0 names, or
+// MORPH_NO_EXTRA.
+uint extraIndexOf(uint headerSlot) {
+    return (pc.flags & MORPH_FLAG_EXTRAS) != 0u ? extraTableAt(headerSlot) : MORPH_NO_EXTRA;
+}
+
+struct ExtraLayout {
+    uint components;
+    uint kind;
+    uint first;  // attribute a's first value in the neutral and output arrays
+};
+
+ExtraLayout extraLayout(uint a) {
+    uint descriptor = extraTableAt(MORPH_EXTRA_TABLE_HEADER + 2u * a);
+    return ExtraLayout(descriptor & 0xffu, descriptor >> 8,
+                       extraTableAt(MORPH_EXTRA_TABLE_HEADER + 2u * a + 1u));
+}
+
+// Where component 0 of extra attribute a of vertex v sits in the neutral and output arrays.
+uint extraValueIndex(ExtraLayout extra, uint v) {
+    return extra.first + v * extra.components;
+}
+
+// One extra-attribute term: value += w * delta of target k, when k moves attribute a.
+// `precise` (on the caller's value) keeps w * d + sum unfused, rounding as the CPU does.
+void addExtraTerm(uint k, float w, uint a, uint attributeCount, uint v, uint components,
+                  inout precise vec4 value) {
+    uint block = extraTableAt(MORPH_EXTRA_TABLE_HEADER + 2u * attributeCount + k * attributeCount + a);
+    if (block == MORPH_NO_EXTRA) {
+        return;
+    }
+    uint first = block + v * components;
+    for (uint c = 0u; c < components; ++c) {
+        value[c] = value[c] + w * uintBitsToFloat(texelFetch(extraDeltas, int(first + c)).x);
+    }
+}
+
+// Extra attribute a of vertex v, morphed: x_out = x1 + sum_k w_k dx_k in target order, then
+// its kind's fix-up, as morph::blendExtraAttribute computes it. Components past the
+// attribute's count are 0.
+vec4 morphExtra(uint a, uint v) {
+    uint attributeCount = extraTableAt(0u);
+    ExtraLayout extra = extraLayout(a);
+    uint components = min(extra.components, 4u);
+    uint first = extraValueIndex(extra, v);
+    precise vec4 value = vec4(0.0);
+    for (uint c = 0u; c < components; ++c) {
+        value[c] = uintBitsToFloat(texelFetch(extraNeutral, int(first + c)).x);
+    }
+    vec4 neutral = value;
+    if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
+        // The extra terms follow the position/normal terms, up to the end marker.
+        for (uint i = pc.targetCount;; ++i) {
+            uvec4 entry = activeEntry(i);
+            if (entry.x == MORPH_NO_TARGET) {
+                break;
+            }
+            addExtraTerm(entry.x, uintBitsToFloat(entry.z), a, attributeCount, v, components,
+                         value);
+        }
+    } else {
+        for (uint k = 0u; k < pc.targetCount; ++k) {
+            // Clamped index: see morphTerm.
+            float w = pc.pushedWeights[min(k, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
+            if (w != 0.0) {
+                addExtraTerm(k, w, a, attributeCount, v, components, value);
+            }
+        }
+    }
+    if (extra.kind == MORPH_EXTRA_KIND_COLOR) {
+        // COLOR_n is RGB or RGBA in [0, 1]; weights outside [0, 1] would overshoot.
+        value = clamp(value, 0.0, 1.0);
+    } else if (extra.kind == MORPH_EXTRA_KIND_TANGENT && components >= 3u) {
+        // Tangent displacements are xyz only: w, the handedness, stays the neutral's. A
+        // cancelled direction keeps the neutral one (the normals' threshold); 1 / sqrt, then
+        // multiply, as the CPU does.
+        precise float lengthSquared =
+            value.x * value.x + value.y * value.y + value.z * value.z;
+        if (lengthSquared > MORPH_MIN_NORMAL_LENGTH_SQ) {
+            float inverseLength = 1.0 / sqrt(lengthSquared);
+            value.xyz = value.xyz * inverseLength;
+        } else {
+            value.xyz = neutral.xyz;
+        }
+        value.w = neutral.w;
+    }
+    return value;
 }

@@ -10,9 +10,64 @@
 
 #include "app/command_support.h"
 #include "app/commands.h"
+#include "core/morph.h"
 #include "io/obj_writer.h"
 
 namespace morph::app {
+namespace {
+
+// What export writes besides positions and normals, from the morphed extra attributes.
+struct ExportedAttributes {
+    std::vector<glm::vec2> texcoords;  // morphed TEXCOORD_0 as `vt` (one per vertex)
+    std::vector<glm::vec3> colors;     // morphed COLOR_0's RGB (one per vertex)
+};
+
+ExportedAttributes exportedAttributes(const MorphMesh& mesh, std::span<const float> extras) {
+    ExportedAttributes out;
+    const std::vector<size_t> offsets = extraAttributeOffsets(mesh);
+    const uint32_t vertexCount = mesh.vertexCount();
+    if (const int a = mesh.findExtra("TEXCOORD_0"); a >= 0 && mesh.objTexcoords.empty()) {
+        const uint32_t components = mesh.extras[static_cast<size_t>(a)].components;
+        const float* values = extras.data() + offsets[static_cast<size_t>(a)];
+        out.texcoords.resize(vertexCount);
+        for (uint32_t v = 0; v < vertexCount; ++v) {
+            // glTF puts the UV origin at the image's top left, OBJ at its bottom left:
+            // vt = (u, 1 - v).
+            const float u = values[size_t{v} * components];
+            const float t = components > 1 ? values[size_t{v} * components + 1] : 0.0f;
+            out.texcoords[v] = glm::vec2(u, 1.0f - t);
+        }
+    }
+    if (const int a = mesh.findExtra("COLOR_0"); a >= 0) {
+        const uint32_t components = mesh.extras[static_cast<size_t>(a)].components;
+        const float* values = extras.data() + offsets[static_cast<size_t>(a)];
+        out.colors.resize(vertexCount, glm::vec3(1.0f));
+        for (uint32_t v = 0; v < vertexCount; ++v) {
+            for (uint32_t c = 0; c < std::min(components, 3u); ++c) {
+                out.colors[v][static_cast<glm::length_t>(c)] = values[size_t{v} * components + c];
+            }
+        }
+    }
+    return out;
+}
+
+// An OBJ input's faces keep their own `vt` indices (its texture coordinates are not per
+// vertex); a glTF's TEXCOORD_0 is per vertex, so corner i's `vt` is its vertex's.
+io::ObjGroup objGroup(const std::string& name, const MorphMesh& mesh,
+                      std::span<const Vertex> vertices, const ExportedAttributes& attributes) {
+    io::ObjGroup group{name, vertices, mesh.faceSizes, mesh.faceIndices};
+    if (!mesh.objTexcoords.empty()) {
+        group.texcoords = mesh.objTexcoords;
+        group.faceTexcoordIndices = mesh.faceTexcoordIndices;
+    } else if (!attributes.texcoords.empty()) {
+        group.texcoords = attributes.texcoords;
+        group.faceTexcoordIndices = mesh.faceIndices;
+    }
+    group.colors = attributes.colors;
+    return group;
+}
+
+}  // namespace
 
 void ExportCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOnly);
@@ -51,14 +106,17 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     // glTF requires), then carried to world space: positions by the model matrix, normals by its
     // inverse transpose, renormalized. An identity model (OBJ input) leaves them as they are.
     std::vector<std::vector<Vertex>> worldVertices;
+    std::vector<ExportedAttributes> attributes;
     std::string error;
     for (size_t i = 0; i < source->instances().size(); ++i) {
-        std::optional<std::vector<Vertex>> vertices =
-            session->renderer->readBackMorph(frame.weights[i], &error, i);
-        if (!vertices) {
+        std::optional<render::MorphedMesh> morphed =
+            session->renderer->readBackMorphed(frame.weights[i], &error, i);
+        if (!morphed) {
             printError(error);
             return kExitFailure;
         }
+        attributes.push_back(exportedAttributes(*source->instances()[i], morphed->extras));
+        std::vector<Vertex>* vertices = &morphed->vertices;
         const glm::dmat4 world(frame.models[i]);
         if (world != glm::dmat4(1.0)) {
             const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(glm::dmat3(world)));
@@ -90,14 +148,14 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     const std::vector<std::string>& names = source->instanceNames();
     bool written = false;
     if (names.empty()) {
-        const MorphMesh& mesh = *source->instances().front();
-        written = io::writeObj(command.out, worldVertices.front(), mesh.faceSizes, mesh.faceIndices,
-                               comment, &error);
+        const io::ObjGroup group =
+            objGroup("", *source->instances().front(), worldVertices.front(), attributes.front());
+        written = io::writeObjGroups(command.out, {&group, 1}, comment, &error);
     } else {
         std::vector<io::ObjGroup> groups;
         for (size_t i = 0; i < names.size(); ++i) {
-            const MorphMesh& mesh = *source->instances()[i];
-            groups.push_back({names[i], worldVertices[i], mesh.faceSizes, mesh.faceIndices});
+            groups.push_back(
+                objGroup(names[i], *source->instances()[i], worldVertices[i], attributes[i]));
         }
         written = io::writeObjGroups(command.out, groups, comment, &error);
     }

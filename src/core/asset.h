@@ -17,22 +17,12 @@
 
 namespace morph {
 
-// A morph attribute beyond position and normal (TANGENT, TEXCOORD_n, COLOR_n): the neutral values
-// and one delta array per target, `components` floats per vertex. Blended by the CPU reference
-// (blendExtraAttribute); TANGENT keeps w, COLOR is clamped to [0, 1].
-struct ExtraAttribute {
-    std::string semantic;                          // "TANGENT", "TEXCOORD_0", "COLOR_0", ...
-    uint32_t components = 0;                       // 2, 3 or 4
-    std::vector<float> neutral;                    // vertexCount * components
-    std::vector<std::vector<float>> targetDeltas;  // per target: vertexCount * components, or
-                                                   // empty when that target does not move it
-};
-
 struct AssetPrimitive {
     // Positions, normals (flat normals when the file has none), triangles (strips and fans
     // converted), and POSITION/NORMAL deltas per target (zero where a target lacks one).
+    // Its extras hold TANGENT, TEXCOORD_n and COLOR_n where targets move them, and TEXCOORD_0
+    // and COLOR_0 whenever the primitive has them (export writes them, the shaders read them).
     MorphMesh mesh;
-    std::vector<ExtraAttribute> extras;
     // Per target: which attributes it moves ("POSITION", "NORMAL", "TANGENT", ...), for `info`.
     std::vector<std::vector<std::string>> movedAttributes;
     bool flatNormals = false;  // normals were generated (NORMAL missing)
@@ -130,10 +120,5 @@ struct AssetPose {
 // channels, weight arrays matched to their meshes); that is asserted, not re-checked.
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
                                                    std::string* error);
-
-// The CPU reference for an extra attribute: neutral + sum_k w_k delta_k, COLOR clamped to [0, 1],
-// TANGENT xyz renormalized and w kept. Writes vertexCount * components floats.
-void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,
-                         float* out);
 
 }  // namespace morph

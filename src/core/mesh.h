@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace morph {
@@ -34,9 +35,18 @@ struct Mesh {
     std::vector<uint32_t> faceSizes;        // corner count of each polygon, in file order
     std::vector<uint32_t> faceIndices;      // zero-based vertex index of each corner, concatenated
     std::vector<uint32_t> triangleIndices;  // faces triangulated as fans, three per triangle
+    // OBJ `vt` (u, v) in file order, and per face corner its zero-based `vt` index, or
+    // kNoTexcoord for a corner written without one; both empty when the file has no `vt`.
+    std::vector<glm::vec2> texcoords;
+    std::vector<uint32_t> faceTexcoordIndices;
+    // The `v x y z r g b` extension: one colour per position, or empty when no `v` line has one.
+    std::vector<glm::vec3> colors;
 
     size_t vertexCount() const { return positions.size(); }
 };
+
+// A face corner without a texture coordinate (`v//vn`, `v`).
+inline constexpr uint32_t kNoTexcoord = 0xffffffffu;
 
 // Area-weighted vertex normals (the cross product of two edges is twice the triangle's area, so
 // summing unnormalized face normals weights each face by its area). Vertices touched by no
@@ -60,6 +70,17 @@ struct MorphTarget {
     float normalScale = 0.0f;
 };
 
+// A morph attribute beyond position and normal (TANGENT, TEXCOORD_n, COLOR_n): the neutral values
+// and one delta array per target, `components` floats per vertex, blended by
+// blendExtraAttribute (core/morph.h): TANGENT keeps w, COLOR is clamped to [0, 1].
+struct ExtraAttribute {
+    std::string semantic;                          // "TANGENT", "TEXCOORD_0", "COLOR_0", ...
+    uint32_t components = 0;                       // 1 to 4 (glTF's are 2, 3 or 4)
+    std::vector<float> neutral;                    // vertexCount * components
+    std::vector<std::vector<float>> targetDeltas;  // per target: vertexCount * components, or
+                                                   // empty when that target does not move it
+};
+
 // A neutral mesh plus K targets, each a list of difference vectors. This is the whole input of
 // every morph path: the CPU reference, the vertex-shader path and the compute path.
 struct MorphMesh {
@@ -68,13 +89,27 @@ struct MorphMesh {
     std::vector<uint32_t> faceSizes;  // the neutral's original polygons, kept for export
     std::vector<uint32_t> faceIndices;
     std::vector<MorphTarget> targets;
+    // Every other attribute a vertex carries, morphed or not, in a fixed order: the morphed
+    // result of all of them is one array holding extras[0]'s values, then extras[1]'s, ...
+    // (extraAttributeOffsets), on every path.
+    std::vector<ExtraAttribute> extras;
+    // OBJ input only: the neutral file's `vt` and each face corner's `vt` index (Mesh), kept so
+    // that export writes the faces as they were. A glTF's TEXCOORD_0 is an extra instead.
+    std::vector<glm::vec2> objTexcoords;
+    std::vector<uint32_t> faceTexcoordIndices;
     // The format the deltas were quantized to: every delta is exactly representable in it, so
     // the GPU paths store them in this format without further loss (core/delta_format.h).
     DeltaFormat deltaFormat = DeltaFormat::F32;
 
     uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
     uint32_t targetCount() const { return static_cast<uint32_t>(targets.size()); }
+    // The index of the extra attribute named `semantic`, or -1.
+    int findExtra(const std::string& semantic) const;
 };
+
+// Where each extra attribute's values start in the morphed extras array (in floats), plus the
+// total as the last element: offsets[a + 1] = offsets[a] + vertexCount * extras[a].components.
+std::vector<size_t> extraAttributeOffsets(const MorphMesh& mesh);
 
 // Axis-aligned bounds of a set of points; empty() until something is added.
 struct Bounds {

@@ -93,6 +93,32 @@ std::optional<MorphMesh> buildMorphMesh(const Mesh& neutral, std::span<const Mes
                                 targets[k].normals[i] - neutral.normals[i]};
         }
     }
+    mesh.objTexcoords = neutral.texcoords;
+    mesh.faceTexcoordIndices = neutral.faceTexcoordIndices;
+    if (!neutral.colors.empty()) {
+        // The vertex colours become COLOR_0, moved by the targets that have colours of their
+        // own (d = c_target - c_neutral, as for positions).
+        ExtraAttribute color;
+        color.semantic = "COLOR_0";
+        color.components = 3;
+        color.neutral.reserve(3 * vertexCount);
+        for (const glm::vec3& c : neutral.colors) {
+            color.neutral.insert(color.neutral.end(), {c.x, c.y, c.z});
+        }
+        color.targetDeltas.resize(targets.size());
+        for (size_t k = 0; k < targets.size(); ++k) {
+            if (targets[k].colors.size() != vertexCount) {
+                continue;
+            }
+            std::vector<float>& deltas = color.targetDeltas[k];
+            deltas.reserve(3 * vertexCount);
+            for (size_t i = 0; i < vertexCount; ++i) {
+                const glm::vec3 d = targets[k].colors[i] - neutral.colors[i];
+                deltas.insert(deltas.end(), {d.x, d.y, d.z});
+            }
+        }
+        mesh.extras.push_back(std::move(color));
+    }
     return mesh;
 }
 
@@ -268,6 +294,85 @@ bool morphBoundStaysFinite(const MorphMagnitudes& magnitudes, std::span<const fl
         normal += w * magnitudes.deltaNormal[k];
     }
     return exceedsFiniteBound(position, normal, world).what == nullptr;
+}
+
+int MorphMesh::findExtra(const std::string& semantic) const {
+    for (size_t a = 0; a < extras.size(); ++a) {
+        if (extras[a].semantic == semantic) {
+            return static_cast<int>(a);
+        }
+    }
+    return -1;
+}
+
+std::vector<size_t> extraAttributeOffsets(const MorphMesh& mesh) {
+    std::vector<size_t> offsets(mesh.extras.size() + 1, 0);
+    for (size_t a = 0; a < mesh.extras.size(); ++a) {
+        offsets[a + 1] = offsets[a] + size_t{mesh.vertexCount()} * mesh.extras[a].components;
+    }
+    return offsets;
+}
+
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,
+                         float* out) {
+    const size_t c = attribute.components;
+    const size_t count = attribute.neutral.size();
+    std::copy(attribute.neutral.begin(), attribute.neutral.end(), out);
+    if (c == 0) {
+        return;
+    }
+    // Target-major like blendMorphTargets, so the additions per value happen in target order;
+    // a zero weight adds exactly nothing, and an empty array is a target that does not move
+    // this attribute (spec, "Morph Targets": a target holds only the attributes it displaces).
+    const size_t used = std::min(weightCount, attribute.targetDeltas.size());
+    for (size_t k = 0; k < used; ++k) {
+        const float w = weights[k];
+        const std::vector<float>& deltas = attribute.targetDeltas[k];
+        assert(deltas.empty() || deltas.size() == count);
+        if (w == 0.0f || deltas.size() != count) {
+            continue;
+        }
+        for (size_t i = 0; i < count; ++i) {
+            out[i] += w * deltas[i];
+        }
+    }
+    if (attribute.semantic.starts_with("COLOR_")) {
+        // COLOR_n is RGB or RGBA in [0, 1]; weights outside [0, 1], or summing past 1, would
+        // otherwise overshoot.
+        for (size_t i = 0; i < count; ++i) {
+            out[i] = std::clamp(out[i], 0.0f, 1.0f);
+        }
+    } else if (attribute.semantic == "TANGENT" && c >= 3) {
+        // Spec, "Morph Targets": tangent displacements are XYZ only; w is the handedness sign,
+        // which blending must not touch, so it stays the neutral's whatever the delta arrays hold
+        // in their fourth slot. The direction is renormalized like normals (same threshold as
+        // blendMorphTargets: a cancelled tangent keeps the neutral direction).
+        for (size_t v = 0; v + c <= count; v += c) {
+            float* tangent = out + v;
+            const float lengthSquared =
+                tangent[0] * tangent[0] + tangent[1] * tangent[1] + tangent[2] * tangent[2];
+            if (lengthSquared > kMinNormalLengthSquared) {
+                const float inverseLength = 1.0f / std::sqrt(lengthSquared);
+                for (size_t i = 0; i < 3; ++i) {
+                    tangent[i] *= inverseLength;
+                }
+            } else {
+                std::copy(attribute.neutral.begin() + static_cast<std::ptrdiff_t>(v),
+                          attribute.neutral.begin() + static_cast<std::ptrdiff_t>(v + 3), tangent);
+            }
+            if (c == 4) {
+                tangent[3] = attribute.neutral[v + 3];
+            }
+        }
+    }
+}
+
+void blendExtraAttributes(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                          float* out) {
+    const std::vector<size_t> offsets = extraAttributeOffsets(mesh);
+    for (size_t a = 0; a < mesh.extras.size(); ++a) {
+        blendExtraAttribute(mesh.extras[a], weights, weightCount, out + offsets[a]);
+    }
 }
 
 }  // namespace morph

@@ -73,6 +73,19 @@ MorphMagnitudes morphMagnitudes(const MorphMesh& mesh);
 bool morphBoundStaysFinite(const MorphMagnitudes& magnitudes, std::span<const float> weights,
                            const glm::dmat4& world);
 
+// The reference for an extra attribute: neutral + sum_k w_k delta_k in target order (zero
+// weights and targets without deltas skipped, as blendMorphTargets skips them), then COLOR_n
+// clamped to [0, 1] and TANGENT's xyz renormalized (a cancelled one keeps the neutral direction,
+// with kMinNormalLengthSquared) with its w kept. Writes vertexCount * components floats;
+// weights past the target count are ignored.
+void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, size_t weightCount,
+                         float* out);
+
+// Every extra attribute of `mesh`, each at its extraAttributeOffsets offset in `out`: the array
+// every morph path produces for them.
+void blendExtraAttributes(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                          float* out);
+
 // One vertex of the blend: the same arithmetic, exposed for tests of single vertices.
 Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* weights,
                    size_t weightCount);

@@ -118,7 +118,8 @@ struct Parser {
     Mesh mesh;
     std::vector<glm::vec3> fileNormals;
     uint64_t texCoordCount = 0;
-    std::vector<uint32_t> cornerNormals;  // per corner: index into fileNormals, or kNoNormal
+    std::vector<uint32_t> cornerNormals;    // per corner: index into fileNormals, or kNoNormal
+    std::vector<uint32_t> cornerTexcoords;  // per corner: index into texcoords, or kNoTexcoord
     bool everyCornerHasNormal = true;
 
     // Positive indices may point forward (the count is only known at the end), so the largest
@@ -178,7 +179,8 @@ struct Parser {
 
     bool parseVertex(Tokens& tokens) {
         // x y z, optionally w (ignored: rational curves only) or r g b (vertex colours, which
-        // MeshLab and ZBrush write); the extras are checked but not kept.
+        // MeshLab and ZBrush write; a seventh number, an alpha, is read and not kept). Vertices
+        // without a colour in a file where others have one are white.
         float values[7];
         size_t count = 0;
         if (!parseNumbers(tokens, "v", 3, 7, values, &count)) {
@@ -191,6 +193,10 @@ struct Parser {
             mesh.positions.size() >= kMaxIndexableCount) {
             return fail("more than " + std::to_string(limits.maxVertices) +
                         " vertices (the limit)");
+        }
+        if (count >= 6) {
+            mesh.colors.resize(mesh.positions.size(), glm::vec3(1.0f));
+            mesh.colors.emplace_back(values[3], values[4], values[5]);
         }
         mesh.positions.emplace_back(values[0], values[1], values[2]);
         return true;
@@ -221,6 +227,7 @@ struct Parser {
                         " texture coordinates (the vertex limit)");
         }
         ++texCoordCount;
+        mesh.texcoords.emplace_back(values[0], count >= 2 ? values[1] : 0.0f);
         return true;
     }
 
@@ -295,13 +302,14 @@ struct Parser {
                               &maxVertexReference, &vertexIndex)) {
                 return false;
             }
+            uint32_t texCoordIndex = kNoTexcoord;
             if (!texCoordText.empty()) {
-                uint32_t unused = 0;
                 if (!resolveIndex(texCoordText, corner, texCoordCount, "texture coordinate",
-                                  kTexCoords, &maxTexCoordReference, &unused)) {
+                                  kTexCoords, &maxTexCoordReference, &texCoordIndex)) {
                     return false;
                 }
             }
+            cornerTexcoords.push_back(texCoordIndex);
             uint32_t normalIndex = kNoNormal;
             if (hasNormal) {
                 if (!resolveIndex(normalText, corner, fileNormals.size(), "normal", kNormals,
@@ -432,6 +440,12 @@ struct Parser {
             return failFile("internal error: faces do not add up");  // every face has >= 3
         }
         buildNormals();
+        if (!mesh.colors.empty()) {
+            mesh.colors.resize(mesh.positions.size(), glm::vec3(1.0f));
+        }
+        if (!mesh.texcoords.empty()) {
+            mesh.faceTexcoordIndices = std::move(cornerTexcoords);
+        }
         return true;
     }
 

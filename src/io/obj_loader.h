@@ -5,8 +5,8 @@
 // Vertex i of the result is the i-th `v` line: exporters of morph poses keep that order in every
 // pose, so it is what identifies a vertex across files. Normals are per vertex: the `vn`s that a
 // vertex's corners reference are averaged; if any corner has no `vn`, normals are computed from
-// the faces for the whole mesh (area-weighted). Texture coordinates are parsed and checked, then
-// dropped: no morph path uses them yet.
+// the faces for the whole mesh (area-weighted). Texture coordinates are kept with each corner's
+// `vt` index (Mesh::texcoords, faceTexcoordIndices), and `v x y z r g b` colours per vertex.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,6 @@
 #include "io/input_limits.h"
 
 namespace morph::io {
-
 
 // Reads `path`. On failure returns nullopt and sets *error to one line naming the file (and the
 // line number where it applies) and the problem, e.g. "pose.obj:12: face index 40 is out of

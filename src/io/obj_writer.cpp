@@ -61,6 +61,31 @@ bool writeObjGroups(const std::filesystem::path& path, std::span<const ObjGroup>
                                 std::to_string(group.faceIndices.size()) + " face indices",
                             error);
         }
+        if (!group.colors.empty() && group.colors.size() != group.vertices.size()) {
+            return failWith(path,
+                            "there are " + std::to_string(group.colors.size()) +
+                                " vertex colours for " + std::to_string(group.vertices.size()) +
+                                " vertices",
+                            error);
+        }
+        if (!group.faceTexcoordIndices.empty() &&
+            group.faceTexcoordIndices.size() != group.faceIndices.size()) {
+            return failWith(path,
+                            "there are " + std::to_string(group.faceTexcoordIndices.size()) +
+                                " texture coordinate indices for " +
+                                std::to_string(group.faceIndices.size()) + " face corners",
+                            error);
+        }
+        for (uint32_t index : group.faceTexcoordIndices) {
+            if (index != kNoTexcoord && index >= group.texcoords.size()) {
+                return failWith(path,
+                                "texture coordinate index " + std::to_string(index) +
+                                    " is out of range (there are " +
+                                    std::to_string(group.texcoords.size()) +
+                                    " texture coordinates)",
+                                error);
+            }
+        }
         for (uint32_t index : group.faceIndices) {
             if (index >= group.vertices.size()) {
                 return failWith(path,
@@ -71,7 +96,8 @@ bool writeObjGroups(const std::filesystem::path& path, std::span<const ObjGroup>
             }
         }
         // About 2 * 3 * 16 bytes per vertex and 12 per corner; reserving avoids regrowth.
-        reserve += group.name.size() + group.vertices.size() * 96 + group.faceIndices.size() * 24;
+        reserve += group.name.size() + group.vertices.size() * 96 + group.texcoords.size() * 32 +
+                   group.faceIndices.size() * 36;
     }
 
     std::string text;
@@ -89,32 +115,57 @@ bool writeObjGroups(const std::filesystem::path& path, std::span<const ObjGroup>
         text += '\n';
     }
     uint64_t base = 1;  // OBJ indices are 1-based and global across groups
+    uint64_t texcoordBase = 1;
     for (const ObjGroup& group : groups) {
         if (!group.name.empty()) {
             text += "o ";
             text += group.name;
             text += '\n';
         }
-        for (const Vertex& v : group.vertices) {
-            appendVector(&text, "v", v.position);
+        for (size_t i = 0; i < group.vertices.size(); ++i) {
+            appendVector(&text, "v", group.vertices[i].position);
+            if (group.colors.empty()) {
+                continue;
+            }
+            text.pop_back();  // appendVector's newline: the colour continues the line
+            for (int c = 0; c < 3; ++c) {
+                text.push_back(' ');
+                appendFloat(&text, group.colors[i][c]);
+            }
+            text.push_back('\n');
         }
         for (const Vertex& v : group.vertices) {
             appendVector(&text, "vn", v.normal);
+        }
+        for (const glm::vec2& t : group.texcoords) {
+            text += "vt ";
+            appendFloat(&text, t.x);
+            text.push_back(' ');
+            appendFloat(&text, t.y);
+            text.push_back('\n');
         }
         size_t first = 0;
         for (uint32_t size : group.faceSizes) {
             text += 'f';
             for (uint32_t corner = 0; corner < size; ++corner) {
                 const uint64_t index = base + group.faceIndices[first + corner];
+                const uint32_t texcoord = group.faceTexcoordIndices.empty()
+                                              ? kNoTexcoord
+                                              : group.faceTexcoordIndices[first + corner];
                 text += ' ';
                 appendUnsigned(&text, index);
-                text += "//";
+                text += '/';
+                if (texcoord != kNoTexcoord) {
+                    appendUnsigned(&text, texcoordBase + texcoord);
+                }
+                text += '/';
                 appendUnsigned(&text, index);
             }
             text += '\n';
             first += size;
         }
         base += group.vertices.size();
+        texcoordBase += group.texcoords.size();
     }
     return writeFileAtomically(path, text, error);
 }
@@ -138,7 +189,14 @@ bool writeObj(const std::filesystem::path& path, const Mesh& mesh, std::string_v
     for (size_t i = 0; i < vertices.size(); ++i) {
         vertices[i] = Vertex{mesh.positions[i], mesh.normals[i]};
     }
-    return writeObj(path, vertices, mesh.faceSizes, mesh.faceIndices, comment, error);
+    const ObjGroup group{"",
+                         vertices,
+                         mesh.faceSizes,
+                         mesh.faceIndices,
+                         mesh.texcoords,
+                         mesh.faceTexcoordIndices,
+                         mesh.colors};
+    return writeObjGroups(path, std::span<const ObjGroup>(&group, 1), comment, error);
 }
 
 }  // namespace morph::io

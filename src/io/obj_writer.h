@@ -1,7 +1,9 @@
-// Wavefront OBJ writing: `v` and `vn` per vertex, in the order given, then the faces with
-// 1-based `v//vn` corners (vertex i's normal is `vn` i). Floats are printed with 9 significant
-// digits, enough to round-trip any float exactly. The file is written under a temporary name and
-// renamed, so a failed write never leaves a partial file behind.
+// Wavefront OBJ writing: `v` and `vn` per vertex, in the order given, the `vt` lines when there
+// are texture coordinates, then the faces with 1-based `v/vt/vn` corners, or `v//vn` for a corner
+// without one (vertex i's normal is `vn` i). Vertex colours, where given, are written as the
+// `v x y z r g b` extension that MeshLab, ZBrush and most readers take. Floats are printed with 9
+// significant digits, enough to round-trip any float exactly. The file is written under a temporary
+// name and renamed, so a failed write never leaves a partial file behind.
 #pragma once
 
 #include <filesystem>
@@ -19,6 +21,12 @@ struct ObjGroup {
     std::span<const Vertex> vertices;
     std::span<const uint32_t> faceSizes;
     std::span<const uint32_t> faceIndices;
+    // Optional `vt` lines (u, v), and per face corner its index into them or kNoTexcoord; both
+    // empty for a group without texture coordinates.
+    std::span<const glm::vec2> texcoords = {};
+    std::span<const uint32_t> faceTexcoordIndices = {};
+    // Optional: one colour per vertex.
+    std::span<const glm::vec3> colors = {};
 };
 
 // Groups in order, each `o`, then its `v` lines, `vn` lines and faces; vertex numbering runs on

@@ -17,17 +17,15 @@
 #include "shaders/morph_vert_streams4.h"
 #include "shaders/morph_vert_streams8.h"
 #include "vk/check.h"
+#include "vk/descriptor_writer.h"
 #include "vk/pipeline.h"
 
 namespace morph::render {
 
 namespace {
 
-constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 constexpr VkShaderStageFlags kPushStages =
     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
-// Four samples: every device that offers MSAA offers 4x, and lavapipe offers nothing else.
-constexpr VkSampleCountFlagBits kPreferredSamples = VK_SAMPLE_COUNT_4_BIT;
 // The timestamps of a frame, in the order they are written.
 enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
@@ -151,18 +149,17 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                      mContext.gpu().name;
             return false;
         }
+        // The morphed extra attributes are one storage buffer too.
+        const uint64_t extraBytes = extraAttributeOffsets(*mesh).back() * sizeof(float);
+        if (extraBytes > maxRange) {
+            *error = std::to_string(mesh->extras.size()) + " extra attributes of " +
+                     std::to_string(mesh->vertexCount()) + " vertices need " +
+                     std::to_string(extraBytes) + " bytes of storage, more than the " +
+                     std::to_string(maxRange) + "-byte storage-buffer range of " +
+                     mContext.gpu().name;
+            return false;
+        }
     }
-    mSamples = mOptions.multisample && (mContext.maxColorDepthSamples() >= kPreferredSamples)
-                   ? kPreferredSamples
-                   : VK_SAMPLE_COUNT_1_BIT;
-    VkFormatProperties depthProperties;
-    vkGetPhysicalDeviceFormatProperties(mContext.physicalDevice(), VK_FORMAT_D32_SFLOAT,
-                                        &depthProperties);
-    // D16 is the one depth format the spec requires; D32 is preferred where it is offered.
-    mDepthFormat =
-        (depthProperties.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT)
-            ? VK_FORMAT_D32_SFLOAT
-            : VK_FORMAT_D16_UNORM;
 
     for (const MorphMesh* mesh : instances) {
         size_t meshIndex = 0;
@@ -208,13 +205,19 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                 VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                 vk::MemoryKind::HostVisible);
         }
+        // The morphed extra attributes: written by the compute pass or the vertex capture on
+        // the device, by the host on the CPU paths; read by mesh.vert. At least one float, as a
+        // binding cannot be empty.
+        const uint64_t extraValues = mMeshes[meshIndex].targets->extraValueCount();
+        instance.extras = vk::createBuffer(
+            mContext, std::max<uint64_t>(extraValues, 1) * sizeof(float),
+            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+            blendsOnHost() ? vk::MemoryKind::HostVisible : vk::MemoryKind::DeviceLocal);
         mInstances.push_back(std::move(instance));
     }
     mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                vk::MemoryKind::HostVisible);
-    mReadback = vk::createBuffer(mContext, VkDeviceSize{mOptions.width} * mOptions.height * 4,
-                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryKind::HostVisible);
-    createTargets();
+    mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
     createDescriptors();
     createPipelines();
     mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
@@ -227,107 +230,6 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     return true;
 }
 
-void MorphRenderer::createTargets() {
-    const VkDevice device = mContext.device();
-    const bool msaa = mSamples != VK_SAMPLE_COUNT_1_BIT;
-    mColor = vk::createImage2D(
-        mContext, mOptions.width, mOptions.height, kColorFormat,
-        msaa ? VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT
-             : VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-        mSamples);
-    mDepth = vk::createImage2D(
-        mContext, mOptions.width, mOptions.height, mDepthFormat,
-        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
-        mSamples);
-    if (msaa) {
-        mResolve =
-            vk::createImage2D(mContext, mOptions.width, mOptions.height, kColorFormat,
-                              VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                              VK_SAMPLE_COUNT_1_BIT);
-    }
-
-    VkAttachmentDescription attachments[3]{};
-    attachments[0].format = kColorFormat;
-    attachments[0].samples = mSamples;
-    attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    attachments[0].storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-    attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    attachments[0].finalLayout =
-        msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-    attachments[1].format = mDepthFormat;
-    attachments[1].samples = mSamples;
-    attachments[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-    attachments[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-    attachments[2] = attachments[0];
-    attachments[2].samples = VK_SAMPLE_COUNT_1_BIT;
-    attachments[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    attachments[2].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    attachments[2].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-
-    const VkAttachmentReference colorRef{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-    const VkAttachmentReference depthRef{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-    const VkAttachmentReference resolveRef{2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-    VkSubpassDescription subpass{};
-    subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-    subpass.colorAttachmentCount = 1;
-    subpass.pColorAttachments = &colorRef;
-    subpass.pResolveAttachments = msaa ? &resolveRef : nullptr;
-    subpass.pDepthStencilAttachment = &depthRef;
-
-    // In: the previous frame's attachment writes and its copy out of the image must finish
-    // before this frame clears and writes them again (write-after-write, write-after-read).
-    // Out: the resolved colour must be written before the copy to the read-back buffer.
-    VkSubpassDependency dependencies[2]{};
-    dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
-    dependencies[0].dstSubpass = 0;
-    dependencies[0].srcStageMask =
-        VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
-        VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-    dependencies[0].srcAccessMask =
-        VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-    dependencies[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
-                                   VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
-                                   VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
-    dependencies[0].dstAccessMask =
-        VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
-        VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-    dependencies[1].srcSubpass = 0;
-    dependencies[1].dstSubpass = VK_SUBPASS_EXTERNAL;
-    dependencies[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-    dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
-    dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
-    dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-
-    VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-    info.attachmentCount = msaa ? 3 : 2;
-    info.pAttachments = attachments;
-    info.subpassCount = 1;
-    info.pSubpasses = &subpass;
-    info.dependencyCount = 2;
-    info.pDependencies = dependencies;
-    VkRenderPass renderPass = VK_NULL_HANDLE;
-    MORPH_VK_CHECK(vkCreateRenderPass(device, &info, nullptr, &renderPass));
-    mRenderPass = vk::RenderPass(device, renderPass);
-
-    const VkImageView views[3] = {mColor.view(), mDepth.view(), msaa ? mResolve.view() : nullptr};
-    VkFramebufferCreateInfo framebufferInfo{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-    framebufferInfo.renderPass = renderPass;
-    framebufferInfo.attachmentCount = info.attachmentCount;
-    framebufferInfo.pAttachments = views;
-    framebufferInfo.width = mOptions.width;
-    framebufferInfo.height = mOptions.height;
-    framebufferInfo.layers = 1;
-    VkFramebuffer framebuffer = VK_NULL_HANDLE;
-    MORPH_VK_CHECK(vkCreateFramebuffer(device, &framebufferInfo, nullptr, &framebuffer));
-    mFramebuffer = vk::Framebuffer(device, framebuffer);
-}
-
 void MorphRenderer::createDescriptors() {
     const VkDevice device = mContext.device();
     std::vector<VkDescriptorSetLayoutBinding> bindings;
@@ -338,6 +240,8 @@ void MorphRenderer::createDescriptors() {
     bindings.push_back({MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     bindings.push_back({MORPH_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    bindings.push_back({MORPH_BINDING_EXTRA_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     layoutInfo.bindingCount = static_cast<uint32_t>(bindings.size());
@@ -364,6 +268,7 @@ void MorphRenderer::createDescriptors() {
     mDescriptorPool = vk::DescriptorPool(device, pool);
 
     // One set per instance: the camera is shared, the rest is the instance's (and its mesh's).
+    vk::DescriptorWriter writer;
     for (InstanceGpu& instance : mInstances) {
         const MeshGpu& mesh = mMeshes[instance.mesh];
         VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -371,27 +276,18 @@ void MorphRenderer::createDescriptors() {
         allocate.descriptorSetCount = 1;
         allocate.pSetLayouts = &setLayout;
         MORPH_VK_CHECK(vkAllocateDescriptorSets(device, &allocate, &instance.set));
-
-        const VkDescriptorBufferInfo cameraInfo{mCamera.get(), 0, VK_WHOLE_SIZE};
-        const VkDescriptorBufferInfo neutralInfo{mesh.neutral.get(), 0, VK_WHOLE_SIZE};
-        const VkDescriptorBufferInfo outputInfo{instance.morphed.get(), 0, VK_WHOLE_SIZE};
-        VkWriteDescriptorSet writes[3]{};
-        for (VkWriteDescriptorSet& write : writes) {
-            write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-            write.dstSet = instance.set;
-            write.descriptorCount = 1;
-            write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        }
-        writes[0].dstBinding = MORPH_BINDING_CAMERA;
-        writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-        writes[0].pBufferInfo = &cameraInfo;
-        writes[1].dstBinding = MORPH_BINDING_NEUTRAL;
-        writes[1].pBufferInfo = &neutralInfo;
-        writes[2].dstBinding = MORPH_BINDING_OUTPUT;
-        writes[2].pBufferInfo = &outputInfo;
-        vkUpdateDescriptorSets(device, 3, writes, 0, nullptr);
-        mesh.targets->writeDescriptors(device, instance.set, instance.weights);
+        writer
+            .buffer(instance.set, MORPH_BINDING_CAMERA, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                    mCamera.get())
+            .buffer(instance.set, MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    mesh.neutral.get())
+            .buffer(instance.set, MORPH_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    instance.morphed.get())
+            .buffer(instance.set, MORPH_BINDING_EXTRA_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                    instance.extras.get());
+        mesh.targets->writeDescriptors(writer, instance.set, instance.weights);
     }
+    writer.update(device);
 
     mPipelineLayout =
         vk::createPipelineLayout(device, setLayout, kPushStages, sizeof(MorphPushConstants));
@@ -402,9 +298,9 @@ vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
     desc.bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
     desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
                        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
-    desc.samples = mSamples;
+    desc.samples = mTarget.samples();
     desc.layout = mPipelineLayout.get();
-    desc.renderPass = mRenderPass.get();
+    desc.renderPass = mTarget.renderPass();
     return desc;
 }
 
@@ -528,12 +424,15 @@ void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& i
     // The previous frame's draw read the output as vertices and a read-back may have copied it;
     // both must finish before the shader overwrites it (write-after-read needs only an
     // execution dependency; the write-after-write on the last dispatch needs the access too).
+    const VkBufferMemoryBarrier outputs[] = {
+        vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                          VK_ACCESS_SHADER_WRITE_BIT),
+        vk::bufferBarrier(instance.extras.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                          VK_ACCESS_SHADER_WRITE_BIT)};
     vk::pipelineBarrier(cmd,
                         VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
                             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
-                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                        vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                          VK_ACCESS_SHADER_WRITE_BIT));
+                        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, outputs);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mComputePipeline.get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
                             &instance.set, 0, nullptr);
@@ -543,22 +442,7 @@ void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& i
 }
 
 void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
-    VkClearValue clears[2];
-    clears[0].color = {{0.11f, 0.12f, 0.15f, 1.0f}};
-    clears[1].depthStencil = {1.0f, 0};
-    VkRenderPassBeginInfo begin{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    begin.renderPass = mRenderPass.get();
-    begin.framebuffer = mFramebuffer.get();
-    begin.renderArea = {{0, 0}, {mOptions.width, mOptions.height}};
-    begin.clearValueCount = 2;
-    begin.pClearValues = clears;
-    vkCmdBeginRenderPass(cmd, &begin, VK_SUBPASS_CONTENTS_INLINE);
-    const VkViewport viewport{
-        0.0f, 0.0f, static_cast<float>(mOptions.width), static_cast<float>(mOptions.height),
-        0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, {mOptions.width, mOptions.height}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    mTarget.beginRenderPass(cmd, {{0.11f, 0.12f, 0.15f, 1.0f}});
 }
 
 Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4& model) {
@@ -569,12 +453,16 @@ Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4
 void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
                                 Vertex* out) const {
     const MeshGpu& mesh = mMeshes[instance.mesh];
+    const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
     if (mOptions.path == MorphPath::Seed) {
-        const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
         blendSeed(*mesh.mesh, weights.data(), count, out);
     } else {
         mesh.cpuMorph->blend(weights, out);
     }
+    // The extra attributes through the reference itself (their cost is small beside the
+    // positions'), into the buffer mesh.vert reads.
+    blendExtraAttributes(*mesh.mesh, weights.data(), count,
+                         static_cast<float*>(instance.extras.mapped()));
 }
 
 Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
@@ -607,10 +495,15 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     if (mOptions.path == MorphPath::Compute) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
-            vk::pipelineBarrier(
-                cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+            // The vertices are read as vertex attributes, the extras by mesh.vert's loads.
+            const VkBufferMemoryBarrier written[] = {
                 vk::bufferBarrier(mInstances[i].morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                  VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT));
+                                  VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT),
+                vk::bufferBarrier(mInstances[i].extras.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                                  VK_ACCESS_SHADER_READ_BIT)};
+            vk::pipelineBarrier(
+                cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, written);
         }
     }
     // Bottom of pipe: written once every earlier command has finished.
@@ -645,16 +538,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     vkCmdEndRenderPass(cmd);
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kDrawDone);
 
-    VkBufferImageCopy region{};
-    region.imageSubresource.aspectMask = VK_IMAGE_ASPECT_COLOR_BIT;
-    region.imageSubresource.layerCount = 1;
-    region.imageExtent = {mOptions.width, mOptions.height, 1};
-    const VkImage source = mSamples != VK_SAMPLE_COUNT_1_BIT ? mResolve.get() : mColor.get();
-    vkCmdCopyImageToBuffer(cmd, source, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mReadback.get(), 1,
-                           &region);
-    vk::pipelineBarrier(
-        cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-        vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_HOST_READ_BIT));
+    mTarget.recordReadback(cmd);
     mCommands.submitAndWait();
     double ms[kFrameTimestampCount];
     if (mTimestamps.readMilliseconds(ms)) {
@@ -664,10 +548,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
         mLastTimings.gpuDrawMs = ms[kDrawDone] - ms[kMorphDone];
     }
 
-    image.width = mOptions.width;
-    image.height = mOptions.height;
-    image.rgba.resize(size_t{mOptions.width} * mOptions.height * 4);
-    std::memcpy(image.rgba.data(), mReadback.mapped(), image.rgba.size());
+    mTarget.readback(image);
 }
 
 void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
@@ -684,12 +565,24 @@ void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags 
 
 std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
                                                                 std::string* error,
-                                                                size_t instanceIndex) {
+                                                                size_t instance) {
+    std::optional<MorphedMesh> morphed = readBackMorphed(weights, error, instance);
+    if (!morphed) {
+        return std::nullopt;
+    }
+    return std::move(morphed->vertices);
+}
+
+std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float> weights,
+                                                          std::string* error,
+                                                          size_t instanceIndex) {
     assert(instanceIndex < mInstances.size());
     const InstanceGpu& instance = mInstances[instanceIndex];
     const MorphMesh& mesh = meshOf(instance);
     const uint32_t vertexCount = mesh.vertexCount();
-    std::vector<Vertex> vertices(vertexCount);
+    MorphedMesh result;
+    result.vertices.resize(vertexCount);
+    result.extras.resize(mMeshes[instance.mesh].targets->extraValueCount());
     if (mOptions.path == MorphPath::Unmorphed) {
         *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
         return std::nullopt;
@@ -704,6 +597,9 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     vk::Buffer host =
         vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
+    vk::Buffer hostExtras =
+        vk::createBuffer(mContext, instance.extras.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                         vk::MemoryKind::HostVisible);
     const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
     if (blendsOnHost()) {
         // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
@@ -714,18 +610,25 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
     if (blendsOnHost()) {
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
                           instance.cpuVertices, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
+                          instance.extras, hostExtras);
     } else if (mOptions.path == MorphPath::Compute) {
         recordComputeMorph(cmd, instance, push);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                           instance.morphed, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                          instance.extras, hostExtras);
     } else {
         // Earlier readers of the output (a read-back copy) finish before the vertex shader
         // stores into it.
+        const VkBufferMemoryBarrier outputs[] = {
+            vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                              VK_ACCESS_SHADER_WRITE_BIT),
+            vk::bufferBarrier(instance.extras.get(), VK_ACCESS_SHADER_WRITE_BIT,
+                              VK_ACCESS_SHADER_WRITE_BIT)};
         vk::pipelineBarrier(cmd,
                             VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                            vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                                              VK_ACCESS_SHADER_WRITE_BIT));
+                            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, outputs);
         beginRenderPass(cmd);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
                                 &instance.set, 0, nullptr);
@@ -741,10 +644,13 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
         vkCmdEndRenderPass(cmd);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                           instance.morphed, host);
+        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                          instance.extras, hostExtras);
     }
     mCommands.submitAndWait();
-    std::memcpy(vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
-    return vertices;
+    std::memcpy(result.vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
+    std::memcpy(result.extras.data(), hostExtras.mapped(), result.extras.size() * sizeof(float));
+    return result;
 }
 
 }  // namespace morph::render

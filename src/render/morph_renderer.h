@@ -24,6 +24,7 @@
 #include "core/image.h"
 #include "core/mesh.h"
 #include "render/morph_target_buffers.h"
+#include "render/offscreen_target.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/image.h"
@@ -66,6 +67,13 @@ inline constexpr uint32_t kMaxImageSide = 4096;
 struct InstanceFrame {
     std::span<const float> weights;
     glm::mat4 model{1.0f};
+};
+
+// One instance's morph as a path computed it: the vertices, and every extra attribute
+// (TANGENT, TEXCOORD_n, COLOR_n) at its morph::extraAttributeOffsets offset.
+struct MorphedMesh {
+    std::vector<Vertex> vertices;
+    std::vector<float> extras;
 };
 
 class MorphRenderer {
@@ -111,6 +119,11 @@ public:
     // device lacks.
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
                                                      std::string* error, size_t instance = 0);
+    // The same with the morphed extra attributes, computed by the same path the same way:
+    // in the shader that morphs the vertices (captured, or written by the compute pass), or by
+    // morph::blendExtraAttributes on the CPU paths.
+    std::optional<MorphedMesh> readBackMorphed(std::span<const float> weights, std::string* error,
+                                               size_t instance = 0);
 
     // The push constants of the last renderFrame, one per instance: what the shaders received,
     // for --push-log and for tests that check the pushed transform and weights.
@@ -121,7 +134,9 @@ public:
 
     size_t instanceCount() const { return mInstances.size(); }
     MorphPath path() const { return mOptions.path; }
-    VkSampleCountFlagBits samples() const { return mSamples; }
+    VkSampleCountFlagBits samples() const { return mTarget.samples(); }
+    // The images the frames are drawn into, for a presenter that blits the resolved colour.
+    const OffscreenTarget& target() const { return mTarget; }
 
 private:
     // Uploaded once per distinct mesh.
@@ -138,12 +153,12 @@ private:
         vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
         vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
         vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu/Seed path writes per frame
+        vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu/Seed paths)
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
     MorphRenderer(const vk::Context& context, const RendererOptions& options);
     bool init(std::span<const MorphMesh* const> instances, std::string* error);
-    void createTargets();
     void createDescriptors();
     void createPipelines();
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
@@ -173,22 +188,14 @@ private:
 
     const vk::Context& mContext;
     RendererOptions mOptions;
-    VkSampleCountFlagBits mSamples = VK_SAMPLE_COUNT_1_BIT;
-    VkFormat mDepthFormat = VK_FORMAT_D32_SFLOAT;
     std::vector<MorphPushConstants> mLastPush;
     FrameTimings mLastTimings;
 
     vk::CommandRunner mCommands;
     std::vector<MeshGpu> mMeshes;
     std::vector<InstanceGpu> mInstances;
-    vk::Buffer mCamera;    // host-visible uniform
-    vk::Buffer mReadback;  // host-visible copy of the frame
-
-    vk::DeviceImage mColor;
-    vk::DeviceImage mDepth;
-    vk::DeviceImage mResolve;  // single-sample image the frame is read from when MSAA is on
-    vk::RenderPass mRenderPass;
-    vk::Framebuffer mFramebuffer;  // after the render pass and images it refers to
+    vk::Buffer mCamera;  // host-visible uniform
+    OffscreenTarget mTarget;
 
     vk::DescriptorSetLayout mSetLayout;
     vk::DescriptorPool mDescriptorPool;

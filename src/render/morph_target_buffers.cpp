@@ -4,12 +4,14 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 
 #include <glm/gtc/packing.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 #include "core/delta_format.h"
+#include "core/morph.h"
 
 namespace morph::render {
 
@@ -91,6 +93,83 @@ bool isZero(const glm::vec3& v) {
     return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
 }
 
+// The extra attributes' table (shaders/shared/layout.h) and the sizes it implies.
+struct ExtraStore {
+    std::vector<uint32_t> table;
+    uint64_t values = 0;       // V * sum of components: the neutral and output arrays
+    uint64_t deltaValues = 0;  // the delta array: one block per (target, attribute) stored
+    std::vector<bool> movesExtras;
+};
+
+uint32_t extraKind(const ExtraAttribute& attribute) {
+    if (attribute.semantic.starts_with("COLOR_")) {
+        return MORPH_EXTRA_KIND_COLOR;
+    }
+    return attribute.semantic == "TANGENT" && attribute.components >= 3 ? MORPH_EXTRA_KIND_TANGENT
+                                                                        : MORPH_EXTRA_KIND_PLAIN;
+}
+
+// Checks each attribute's shape and lays the store out; offsets are in floats.
+bool layOutExtras(const MorphMesh& mesh, ExtraStore* store, std::string* error) {
+    const uint64_t vertexCount = mesh.vertexCount();
+    const uint32_t targetCount = mesh.targetCount();
+    const uint32_t count = static_cast<uint32_t>(mesh.extras.size());
+    store->movesExtras.assign(targetCount, false);
+    std::vector<uint32_t>& table = store->table;
+    table.assign(MORPH_EXTRA_TABLE_HEADER + 2 * uint64_t{count} + uint64_t{targetCount} * count,
+                 MORPH_NO_EXTRA);
+    table[0] = count;
+    table[3] = 0;
+    // Offsets address texels with 32 bits; create() checks the totals against the device.
+    constexpr uint64_t kMaxOffset = MORPH_NO_EXTRA - 1;
+    for (uint32_t a = 0; a < count; ++a) {
+        const ExtraAttribute& attribute = mesh.extras[a];
+        const std::string name =
+            attribute.semantic.empty() ? "extra attribute" : attribute.semantic;
+        // The shaders hold one vertex's value in a vec4; glTF's are 2 to 4 wide.
+        if (attribute.components == 0 || attribute.components > 4) {
+            *error = name + " has " + std::to_string(attribute.components) +
+                     " components per vertex; expected 1 to 4";
+            return false;
+        }
+        const uint64_t valueCount = vertexCount * attribute.components;
+        if (attribute.neutral.size() != valueCount) {
+            *error = name + " has " + std::to_string(attribute.neutral.size()) +
+                     " neutral values; expected " + std::to_string(valueCount) + " (" +
+                     std::to_string(vertexCount) + " vertices x " +
+                     std::to_string(attribute.components) + " components)";
+            return false;
+        }
+        if (attribute.semantic == "TEXCOORD_0") {
+            table[MORPH_EXTRA_TEXCOORD0] = a;
+        } else if (attribute.semantic == "COLOR_0") {
+            table[MORPH_EXTRA_COLOR0] = a;
+        }
+        table[MORPH_EXTRA_TABLE_HEADER + 2 * a] = attribute.components | extraKind(attribute) << 8;
+        table[MORPH_EXTRA_TABLE_HEADER + 2 * a + 1] =
+            static_cast<uint32_t>(std::min(store->values, kMaxOffset));
+        store->values += valueCount;
+        for (uint32_t k = 0; k < targetCount; ++k) {
+            const size_t size =
+                k < attribute.targetDeltas.size() ? attribute.targetDeltas[k].size() : 0;
+            if (size == 0) {
+                continue;  // target k does not move this attribute
+            }
+            if (size != valueCount) {
+                *error = name + " target " + std::to_string(k) + " has " + std::to_string(size) +
+                         " delta values; expected " + std::to_string(valueCount) +
+                         " (one per neutral value) or none";
+                return false;
+            }
+            table[MORPH_EXTRA_TABLE_HEADER + 2 * count + uint64_t{k} * count + a] =
+                static_cast<uint32_t>(std::min(store->deltaValues, kMaxOffset));
+            store->deltaValues += valueCount;
+            store->movesExtras[k] = true;
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
@@ -148,6 +227,12 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         slots.position = movesPositions || !movesNormals ? densePositionSlots++ : MORPH_SLOT_NONE;
         slots.normal = movesNormals ? denseNormalSlots++ : MORPH_SLOT_NONE;
     }
+    ExtraStore extras;
+    if (!layOutExtras(mesh, &extras, error)) {
+        return std::nullopt;
+    }
+    result.mExtraValueCount = extras.values;
+    result.mMovesExtras = extras.movesExtras;
     // Targets are named by 16-bit slots in the active list and by a 32-bit index the sparse
     // cursor compares with its end marker; the paths that morph on the CPU need neither.
     if (uploadDeltas && targetCount >= MORPH_SLOT_SPARSE) {
@@ -170,7 +255,10 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         uint64_t texels;
     } views[] = {{"dense position deltas", densePositionTexels},
                  {"dense normal deltas", denseNormalTexels},
-                 {"sparse delta entries", sparseIndexTexels}};
+                 {"sparse delta entries", sparseIndexTexels},
+                 {"extra attribute values", extras.values},
+                 {"extra attribute deltas", extras.deltaValues},
+                 {"extra attribute table entries", extras.table.size()}};
     for (const auto& view : views) {
         if (uploadDeltas && view.texels > maxTexels) {
             *error = std::to_string(view.texels) + " texels of " + view.what + " (" +
@@ -183,7 +271,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     result.mDeltaBytes =
         (densePositionTexels + denseNormalTexels + sparseEntries + sparseNormalTexels) *
             texelBytes +
-        sparseIndexTexels * 4;
+        (sparseIndexTexels + extras.values + extras.deltaValues) * 4;
     const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
     const VkDeviceSize heapBytes = vk::largestDeviceLocalHeap(context);
     if (!uploadDeltas) {
@@ -283,6 +371,38 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     result.mSparsePositions = upload(positions, encoding.format, words);
     result.mSparseNormals = upload(normals, encoding.format, words);
 
+    // The extra attributes: the table always (the CPU paths' mesh.vert reads it to find
+    // TEXCOORD_0 and COLOR_0), the values only where the device morphs.
+    result.mExtraTable = upload(extras.table, VK_FORMAT_R32_UINT, 1);
+    std::vector<uint32_t> extraNeutral;
+    std::vector<uint32_t> extraDeltas;
+    if (uploadDeltas) {
+        extraNeutral.resize(extras.values);
+        extraDeltas.resize(extras.deltaValues);
+        size_t neutralAt = 0;
+        for (const ExtraAttribute& attribute : mesh.extras) {
+            std::memcpy(extraNeutral.data() + neutralAt, attribute.neutral.data(),
+                        attribute.neutral.size() * sizeof(float));
+            neutralAt += attribute.neutral.size();
+        }
+        // Target-major within the attribute, as the table's block offsets were assigned.
+        size_t deltaAt = 0;
+        for (const ExtraAttribute& attribute : mesh.extras) {
+            for (uint32_t k = 0; k < targetCount; ++k) {
+                if (k < attribute.targetDeltas.size() && !attribute.targetDeltas[k].empty()) {
+                    std::memcpy(extraDeltas.data() + deltaAt, attribute.targetDeltas[k].data(),
+                                attribute.targetDeltas[k].size() * sizeof(float));
+                    deltaAt += attribute.targetDeltas[k].size();
+                }
+            }
+        }
+    }
+    result.mExtraNeutral = upload(extraNeutral, VK_FORMAT_R32_UINT, 1);
+    result.mExtraDeltas = upload(extraDeltas, VK_FORMAT_R32_UINT, 1);
+    if (extras.values != 0) {
+        result.mFlags |= MORPH_FLAG_EXTRAS;
+    }
+
     result.mFlags |= static_cast<uint32_t>(mesh.deltaFormat) << MORPH_FLAG_FORMAT_SHIFT;
     // Pushed weights need slot k == target k and one weight for positions and normals alike.
     result.mPushable = targetCount <= kMaxPushedWeights && !snorm;
@@ -301,7 +421,8 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
                                               std::vector<VkDescriptorSetLayoutBinding>& bindings) {
     for (uint32_t binding :
          {MORPH_BINDING_DELTAS, MORPH_BINDING_DELTA_NORMALS, MORPH_BINDING_SPARSE_INDEX,
-          MORPH_BINDING_SPARSE_POSITIONS, MORPH_BINDING_SPARSE_NORMALS}) {
+          MORPH_BINDING_SPARSE_POSITIONS, MORPH_BINDING_SPARSE_NORMALS, MORPH_BINDING_EXTRA_TABLE,
+          MORPH_BINDING_EXTRA_NEUTRAL, MORPH_BINDING_EXTRA_DELTAS}) {
         bindings.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr});
     }
     bindings.push_back(
@@ -320,7 +441,7 @@ vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) co
     return buffer;
 }
 
-void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
+void MorphTargetBuffers::writeDescriptors(vk::DescriptorWriter& writer, VkDescriptorSet set,
                                           const vk::Buffer& weights) const {
     const struct {
         uint32_t binding;
@@ -329,36 +450,22 @@ void MorphTargetBuffers::writeDescriptors(VkDevice device, VkDescriptorSet set,
                          {MORPH_BINDING_DELTA_NORMALS, &mDenseNormals},
                          {MORPH_BINDING_SPARSE_INDEX, &mSparseIndex},
                          {MORPH_BINDING_SPARSE_POSITIONS, &mSparsePositions},
-                         {MORPH_BINDING_SPARSE_NORMALS, &mSparseNormals}};
-    VkBufferView views[kTexelBufferBindings];
-    VkWriteDescriptorSet writes[kTexelBufferBindings + 2]{};
-    for (uint32_t i = 0; i < kTexelBufferBindings; ++i) {
-        views[i] = texelBindings[i].texels->view.get();
-        writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-        writes[i].dstSet = set;
-        writes[i].dstBinding = texelBindings[i].binding;
-        writes[i].descriptorCount = 1;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-        writes[i].pTexelBufferView = &views[i];
+                         {MORPH_BINDING_SPARSE_NORMALS, &mSparseNormals},
+                         {MORPH_BINDING_EXTRA_TABLE, &mExtraTable},
+                         {MORPH_BINDING_EXTRA_NEUTRAL, &mExtraNeutral},
+                         {MORPH_BINDING_EXTRA_DELTAS, &mExtraDeltas}};
+    static_assert(std::size(texelBindings) == kTexelBufferBindings);
+    for (const auto& texel : texelBindings) {
+        writer.texelView(set, texel.binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                         texel.texels->view.get());
     }
     // One buffer, two views: the uniform block, then the overflow entries after it (16 KiB in,
     // a multiple of every device's storage-buffer offset alignment, at most 256).
     constexpr VkDeviceSize kBlockBytes = kActiveEntryBytes * MORPH_MAX_ACTIVE_TARGETS;
-    const VkDescriptorBufferInfo weightInfo{weights.get(), 0, kBlockBytes};
-    const VkDescriptorBufferInfo overflowInfo{weights.get(), kBlockBytes, VK_WHOLE_SIZE};
-    VkWriteDescriptorSet& weightWrite = writes[kTexelBufferBindings];
-    weightWrite.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    weightWrite.dstSet = set;
-    weightWrite.dstBinding = MORPH_BINDING_WEIGHTS;
-    weightWrite.descriptorCount = 1;
-    weightWrite.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-    weightWrite.pBufferInfo = &weightInfo;
-    VkWriteDescriptorSet& overflowWrite = writes[kTexelBufferBindings + 1];
-    overflowWrite = weightWrite;
-    overflowWrite.dstBinding = MORPH_BINDING_WEIGHTS_OVERFLOW;
-    overflowWrite.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    overflowWrite.pBufferInfo = &overflowInfo;
-    vkUpdateDescriptorSets(device, kTexelBufferBindings + 2, writes, 0, nullptr);
+    writer.buffer(set, MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, weights.get(), 0,
+                  kBlockBytes);
+    writer.buffer(set, MORPH_BINDING_WEIGHTS_OVERFLOW, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                  weights.get(), kBlockBytes, VK_WHOLE_SIZE);
 }
 
 void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushConstants& push,
@@ -400,6 +507,23 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         ++active;
     }
     push.targetCount = active;
+    if (mExtraValueCount == 0) {
+        return;
+    }
+    // The extra terms, after the others: the plain weights of the targets that move an extra
+    // attribute, in target order, then the end marker.
+    uint32_t* extra = entries + kActiveEntryBytes / sizeof(uint32_t) * active;
+    for (size_t k = 0; k < count; ++k) {
+        if (weights[k] == 0.0f || !mMovesExtras[k]) {
+            continue;
+        }
+        extra[0] = static_cast<uint32_t>(k);
+        extra[1] = 0;
+        std::memcpy(&extra[2], &weights[k], sizeof(float));
+        extra[3] = 0;
+        extra += kActiveEntryBytes / sizeof(uint32_t);
+    }
+    extra[0] = MORPH_NO_TARGET;
 }
 
 uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,

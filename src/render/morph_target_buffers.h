@@ -10,6 +10,11 @@
 //     at most kSparseDensity of the vertices, so its cost follows its non-zero deltas);
 //   - normal deltas only for targets that move normals (glTF POSITION-only targets do not);
 //   - nothing at all for a target that moves nothing.
+// The mesh's extra attributes (TANGENT, TEXCOORD_n, COLOR_n) live in the same store: their
+// neutral values in one f32 array, each (target, attribute) pair that moves something as one
+// dense f32 block of one delta array, found through the extra table (shaders/shared/layout.h),
+// and their weights in the same push constants or active list as the positions'. They stay f32
+// whatever the DeltaFormat (which quantizes position and normal deltas).
 #pragma once
 
 #include <optional>
@@ -21,6 +26,7 @@
 #include "render/gpu_layout.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
+#include "vk/descriptor_writer.h"
 
 namespace morph::render {
 
@@ -37,8 +43,10 @@ class MorphTargetBuffers {
 public:
     // Uploads the deltas of `mesh` (device-local where the device has it), in the mesh's
     // DeltaFormat. Fails with a clear message, before allocating, if they exceed the device's
-    // memory or its texel-buffer size. With `uploadDeltas` false (paths that morph on the CPU)
-    // only the weights' side is set up: the same push constants, no delta memory.
+    // memory or its texel-buffer size, or if an extra attribute is malformed (components outside
+    // 1..4, arrays of the wrong size). With `uploadDeltas` false (paths that morph on the CPU)
+    // only the weights' side and the extra table are set up: the same push constants, no delta
+    // memory.
     static std::optional<MorphTargetBuffers> create(const vk::Context& context,
                                                     vk::CommandRunner& commands,
                                                     const MorphMesh& mesh, TargetStorage storage,
@@ -48,7 +56,7 @@ public:
     // descriptor type one set holds (for pool sizes).
     static void appendLayoutBindings(VkShaderStageFlags stages,
                                      std::vector<VkDescriptorSetLayoutBinding>& bindings);
-    static constexpr uint32_t kTexelBufferBindings = 5;
+    static constexpr uint32_t kTexelBufferBindings = 8;
     static constexpr uint32_t kStorageBufferBindings = 1;
     static constexpr uint32_t kActiveEntryBytes = 16;  // one uvec4
 
@@ -56,8 +64,10 @@ public:
     // two instances of one mesh can differ in one frame.
     vk::Buffer createWeightBuffer(const vk::Context& context) const;
 
-    // Points `set`'s delta and weight bindings at this mesh's deltas and `weights`.
-    void writeDescriptors(VkDevice device, VkDescriptorSet set, const vk::Buffer& weights) const;
+    // Adds the writes that point `set`'s delta and weight bindings at this mesh's deltas and
+    // `weights`.
+    void writeDescriptors(vk::DescriptorWriter& writer, VkDescriptorSet set,
+                          const vk::Buffer& weights) const;
 
     // Puts the weights where the shaders look for them: push constants for up to
     // kMaxPushedWeights dense f32/f16 targets; otherwise the active list (the targets with a
@@ -85,12 +95,22 @@ public:
     bool isSparse(uint32_t target) const { return mSlots[target].position == MORPH_SLOT_SPARSE; }
     bool hasNormalDeltas(uint32_t target) const { return mSlots[target].normal != MORPH_SLOT_NONE; }
     uint64_t deltaBytes() const { return mDeltaBytes; }
+    // The floats of the morphed extra attributes (core's extraAttributeOffsets total), and
+    // whether target k stores deltas of any of them.
+    uint64_t extraValueCount() const { return mExtraValueCount; }
+    bool movesExtras(uint32_t target) const { return mMovesExtras[target]; }
 
 private:
+    // The most active-list entries one frame can write: the position/normal terms, then with
+    // extra attributes their terms and the end marker.
+    uint32_t activeListCapacity() const {
+        return mTargetCount + (mExtraValueCount != 0 ? mTargetCount + 1 : 0);
+    }
     // Active-list entries beyond the uniform block (at least one: the view must not be empty).
     uint32_t overflowEntries() const {
-        return mTargetCount > MORPH_MAX_ACTIVE_TARGETS ? mTargetCount - MORPH_MAX_ACTIVE_TARGETS
-                                                       : 1;
+        return activeListCapacity() > MORPH_MAX_ACTIVE_TARGETS
+                   ? activeListCapacity() - MORPH_MAX_ACTIVE_TARGETS
+                   : 1;
     }
 
     struct Slots {
@@ -118,6 +138,11 @@ private:
     TexelBuffer mSparseIndex;
     TexelBuffer mSparsePositions;
     TexelBuffer mSparseNormals;
+    uint64_t mExtraValueCount = 0;
+    std::vector<bool> mMovesExtras;  // per target
+    TexelBuffer mExtraTable;
+    TexelBuffer mExtraNeutral;
+    TexelBuffer mExtraDeltas;
 };
 
 // A planted bug for the tests that prove the image checks see small geometry errors: while the

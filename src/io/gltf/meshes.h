@@ -35,7 +35,8 @@ inline constexpr VectorShape kVec3Or4{TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4};
 bool decodeAttribute(Context& ctx, int index, const std::string& user, VectorShape shape,
                      uint64_t vertexCount, FloatData* out, bool isTargetDelta = false);
 
-// The primitive's targets into out->mesh.targets, out->extras and out->movedAttributes, after
+// The primitive's targets into out->mesh.targets, out->mesh.extras (plus TEXCOORD_0 and
+// COLOR_0, moved or not) and out->movedAttributes, after
 // its neutral mesh has been decoded. hasNormals: the file gave NORMAL (generated normals have no
 // deltas to add to).
 bool decodeTargets(Context& ctx, const tinygltf::Primitive& primitive, const std::string& where,

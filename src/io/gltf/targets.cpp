@@ -13,7 +13,7 @@ ExtraAttribute* extraFor(Context& ctx, const tinygltf::Primitive& primitive,
                          const std::string& semantic, const std::string& where, size_t target,
                          uint64_t vertexCount, size_t targetCount, AssetPrimitive* out,
                          bool* failed) {
-    for (ExtraAttribute& extra : out->extras) {
+    for (ExtraAttribute& extra : out->mesh.extras) {
         if (extra.semantic == semantic) {
             return &extra;
         }
@@ -41,8 +41,8 @@ ExtraAttribute* extraFor(Context& ctx, const tinygltf::Primitive& primitive,
     extra.components = neutral.components;
     extra.neutral = std::move(neutral.values);
     extra.targetDeltas.resize(targetCount);
-    out->extras.push_back(std::move(extra));
-    return &out->extras.back();
+    out->mesh.extras.push_back(std::move(extra));
+    return &out->mesh.extras.back();
 }
 
 // Target k's attributes, sorted POSITION, NORMAL, then the rest.
@@ -147,6 +147,18 @@ bool decodeTargets(Context& ctx, const tinygltf::Primitive& primitive, const std
     out->movedAttributes.resize(targetCount);
     for (size_t k = 0; k < targetCount; ++k) {
         if (!decodeTarget(ctx, primitive, where, k, targetNames, vertexCount, hasNormals, out)) {
+            return false;
+        }
+    }
+    // The first texture coordinates and vertex colours reach the shaders and `export` whether
+    // or not a target moves them; unmoved, they are extras without deltas.
+    for (const char* semantic : {"TEXCOORD_0", "COLOR_0"}) {
+        if (primitive.attributes.count(semantic) == 0) {
+            continue;
+        }
+        bool failed = false;
+        extraFor(ctx, primitive, semantic, where, 0, vertexCount, targetCount, out, &failed);
+        if (failed) {
             return false;
         }
     }
