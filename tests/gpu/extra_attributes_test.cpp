@@ -143,11 +143,11 @@ TEST_P(ExtraAttributeStoreTest, readBackMatchesTheCpuReference) {
     size_t clamped = 0;
     for (const std::vector<float>& weights : weightSets(mesh.targetCount())) {
         // The weights go where the renderer puts them for this mesh: pushed for the pushable
-        // f32 one, the active list otherwise.
+        // one (dense f32 targets that all move positions), the active list otherwise.
         const glm::mat4 identity(1.0f);
         renderer->renderFrame(weights, identity);
         EXPECT_EQ(renderer->lastPushConstants()[0].usesActiveList(),
-                  !pushed || format == DeltaFormat::Snorm16);
+                  !(pushed && format == DeltaFormat::F32 && storage == TargetStorage::Dense));
 
         auto morphed = renderer->readBackMorphed(weights, &error);
         ASSERT_TRUE(morphed) << error;
@@ -191,18 +191,20 @@ TEST_P(ExtraAttributeStoreTest, readBackMatchesTheCpuReference) {
     }
 }
 
+std::string storeParamName(const ::testing::TestParamInfo<StoreParam>& info) {
+    const auto [path, storage, pushed, format] = info.param;
+    return std::string(render::toString(path)) +
+           (storage == TargetStorage::Dense ? "_dense" : "_sparse") +
+           (pushed ? "_pushed_" : "_listed_") + toString(format);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     EveryPathAndLayout, ExtraAttributeStoreTest,
     ::testing::Combine(::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
                        ::testing::Values(TargetStorage::Dense, TargetStorage::Sparse),
                        ::testing::Bool(),
                        ::testing::Values(DeltaFormat::F32, DeltaFormat::Snorm16)),
-    [](const ::testing::TestParamInfo<StoreParam>& info) {
-        const auto [path, storage, pushed, format] = info.param;
-        return std::string(render::toString(path)) +
-               (storage == TargetStorage::Dense ? "_dense" : "_sparse") +
-               (pushed ? "_pushed_" : "_listed_") + toString(format);
-    });
+    storeParamName);
 
 // Targets that move only UVs, or only colours: the UV-only target at weight 1 changes
 // TEXCOORD_0 and nothing else, on every path.
@@ -302,8 +304,8 @@ TEST_P(ExtraOnlyTargetTest, colourTintsThePictureAndItsAbsenceChangesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(EveryPath, ExtraOnlyTargetTest,
                          ::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
-                         [](const ::testing::TestParamInfo<MorphPath>& info) {
-                             return std::string(render::toString(info.param));
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
                          });
 
 class ExtraAttributeErrorTest : public GpuTest {};

@@ -236,14 +236,14 @@ TEST(GltfTargets, extraAttributesAndMovedLists) {
         << allWarnings(*asset);
 
     const auto find = [&primitive](const std::string& semantic) -> const ExtraAttribute* {
-        for (const ExtraAttribute& extra : primitive.extras) {
+        for (const ExtraAttribute& extra : primitive.mesh.extras) {
             if (extra.semantic == semantic) {
                 return &extra;
             }
         }
         return nullptr;
     };
-    ASSERT_EQ(primitive.extras.size(), 3u);
+    ASSERT_EQ(primitive.mesh.extras.size(), 3u);
     const ExtraAttribute* tangent = find("TANGENT");
     ASSERT_NE(tangent, nullptr);
     EXPECT_EQ(tangent->components, 4u);

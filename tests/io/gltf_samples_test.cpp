@@ -105,11 +105,12 @@ void checkAnimatedMorphCube(const Asset& asset, const std::vector<uint8_t>& bin)
     // Both targets move POSITION, NORMAL and TANGENT; TANGENT is the one extra.
     EXPECT_EQ(primitive.movedAttributes[0],
               (std::vector<std::string>{"POSITION", "NORMAL", "TANGENT"}));
-    ASSERT_EQ(primitive.extras.size(), 1u);
-    EXPECT_EQ(primitive.extras[0].semantic, "TANGENT");
-    EXPECT_EQ(primitive.extras[0].components, 4u);
-    EXPECT_EQ(primitive.extras[0].neutral[4 * 3 + 1], floatAt(bin, 288 + (4 * 3 + 1) * 4));
-    EXPECT_EQ(primitive.extras[0].targetDeltas[1][4 * 3 + 2], floatAt(bin, 2400 + (3 * 3 + 2) * 4));
+    ASSERT_EQ(primitive.mesh.extras.size(), 1u);
+    EXPECT_EQ(primitive.mesh.extras[0].semantic, "TANGENT");
+    EXPECT_EQ(primitive.mesh.extras[0].components, 4u);
+    EXPECT_EQ(primitive.mesh.extras[0].neutral[4 * 3 + 1], floatAt(bin, 288 + (4 * 3 + 1) * 4));
+    EXPECT_EQ(primitive.mesh.extras[0].targetDeltas[1][4 * 3 + 2],
+              floatAt(bin, 2400 + (3 * 3 + 2) * 4));
 
     ASSERT_EQ(asset.animations.size(), 1u);
     const AssetAnimation& animation = asset.animations[0];
@@ -162,7 +163,7 @@ TEST(GltfSamples, animatedMorphCubeQuantized) {
     const AssetPrimitive& primitive = asset->meshes[0].primitives[0];
     ASSERT_EQ(primitive.mesh.vertexCount(), 24u);
     EXPECT_EQ(primitive.mesh.triangleIndices.size(), 36u);
-    EXPECT_TRUE(primitive.extras.empty());
+    EXPECT_TRUE(primitive.mesh.extras.empty());
     for (size_t v = 0; v < 24; v += 3) {
         for (int c = 0; c < 3; ++c) {
             const auto cs = static_cast<size_t>(c);
@@ -259,7 +260,12 @@ TEST(GltfSamples, morphPrimitivesTest) {
     EXPECT_EQ(mesh.primitives[1].mesh.triangleIndices.size(), 24u);
     for (const AssetPrimitive& primitive : mesh.primitives) {
         EXPECT_FALSE(primitive.flatNormals);
-        EXPECT_TRUE(primitive.extras.empty());
+        // TEXCOORD_0 is kept for export and the shaders, though no target moves it.
+        ASSERT_EQ(primitive.mesh.extras.size(), 1u);
+        EXPECT_EQ(primitive.mesh.extras[0].semantic, "TEXCOORD_0");
+        EXPECT_EQ(primitive.mesh.extras[0].neutral.size(), 2 * primitive.mesh.vertexCount());
+        ASSERT_EQ(primitive.mesh.extras[0].targetDeltas.size(), 1u);
+        EXPECT_TRUE(primitive.mesh.extras[0].targetDeltas[0].empty());
         EXPECT_EQ(primitive.movedAttributes, (std::vector<std::vector<std::string>>{{"POSITION"}}));
     }
     // Primitive 1: POSITION at byte 1224, NORMAL at 1116, target at 1404, all stride 12.

@@ -153,6 +153,40 @@ TEST(ObjLoader, cornerForms) {
     EXPECT_EQ(texturedOnly->faceIndices, (std::vector<uint32_t>{0, 1, 2}));
 }
 
+TEST(ObjLoader, textureCoordinatesKeepTheirOwnCornerIndices) {
+    std::string error;
+    const std::optional<Mesh> mesh = parse(
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        "vt 0.25 0.5\nvt 1 0\nvt 1 1 0\nvt 0.75\n"
+        "vn 0 0 1\n"
+        "f 1/4/1 2/2/1 3/-2/1\n"  // vt indices differ from the v indices
+        "f 1//1 3//1 4//1\n",     // no vt at all
+        &error);
+    ASSERT_TRUE(mesh) << error;
+    ASSERT_EQ(mesh->texcoords.size(), 4u);
+    EXPECT_EQ(mesh->texcoords[0], glm::vec2(0.25f, 0.5f));
+    EXPECT_EQ(mesh->texcoords[3], glm::vec2(0.75f, 0.0f));  // u only: v = 0
+    EXPECT_EQ(mesh->faceTexcoordIndices,
+              (std::vector<uint32_t>{3, 1, 2, kNoTexcoord, kNoTexcoord, kNoTexcoord}));
+    EXPECT_TRUE(mesh->colors.empty());
+
+    const std::optional<Mesh> plain = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n", &error);
+    ASSERT_TRUE(plain) << error;
+    EXPECT_TRUE(plain->texcoords.empty());
+    EXPECT_TRUE(plain->faceTexcoordIndices.empty());
+}
+
+TEST(ObjLoader, vertexColoursAreKeptAndMissingOnesAreWhite) {
+    std::string error;
+    const std::optional<Mesh> mesh =
+        parse("v 0 0 0\nv 1 0 0 0.5 0.25 0.125\nv 1 1 0 1 0 0 0.5\nf 1 2 3\n", &error);
+    ASSERT_TRUE(mesh) << error;
+    ASSERT_EQ(mesh->colors.size(), 3u);
+    expectVec3(mesh->colors[0], 1, 1, 1);
+    expectVec3(mesh->colors[1], 0.5f, 0.25f, 0.125f);
+    expectVec3(mesh->colors[2], 1, 0, 0);
+}
+
 TEST(ObjLoader, fileNormalsAreAveragedPerVertex) {
     // Vertex 1 is shared by two faces that give it +X and +Y: the mean direction is
     // (1, 1, 0) / sqrt(2). Vertex 2's normal is written unnormalized and comes out unit.

@@ -155,6 +155,38 @@ TEST(ObjWriter, polygonsArePreserved) {
               (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 1, 4, 2, 4, 5, 6, 4, 6, 2, 4, 2, 1}));
 }
 
+TEST(ObjWriter, textureCoordinatesAndColoursRoundTripWithTheirCornerIndices) {
+    testing::TempDir dir;
+    const std::string text =
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        "vt 0.125 0.5\nvt 1 0\nvt 0.75 0.25\n"
+        "vn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\n"
+        "f 1/3/1 2/1/2 3/2/3\n"
+        "f 1//1 3//3 4//4\n";
+    std::string error;
+    const std::optional<Mesh> mesh = parseObj(text, "in.obj", &error);
+    ASSERT_TRUE(mesh) << error;
+    const std::filesystem::path path = dir.path() / "out.obj";
+    ASSERT_TRUE(writeObj(path, *mesh, "", &error)) << error;
+    const std::string written = readText(path);
+    // The corners exactly as they were: the vt index of each, none where there was none.
+    EXPECT_NE(written.find("\nf 1/3/1 2/1/2 3/2/3\nf 1//1 3//3 4//4\n"), std::string::npos)
+        << written;
+    EXPECT_NE(written.find("vt 0.125 0.5\nvt 1 0\nvt 0.75 0.25\n"), std::string::npos) << written;
+    const std::optional<Mesh> back = loadObj(path, &error);
+    ASSERT_TRUE(back) << error;
+    EXPECT_EQ(back->texcoords, mesh->texcoords);
+    EXPECT_EQ(back->faceTexcoordIndices, mesh->faceTexcoordIndices);
+
+    Mesh colored = *mesh;
+    colored.colors = {{1, 0, 0}, {0, 0.5f, 0}, {0, 0, 0.25f}, {0.1f, 0.2f, 0.3f}};
+    ASSERT_TRUE(writeObj(path, colored, "", &error)) << error;
+    EXPECT_NE(readText(path).find("v 1 0 0 0 0.5 0\n"), std::string::npos) << readText(path);
+    const std::optional<Mesh> coloredBack = loadObj(path, &error);
+    ASSERT_TRUE(coloredBack) << error;
+    EXPECT_EQ(coloredBack->colors, colored.colors);
+}
+
 TEST(ObjWriter, overwritesAnExistingFile) {
     testing::TempDir dir;
     const std::filesystem::path path = dir / "pose.obj";
