@@ -1,6 +1,6 @@
 # The real binary: usage errors need no device; the rest run on one (and carry the gpu label).
 vkmorph_test(cli_tests SOURCES cli_usage_test.cpp LIBS morph_io LABELS cli)
-vkmorph_test(cli_gpu_tests SOURCES cli_gpu_test.cpp cli_gltf_test.cpp cli_fault_test.cpp cli_matrix_test.cpp cli_readme_test.cpp cli_bench_test.cpp LIBS morph_vk morph_io nlohmann_json::nlohmann_json LABELS gpu)
+vkmorph_test(cli_gpu_tests SOURCES cli_gpu_test.cpp cli_gltf_test.cpp cli_fault_test.cpp cli_matrix_test.cpp cli_readme_test.cpp cli_bench_test.cpp cli_export_attributes_test.cpp LIBS morph_vk morph_io nlohmann_json::nlohmann_json LABELS gpu)
 foreach(target cli_tests cli_gpu_tests)
     target_compile_definitions(${target} PRIVATE VKMORPH_EXE="$<TARGET_FILE:vkmorph>")
     add_dependencies(${target} vkmorph)
