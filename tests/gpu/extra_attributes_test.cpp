@@ -64,9 +64,10 @@ MorphMesh extraMesh(bool pushed, uint32_t seed) {
     std::mt19937 rng(seed + 17);
     std::uniform_real_distribution<float> symmetric(-1.0f, 1.0f);
     mesh.extras.resize(3);
-    ExtraAttribute& texcoord = mesh.extras[0];
-    ExtraAttribute& color = mesh.extras[1];
-    ExtraAttribute& tangent = mesh.extras[2];
+    // TEXCOORD_0 last, so that its values start past the others' (a nonzero offset).
+    ExtraAttribute& color = mesh.extras[0];
+    ExtraAttribute& tangent = mesh.extras[1];
+    ExtraAttribute& texcoord = mesh.extras[2];
     texcoord.semantic = "TEXCOORD_0";
     texcoord.components = 2;
     color.semantic = "COLOR_0";
@@ -221,7 +222,8 @@ TEST_P(ExtraOnlyTargetTest, aTargetThatMovesOnlyOneAttributeMovesOnlyIt) {
     const std::vector<size_t> offsets = extraAttributeOffsets(mesh);
     auto neutral = renderer->readBackMorphed(std::vector<float>(7, 0.0f), &error);
     ASSERT_TRUE(neutral) << error;
-    for (const auto& [target, moved] : {std::pair<uint32_t, size_t>{6, 0}, {5, 1}}) {
+    // Target 6 moves only TEXCOORD_0 (extras[2]), target 5 only COLOR_0 (extras[0]).
+    for (const auto& [target, moved] : {std::pair<uint32_t, size_t>{6, 2}, {5, 0}}) {
         SCOPED_TRACE("target " + std::to_string(target));
         std::vector<float> weights(7, 0.0f);
         weights[target] = 0.75f;
