@@ -369,9 +369,11 @@ void blendExtraAttribute(const ExtraAttribute& attribute, const float* weights, 
 
 void blendExtraAttributes(const MorphMesh& mesh, const float* weights, size_t weightCount,
                           float* out) {
-    const std::vector<size_t> offsets = extraAttributeOffsets(mesh);
-    for (size_t a = 0; a < mesh.extras.size(); ++a) {
-        blendExtraAttribute(mesh.extras[a], weights, weightCount, out + offsets[a]);
+    // The offsets of extraAttributeOffsets, summed here: the per-frame paths allocate nothing.
+    size_t offset = 0;
+    for (const ExtraAttribute& attribute : mesh.extras) {
+        blendExtraAttribute(attribute, weights, weightCount, out + offset);
+        offset += size_t{mesh.vertexCount()} * attribute.components;
     }
 }
 
