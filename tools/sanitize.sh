@@ -24,4 +24,10 @@ export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0${LS
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 echo "vkmorph sanitize: running ctest in $root/build-san"
 # --timeout: a hang (the soak test takes about 30 s here, the rest far less) fails instead of stalling.
-ctest --test-dir "$root/build-san" --output-on-failure -j2 --timeout 300 "$@"
+# Left out here, and run in stage 1 (plain ctest) instead: the tests whose cost is repetition of
+# code that the rest of this stage already runs under the sanitizers. The command x input x option
+# matrix and the README examples re-run whole renders to check CLI wiring (each option once more);
+# the 10,000-frame soak and the 144 MB delta-store test check sizes and memory growth, not new
+# code. Together they were about 30 % of this stage's test time (a -j1 run on this 2-core machine).
+repeats='CliMatrixTest\.|CliReadmeTest\.|SoakTest\.|DeltaStorageTest\.deltasBeyond128MiB'
+ctest --test-dir "$root/build-san" --output-on-failure -j2 --timeout 300 -E "$repeats" "$@"
