@@ -651,7 +651,10 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
     }
     mCommands.submitAndWait();
     std::memcpy(result.vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
-    std::memcpy(result.extras.data(), hostExtras.mapped(), result.extras.size() * sizeof(float));
+    if (!result.extras.empty()) {  // memcpy's pointers must be valid even for zero bytes
+        std::memcpy(result.extras.data(), hostExtras.mapped(),
+                    result.extras.size() * sizeof(float));
+    }
     return result;
 }
 
