@@ -214,6 +214,17 @@ target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11
 find_package(glfw3 3.3 REQUIRED)
 set(VKMORPH_IMGUI_BACKENDS "/usr/share/doc/libimgui-dev/examples/backends" CACHE PATH
     "Where libimgui-dev puts imgui_impl_glfw.cpp and imgui_impl_vulkan.cpp")
+# Some minimal images tell dpkg to drop /usr/share/doc (a path-exclude in /etc/dpkg/dpkg.cfg.d),
+# which removes these sources even though libimgui-dev is installed: say so instead of failing
+# on a missing file.
+foreach(backend imgui_impl_glfw.cpp imgui_impl_vulkan.cpp)
+    if(NOT EXISTS "${VKMORPH_IMGUI_BACKENDS}/${backend}")
+        message(FATAL_ERROR "${VKMORPH_IMGUI_BACKENDS}/${backend} is missing, although "
+            "libimgui-dev should install it: if /etc/dpkg/dpkg.cfg.d excludes /usr/share/doc, "
+            "allow /usr/share/doc/libimgui-dev/* and reinstall libimgui-dev, or set "
+            "VKMORPH_IMGUI_BACKENDS to a folder holding the package's backends")
+    endif()
+endforeach()
 find_path(VKMORPH_IMGUI_INCLUDE imgui.h PATH_SUFFIXES imgui REQUIRED)
 find_library(VKMORPH_IMGUI_LIBRARY NAMES imgui REQUIRED)
 add_library(morph_imgui_backends STATIC

@@ -61,6 +61,20 @@ vkmorph_setup_main() {
     else
         echo "vkmorph setup: all ${#packages[@]} required packages are installed"
     fi
+    # The view builds Dear ImGui's GLFW and Vulkan backends from the sources libimgui-dev ships
+    # under /usr/share/doc. Minimal images often tell dpkg to skip /usr/share/doc (path-exclude in
+    # /etc/dpkg/dpkg.cfg.d); reinstall the package with that folder let through (the last
+    # matching path filter wins, and the command line's come after the configuration's).
+    local backends=/usr/share/doc/libimgui-dev/examples/backends
+    if [[ ! -f "$backends/imgui_impl_vulkan.cpp" || ! -f "$backends/imgui_impl_glfw.cpp" ]]; then
+        local sudo_cmd=()
+        ((EUID == 0)) || sudo_cmd=(sudo)
+        echo "vkmorph setup: $backends is missing (dpkg excludes /usr/share/doc?); reinstalling" \
+            "libimgui-dev with it included"
+        "${sudo_cmd[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --reinstall \
+            --no-install-recommends \
+            -o "Dpkg::Options::=--path-include=/usr/share/doc/libimgui-dev/*" libimgui-dev
+    fi
 
     # -- 2. configure (once; again when VKMORPH_WERROR asks for a different setting) -------------
     # tools/test.sh sets VKMORPH_WERROR=ON, so the suite builds with warnings as errors.
