@@ -24,6 +24,25 @@ void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineSt
                          barriers.data(), 0, nullptr);
 }
 
+VkImageMemoryBarrier colorImageBarrier(VkImage image, VkImageLayout from, VkImageLayout to,
+                                       VkAccessFlags src, VkAccessFlags dst) {
+    VkImageMemoryBarrier barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    barrier.srcAccessMask = src;
+    barrier.dstAccessMask = dst;
+    barrier.oldLayout = from;
+    barrier.newLayout = to;
+    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    barrier.image = image;
+    barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    return barrier;
+}
+
+void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     const VkImageMemoryBarrier& barrier) {
+    vkCmdPipelineBarrier(cmd, src, dst, 0, 0, nullptr, 0, nullptr, 1, &barrier);
+}
+
 CommandRunner::CommandRunner(const Context& context) : mContext(&context) {
     const VkDevice device = context.device();
     VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

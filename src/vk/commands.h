@@ -20,6 +20,14 @@ inline void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPip
     pipelineBarrier(cmd, src, dst, std::span<const VkBufferMemoryBarrier>(&barrier, 1));
 }
 
+// A layout transition of a whole single-mip colour image, queue family unchanged.
+VkImageMemoryBarrier colorImageBarrier(VkImage image, VkImageLayout from, VkImageLayout to,
+                                       VkAccessFlags src, VkAccessFlags dst);
+
+// Records one image barrier between two stage masks.
+void pipelineBarrier(VkCommandBuffer cmd, VkPipelineStageFlags src, VkPipelineStageFlags dst,
+                     const VkImageMemoryBarrier& barrier);
+
 class CommandRunner {
 public:
     explicit CommandRunner(const Context& context);

@@ -17,25 +17,6 @@ void checkImguiResult(VkResult result) {
     }
 }
 
-VkImageMemoryBarrier imageBarrier(VkImage image, VkImageLayout from, VkImageLayout to,
-                                  VkAccessFlags src, VkAccessFlags dst) {
-    VkImageMemoryBarrier barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-    barrier.srcAccessMask = src;
-    barrier.dstAccessMask = dst;
-    barrier.oldLayout = from;
-    barrier.newLayout = to;
-    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.image = image;
-    barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    return barrier;
-}
-
-void imageBarrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkPipelineStageFlags dstStage,
-                  const VkImageMemoryBarrier& barrier) {
-    vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 0, nullptr, 0, nullptr, 1, &barrier);
-}
-
 // RGBA8 <-> the swapchain's byte order: B8G8R8A8 swaps red and blue, R8G8B8A8 copies.
 void copyPixels(const uint8_t* from, uint8_t* to, size_t pixels, bool swapRedBlue) {
     if (!swapRedBlue) {
@@ -240,10 +221,10 @@ Presenter::Result Presenter::present(const Image& frame, ImDrawData* panel, Imag
     MORPH_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
     const VkImage image = mSwapchain.image(index);
     // The acquire semaphore is waited for at the transfer stage; the barrier chains on it.
-    imageBarrier(
-        cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-        imageBarrier(image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
-                     VK_ACCESS_TRANSFER_WRITE_BIT));
+    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                        vk::colorImageBarrier(image, VK_IMAGE_LAYOUT_UNDEFINED,
+                                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+                                              VK_ACCESS_TRANSFER_WRITE_BIT));
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {extent.width, extent.height, 1};
@@ -262,15 +243,16 @@ Presenter::Result Presenter::present(const Image& frame, ImDrawData* panel, Imag
 
     if (screenshot != nullptr) {
         // The render pass's outgoing dependency made the writes available to this copy.
-        imageBarrier(
-            cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
-            imageBarrier(image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                         VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, 0, VK_ACCESS_TRANSFER_READ_BIT));
+        vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                            vk::colorImageBarrier(image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, 0,
+                                                  VK_ACCESS_TRANSFER_READ_BIT));
         vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, mReadback.get(), 1,
                                &region);
-        imageBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
-                     imageBarrier(image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                  VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, 0, 0));
+        vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                            VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT,
+                            vk::colorImageBarrier(image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                                  VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, 0, 0));
         vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                             vk::bufferBarrier(mReadback.get(), VK_ACCESS_TRANSFER_WRITE_BIT,
                                               VK_ACCESS_HOST_READ_BIT));
