@@ -108,6 +108,7 @@ endfunction()
 
 vkmorph_library(morph_core
     src/core/mesh.cpp
+    src/core/material.cpp
     src/core/morph.cpp
     src/core/cpu_morph.cpp
     src/core/delta_format.cpp

@@ -10,6 +10,8 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "core/material.h"
+
 namespace morph {
 
 // One vertex as the GPU sees it in the neutral vertex buffer and in the compute output buffer:
@@ -100,6 +102,12 @@ struct MorphMesh {
     // The format the deltas were quantized to: every delta is exactly representable in it, so
     // the GPU paths store them in this format without further loss (core/delta_format.h).
     DeltaFormat deltaFormat = DeltaFormat::F32;
+    // How the file says the surface looks. Empty: the file gives no material (OBJ without
+    // mtllib, generated meshes), and the mesh is drawn in the classic single colour with both
+    // sides lit. Otherwise materialRanges cover triangleIndices exactly, in order (a glTF
+    // primitive is one range; an OBJ has one per run of faces under one usemtl).
+    std::vector<Material> materials;
+    std::vector<MaterialRange> materialRanges;
 
     uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
     uint32_t targetCount() const { return static_cast<uint32_t>(targets.size()); }
