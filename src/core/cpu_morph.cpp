@@ -73,6 +73,10 @@ bool isPositiveZero(float value) {
     return std::bit_cast<uint32_t>(value) == 0;
 }
 
+bool isPositiveZero(const glm::vec3& value) {
+    return isPositiveZero(value.x) && isPositiveZero(value.y) && isPositiveZero(value.z);
+}
+
 bool isNegativeZero(float value) {
     return std::bit_cast<uint32_t>(value) == 0x80000000u;
 }
@@ -97,8 +101,7 @@ void scatterBlock(float* block, size_t vertexCount, Attribute attribute) {
 template <typename Attribute>
 bool blockIsPositiveZero(size_t vertexCount, Attribute attribute) {
     for (size_t i = 0; i < vertexCount; ++i) {
-        const glm::vec3 value = attribute(i);
-        if (!isPositiveZero(value.x) || !isPositiveZero(value.y) || !isPositiveZero(value.z)) {
+        if (!isPositiveZero(attribute(i))) {
             return false;
         }
     }
@@ -221,6 +224,15 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
         static_cast<uint32_t>((size_t{mVertexCount} + kTileVertices - 1) / kTileVertices);
     mTiles.resize(tileCount);
     mStoredDeltaBytes.assign(mTargetCount, 0);
+    // Per sparse target, its first entry at or after the current tile (the tiles go up in
+    // vertex order, as the entries do); and per stored dense block of a sparse target, the
+    // range of its entries that the second pass scatters.
+    std::vector<size_t> nextEntry(mTargetCount, 0);
+    struct EntryRange {
+        size_t first;
+        size_t count;
+    };
+    std::vector<EntryRange> denseFromSparse;
     size_t streamFloats = 0;
     for (uint32_t t = 0; t < tileCount; ++t) {
         Tile& tile = mTiles[t];
@@ -230,33 +242,77 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
             std::min(static_cast<uint32_t>(kTileVertices), mVertexCount - tile.firstVertex);
         tile.firstTarget = static_cast<uint32_t>(mTileTargets.size());
         tile.neutralNormalHasNegativeZero = false;
+        tile.neutralPositionHasNegativeZero = false;
         for (uint32_t i = 0; i < tile.vertexCount; ++i) {
-            const glm::vec3& n = mesh.neutral[tile.firstVertex + i].normal;
-            tile.neutralNormalHasNegativeZero = tile.neutralNormalHasNegativeZero ||
-                                                isNegativeZero(n.x) || isNegativeZero(n.y) ||
-                                                isNegativeZero(n.z);
+            const Vertex& v = mesh.neutral[tile.firstVertex + i];
+            tile.neutralNormalHasNegativeZero =
+                tile.neutralNormalHasNegativeZero || isNegativeZero(v.normal.x) ||
+                isNegativeZero(v.normal.y) || isNegativeZero(v.normal.z);
+            tile.neutralPositionHasNegativeZero =
+                tile.neutralPositionHasNegativeZero || isNegativeZero(v.position.x) ||
+                isNegativeZero(v.position.y) || isNegativeZero(v.position.z);
         }
+        const uint32_t tileEnd = tile.firstVertex + tile.vertexCount;
         size_t blocks = kNeutralBlocks;
         for (uint32_t k = 0; k < mTargetCount; ++k) {
-            const VertexDelta* deltas = mesh.targets[k].deltas.data() + tile.firstVertex;
-            const bool hasPosition = !blockIsPositiveZero(
-                tile.vertexCount, [&](size_t i) { return deltas[i].position; });
-            const bool hasNormal =
-                !blockIsPositiveZero(tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
-            if (hasPosition || hasNormal) {
-                mTileTargets.push_back({k, hasPosition, hasNormal});
+            const MorphTarget& target = mesh.targets[k];
+            if (!target.sparse) {
+                const VertexDelta* deltas = target.deltas.data() + tile.firstVertex;
+                const bool hasPosition = !blockIsPositiveZero(
+                    tile.vertexCount, [&](size_t i) { return deltas[i].position; });
+                const bool hasNormal = !blockIsPositiveZero(
+                    tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
+                if (hasPosition || hasNormal) {
+                    mTileTargets.push_back({k, hasPosition, hasNormal, false, 0, 0});
+                    const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
+                    blocks += stored;
+                    mStoredDeltaBytes[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
+                }
+                continue;
+            }
+            const size_t first = nextEntry[k];
+            size_t end = first;
+            bool hasPosition = false;
+            bool hasNormal = false;
+            while (end < target.sparseIndices.size() && target.sparseIndices[end] < tileEnd) {
+                const VertexDelta& d = target.deltas[end];
+                hasPosition = hasPosition || !isPositiveZero(d.position);
+                hasNormal = hasNormal || !isPositiveZero(d.normal);
+                ++end;
+            }
+            nextEntry[k] = end;
+            if (!hasPosition && !hasNormal) {
+                continue;
+            }
+            const size_t count = end - first;
+            // Entries cost a scattered add each; a block a streamed add per vertex. Past an
+            // eighth of the tile the block is the cheaper of the two.
+            if (count * 8 >= tile.vertexCount) {
+                mTileTargets.push_back({k, hasPosition, hasNormal, false, 0, 0});
+                denseFromSparse.push_back({first, count});
                 const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
                 blocks += stored;
                 mStoredDeltaBytes[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
+                continue;
             }
+            mTileTargets.push_back({k, hasPosition, hasNormal, true,
+                                    static_cast<uint32_t>(mSparseEntries.size()),
+                                    static_cast<uint32_t>(count)});
+            for (size_t e = first; e < end; ++e) {
+                mSparseEntries.push_back({target.sparseIndices[e] - tile.firstVertex,
+                                          target.deltas[e].position, target.deltas[e].normal});
+            }
+            mStoredDeltaBytes[k] += uint64_t{count} * sizeof(SparseEntry);
         }
         tile.storedTargetCount = static_cast<uint32_t>(mTileTargets.size()) - tile.firstTarget;
         streamFloats += blocks * kBlockFloats;
     }
 
     // The padding vertices of the last tile stay zero: they are summed like the others (so the
-    // kernels keep fixed trip counts) and never written out.
+    // kernels keep fixed trip counts) and never written out. So do the unlisted vertices of a
+    // sparse target's blocks.
     mStream.reset(allocateFloats(streamFloats));
+    size_t nextDenseFromSparse = 0;
     for (const Tile& tile : mTiles) {
         const Vertex* neutral = mesh.neutral.data() + tile.firstVertex;
         float* block = mStream.get() + tile.streamOffset;
@@ -269,13 +325,37 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
         block += kBlockFloats;
         for (uint32_t e = 0; e < tile.storedTargetCount; ++e) {
             const TileTarget& entry = mTileTargets[tile.firstTarget + e];
-            const VertexDelta* deltas = mesh.targets[entry.target].deltas.data() + tile.firstVertex;
+            if (entry.listed) {
+                continue;
+            }
+            const MorphTarget& target = mesh.targets[entry.target];
+            const VertexDelta* deltas = target.deltas.data() + tile.firstVertex;
+            EntryRange range{0, 0};
+            if (target.sparse) {
+                range = denseFromSparse[nextDenseFromSparse++];
+            }
+            // Writes one attribute's block: every vertex of a dense target, the listed ones of
+            // a sparse target (the block is zero already).
+            auto fill = [&](glm::vec3 VertexDelta::*attribute) {
+                if (!target.sparse) {
+                    scatterBlock(block, tile.vertexCount,
+                                 [&](size_t i) { return deltas[i].*attribute; });
+                    return;
+                }
+                for (size_t s = range.first; s < range.first + range.count; ++s) {
+                    const size_t i = target.sparseIndices[s] - tile.firstVertex;
+                    const glm::vec3 value = target.deltas[s].*attribute;
+                    block[i] = value.x;
+                    block[kTileVertices + i] = value.y;
+                    block[2 * kTileVertices + i] = value.z;
+                }
+            };
             if (entry.hasPosition) {
-                scatterBlock(block, tile.vertexCount, [&](size_t i) { return deltas[i].position; });
+                fill(&VertexDelta::position);
                 block += kBlockFloats;
             }
             if (entry.hasNormal) {
-                scatterBlock(block, tile.vertexCount, [&](size_t i) { return deltas[i].normal; });
+                fill(&VertexDelta::normal);
                 block += kBlockFloats;
             }
         }
@@ -355,26 +435,33 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     const std::span<const TileTarget> entries(mTileTargets.data() + tile.firstTarget,
                                               tile.storedTargetCount);
 
-    // Skipped blocks are all +0.0, and adding w * (+0.0) to a sum s changes s only when s is
+    // Skipped deltas are all +0.0, and adding w * (+0.0) to a sum s changes s only when s is
     // -0.0 and w > 0 (the term is then +0.0 and -0.0 + +0.0 = +0.0). Whatever the position of such
     // a term among the others, the final bits are those of adding one +0.0 first: a zero term
     // changes nothing once the sum is nonzero, and a zero sum's sign matters only until a nonzero
-    // term arrives. So a tile starts its sums at neutral + 0.0f when some target with w > 0 is
-    // skipped there, and the result is bit-exact, -0.0 included (the tests compare bits).
-    uint32_t positivePositionTerms = 0;
-    uint32_t positiveNormalTerms = 0;
+    // term arrives. So a vertex starts its sum at neutral + 0.0f when some target with w > 0
+    // skips it, and the result is bit-exact, -0.0 included (the tests compare bits). A block
+    // covers the whole tile; a listed target covers only its entries' vertices, so it counts as
+    // skipping the tile here, and restoreCoveredNeutrals undoes the + 0.0f where it does not.
+    uint32_t positivePositionBlocks = 0;
+    uint32_t positiveNormalBlocks = 0;
+    uint32_t positivePositionLists = 0;
+    uint32_t positiveNormalLists = 0;
     bool normalsMove = false;
     for (const TileTarget& entry : entries) {
         const float w = mWeights[entry.target];
         if (w == 0.0f) {
             continue;
         }
-        positivePositionTerms += (w > 0.0f && entry.hasPosition) ? 1 : 0;
-        positiveNormalTerms += (w > 0.0f && entry.hasNormal) ? 1 : 0;
+        if (w > 0.0f) {
+            (entry.listed ? positivePositionLists : positivePositionBlocks) +=
+                entry.hasPosition ? 1 : 0;
+            (entry.listed ? positiveNormalLists : positiveNormalBlocks) += entry.hasNormal ? 1 : 0;
+        }
         normalsMove = normalsMove || entry.hasNormal;
     }
-    const bool positionsSkipPositiveZero = mPositiveWeightCount > positivePositionTerms;
-    const bool normalsSkipPositiveZero = mPositiveWeightCount > positiveNormalTerms;
+    const bool positionsSkipPositiveZero = mPositiveWeightCount > positivePositionBlocks;
+    const bool normalsSkipPositiveZero = mPositiveWeightCount > positiveNormalBlocks;
     // With no active target moving this tile's normals, the reference's normal is
     // renormalized(n1 + zeros), which is the precomputed renormalized(n1) unless a skipped +0.0
     // turns a -0.0 component of n1 into +0.0; only then are the normals summed after all.
@@ -389,14 +476,85 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     float* positionSum = scratch;
     float* normalSum = scratch + kBlockFloats;
 
+    // A vertex that every positive-weight target covers (all of them blocks, or lists that hold
+    // it) skips no +0.0 term: its sum starts at the neutral itself. That can only differ from
+    // neutral + 0.0f where the neutral has a -0.0, and the lists' vertices are the only
+    // candidates, so only those are looked at.
+    auto restoreCoveredNeutrals = [&](float* sums, const float* neutral, uint32_t positiveBlocks,
+                                      uint32_t positiveLists, bool TileTarget::*has) {
+        if (positiveLists == 0 || mPositiveWeightCount != positiveBlocks + positiveLists) {
+            return;
+        }
+        auto positiveList = [&](const TileTarget& entry) {
+            return entry.listed && entry.*has && mWeights[entry.target] > 0.0f;
+        };
+        auto holds = [&](const TileTarget& list, uint32_t vertex) {
+            const SparseEntry* begin = mSparseEntries.data() + list.firstEntry;
+            const SparseEntry* end = begin + list.entryCount;
+            const SparseEntry* it = std::lower_bound(
+                begin, end, vertex, [](const SparseEntry& e, uint32_t v) { return e.vertex < v; });
+            return it != end && it->vertex == vertex;
+        };
+        const TileTarget* first = nullptr;
+        for (const TileTarget& entry : entries) {
+            if (positiveList(entry)) {
+                first = &entry;
+                break;
+            }
+        }
+        for (uint32_t s = 0; s < first->entryCount; ++s) {
+            const uint32_t i = mSparseEntries[first->firstEntry + s].vertex;
+            bool covered = true;
+            for (const TileTarget& entry : entries) {
+                covered = covered && (&entry == first || !positiveList(entry) || holds(entry, i));
+            }
+            if (covered) {
+                for (size_t c = 0; c < 3; ++c) {
+                    sums[c * kTileVertices + i] = neutral[c * kTileVertices + i];
+                }
+            }
+        }
+    };
+
     startSums(positionSum, neutralPosition, positionsSkipPositiveZero);
+    if (positionsSkipPositiveZero && tile.neutralPositionHasNegativeZero) {
+        restoreCoveredNeutrals(positionSum, neutralPosition, positivePositionBlocks,
+                               positivePositionLists, &TileTarget::hasPosition);
+    }
     if (sumNormals) {
         startSums(normalSum, neutralNormal, normalsSkipPositiveZero);
+        if (normalsSkipPositiveZero && tile.neutralNormalHasNegativeZero) {
+            restoreCoveredNeutrals(normalSum, neutralNormal, positiveNormalBlocks,
+                                   positiveNormalLists, &TileTarget::hasNormal);
+        }
     }
+    // A listed target's entries, added after every earlier term of their vertices (the queued
+    // block terms are applied first), so each vertex's sum keeps target order.
+    auto addEntries = [&](TermBatch& batch, float* sums, float w, const TileTarget& list,
+                          glm::vec3 SparseEntry::*attribute) {
+        batch.finish();
+        const SparseEntry* listed = mSparseEntries.data() + list.firstEntry;
+        for (uint32_t s = 0; s < list.entryCount; ++s) {
+            const glm::vec3& d = listed[s].*attribute;
+            const size_t i = listed[s].vertex;
+            sums[i] += w * d.x;
+            sums[kTileVertices + i] += w * d.y;
+            sums[2 * kTileVertices + i] += w * d.z;
+        }
+    };
     TermBatch positionTerms(positionSum);
     TermBatch normalTerms(normalSum);
     for (const TileTarget& entry : entries) {
         const float w = mWeights[entry.target];
+        if (entry.listed) {
+            if (w != 0.0f && entry.hasPosition) {
+                addEntries(positionTerms, positionSum, w, entry, &SparseEntry::position);
+            }
+            if (w != 0.0f && entry.hasNormal) {
+                addEntries(normalTerms, normalSum, w, entry, &SparseEntry::normal);
+            }
+            continue;
+        }
         if (entry.hasPosition) {
             if (w != 0.0f) {
                 positionTerms.add(w, block);

@@ -8,6 +8,9 @@
 //   * a tile stores, in target order, each target's position deltas and normal deltas for its
 //     vertices, and leaves out a block whose deltas are all zero (a target that moves a region of
 //     the mesh costs only the tiles it touches; a position-only target carries no normals);
+//   * a target held sparse (MorphTarget::sparse) that moves few of a tile's vertices keeps its
+//     entries there as a list, added one by one in the same place of the target order, so a
+//     face rig's small shapes on a big mesh cost their entries, not blocks;
 //   * a tile's running sums stay in L2, so each delta is read from memory once and each output
 //     vertex written once.
 // Within a vertex the terms are added in target order exactly as the reference does; the SIMD
@@ -22,6 +25,8 @@
 #include <span>
 #include <thread>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include "core/mesh.h"
 
@@ -59,10 +64,21 @@ public:
 private:
     // One target's blocks in one tile; the blocks themselves follow the tile's neutral blocks in
     // the stream, in target order, position block before normal block.
+    // A sparse target that moves few of a tile's vertices keeps its entries there instead
+    // (`listed`): entryCount SparseEntry from firstEntry, in increasing vertex order, and no
+    // blocks in the stream.
     struct TileTarget {
         uint32_t target;
         bool hasPosition;
         bool hasNormal;
+        bool listed;
+        uint32_t firstEntry;
+        uint32_t entryCount;
+    };
+    struct SparseEntry {
+        uint32_t vertex;  // within the tile
+        glm::vec3 position;
+        glm::vec3 normal;
     };
     struct Tile {
         size_t streamOffset;  // in floats, where the tile's neutral blocks start
@@ -73,6 +89,7 @@ private:
         // Whether a neutral normal component is -0.0: only then can skipped zero normal deltas
         // change the output's bits (see blendTile).
         bool neutralNormalHasNegativeZero;
+        bool neutralPositionHasNegativeZero;
     };
     struct FloatsDeleter {
         void operator()(float* p) const;
@@ -90,6 +107,7 @@ private:
     AlignedFloats mStream;  // every tile's blocks, back to back
     std::vector<Tile> mTiles;
     std::vector<TileTarget> mTileTargets;
+    std::vector<SparseEntry> mSparseEntries;
     std::vector<uint64_t> mStoredDeltaBytes;  // per target, over all tiles
 
     // Per-blend state, written by blend() before it wakes the workers.

@@ -85,11 +85,12 @@ bool quantizeDeltas(MorphMesh& mesh, DeltaFormat format, std::string* error) {
                 for (float value : values) {
                     if (!std::isfinite(value)) {
                         return fail(error, "target " + target.name + ", vertex " +
-                                               std::to_string(v) + ": a delta is not finite");
+                                               std::to_string(target.vertexOf(v)) +
+                                               ": a delta is not finite");
                     }
                     if (format == DeltaFormat::F16 && std::fabs(value) > kMaxHalf) {
                         return fail(error, "target " + target.name + ", vertex " +
-                                               std::to_string(v) + ": delta " +
+                                               std::to_string(target.vertexOf(v)) + ": delta " +
                                                formatNumber(value) +
                                                " is beyond the f16 range (65504)");
                     }
@@ -137,10 +138,24 @@ float maxPositionDeltaError(const MorphMesh& original, const MorphMesh& quantize
     float worst = 0.0f;
     const size_t targets = std::min(original.targets.size(), quantized.targets.size());
     for (size_t k = 0; k < targets; ++k) {
-        const auto& a = original.targets[k].deltas;
-        const auto& b = quantized.targets[k].deltas;
-        for (size_t v = 0; v < std::min(a.size(), b.size()); ++v) {
-            worst = std::fmax(worst, glm::length(a[v].position - b[v].position));
+        // Vertex by vertex, so a target held sparse on one side and dense on the other compares.
+        const MorphTarget& a = original.targets[k];
+        const MorphTarget& b = quantized.targets[k];
+        const uint32_t vertices = std::min(original.vertexCount(), quantized.vertexCount());
+        if (!a.sparse && !b.sparse) {
+            for (size_t v = 0; v < std::min(a.deltas.size(), b.deltas.size()); ++v) {
+                worst = std::fmax(worst, glm::length(a.deltas[v].position - b.deltas[v].position));
+            }
+            continue;
+        }
+        for (const MorphTarget* listed : {&a, &b}) {
+            for (size_t e = 0; e < listed->deltas.size(); ++e) {
+                const uint32_t v = listed->vertexOf(e);
+                if (v < vertices) {
+                    worst = std::fmax(worst,
+                                      glm::length(a.deltaAt(v).position - b.deltaAt(v).position));
+                }
+            }
         }
     }
     return worst;

@@ -64,14 +64,52 @@ float Bounds::radius() const {
     return empty() ? 0.0f : 0.5f * glm::length(max - min);
 }
 
+VertexDelta MorphTarget::deltaAt(uint32_t vertex) const {
+    if (!sparse) {
+        return deltas[vertex];
+    }
+    const auto it = std::lower_bound(sparseIndices.begin(), sparseIndices.end(), vertex);
+    if (it == sparseIndices.end() || *it != vertex) {
+        return VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)};
+    }
+    return deltas[static_cast<size_t>(it - sparseIndices.begin())];
+}
+
+bool targetShapeIsValid(const MorphTarget& target, uint32_t vertexCount, std::string* problem) {
+    const std::string name = "target " + (target.name.empty() ? "(unnamed)" : target.name);
+    if (!target.sparse) {
+        if (target.deltas.size() != vertexCount) {
+            *problem = name + " has " + std::to_string(target.deltas.size()) + " deltas for " +
+                       std::to_string(vertexCount) + " vertices";
+            return false;
+        }
+        return true;
+    }
+    if (target.sparseIndices.size() != target.deltas.size()) {
+        *problem = name + " has " + std::to_string(target.sparseIndices.size()) +
+                   " sparse indices for " + std::to_string(target.deltas.size()) + " deltas";
+        return false;
+    }
+    for (size_t e = 0; e < target.sparseIndices.size(); ++e) {
+        const uint32_t v = target.sparseIndices[e];
+        if (v >= vertexCount || (e > 0 && v <= target.sparseIndices[e - 1])) {
+            *problem = name + ": sparse index " + std::to_string(e) + " is " + std::to_string(v) +
+                       "; indices must strictly increase below the vertex count " +
+                       std::to_string(vertexCount);
+            return false;
+        }
+    }
+    return true;
+}
+
 Bounds morphBounds(const MorphMesh& mesh) {
     Bounds bounds;
     for (const Vertex& v : mesh.neutral) {
         bounds.add(v.position);
     }
     for (const MorphTarget& target : mesh.targets) {
-        for (size_t i = 0; i < target.deltas.size(); ++i) {
-            bounds.add(mesh.neutral[i].position + target.deltas[i].position);
+        for (size_t e = 0; e < target.deltas.size(); ++e) {
+            bounds.add(mesh.neutral[target.vertexOf(e)].position + target.deltas[e].position);
         }
     }
     return bounds;
@@ -84,8 +122,9 @@ float morphRadius(const MorphMesh& mesh, const glm::vec3& center) {
         radiusSquared = std::max(radiusSquared, glm::dot(p, p));
     }
     for (const MorphTarget& target : mesh.targets) {
-        for (size_t i = 0; i < target.deltas.size(); ++i) {
-            const glm::vec3 p = mesh.neutral[i].position + target.deltas[i].position - center;
+        for (size_t e = 0; e < target.deltas.size(); ++e) {
+            const glm::vec3 p =
+                mesh.neutral[target.vertexOf(e)].position + target.deltas[e].position - center;
             radiusSquared = std::max(radiusSquared, glm::dot(p, p));
         }
     }

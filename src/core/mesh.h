@@ -62,15 +62,37 @@ bool triangulateFaces(Mesh& mesh);
 // How the GPU stores a mesh's deltas (core/delta_format.h: names, sizes, quantization).
 enum class DeltaFormat { F32, F16, Snorm16 };
 
+// A target's deltas are held one of two ways:
+//   - dense (sparse == false): deltas[v] for every vertex v of the neutral mesh;
+//   - sparse: deltas[e] is the delta of vertex sparseIndices[e] (strictly increasing), and every
+//     vertex not listed has the delta +0.0 in position and normal, as a glTF sparse accessor
+//     without a bufferView says. A face rig's small shapes on a big mesh then cost their entries,
+//     not N deltas each.
+// Either way the blend is the dense one: an unlisted vertex still gets its w * (+0.0) term (which
+// turns a -0.0 sum into +0.0 when w > 0), so every path gives the same bits for both forms.
 struct MorphTarget {
     std::string name;
-    std::vector<VertexDelta> deltas;  // one per vertex of the neutral mesh
+    std::vector<VertexDelta> deltas;
+    std::vector<uint32_t> sparseIndices;  // sparse only: the vertex of each entry of `deltas`
+    bool sparse = false;
     // DeltaFormat::Snorm16 only: the power-of-two scales that decode the int16 codes of the
     // position and normal deltas (delta = code * scale); zero where the target does not move
     // that attribute.
     float positionScale = 0.0f;
     float normalScale = 0.0f;
+
+    // The vertex that entry e of `deltas` belongs to.
+    uint32_t vertexOf(size_t entry) const {
+        return sparse ? sparseIndices[entry] : static_cast<uint32_t>(entry);
+    }
+    // Vertex v's delta: a binary search when sparse, +0.0 for a vertex not listed.
+    VertexDelta deltaAt(uint32_t vertex) const;
 };
+
+// Whether `target` is well formed for a mesh of `vertexCount` vertices: dense with one delta per
+// vertex, or sparse with one delta per index and the indices strictly increasing below
+// vertexCount. On failure says why in *problem (one line, naming the target).
+bool targetShapeIsValid(const MorphTarget& target, uint32_t vertexCount, std::string* problem);
 
 // A morph attribute beyond position and normal (TANGENT, TEXCOORD_n, COLOR_n): the neutral values
 // and one delta array per target, `components` floats per vertex, blended by

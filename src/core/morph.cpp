@@ -136,7 +136,7 @@ Vertex blendVertex(const MorphMesh& mesh, uint32_t vertexIndex, const float* wei
     assert(weightCount <= mesh.targets.size());
     Vertex v = mesh.neutral[vertexIndex];
     for (size_t k = 0; k < weightCount; ++k) {
-        const VertexDelta& d = mesh.targets[k].deltas[vertexIndex];
+        const VertexDelta d = mesh.targets[k].deltaAt(vertexIndex);
         v.position += weights[k] * d.position;
         v.normal += weights[k] * d.normal;
     }
@@ -157,10 +157,25 @@ void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weigh
         if (w == 0.0f) {
             continue;
         }
-        const VertexDelta* deltas = mesh.targets[k].deltas.data();
+        const MorphTarget& target = mesh.targets[k];
+        const VertexDelta* deltas = target.deltas.data();
+        if (!target.sparse) {
+            for (size_t i = 0; i < vertexCount; ++i) {
+                out[i].position += w * deltas[i].position;
+                out[i].normal += w * deltas[i].normal;
+            }
+            continue;
+        }
+        // A sparse target is blended as the dense one it stands for: the unlisted vertices get
+        // w * (+0.0) too, so the definition does not depend on how a target is held.
+        const VertexDelta zero{glm::vec3(0.0f), glm::vec3(0.0f)};
+        const size_t entries = target.sparseIndices.size();
+        size_t e = 0;
         for (size_t i = 0; i < vertexCount; ++i) {
-            out[i].position += w * deltas[i].position;
-            out[i].normal += w * deltas[i].normal;
+            const bool listed = e < entries && target.sparseIndices[e] == i;
+            const VertexDelta& d = listed ? deltas[e++] : zero;
+            out[i].position += w * d.position;
+            out[i].normal += w * d.normal;
         }
     }
     for (size_t i = 0; i < vertexCount; ++i) {
@@ -174,7 +189,7 @@ void blendSeed(const MorphMesh& mesh, const float* weights, size_t weightCount, 
     for (size_t i = 0; i < vertexCount; ++i) {
         Vertex v = mesh.neutral[i];
         for (size_t k = 0; k < weightCount; ++k) {
-            const VertexDelta& d = mesh.targets[k].deltas[i];
+            const VertexDelta d = mesh.targets[k].deltaAt(static_cast<uint32_t>(i));
             v.position += weights[k] * d.position;
             v.normal += weights[k] * d.normal;
         }
@@ -245,7 +260,7 @@ bool morphStaysFinite(const MorphMesh& mesh, std::span<const float> weights,
         glm::dvec3 normal = glm::abs(glm::dvec3(mesh.neutral[v].normal));
         for (size_t k = 0; k < targetCount; ++k) {
             const double w = std::abs(double{weights[k]});
-            const VertexDelta& d = mesh.targets[k].deltas[v];
+            const VertexDelta d = mesh.targets[k].deltaAt(static_cast<uint32_t>(v));
             position += w * glm::abs(glm::dvec3(d.position));
             normal += w * glm::abs(glm::dvec3(d.normal));
         }
