@@ -1,6 +1,7 @@
 #include "core/mesh.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -73,6 +74,29 @@ VertexDelta MorphTarget::deltaAt(uint32_t vertex) const {
         return VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)};
     }
     return deltas[static_cast<size_t>(it - sparseIndices.begin())];
+}
+
+MorphTarget sparseTarget(const MorphTarget& target) {
+    if (target.sparse) {
+        return target;
+    }
+    auto isPositiveZero = [](const glm::vec3& v) {
+        return std::bit_cast<uint32_t>(v.x) == 0 && std::bit_cast<uint32_t>(v.y) == 0 &&
+               std::bit_cast<uint32_t>(v.z) == 0;
+    };
+    MorphTarget sparse;
+    sparse.name = target.name;
+    sparse.sparse = true;
+    sparse.positionScale = target.positionScale;
+    sparse.normalScale = target.normalScale;
+    for (size_t v = 0; v < target.deltas.size(); ++v) {
+        const VertexDelta& d = target.deltas[v];
+        if (!isPositiveZero(d.position) || !isPositiveZero(d.normal)) {
+            sparse.sparseIndices.push_back(static_cast<uint32_t>(v));
+            sparse.deltas.push_back(d);
+        }
+    }
+    return sparse;
 }
 
 bool targetShapeIsValid(const MorphTarget& target, uint32_t vertexCount, std::string* problem) {

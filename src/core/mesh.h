@@ -89,6 +89,11 @@ struct MorphTarget {
     VertexDelta deltaAt(uint32_t vertex) const;
 };
 
+// The same target held sparse: the entries of the vertices whose position or normal delta is
+// not +0.0 (by bits: a -0.0 is kept, as it can change a sum's sign). Exact: the blend of the
+// result equals the blend of `target` bit for bit. A sparse target is returned as it is.
+MorphTarget sparseTarget(const MorphTarget& target);
+
 // Whether `target` is well formed for a mesh of `vertexCount` vertices: dense with one delta per
 // vertex, or sparse with one delta per index and the indices strictly increasing below
 // vertexCount. On failure says why in *problem (one line, naming the target).

@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <new>
@@ -255,6 +256,126 @@ TEST(CpuMorphTest, CancellingNormalsFallBackToTheNeutralNormal) {
     EXPECT_EQ(countDifferences(out, reference(mesh, weights), "cancelling"), 0u);
     EXPECT_EQ(out[0].normal, mesh.neutral[0].normal);
     EXPECT_EQ(out[2 * kTile + 2].normal, mesh.neutral[2 * kTile + 2].normal);
+}
+
+// A mesh whose targets are held sparse (MorphTarget::sparse), mixed with dense ones: each
+// listed vertex is chosen with probability `density` per target, and some listed deltas are
+// +0.0 or -0.0, which a sparse target may hold like any other value. A quarter of the neutral
+// vertices have -0.0 components, so every sign rule of the skipped +0.0 terms is exercised.
+MorphMesh randomSparseMesh(uint32_t vertexCount, uint32_t targetCount, std::mt19937& rng) {
+    std::vector<TargetShape> shapes(targetCount, TargetShape::Dense);
+    MorphMesh mesh = randomMesh(vertexCount, shapes, {}, rng);
+    for (uint32_t i = 0; i < vertexCount; i += 4) {
+        mesh.neutral[i].position.y = -0.0f;
+        mesh.neutral[i].normal.x = -0.0f;
+    }
+    const double densities[] = {0.001, 0.02, 0.2, 0.9};
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (uint32_t k = 0; k < targetCount; ++k) {
+        MorphTarget& target = mesh.targets[k];
+        if (k % 5 == 4) {
+            continue;  // stays dense
+        }
+        const double density = densities[rng() % 4];
+        const bool positionOnly = rng() % 3 == 0;
+        MorphTarget sparse;
+        sparse.name = target.name;
+        sparse.sparse = true;
+        for (uint32_t i = 0; i < vertexCount; ++i) {
+            if (unit(rng) >= density) {
+                continue;
+            }
+            VertexDelta d = target.deltas[i];
+            const uint32_t kind = rng() % 8;
+            if (kind == 0) {
+                d.position = glm::vec3(0.0f);
+            } else if (kind == 1) {
+                d.position = glm::vec3(-0.0f);
+            }
+            if (positionOnly) {
+                d.normal = glm::vec3(0.0f);
+            } else if (kind == 2) {
+                d.normal = glm::vec3(-0.0f);
+            }
+            sparse.sparseIndices.push_back(i);
+            sparse.deltas.push_back(d);
+        }
+        target = std::move(sparse);
+    }
+    return mesh;
+}
+
+// The dense target a sparse one stands for.
+MorphMesh densified(MorphMesh mesh) {
+    for (MorphTarget& target : mesh.targets) {
+        if (!target.sparse) {
+            continue;
+        }
+        std::vector<VertexDelta> dense(mesh.neutral.size(),
+                                       VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+        for (size_t e = 0; e < target.deltas.size(); ++e) {
+            dense[target.sparseIndices[e]] = target.deltas[e];
+        }
+        target.deltas = std::move(dense);
+        target.sparseIndices.clear();
+        target.sparse = false;
+    }
+    return mesh;
+}
+
+TEST(CpuMorphTest, SparseTargetsMatchTheReferenceAndTheDenseFormBitForBit) {
+    std::mt19937 rng(4321);
+    const uint32_t vertexCounts[] = {1, 7, kTile - 1, kTile + 1, 3 * kTile + 5};
+    for (const uint32_t n : vertexCounts) {
+        for (const uint32_t k : {1u, 4u, 5u, 64u}) {
+            const MorphMesh mesh = randomSparseMesh(n, k, rng);
+            const MorphMesh dense = densified(mesh);
+            for (const unsigned threads : {1u, 3u}) {
+                CpuMorph morph(mesh, threads);
+                const std::string context = "N=" + std::to_string(n) + " K=" + std::to_string(k) +
+                                            " threads=" + std::to_string(threads);
+                for (int round = 0; round < 4; ++round) {
+                    std::vector<float> weights = randomWeights(k, rng);
+                    if (round == 1) {
+                        for (float& w : weights) {
+                            w = std::abs(w) + 0.25f;  // all positive: every skip turns -0 to +0
+                        }
+                    } else if (round == 2) {
+                        for (float& w : weights) {
+                            w = -std::abs(w) - 0.25f;  // all negative: no skip changes a bit
+                        }
+                    }
+                    const std::string where = context + " round " + std::to_string(round);
+                    const std::vector<Vertex> expected = reference(dense, weights);
+                    EXPECT_EQ(countDifferences(reference(mesh, weights), expected,
+                                               where + " reference, sparse vs dense"),
+                              0u);
+                    EXPECT_EQ(countDifferences(fast(morph, weights), expected, where), 0u);
+                }
+            }
+        }
+    }
+}
+
+// The case the covered-vertex rule is for: a vertex listed by the only positive-weight target,
+// with a -0.0 neutral and a -0.0 delta, keeps -0.0 (-0 + -0); one that target does not list
+// turns +0.0.
+TEST(CpuMorphTest, SparseTargetKeepsNegativeZeroWhereItCoversTheVertex) {
+    MorphMesh mesh;
+    mesh.neutral.assign(100, Vertex{glm::vec3(-0.0f, 1.0f, 2.0f), glm::vec3(0.0f, 0.0f, 1.0f)});
+    MorphTarget target;
+    target.sparse = true;
+    target.sparseIndices = {3, 50};
+    target.deltas = {VertexDelta{glm::vec3(-0.0f, 1.0f, 0.0f), glm::vec3(0.0f)},
+                     VertexDelta{glm::vec3(0.5f, 0.0f, 0.0f), glm::vec3(0.0f)}};
+    mesh.targets.push_back(target);
+    CpuMorph morph(mesh, 1);
+    const std::vector<float> weights = {0.5f};
+    const std::vector<Vertex> expected = reference(mesh, weights);
+    EXPECT_EQ(std::bit_cast<uint32_t>(expected[3].position.x), 0x80000000u);
+    EXPECT_EQ(std::bit_cast<uint32_t>(expected[4].position.x), 0u);
+    EXPECT_EQ(countDifferences(fast(morph, weights), expected, "one sparse target"), 0u);
+    EXPECT_EQ(countDifferences(reference(densified(mesh), weights), expected, "dense form"), 0u);
 }
 
 TEST(CpuMorphTest, BytesMovedCountsOnlyStoredDeltasOfActiveTargets) {
