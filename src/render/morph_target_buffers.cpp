@@ -181,11 +181,18 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     result.mTargetCount = targetCount;
     result.mVertexCount = vertexCount;
     const uint32_t unmorphed = std::min(gUnmorphedVerticesForTests.load(), vertexCount);
-    // The vertices a target moves (position or normal): what a sparse target stores.
-    auto moves = [&](const MorphTarget& target, uint32_t v) {
-        return v >= unmorphed &&
-               !(isZero(target.deltas[v].position) && isZero(target.deltas[v].normal));
+    // The entries a target moves (position or normal): what a sparse target stores. Entry e is
+    // vertex e of a dense target, or the e-th listed vertex of a target held sparse, whose
+    // entries are read as they are: no densified copy, no scan over the unlisted vertices.
+    auto moves = [&](const MorphTarget& target, size_t e) {
+        return target.vertexOf(e) >= unmorphed &&
+               !(isZero(target.deltas[e].position) && isZero(target.deltas[e].normal));
     };
+    for (const MorphTarget& target : mesh.targets) {
+        if (!targetShapeIsValid(target, vertexCount, error)) {
+            return std::nullopt;
+        }
+    }
 
     // Decide each target's storage and count what it needs, before allocating anything.
     const TexelEncoding encoding = encodingFor(context, mesh.deltaFormat);
@@ -200,11 +207,11 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         uint64_t moved = 0;
         bool movesPositions = false;
         bool movesNormals = false;
-        for (uint32_t v = 0; v < vertexCount; ++v) {
-            if (moves(target, v)) {
+        for (size_t e = 0; e < target.deltas.size(); ++e) {
+            if (moves(target, e)) {
                 ++moved;
-                movesPositions = movesPositions || !isZero(target.deltas[v].position);
-                movesNormals = movesNormals || !isZero(target.deltas[v].normal);
+                movesPositions = movesPositions || !isZero(target.deltas[e].position);
+                movesNormals = movesNormals || !isZero(target.deltas[e].normal);
             }
         }
         Slots& slots = result.mSlots[k];
@@ -313,8 +320,14 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
             }
             const MorphTarget& target = mesh.targets[k];
             uint32_t* out = packed.data() + uint64_t{slot} * vertexCount * words;
-            for (uint32_t v = unmorphed; v < vertexCount; ++v) {
-                encoding.encode(target.deltas[v].*delta, target.*scale, out + uint64_t{v} * words);
+            // The packed words start zero, which decodes to +0.0 in every format: what a sparse
+            // target's unlisted vertices hold.
+            for (size_t e = 0; e < target.deltas.size(); ++e) {
+                const uint32_t v = target.vertexOf(e);
+                if (v >= unmorphed) {
+                    encoding.encode(target.deltas[e].*delta, target.*scale,
+                                    out + uint64_t{v} * words);
+                }
             }
         }
         return packed;
@@ -346,19 +359,37 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         positions.resize(sparseEntries * words);
         normals.resize(sparseNormalTexels * words);
         index.resize(vertexCount + 1);
+        // The targets stored sparse, each with a cursor: its next entry (a dense target's
+        // entry is its vertex; a sparse one's cursor walks its list as v goes up).
+        std::vector<uint32_t> sparseTargets;
+        for (uint32_t k = 0; k < targetCount; ++k) {
+            if (result.mSlots[k].position == MORPH_SLOT_SPARSE) {
+                sparseTargets.push_back(k);
+            }
+        }
+        std::vector<size_t> cursors(targetCount, 0);
         uint64_t entry = 0;
         for (uint32_t v = 0; v < vertexCount; ++v) {
             index[v] = static_cast<uint32_t>(entry);
-            for (uint32_t k = 0; k < targetCount; ++k) {
+            for (const uint32_t k : sparseTargets) {
                 const MorphTarget& target = mesh.targets[k];
-                if (result.mSlots[k].position != MORPH_SLOT_SPARSE || !moves(target, v)) {
+                size_t e = v;
+                if (target.sparse) {
+                    size_t& cursor = cursors[k];
+                    if (cursor >= target.sparseIndices.size() ||
+                        target.sparseIndices[cursor] != v) {
+                        continue;
+                    }
+                    e = cursor++;
+                }
+                if (!moves(target, e)) {
                     continue;
                 }
                 index.push_back(k);
-                encoding.encode(target.deltas[v].position, target.positionScale,
+                encoding.encode(target.deltas[e].position, target.positionScale,
                                 positions.data() + entry * words);
                 if (sparseNormals) {
-                    encoding.encode(target.deltas[v].normal, target.normalScale,
+                    encoding.encode(target.deltas[e].normal, target.normalScale,
                                     normals.data() + entry * words);
                 }
                 ++entry;

@@ -10,6 +10,8 @@
 //     at most kSparseDensity of the vertices, so its cost follows its non-zero deltas);
 //   - normal deltas only for targets that move normals (glTF POSITION-only targets do not);
 //   - nothing at all for a target that moves nothing.
+// A target held sparse on the host (MorphTarget::sparse) is read entry by entry into either
+// layout, never densified on the host: its cost at load follows its entries, not N.
 // The mesh's extra attributes (TANGENT, TEXCOORD_n, COLOR_n) live in the same store: their
 // neutral values in one f32 array, each (target, attribute) pair that moves something as one
 // dense f32 block of one delta array, found through the extra table (shaders/shared/layout.h),

@@ -2,7 +2,13 @@
 // space, one `o` group per primitive), and `render` matches golden images per path. The goldens
 // are lavapipe renders in assets/golden/gltf/ (regenerate with VKMORPH_UPDATE_GOLDEN=1, which
 // makes the cpu-path run write them).
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -12,6 +18,7 @@
 #include "gpu/image_checks.h"
 #include "io/image_io.h"
 #include "test_data.h"
+#include "tools/gltf_writer.h"
 
 namespace morph::test {
 namespace {
@@ -162,6 +169,153 @@ TEST_F(CliGltfTest, infoDescribesTargetsAndAnimations) {
     ASSERT_EQ(animated.exitCode, 0) << animated.err;
     EXPECT_NE(animated.out.find("CUBICSPLINE"), std::string::npos) << animated.out;
     EXPECT_NE(animated.out.find("STEP"), std::string::npos) << animated.out;
+}
+
+// A run of the binary and the peak resident memory of that one child (wait4's rusage): what a
+// user sees as the command's memory, not this test process's.
+struct MeasuredRun {
+    int exitCode = -1;
+    uint64_t peakKiB = 0;
+    std::string err;
+};
+
+MeasuredRun runMeasuringPeakMemory(const fs::path& dir, const std::vector<std::string>& args) {
+    std::vector<std::string> words = {VKMORPH_EXE};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) {
+        argv.push_back(w.data());
+    }
+    argv.push_back(nullptr);
+    const fs::path errPath = dir / "measured_stderr.txt";
+    const fs::path outPath = dir / "measured_stdout.txt";
+    MeasuredRun result;
+    const pid_t child = fork();
+    if (child == 0) {
+        const int out = open(outPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int err = open(errPath.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(out, 1);
+        dup2(err, 2);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    if (child > 0 && wait4(child, &status, 0, &usage) == child) {
+        result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        result.peakKiB = static_cast<uint64_t>(usage.ru_maxrss);  // KiB on Linux
+    }
+    result.err = readFile(errPath);
+    return result;
+}
+
+// A face rig's shape: a big mesh (2 M vertices) with 16 targets of 1000 sparse entries each,
+// written as sparse accessors without a bufferView. Dense on the host the targets alone would
+// be N * K * 24 bytes = 768 MB; kept sparse, `info` and `render` stay far below that.
+TEST_F(CliGltfTest, sparseTargetsOnABigMeshStaySparseInHostMemory) {
+    constexpr uint32_t kVertices = 2'000'000;
+    constexpr uint32_t kTargets = 16;
+    constexpr uint32_t kEntries = 1000;
+    constexpr uint32_t kColumns = 1000;
+    using namespace gltf_writer;
+    std::vector<uint8_t> bin;
+    std::string views;
+    std::string accessors;
+    auto addView = [&](size_t begin) {
+        while (bin.size() % 4 != 0) {
+            bin.push_back(0);
+        }
+        if (!views.empty()) {
+            views += ",";
+        }
+        views += R"({"buffer": 0, "byteOffset": )" + std::to_string(begin) + R"(, "byteLength": )" +
+                 std::to_string(bin.size() - begin) + "}";
+    };
+    // The neutral: a flat grid, kColumns wide.
+    size_t begin = bin.size();
+    bin.reserve(size_t{kVertices} * 12 + 1'000'000);
+    for (uint32_t v = 0; v < kVertices; ++v) {
+        appendComponent(bin, kFloat, static_cast<double>(v % kColumns) * 0.001);
+        appendComponent(bin, kFloat, static_cast<double>(v / kColumns) * 0.001);
+        appendComponent(bin, kFloat, 0.0);
+    }
+    addView(begin);
+    const double maxY = static_cast<double>((kVertices - 1) / kColumns) * 0.001;
+    accessors += R"({"bufferView": 0, "componentType": 5126, "count": )" +
+                 std::to_string(kVertices) + R"(, "type": "VEC3", "min": [0, 0, 0], "max": [)" +
+                 std::to_string((kColumns - 1) * 0.001) + ", " + std::to_string(maxY) + ", 0]}";
+    // Two triangles per quad of the first 100 rows: enough to draw, small to store.
+    begin = bin.size();
+    uint32_t indexCount = 0;
+    for (uint32_t row = 0; row < 100; ++row) {
+        for (uint32_t column = 0; column + 1 < kColumns; ++column) {
+            const uint32_t a = row * kColumns + column;
+            for (const uint32_t i :
+                 {a, a + 1, a + kColumns + 1, a, a + kColumns + 1, a + kColumns}) {
+                appendComponent(bin, kUnsignedInt, i);
+            }
+            indexCount += 6;
+        }
+    }
+    addView(begin);
+    accessors += R"(, {"bufferView": 1, "componentType": 5125, "count": )" +
+                 std::to_string(indexCount) + R"(, "type": "SCALAR"})";
+    std::string targets;
+    std::string weights;
+    for (uint32_t k = 0; k < kTargets; ++k) {
+        begin = bin.size();
+        for (uint32_t e = 0; e < kEntries; ++e) {
+            appendComponent(bin, kUnsignedInt, e * (kVertices / kEntries) + k);
+        }
+        addView(begin);
+        begin = bin.size();
+        for (uint32_t e = 0; e < kEntries; ++e) {
+            appendComponent(bin, kFloat, 0.0);
+            appendComponent(bin, kFloat, 0.0);
+            appendComponent(bin, kFloat, 0.01 * (1 + (e + k) % 7));
+        }
+        addView(begin);
+        const uint32_t indexView = 2 + 2 * k;
+        accessors += R"(, {"componentType": 5126, "count": )" + std::to_string(kVertices) +
+                     R"(, "type": "VEC3", "sparse": {"count": )" + std::to_string(kEntries) +
+                     R"(, "indices": {"bufferView": )" + std::to_string(indexView) +
+                     R"(, "componentType": 5125}, "values": {"bufferView": )" +
+                     std::to_string(indexView + 1) + "}}}";
+        targets +=
+            std::string(k == 0 ? "" : ", ") + R"({"POSITION": )" + std::to_string(2 + k) + "}";
+        weights += std::string(k == 0 ? "" : ", ") + (k % 2 == 0 ? "0.5" : "0");
+    }
+    const std::string json =
+        R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+            "nodes": [{"mesh": 0}], "meshes": [{"weights": [)" +
+        weights +
+        R"(], "primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "targets": [)" +
+        targets + R"(]}]}], "accessors": [)" + accessors + R"(], "bufferViews": [)" + views +
+        R"(], "buffers": [{"byteLength": )" + std::to_string(bin.size()) + "}]}";
+    const fs::path file = mDir / "face_rig.glb";
+    {
+        std::ofstream out(file, std::ios::binary);
+        const std::string bytes = glb(json, bin);
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
+    std::vector<uint8_t>().swap(bin);
+
+    constexpr uint64_t kDenseTargetKiB = uint64_t{kVertices} * kTargets * 24 / 1024;  // 750 MiB
+    const MeasuredRun info = runMeasuringPeakMemory(mDir, {"--validation", "info", file.string()});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    const MeasuredRun render =
+        runMeasuringPeakMemory(mDir, {"--validation", "render", file.string(), "--size", "32x32",
+                                      "--out", (mDir / "face_rig.png").string()});
+    ASSERT_EQ(render.exitCode, 0) << render.err;
+    EXPECT_TRUE(fs::exists(mDir / "face_rig.png"));
+    std::printf(
+        "peak resident memory: info %llu KiB, render %llu KiB (dense targets alone: %llu "
+        "KiB)\n",
+        static_cast<unsigned long long>(info.peakKiB),
+        static_cast<unsigned long long>(render.peakKiB),
+        static_cast<unsigned long long>(kDenseTargetKiB));
+    EXPECT_LT(info.peakKiB, kDenseTargetKiB / 3);
+    EXPECT_LT(render.peakKiB, kDenseTargetKiB / 2);
 }
 
 TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {

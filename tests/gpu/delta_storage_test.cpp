@@ -3,6 +3,7 @@
 // compares equal on lavapipe, as the decodes are exact and the sums run in the same order (a -0
 // may come back +0 where a path skips a zero term); within 1e-5 elsewhere.
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <tuple>
 
@@ -41,6 +42,19 @@ MorphMesh mixedMorphMesh(uint32_t vertexCount, uint32_t targetCount, uint32_t se
             if ((kind == 2 && !inBand) || (kind == 3 && unit(rng) >= 0.05f) || kind == 4) {
                 deltas[v] = VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)};
             }
+        }
+    }
+    return mesh;
+}
+
+// The same mesh with targets held sparse on the host (MorphTarget::sparse), mixed with dense
+// ones: the band, the scattered and the empty targets, and every third dense one (held sparse
+// with all its vertices listed, so Auto still stores it dense on the device).
+MorphMesh keptSparse(const MorphMesh& dense) {
+    MorphMesh mesh = dense;
+    for (uint32_t k = 0; k < mesh.targetCount(); ++k) {
+        if (k % 5 >= 2 || k % 3 == 0) {
+            mesh.targets[k] = sparseTarget(mesh.targets[k]);
         }
     }
     return mesh;
@@ -111,6 +125,25 @@ TEST_P(DeltaStoragePathTest, readBackEqualsCpuReference) {
         std::string error;
         ASSERT_TRUE(quantizeDeltas(mesh, format, &error)) << error;
         expectReadBackMatches(mesh, path, storage);
+
+        // Held sparse on the host, quantized as such: the reference gives the dense form's bits,
+        // and the path gives the reference's values.
+        SCOPED_TRACE("targets kept sparse");
+        MorphMesh sparse = keptSparse(mixedMorphMesh(1003, targetCount, 500 + targetCount));
+        ASSERT_TRUE(quantizeDeltas(sparse, format, &error)) << error;
+        ASSERT_TRUE(sparse.targets[targetCount > 2 ? 2 : 0].sparse);
+        for (uint32_t trial = 0; trial < 3; ++trial) {
+            const std::vector<float> weights = someWeights(targetCount, trial);
+            std::vector<Vertex> fromDense(mesh.vertexCount());
+            std::vector<Vertex> fromSparse(mesh.vertexCount());
+            blendMorphTargets(mesh, weights.data(), weights.size(), fromDense.data());
+            blendMorphTargets(sparse, weights.data(), weights.size(), fromSparse.data());
+            ASSERT_EQ(
+                std::memcmp(fromDense.data(), fromSparse.data(), fromDense.size() * sizeof(Vertex)),
+                0)
+                << "trial " << trial;
+        }
+        expectReadBackMatches(sparse, path, storage);
     }
 }
 
@@ -170,6 +203,31 @@ TEST_F(DeltaStorageTest, eachTargetIsStoredTheCheapestWay) {
     // Sparse storage of the 10% and 5% targets: their entries and the shared list heads cost
     // far less than four dense arrays.
     EXPECT_LT(automatic->deltaBytes(), dense->deltaBytes() * 2 / 3);
+
+    // Held sparse on the host, the targets are stored the same way in the same bytes.
+    const MorphMesh sparse = keptSparse(mesh);
+    for (TargetStorage storage : {TargetStorage::Auto, TargetStorage::Dense}) {
+        SCOPED_TRACE(storageName(storage));
+        auto fromDense =
+            render::MorphTargetBuffers::create(*mContext, commands, mesh, storage, &error);
+        auto fromSparse =
+            render::MorphTargetBuffers::create(*mContext, commands, sparse, storage, &error);
+        ASSERT_TRUE(fromDense && fromSparse) << error;
+        EXPECT_EQ(fromSparse->deltaBytes(), fromDense->deltaBytes());
+        for (uint32_t k = 0; k < mesh.targetCount(); ++k) {
+            EXPECT_EQ(fromSparse->isSparse(k), fromDense->isSparse(k)) << "target " << k;
+            EXPECT_EQ(fromSparse->hasNormalDeltas(k), fromDense->hasNormalDeltas(k))
+                << "target " << k;
+        }
+    }
+    // A malformed sparse target is refused with a message, not read out of bounds.
+    MorphMesh unsorted = sparse;
+    MorphTarget& broken = unsorted.targets[2];
+    ASSERT_GE(broken.sparseIndices.size(), 2u);
+    std::swap(broken.sparseIndices[0], broken.sparseIndices[1]);
+    EXPECT_FALSE(render::MorphTargetBuffers::create(*mContext, commands, unsorted,
+                                                    TargetStorage::Auto, &error));
+    EXPECT_NE(error.find("strictly increase"), std::string::npos) << error;
 
     MorphMesh half = mesh;
     ASSERT_TRUE(quantizeDeltas(half, DeltaFormat::F16, &error)) << error;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -256,7 +257,9 @@ struct SparseTargetFile {
     Doc doc;
 };
 
-SparseTargetFile sparseTarget(int indexType, std::initializer_list<double> sparseIndices) {
+// With `base` (nine floats), the accessor has a bufferView of them under its substitutions.
+SparseTargetFile sparseTarget(int indexType, std::initializer_list<double> sparseIndices,
+                              std::initializer_list<float> base = {}) {
     SparseTargetFile f;
     f.blob = triangleBlob();
     const size_t indices = f.blob.ints(indexType, sparseIndices);
@@ -272,8 +275,16 @@ SparseTargetFile sparseTarget(int indexType, std::initializer_list<double> spars
                         std::to_string(indexBytes) + R"(}, {"buffer": 0, "byteOffset": )" +
                         std::to_string(values) + R"(, "byteLength": )" +
                         std::to_string(12 * sparseIndices.size()) + "}]";
-    f.doc.accessors = std::string("[") + kTriangleAccessor +
-                      R"(, {"componentType": 5126, "count": 3, "type": "VEC3",
+    std::string baseView;
+    if (base.size() != 0) {
+        const size_t baseOffset = f.blob.floats(base);
+        f.doc.bufferViews.pop_back();
+        f.doc.bufferViews += R"(, {"buffer": 0, "byteOffset": )" + std::to_string(baseOffset) +
+                             R"(, "byteLength": 36}])";
+        baseView = R"("bufferView": 3, )";
+    }
+    f.doc.accessors = std::string("[") + kTriangleAccessor + ", {" + baseView +
+                      R"("componentType": 5126, "count": 3, "type": "VEC3",
         "sparse": {"count": )" +
                       std::to_string(sparseIndices.size()) +
                       R"(, "indices": {"bufferView": 1, "componentType": )" +
@@ -292,11 +303,44 @@ TEST(GltfAccessor, sparseWithoutBufferViewStartsFromZeros) {
         ASSERT_TRUE(asset) << error;
         const AssetPrimitive& primitive = asset->meshes[0].primitives[0];
         ASSERT_EQ(primitive.mesh.targetCount(), 1u);
-        const auto& deltas = primitive.mesh.targets[0].deltas;
-        expectVec3(deltas[0].position, 0, 0, 0);
-        expectVec3(deltas[1].position, 0.5f, 0.25f, -1.0f);
-        expectVec3(deltas[2].position, 0, 0, 0);
+        // Kept sparse: only the listed vertex is held.
+        const MorphTarget& target = primitive.mesh.targets[0];
+        EXPECT_TRUE(target.sparse);
+        EXPECT_EQ(target.sparseIndices, std::vector<uint32_t>{1});
+        ASSERT_EQ(target.deltas.size(), 1u);
+        expectVec3(target.deltaAt(0).position, 0, 0, 0);
+        expectVec3(target.deltaAt(1).position, 0.5f, 0.25f, -1.0f);
+        expectVec3(target.deltaAt(1).normal, 0, 0, 0);
+        expectVec3(target.deltaAt(2).position, 0, 0, 0);
         EXPECT_EQ(primitive.movedAttributes[0], std::vector<std::string>{"POSITION"});
+    }
+}
+
+// §3.6.2.3: with a bufferView the substitutions replace base values. A base of zeros is kept
+// sparse like no base at all; any other base (a -0.0 included: it is not the +0.0 an unlisted
+// vertex stands for) is decoded dense, with the substitutions applied.
+TEST(GltfAccessor, sparseOverAZeroBaseStaysSparseOverOtherBasesDense) {
+    std::string error;
+    SparseTargetFile f = sparseTarget(kUnsignedShort, {0, 2}, {0, 0, 0, 0, 0, 0, 0, 0, 0});
+    auto asset = loadDoc("sparse_zero_base", f.doc, f.blob, &error);
+    ASSERT_TRUE(asset) << error;
+    const MorphTarget& kept = asset->meshes[0].primitives[0].mesh.targets[0];
+    EXPECT_TRUE(kept.sparse);
+    EXPECT_EQ(kept.sparseIndices, (std::vector<uint32_t>{0, 2}));
+    expectVec3(kept.deltaAt(2).position, 1.5f, 0.25f, -1.0f);
+
+    for (const float baseValue : {4.0f, -0.0f}) {
+        SCOPED_TRACE(baseValue);
+        f = sparseTarget(kUnsignedShort, {0, 2}, {0, 0, 0, 0, baseValue, 0, 0, 0, 0});
+        asset = loadDoc("sparse_base", f.doc, f.blob, &error);
+        ASSERT_TRUE(asset) << error;
+        const MorphTarget& dense = asset->meshes[0].primitives[0].mesh.targets[0];
+        EXPECT_FALSE(dense.sparse);
+        ASSERT_EQ(dense.deltas.size(), 3u);
+        expectVec3(dense.deltas[0].position, 0.5f, 0.25f, -1.0f);
+        EXPECT_EQ(std::bit_cast<uint32_t>(dense.deltas[1].position.y),
+                  std::bit_cast<uint32_t>(baseValue));
+        expectVec3(dense.deltas[2].position, 1.5f, 0.25f, -1.0f);
     }
 }
 

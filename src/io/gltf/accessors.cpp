@@ -94,6 +94,44 @@ void readAccessor(const AccessorLayout& layout, Convert convert, std::vector<T>*
     }
 }
 
+// Whether every component of the accessor's base (its bufferView's data, or the zeros of an
+// accessor without one) converts to +0.0, so that only the substitutions differ from zero.
+template <typename Convert>
+bool baseIsPositiveZero(const AccessorLayout& layout, Convert convert) {
+    if (layout.data == nullptr) {
+        return true;
+    }
+    for (uint64_t i = 0; i < layout.count; ++i) {
+        const uint8_t* element = layout.data + i * layout.stride;
+        for (uint32_t c = 0; c < layout.components; ++c) {
+            if (std::bit_cast<uint32_t>(convert(element + c * layout.componentSize)) != 0) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+// The substitutions alone: sparseCount elements and their indices (validated strictly
+// increasing by layoutSparse).
+template <typename Convert>
+void readSparseEntries(const AccessorLayout& layout, Convert convert, FloatData* out) {
+    const uint32_t components = layout.components;
+    const uint32_t indexSize = gltfComponentSize(layout.sparseIndexType);
+    const uint64_t elementSize = uint64_t{components} * layout.componentSize;
+    out->sparse = true;
+    out->sparseIndices.resize(static_cast<size_t>(layout.sparseCount));
+    out->values.resize(static_cast<size_t>(layout.sparseCount * components));
+    for (uint64_t s = 0; s < layout.sparseCount; ++s) {
+        out->sparseIndices[s] =
+            readUnsigned(layout.sparseIndices + s * indexSize, layout.sparseIndexType);
+        const uint8_t* element = layout.sparseValues + s * elementSize;
+        for (uint32_t c = 0; c < components; ++c) {
+            out->values[s * components + c] = convert(element + c * layout.componentSize);
+        }
+    }
+}
+
 // accessor.min / max (§5.1) against the data, once per accessor. vkmorph computes its own
 // bounds, so a wrong declaration changes nothing it reads. Normalized accessors declare raw
 // integers, which the decoded floats no longer are; they are not compared.
@@ -361,28 +399,43 @@ bool viewBytes(Context& ctx, int viewIndex, const std::string& user, const uint8
 }
 
 // Decodes accessor `index` (already range-checked) to floats.
-bool decodeFloats(Context& ctx, int index, uint64_t maxCount, FloatData* out) {
+bool decodeFloats(Context& ctx, int index, uint64_t maxCount, FloatData* out, bool keepSparse) {
     AccessorLayout layout;
     if (!layoutAccessor(ctx, index, maxCount, &layout)) {
         return false;
     }
     const int type = layout.componentType;
     const bool normalized = layout.normalized;
-    readAccessor(
-        layout, [type, normalized](const uint8_t* p) { return readComponent(p, type, normalized); },
-        &out->values);
+    const auto convert = [type, normalized](const uint8_t* p) {
+        return readComponent(p, type, normalized);
+    };
+    out->sparse = false;
+    out->sparseIndices.clear();
+    if (keepSparse && layout.sparseCount > 0 && baseIsPositiveZero(layout, convert)) {
+        readSparseEntries(layout, convert, out);
+    } else {
+        readAccessor(layout, convert, &out->values);
+    }
     out->components = layout.components;
     out->count = layout.count;
     // NaN or infinity would poison bounds, blending and animation alike; the glTF
     // validator reports them as errors too.
     for (size_t i = 0; i < out->values.size(); ++i) {
         if (!std::isfinite(out->values[i])) {
+            const uint64_t element =
+                out->sparse ? out->sparseIndices[i / layout.components] : i / layout.components;
             return ctx.fail("accessor " + std::to_string(index) +
-                            ": ACCESSOR_INVALID_FLOAT: element " + str(i / layout.components) +
+                            ": ACCESSOR_INVALID_FLOAT: element " + str(element) +
                             " is not a finite number");
         }
     }
-    return checkBounds(ctx, index, layout, out->values);
+    if (!out->sparse || out->sparseIndices.size() == layout.count) {
+        return checkBounds(ctx, index, layout, out->values);
+    }
+    // The unlisted elements are zeros, and count for min and max like the listed ones.
+    std::vector<float> listedAndZero = out->values;
+    listedAndZero.resize(listedAndZero.size() + layout.components, 0.0f);
+    return checkBounds(ctx, index, layout, listedAndZero);
 }
 
 // Decodes an index accessor exactly (floats cannot hold every uint32).

@@ -15,11 +15,15 @@ const char* componentName(int componentType);  // "UNSIGNED_SHORT"
 const char* typeName(int type);                // "VEC3"
 uint32_t typeComponents(int type);             // 1 to 4 for SCALAR to VEC4; 0 for matrices
 
-// An accessor decoded to floats: `count` elements of `components` floats.
+// An accessor decoded to floats: `count` elements of `components` floats. Kept sparse
+// (`sparse`, see decodeFloats): `values` holds the elements listed in sparseIndices (strictly
+// increasing), and every other element is +0.0.
 struct FloatData {
     std::vector<float> values;
     uint32_t components = 0;
     uint64_t count = 0;
+    bool sparse = false;
+    std::vector<uint32_t> sparseIndices;
 };
 
 // False (UNRESOLVED_REFERENCE, named after `user`) when accessor `index` does not exist.
@@ -28,7 +32,11 @@ bool checkAccessorIndex(Context& ctx, int index, const std::string& user);
 // Decodes accessor `index` (already range-checked) to floats: normalized integers as the spec's
 // table says, unnormalized ones as their value. `maxCount` bounds the element count before
 // anything is allocated. Checks min/max (§5.1) once per accessor, as recoverable errors.
-bool decodeFloats(Context& ctx, int index, uint64_t maxCount, FloatData* out);
+// With `keepSparse`, a sparse accessor (§3.6.2.3) whose base is all +0.0 (no bufferView, or one
+// holding only zero bytes) is decoded to its substitutions alone (FloatData::sparse), so its
+// cost follows its sparse count, not its element count; any other accessor is decoded dense.
+bool decodeFloats(Context& ctx, int index, uint64_t maxCount, FloatData* out,
+                  bool keepSparse = false);
 
 // Decodes a primitive's index accessor exactly (floats cannot hold every uint32); `user` names
 // the primitive.

@@ -338,7 +338,7 @@ bool convertMeshes(Context& ctx) {
 // allows FLOAT and some normalized types, KHR_mesh_quantization the rest, and decoding each
 // exactly as stored is never wrong, only more lenient than a validator.
 bool decodeAttribute(Context& ctx, int index, const std::string& user, VectorShape shape,
-                     uint64_t vertexCount, FloatData* out, bool isTargetDelta) {
+                     uint64_t vertexCount, FloatData* out, bool isTargetDelta, bool keepSparse) {
     if (!checkAccessorIndex(ctx, index, user)) {
         return false;
     }
@@ -361,7 +361,8 @@ bool decodeAttribute(Context& ctx, int index, const std::string& user, VectorSha
     }
     // Decoding first: it checks the accessor's bufferView index and bounds, which the alignment
     // check relies on (found by fuzzing: an out-of-range bufferView read past the views).
-    return decodeFloats(ctx, index, vertexCount, out) && checkVertexAlignment(ctx, index);
+    return decodeFloats(ctx, index, vertexCount, out, keepSparse) &&
+           checkVertexAlignment(ctx, index);
 }
 
 }  // namespace morph::io::gltf

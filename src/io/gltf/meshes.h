@@ -31,9 +31,11 @@ inline constexpr VectorShape kVec4{TINYGLTF_TYPE_VEC4, TINYGLTF_TYPE_VEC4};
 inline constexpr VectorShape kVec3Or4{TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4};
 
 // A vertex attribute or target delta (isTargetDelta, for the validator's code): checks the
-// accessor's type (one of `shape`) and count, then decodes.
+// accessor's type (one of `shape`) and count, then decodes (kept sparse where decodeFloats
+// allows, with `keepSparse`).
 bool decodeAttribute(Context& ctx, int index, const std::string& user, VectorShape shape,
-                     uint64_t vertexCount, FloatData* out, bool isTargetDelta = false);
+                     uint64_t vertexCount, FloatData* out, bool isTargetDelta = false,
+                     bool keepSparse = false);
 
 // The primitive's targets into out->mesh.targets, out->mesh.extras (plus TEXCOORD_0 and
 // COLOR_0, moved or not) and out->movedAttributes, after

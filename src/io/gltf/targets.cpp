@@ -1,6 +1,7 @@
 // Morph targets (glTF 2.0 spec §3.7.2.2): per target, POSITION and NORMAL deltas into the
 // MorphMesh, and TANGENT, TEXCOORD_n and COLOR_n deltas into the primitive's extra attributes.
 #include <algorithm>
+#include <iterator>
 
 #include "io/gltf/meshes.h"
 
@@ -45,6 +46,58 @@ ExtraAttribute* extraFor(Context& ctx, const tinygltf::Primitive& primitive,
     return &out->mesh.extras.back();
 }
 
+// A target's POSITION and NORMAL deltas (each decoded dense, kept sparse, or absent: count 0)
+// into `target`. Sparse when neither is dense: the union of their listed vertices, so a face
+// rig's sparse accessors never cost N deltas per target; a target with neither moves nothing
+// and holds no entries. Dense otherwise, with zeros where an attribute is absent.
+void storeDeltas(const FloatData& position, const FloatData& normal, uint64_t vertexCount,
+                 MorphTarget* target) {
+    const bool hasPosition = position.count != 0;
+    const bool hasNormal = normal.count != 0;
+    auto deltaOf = [](const FloatData& data, size_t element) {
+        return glm::vec3(data.values[3 * element], data.values[3 * element + 1],
+                         data.values[3 * element + 2]);
+    };
+    if ((!hasPosition || position.sparse) && (!hasNormal || normal.sparse)) {
+        target->sparse = true;
+        const std::vector<uint32_t> none;
+        const std::vector<uint32_t>& a = hasPosition ? position.sparseIndices : none;
+        const std::vector<uint32_t>& b = hasNormal ? normal.sparseIndices : none;
+        target->sparseIndices.reserve(std::max(a.size(), b.size()));
+        std::set_union(a.begin(), a.end(), b.begin(), b.end(),
+                       std::back_inserter(target->sparseIndices));
+        target->deltas.assign(target->sparseIndices.size(),
+                              VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+        // Both lists and the union increase, so one cursor per list finds each entry.
+        size_t pa = 0;
+        size_t pb = 0;
+        for (size_t e = 0; e < target->sparseIndices.size(); ++e) {
+            const uint32_t v = target->sparseIndices[e];
+            if (pa < a.size() && a[pa] == v) {
+                target->deltas[e].position = deltaOf(position, pa++);
+            }
+            if (pb < b.size() && b[pb] == v) {
+                target->deltas[e].normal = deltaOf(normal, pb++);
+            }
+        }
+        return;
+    }
+    target->deltas.assign(static_cast<size_t>(vertexCount),
+                          VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+    const auto fill = [&](const FloatData& data, glm::vec3 VertexDelta::*attribute) {
+        for (size_t e = 0; e < static_cast<size_t>(data.values.size() / 3); ++e) {
+            const size_t v = data.sparse ? data.sparseIndices[e] : e;
+            target->deltas[v].*attribute = deltaOf(data, e);
+        }
+    };
+    if (hasPosition) {
+        fill(position, &VertexDelta::position);
+    }
+    if (hasNormal) {
+        fill(normal, &VertexDelta::normal);
+    }
+}
+
 // Target k's attributes, sorted POSITION, NORMAL, then the rest.
 bool decodeTarget(Context& ctx, const tinygltf::Primitive& primitive, const std::string& where,
                   size_t k, const std::vector<std::string>& targetNames, uint64_t vertexCount,
@@ -54,8 +107,8 @@ bool decodeTarget(Context& ctx, const tinygltf::Primitive& primitive, const std:
     if (k < targetNames.size()) {
         target.name = targetNames[k];
     }
-    target.deltas.assign(static_cast<size_t>(vertexCount),
-                         VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+    FloatData positionDeltas;
+    FloatData normalDeltas;
     std::vector<std::string>& moved = out->movedAttributes[k];
     const std::string targetWhere = where + " target " + str(k);
     for (const auto& [semantic, accessorIndex] : primitive.targets[k]) {
@@ -70,18 +123,10 @@ bool decodeTarget(Context& ctx, const tinygltf::Primitive& primitive, const std:
                 }
                 continue;
             }
-            FloatData deltas;
-            if (!decodeAttribute(ctx, accessorIndex, user, kVec3, vertexCount, &deltas, true)) {
+            FloatData& deltas = semantic == "POSITION" ? positionDeltas : normalDeltas;
+            if (!decodeAttribute(ctx, accessorIndex, user, kVec3, vertexCount, &deltas, true,
+                                 true)) {
                 return false;
-            }
-            for (size_t v = 0; v < target.deltas.size(); ++v) {
-                const glm::vec3 d{deltas.values[3 * v], deltas.values[3 * v + 1],
-                                  deltas.values[3 * v + 2]};
-                if (semantic == "POSITION") {
-                    target.deltas[v].position = d;
-                } else {
-                    target.deltas[v].normal = d;
-                }
             }
             moved.push_back(semantic);
             continue;
@@ -125,6 +170,7 @@ bool decodeTarget(Context& ctx, const tinygltf::Primitive& primitive, const std:
         }
         moved.push_back(semantic);
     }
+    storeDeltas(positionDeltas, normalDeltas, vertexCount, &target);
     // POSITION, NORMAL, then the rest, so `info` reads the same for every file.
     std::stable_sort(moved.begin(), moved.end(), [](const std::string& a, const std::string& b) {
         const auto rank = [](const std::string& s) {
