@@ -99,6 +99,21 @@ MorphTarget sparseTarget(const MorphTarget& target) {
     return sparse;
 }
 
+MorphTarget denseTarget(const MorphTarget& target, uint32_t vertexCount) {
+    if (!target.sparse) {
+        return target;
+    }
+    MorphTarget dense;
+    dense.name = target.name;
+    dense.positionScale = target.positionScale;
+    dense.normalScale = target.normalScale;
+    dense.deltas.assign(vertexCount, VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+    for (size_t e = 0; e < target.deltas.size(); ++e) {
+        dense.deltas[target.sparseIndices[e]] = target.deltas[e];
+    }
+    return dense;
+}
+
 bool targetShapeIsValid(const MorphTarget& target, uint32_t vertexCount, std::string* problem) {
     const std::string name = "target " + (target.name.empty() ? "(unnamed)" : target.name);
     if (!target.sparse) {

@@ -94,6 +94,10 @@ struct MorphTarget {
 // result equals the blend of `target` bit for bit. A sparse target is returned as it is.
 MorphTarget sparseTarget(const MorphTarget& target);
 
+// The same target held dense: one delta per vertex of a mesh of `vertexCount` vertices, +0.0
+// where a sparse target lists none. A dense target is returned as it is.
+MorphTarget denseTarget(const MorphTarget& target, uint32_t vertexCount);
+
 // Whether `target` is well formed for a mesh of `vertexCount` vertices: dense with one delta per
 // vertex, or sparse with one delta per index and the indices strictly increasing below
 // vertexCount. On failure says why in *problem (one line, naming the target).

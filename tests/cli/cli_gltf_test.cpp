@@ -171,6 +171,127 @@ TEST_F(CliGltfTest, infoDescribesTargetsAndAnimations) {
     EXPECT_NE(animated.out.find("STEP"), std::string::npos) << animated.out;
 }
 
+// A 3 x 3 grid with two targets of two moved vertices each, as sparse accessors without a
+// bufferView (`sparse`) or as the equivalent dense accessors.
+std::string gridWithTwoTargets(bool sparse) {
+    using namespace gltf_writer;
+    const std::vector<std::vector<std::pair<uint32_t, glm::vec3>>> moved = {
+        {{1, {0.0f, 0.0f, 0.5f}}, {4, {0.25f, -0.125f, 0.75f}}},
+        {{0, {-0.5f, 0.0f, 0.0f}}, {8, {0.0f, 0.375f, -0.25f}}}};
+    std::vector<uint8_t> bin;
+    std::vector<std::pair<size_t, size_t>> views;  // offset, length
+    auto view = [&](size_t begin) {
+        while (bin.size() % 4 != 0) {
+            bin.push_back(0);
+        }
+        views.push_back({begin, bin.size() - begin});
+        return views.size() - 1;
+    };
+    size_t begin = 0;
+    for (uint32_t v = 0; v < 9; ++v) {
+        for (const double c : {double(v % 3), double(v / 3), 0.0}) {
+            appendComponent(bin, kFloat, c);
+        }
+    }
+    view(begin);
+    begin = bin.size();
+    for (const uint32_t i :
+         {0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 3, 4, 7, 3, 7, 6, 4, 5, 8, 4, 8, 7}) {
+        appendComponent(bin, kUnsignedShort, i);
+    }
+    view(begin);
+    std::string accessors =
+        R"({"bufferView": 0, "componentType": 5126, "count": 9, "type": "VEC3", "min": [0, 0, 0],
+            "max": [2, 2, 0]}, {"bufferView": 1, "componentType": 5123, "count": 24,
+            "type": "SCALAR"})";
+    for (const auto& entries : moved) {
+        begin = bin.size();
+        if (sparse) {
+            for (const auto& [v, d] : entries) {
+                appendComponent(bin, kUnsignedInt, v);
+            }
+            const size_t indexView = view(begin);
+            begin = bin.size();
+            for (const auto& [v, d] : entries) {
+                for (int c = 0; c < 3; ++c) {
+                    appendComponent(bin, kFloat, d[c]);
+                }
+            }
+            const size_t valueView = view(begin);
+            accessors += R"(, {"componentType": 5126, "count": 9, "type": "VEC3", "sparse":
+                {"count": 2, "indices": {"bufferView": )" +
+                         std::to_string(indexView) +
+                         R"(, "componentType": 5125}, "values": {"bufferView": )" +
+                         std::to_string(valueView) + "}}}";
+            continue;
+        }
+        for (uint32_t v = 0; v < 9; ++v) {
+            glm::vec3 d(0.0f);
+            for (const auto& entry : entries) {
+                d = entry.first == v ? entry.second : d;
+            }
+            for (int c = 0; c < 3; ++c) {
+                appendComponent(bin, kFloat, d[c]);
+            }
+        }
+        accessors += R"(, {"bufferView": )" + std::to_string(view(begin)) +
+                     R"(, "componentType": 5126, "count": 9, "type": "VEC3"})";
+    }
+    std::string viewText;
+    for (const auto& [offset, length] : views) {
+        viewText += std::string(viewText.empty() ? "" : ", ") + R"({"buffer": 0, "byteOffset": )" +
+                    std::to_string(offset) + R"(, "byteLength": )" + std::to_string(length) + "}";
+    }
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}], "meshes": [{"weights": [0.6, -0.8], "primitives": [
+        {"attributes": {"POSITION": 0}, "indices": 1, "targets": [{"POSITION": 2},
+        {"POSITION": 3}]}]}], "accessors": [)" +
+           accessors + R"(], "bufferViews": [)" + viewText + R"(], "buffers": [{"byteLength": )" +
+           std::to_string(bin.size()) + R"(, "uri": ")" + dataUri(bin) + R"("}]})";
+}
+
+// The lines of an exported OBJ that hold geometry (its comments name the source file).
+std::string geometryLines(const std::string& obj) {
+    std::istringstream in(obj);
+    std::string line;
+    std::string kept;
+    while (std::getline(in, line)) {
+        if (!line.starts_with("#")) {
+            kept += line + "\n";
+        }
+    }
+    return kept;
+}
+
+// Export of targets kept sparse writes exactly what export of the same targets stored dense
+// writes, on every path.
+TEST_F(CliGltfTest, exportOfKeptSparseTargetsEqualsTheDenseFile) {
+    const fs::path sparse = mDir / "sparse.gltf";
+    const fs::path dense = mDir / "dense.gltf";
+    std::ofstream(sparse) << gridWithTwoTargets(true);
+    std::ofstream(dense) << gridWithTwoTargets(false);
+    for (const char* path : {"cpu", "vertex", "compute"}) {
+        SCOPED_TRACE(path);
+        std::string outputs[2];
+        for (int file = 0; file < 2; ++file) {
+            const fs::path out = mDir / (std::string(path) + std::to_string(file) + ".obj");
+            const RunResult r =
+                run({"--validation", "export", (file == 0 ? sparse : dense).string(), "--time", "0",
+                     "--path", path, "--out", out.string()});
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            outputs[file] = geometryLines(readFile(out));
+        }
+        EXPECT_FALSE(outputs[0].empty());
+        EXPECT_EQ(outputs[0], outputs[1]);
+        // The weights move something: the neutral pose exports differently.
+        const fs::path neutral = mDir / (std::string(path) + "_neutral.obj");
+        const RunResult r = run({"--validation", "export", sparse.string(), "--weights", "0,0",
+                                 "--path", path, "--out", neutral.string()});
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_NE(geometryLines(readFile(neutral)), outputs[0]);
+    }
+}
+
 // A run of the binary and the peak resident memory of that one child (wait4's rusage): what a
 // user sees as the command's memory, not this test process's.
 struct MeasuredRun {

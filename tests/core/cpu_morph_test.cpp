@@ -305,20 +305,10 @@ MorphMesh randomSparseMesh(uint32_t vertexCount, uint32_t targetCount, std::mt19
     return mesh;
 }
 
-// The dense target a sparse one stands for.
+// The dense targets the sparse ones stand for.
 MorphMesh densified(MorphMesh mesh) {
     for (MorphTarget& target : mesh.targets) {
-        if (!target.sparse) {
-            continue;
-        }
-        std::vector<VertexDelta> dense(mesh.neutral.size(),
-                                       VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
-        for (size_t e = 0; e < target.deltas.size(); ++e) {
-            dense[target.sparseIndices[e]] = target.deltas[e];
-        }
-        target.deltas = std::move(dense);
-        target.sparseIndices.clear();
-        target.sparse = false;
+        target = denseTarget(target, mesh.vertexCount());
     }
     return mesh;
 }

@@ -4,6 +4,7 @@
 // COLOR_n) included; 1024 targets included.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -117,6 +118,53 @@ TEST_P(GltfPathTest, everyPrimitiveMatchesTheCpuReference) {
     // MorphPrimitivesTest's TEXCOORD_0), which are part of the repository.
     EXPECT_GT(checkedExtras, 0u);
     EXPECT_LE(worstExtra, 1e-5f);
+}
+
+// assets/gltf/sparse_targets.gltf's targets are sparse accessors without a bufferView, kept
+// sparse by the loader: on every path the read-back equals the CPU reference exactly on
+// lavapipe, and the reference equals the blend of the same targets held dense, bit for bit.
+TEST_P(GltfPathTest, keptSparseTargetsMatchTheReferenceExactly) {
+    const MorphPath path = GetParam();
+    std::string error;
+    const std::optional<Asset> asset = io::loadGltf(
+        (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "sparse_targets.gltf").string(),
+        &error);
+    ASSERT_TRUE(asset) << error;
+    const MorphMesh& mesh = asset->meshes[0].primitives[0].mesh;
+    ASSERT_GE(mesh.targetCount(), 1u);
+    MorphMesh dense = mesh;
+    for (MorphTarget& target : dense.targets) {
+        EXPECT_TRUE(target.sparse) << target.name;
+        EXPECT_LT(target.deltas.size(), mesh.vertexCount()) << target.name;
+        target = denseTarget(target, mesh.vertexCount());
+    }
+    render::RendererOptions options;
+    options.width = options.height = 16;
+    options.path = path;
+    auto renderer = render::MorphRenderer::create(*mContext, mesh, options, &error);
+    ASSERT_TRUE(renderer) << error;
+    const float tolerance = isLavapipe() ? 0.0f : 1e-5f;
+    const std::vector<std::vector<float>> weightSets = {
+        {0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, -0.75f}, {0.5f, 0.25f}, {-1.25f, 2.0f}};
+    for (const std::vector<float>& weights : weightSets) {
+        const size_t used = std::min<size_t>(weights.size(), mesh.targetCount());
+        std::vector<Vertex> expected(mesh.vertexCount());
+        std::vector<Vertex> fromDense(mesh.vertexCount());
+        blendMorphTargets(mesh, weights.data(), used, expected.data());
+        blendMorphTargets(dense, weights.data(), used, fromDense.data());
+        ASSERT_EQ(std::memcmp(expected.data(), fromDense.data(), expected.size() * sizeof(Vertex)),
+                  0);
+        auto actual = renderer->readBackMorph(weights, &error);
+        ASSERT_TRUE(actual) << error;
+        for (size_t v = 0; v < expected.size(); ++v) {
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_LE(std::abs((*actual)[v].position[a] - expected[v].position[a]), tolerance)
+                    << "vertex " << v;
+                EXPECT_LE(std::abs((*actual)[v].normal[a] - expected[v].normal[a]), tolerance)
+                    << "vertex " << v;
+            }
+        }
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, GltfPathTest,
