@@ -27,7 +27,7 @@ echo "vkmorph sanitize: running ctest in $root/build-san"
 # Left out here, and run in stage 1 (plain ctest) instead: the tests whose cost is repetition of
 # code that the rest of this stage already runs under the sanitizers. The command x input x option
 # matrix and the README examples re-run whole renders to check CLI wiring (each option once more);
-# the 10,000-frame soak and the 144 MB delta-store test check sizes and memory growth, not new
-# code. Together they were about 30 % of this stage's test time (a -j1 run on this 2-core machine).
-repeats='CliMatrixTest\.|CliReadmeTest\.|SoakTest\.|DeltaStorageTest\.deltasBeyond128MiB'
+# the 10,000-frame soak, the 144 MB delta-store test and the 2 M-vertex sparse face rig check
+# sizes and memory growth, not new code (and ASan's shadow memory would swamp the rig's peak). Together they were about 30 % of this stage's test time (a -j1 run on this 2-core machine).
+repeats='CliMatrixTest\.|CliReadmeTest\.|SoakTest\.|DeltaStorageTest\.deltasBeyond128MiB|CliGltfTest\.sparseTargetsOnABigMesh'
 ctest --test-dir "$root/build-san" --output-on-failure -j2 --timeout 300 -E "$repeats" "$@"

@@ -425,7 +425,7 @@ TEST_F(CliGltfTest, sparseTargetsOnABigMeshStaySparseInHostMemory) {
     const MeasuredRun info = runMeasuringPeakMemory(mDir, {"--validation", "info", file.string()});
     ASSERT_EQ(info.exitCode, 0) << info.err;
     const MeasuredRun render =
-        runMeasuringPeakMemory(mDir, {"--validation", "render", file.string(), "--size", "32x32",
+        runMeasuringPeakMemory(mDir, {"--validation", "render", file.string(), "--time", "0", "--size", "32x32",
                                       "--out", (mDir / "face_rig.png").string()});
     ASSERT_EQ(render.exitCode, 0) << render.err;
     EXPECT_TRUE(fs::exists(mDir / "face_rig.png"));

@@ -3,6 +3,8 @@
 // targets. Every expected number is recomputed here from the formulas the generator documents,
 // never read back from the loader, so a decoding bug cannot hide behind a self-consistent round
 // trip.
+#include <iterator>
+
 #include <gtest/gtest.h>
 
 #include "io/gltf_assets_support.h"
@@ -36,7 +38,10 @@ TEST(GltfAssets, sparseTargetsDecodeOverZeros) {
 
     const uint32_t moved[2][3] = {{1, 6, 11}, {4, 9, 14}};
     for (uint32_t t = 0; t < 2; ++t) {
-        ASSERT_EQ(morph.targets[t].deltas.size(), 16u);
+        // Sparse accessors without a bufferView: kept sparse, their three entries each.
+        EXPECT_TRUE(morph.targets[t].sparse);
+        EXPECT_EQ(morph.targets[t].sparseIndices,
+                  std::vector<uint32_t>(std::begin(moved[t]), std::end(moved[t])));
         for (uint32_t v = 0; v < 16; ++v) {
             glm::dvec3 expected(0.0);
             for (int m = 0; m < 3; ++m) {
@@ -48,8 +53,8 @@ TEST(GltfAssets, sparseTargetsDecodeOverZeros) {
             }
             const std::string label =
                 "target " + std::to_string(t) + " vertex " + std::to_string(v);
-            expectVec3(morph.targets[t].deltas[v].position, expected, kExact, label);
-            expectVec3(morph.targets[t].deltas[v].normal, glm::dvec3(0.0), kExact,
+            expectVec3(morph.targets[t].deltaAt(v).position, expected, kExact, label);
+            expectVec3(morph.targets[t].deltaAt(v).normal, glm::dvec3(0.0), kExact,
                        label + " normal");
         }
     }
