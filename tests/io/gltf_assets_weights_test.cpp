@@ -309,10 +309,12 @@ TEST(GltfAssets, targets1024SparseOneVertexEachAndPulseAnimation) {
     ASSERT_EQ(morph.targetCount(), static_cast<uint32_t>(kManyTargets));
     int wrong = 0;
     for (int k = 0; k < kManyTargets; ++k) {
-        ASSERT_EQ(morph.targets[k].deltas.size(), 64u) << "target " << k;
+        // A sparse accessor of one entry over zeros: kept sparse, one vertex each.
+        EXPECT_TRUE(morph.targets[k].sparse) << "target " << k;
+        ASSERT_EQ(morph.targets[k].deltas.size(), 1u) << "target " << k;
         for (int v = 0; v < 64; ++v) {
             const float z = v == k % 64 ? static_cast<float>((k + 1) / 4096.0) : 0.0f;
-            const VertexDelta& d = morph.targets[k].deltas[v];
+            const VertexDelta d = morph.targets[k].deltaAt(static_cast<uint32_t>(v));
             if (d.position != glm::vec3(0.0f, 0.0f, z) || d.normal != glm::vec3(0.0f)) {
                 if (++wrong <= 5) {  // a handful is enough to diagnose, not 65536 lines
                     ADD_FAILURE() << "target " << k << " vertex " << v << ": expected (0, 0, " << z
