@@ -20,8 +20,8 @@ layout(location = 1) in vec3 inNormal;
 // buffer (render::MorphRenderer binds them per draw). lavapipe fetches vertex attributes in its
 // vertex-fetch stage, in bulk, while a texel fetch in its single-threaded vertex shader costs a
 // lookup per lane; a GPU's input assembler likewise prefetches attributes. The formats decode
-// exactly (R32G32B32_SFLOAT, R16G16B16A16_SFLOAT, R16G16B16A16_SSCALED for snorm16's codes), so
-// the sum is the same as through decodeDelta. The remaining terms, and every normal delta, are
+// exactly (R32G32B32_SFLOAT, R16G16B16A16_SFLOAT, R16G16B16A16_SSCALED for snorm16's codes, then
+// times the term's scale), so the sum is the same as through decodeDelta. The remaining terms, and every normal delta, are
 // read by applyMorphTargets.
 #ifndef MORPH_DELTA_STREAMS
 #define MORPH_DELTA_STREAMS 0
@@ -50,7 +50,8 @@ void main() {
 #if MORPH_DELTA_STREAMS > 0
     // The host binds streams only for terms that exist and are dense (pc.targetCount >= n).
     for (uint j = 0u; j < uint(MORPH_DELTA_STREAMS); ++j) {
-        position += morphTerm(j).positionWeight * inDeltaStreams[j];
+        MorphTerm term = morphTerm(j);
+        position += term.positionWeight * (inDeltaStreams[j] * term.positionScale);
     }
     firstPositionTerm = uint(MORPH_DELTA_STREAMS);
 #endif

@@ -58,8 +58,11 @@
 // [0, MorphPush.targetCount) are the position/normal terms; when the mesh has extra attributes,
 // the extra terms follow: (target, 0, weight bits, 0) for each target with a nonzero weight that
 // moves an extra attribute, in target order, ended by an entry whose target is MORPH_NO_TARGET.
-// The extra terms carry the plain weight, where the position/normal terms carry it times the
-// snorm16 scale.
+// Every term carries the plain weight w (position and normal alike). For snorm16 the
+// position/normal terms are followed by as many scale entries, term i's at entry
+// MorphPush.targetCount + i: (position scale bits, normal scale bits, 0, 0), what the term's
+// decoded int16 codes are multiplied by (morph::decodeInt16Delta); the extra terms then start at
+// 2 * MorphPush.targetCount.
 //
 // Entries of the active-target list, a uniform block of this many uvec4s: 16 KiB, the
 // uniform-buffer range every Vulkan device guarantees. A uniform block rather than a storage

@@ -25,9 +25,9 @@ layout(set = 0, binding = MORPH_BINDING_SPARSE_NORMALS) uniform usamplerBuffer s
 // For more than MORPH_MAX_PUSHED_WEIGHTS targets (or snorm16, or sparse targets): the active
 // list, the targets whose weight is not zero, in increasing target order. Entry: target index,
 // position slot | normal slot << 16 (MORPH_SLOT_* for none and sparse), and the bits of the
-// position and normal weights: w times the target's snorm16 scale (w itself otherwise), taken
-// once per frame on the host. pc.targetCount then counts the entries, so 1024 targets of which
-// 3 are active cost 3 iterations.
+// position and normal weights (both w). For snorm16, entry pc.targetCount + i holds term i's
+// position and normal scales (layout.h). pc.targetCount counts the terms, so 1024 targets of
+// which 3 are active cost 3 iterations.
 layout(std140, set = 0, binding = MORPH_BINDING_WEIGHTS) uniform ActiveTargetBlock {
     uvec4 activeTargets[MORPH_MAX_ACTIVE_TARGETS];
 };
@@ -49,7 +49,13 @@ struct MorphTerm {
     uint normalSlot;
     float positionWeight;
     float normalWeight;
+    float positionScale;  // what a decoded delta is multiplied by: snorm16's scale, else 1
+    float normalScale;
 };
+
+uint deltaFormat() {
+    return (pc.flags >> MORPH_FLAG_FORMAT_SHIFT) & MORPH_FLAG_FORMAT_MASK;
+}
 
 // The term of loop step i.
 MorphTerm morphTerm(uint i) {
@@ -61,6 +67,13 @@ MorphTerm morphTerm(uint i) {
         term.normalSlot = entry.y >> 16;
         term.positionWeight = uintBitsToFloat(entry.z);
         term.normalWeight = uintBitsToFloat(entry.w);
+        term.positionScale = 1.0;
+        term.normalScale = 1.0;
+        if (deltaFormat() == MORPH_DELTA_SNORM16) {
+            uvec4 scales = activeEntry(pc.targetCount + i);
+            term.positionScale = uintBitsToFloat(scales.x);
+            term.normalScale = uintBitsToFloat(scales.y);
+        }
         return term;
     }
     // Pushed weights: every target dense, slot k for its position; the normal slots count only
@@ -76,23 +89,27 @@ MorphTerm morphTerm(uint i) {
     // branch made the invocation write nothing (caught by tests/gpu/morph_paths_test.cpp, K=5).
     term.positionWeight = pc.pushedWeights[min(i, uint(MORPH_MAX_PUSHED_WEIGHTS - 1))];
     term.normalWeight = term.positionWeight;
+    term.positionScale = 1.0;  // pushed weights: f32 and f16 only
+    term.normalScale = 1.0;
     return term;
 }
 
-// One stored delta as the float vector it encodes. Every decode is exact (bit moves, half to
-// float, int16 to float), so the CPU reference, which blends the same decoded values
-// (core/delta_format.h), agrees with the shader to the last bit.
-vec3 decodeDelta(uvec4 texel) {
-    uint format = (pc.flags >> MORPH_FLAG_FORMAT_SHIFT) & MORPH_FLAG_FORMAT_MASK;
+// One stored delta as the float vector it encodes, times its term's scale. The raw decode is
+// exact (bit moves, half to float, int16 to float) and the scale multiply is one correctly
+// rounded IEEE product (x 1 for f32 and f16: exact), morph::decodeInt16Delta's, so the CPU
+// reference, which blends the same decoded values (core/delta_format.h), agrees with the shader
+// to the last bit.
+vec3 decodeDelta(uvec4 texel, float scale) {
+    uint format = deltaFormat();
     if (format == MORPH_DELTA_F32) {
         return uintBitsToFloat(texel.xyz);
     }
     if (format == MORPH_DELTA_F16) {
         return vec3(unpackHalf2x16(texel.x), unpackHalf2x16(texel.y).x);
     }
-    // snorm16: the codes; the weight carries the target's power-of-two scale.
     return vec3(bitfieldExtract(int(texel.x), 0, 16), bitfieldExtract(int(texel.x), 16, 16),
-                bitfieldExtract(int(texel.y), 0, 16));
+                bitfieldExtract(int(texel.y), 0, 16)) *
+           scale;
 }
 
 // The sparse entries of one vertex, walked in target order alongside the active list.
@@ -134,10 +151,12 @@ void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inou
             }
             if (cursor.target == term.target) {
                 position += term.positionWeight *
-                            decodeDelta(texelFetch(sparsePositions, int(cursor.entry)));
+                            decodeDelta(texelFetch(sparsePositions, int(cursor.entry)),
+                                        term.positionScale);
                 if (term.normalSlot == MORPH_SLOT_SPARSE) {
                     normal += term.normalWeight *
-                              decodeDelta(texelFetch(sparseNormals, int(cursor.entry)));
+                              decodeDelta(texelFetch(sparseNormals, int(cursor.entry)),
+                                            term.normalScale);
                 }
             }
             continue;
@@ -145,12 +164,14 @@ void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inou
         if (term.positionSlot != MORPH_SLOT_NONE && i >= firstPositionTerm) {
             position += term.positionWeight *
                         decodeDelta(texelFetch(deltaPositions,
-                                               int(term.positionSlot * pc.vertexCount + v)));
+                                               int(term.positionSlot * pc.vertexCount + v)),
+                                    term.positionScale);
         }
         if (term.normalSlot != MORPH_SLOT_NONE) {
             normal += term.normalWeight *
                       decodeDelta(texelFetch(deltaNormals,
-                                             int(term.normalSlot * pc.vertexCount + v)));
+                                             int(term.normalSlot * pc.vertexCount + v)),
+                                  term.normalScale);
         }
     }
     float lengthSquared = dot(normal, normal);
@@ -220,8 +241,10 @@ vec4 morphExtra(uint a, uint v) {
     }
     vec4 neutral = value;
     if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
-        // The extra terms follow the position/normal terms, up to the end marker.
-        for (uint i = pc.targetCount;; ++i) {
+        // The extra terms follow the position/normal terms (and their snorm16 scales), up to
+        // the end marker.
+        uint start = deltaFormat() == MORPH_DELTA_SNORM16 ? 2u * pc.targetCount : pc.targetCount;
+        for (uint i = start;; ++i) {
             uvec4 entry = activeEntry(i);
             if (entry.x == MORPH_NO_TARGET) {
                 break;

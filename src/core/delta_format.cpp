@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/packing.hpp>
@@ -51,6 +52,24 @@ float snorm16Scale(float maxAbs) {
     return scale;
 }
 
+std::optional<int16_t> int16DeltaCode(float delta, float scale) {
+    if (scale == 0.0f || !std::isfinite(scale)) {
+        return delta == 0.0f && !std::signbit(delta) ? std::optional<int16_t>(0) : std::nullopt;
+    }
+    // delta / scale is within an ulp or two of the code (both roundings are relative 2^-24), far
+    // closer than the 0.5 to its neighbours, so rounding recovers it; the check below decides.
+    const float quotient = std::nearbyint(delta / scale);
+    if (!(quotient >= -32768.0f && quotient <= 32767.0f)) {
+        return std::nullopt;
+    }
+    const auto code = static_cast<int16_t>(quotient);
+    const float decoded = decodeInt16Delta(code, scale);
+    if (std::memcmp(&decoded, &delta, sizeof(float)) != 0) {
+        return std::nullopt;
+    }
+    return code;
+}
+
 namespace {
 
 float decodedF16(float value) {
@@ -65,7 +84,8 @@ float decodedSnorm16(float value, float scale) {
     constexpr float kMax = static_cast<float>(kSnorm16MaxCode);
     // + 0.0f: a small negative delta rounds to code -0, which the int16 store keeps as 0; the
     // GPU decodes +0, so the CPU must blend +0 too.
-    return std::fmax(-kMax, std::fmin(kMax, code)) * scale + 0.0f;
+    return decodeInt16Delta(static_cast<int>(std::fmax(-kMax, std::fmin(kMax, code))), scale) +
+           0.0f;
 }
 
 glm::vec3 componentMaxAbs(const glm::vec3& a, const glm::vec3& b) {
@@ -96,6 +116,9 @@ bool quantizeDeltas(MorphMesh& mesh, DeltaFormat format, std::string* error) {
                 }
             }
         }
+    }
+    if (format == DeltaFormat::Snorm16 && mesh.deltaFormat == DeltaFormat::Snorm16) {
+        return true;
     }
     mesh.deltaFormat = format;
     for (MorphTarget& target : mesh.targets) {

@@ -65,9 +65,10 @@ enum class DeltaFormat { F32, F16, Snorm16 };
 struct MorphTarget {
     std::string name;
     std::vector<VertexDelta> deltas;  // one per vertex of the neutral mesh
-    // DeltaFormat::Snorm16 only: the power-of-two scales that decode the int16 codes of the
-    // position and normal deltas (delta = code * scale); zero where the target does not move
-    // that attribute.
+    // DeltaFormat::Snorm16 only: the scales that decode the int16 codes of the position and
+    // normal deltas (delta = float(code) * scale, decodeInt16Delta); zero where the target does
+    // not move that attribute. quantizeDeltas picks powers of two; a KHR_mesh_quantization
+    // file's targets keep their accessors' own (1 / 32767, 1 / 127, or 1).
     float positionScale = 0.0f;
     float normalScale = 0.0f;
 };

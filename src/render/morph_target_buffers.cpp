@@ -56,11 +56,11 @@ struct TexelEncoding {
                 out[1] = glm::packHalf1x16(delta.z);
                 return;
             case DeltaFormat::Snorm16: {
-                // The deltas are decoded values already (quantizeDeltas): delta / scale is the
-                // exact code, as the scale is a power of two.
+                // The deltas are decoded values already (quantizeDeltas, or a quantized glTF's
+                // codes times their scale), checked by checkInt16Codes before anything is packed.
                 auto code = [scale](float value) {
-                    const float c = scale == 0.0f ? 0.0f : value / scale;
-                    return static_cast<uint32_t>(static_cast<uint16_t>(static_cast<int16_t>(c)));
+                    return static_cast<uint32_t>(
+                        static_cast<uint16_t>(int16DeltaCode(value, scale).value_or(0)));
                 };
                 out[0] = code(delta.x) | (code(delta.y) << 16);
                 out[1] = code(delta.z);
@@ -87,6 +87,24 @@ TexelEncoding encodingFor(const vk::Context& context, DeltaFormat format) {
         encoding.words = 4;
     }
     return encoding;
+}
+
+// Every delta of a Snorm16 mesh must be decodeInt16Delta(code, scale) for an int16 code, or the
+// GPU would blend other numbers than the CPU reference does.
+bool checkInt16Codes(const MorphMesh& mesh, std::string* error) {
+    for (const MorphTarget& target : mesh.targets) {
+        for (size_t v = 0; v < target.deltas.size(); ++v) {
+            for (int c = 0; c < 3; ++c) {
+                if (!int16DeltaCode(target.deltas[v].position[c], target.positionScale) ||
+                    !int16DeltaCode(target.deltas[v].normal[c], target.normalScale)) {
+                    *error = "target " + target.name + ", vertex " + std::to_string(v) +
+                             ": a delta is not a 16-bit code times the target's snorm16 scale";
+                    return false;
+                }
+            }
+        }
+    }
+    return true;
 }
 
 bool isZero(const glm::vec3& v) {
@@ -190,6 +208,9 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     // Decide each target's storage and count what it needs, before allocating anything.
     const TexelEncoding encoding = encodingFor(context, mesh.deltaFormat);
     const bool snorm = mesh.deltaFormat == DeltaFormat::Snorm16;
+    if (snorm && uploadDeltas && !checkInt16Codes(mesh, error)) {
+        return std::nullopt;
+    }
     uint32_t densePositionSlots = 0;
     uint32_t denseNormalSlots = 0;
     uint64_t sparseEntries = 0;
@@ -496,23 +517,36 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
             (slots.position == MORPH_SLOT_NONE && slots.normal == MORPH_SLOT_NONE)) {
             continue;
         }
-        // Exact for snorm16: the scale is a power of two (core/delta_format.h).
-        const float positionWeight = weights[k] * slots.positionScale;
-        const float normalWeight = weights[k] * slots.normalScale;
         uint32_t* entry = entries + kActiveEntryBytes / sizeof(uint32_t) * active;
         entry[0] = static_cast<uint32_t>(k);
         entry[1] = slots.position | (slots.normal << 16);
-        std::memcpy(&entry[2], &positionWeight, sizeof(float));
-        std::memcpy(&entry[3], &normalWeight, sizeof(float));
+        std::memcpy(&entry[2], &weights[k], sizeof(float));
+        std::memcpy(&entry[3], &weights[k], sizeof(float));
         ++active;
     }
     push.targetCount = active;
+    constexpr uint32_t kEntryWords = kActiveEntryBytes / sizeof(uint32_t);
+    if (storesScales()) {
+        // Snorm16: term i's scales follow the terms, in entry active + i (layout.h).
+        uint32_t* scales = entries + kEntryWords * active;
+        for (size_t k = 0; k < count; ++k) {
+            const Slots& slots = mSlots[k];
+            if (weights[k] == 0.0f ||
+                (slots.position == MORPH_SLOT_NONE && slots.normal == MORPH_SLOT_NONE)) {
+                continue;
+            }
+            std::memcpy(&scales[0], &slots.positionScale, sizeof(float));
+            std::memcpy(&scales[1], &slots.normalScale, sizeof(float));
+            scales[2] = scales[3] = 0;
+            scales += kEntryWords;
+        }
+    }
     if (mExtraValueCount == 0) {
         return;
     }
     // The extra terms, after the others: the plain weights of the targets that move an extra
     // attribute, in target order, then the end marker.
-    uint32_t* extra = entries + kActiveEntryBytes / sizeof(uint32_t) * active;
+    uint32_t* extra = entries + kEntryWords * extraTermsStart(active);
     for (size_t k = 0; k < count; ++k) {
         if (weights[k] == 0.0f || !mMovesExtras[k]) {
             continue;
@@ -521,7 +555,7 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
         extra[1] = 0;
         std::memcpy(&extra[2], &weights[k], sizeof(float));
         extra[3] = 0;
-        extra += kActiveEntryBytes / sizeof(uint32_t);
+        extra += kEntryWords;
     }
     extra[0] = MORPH_NO_TARGET;
 }

@@ -101,10 +101,15 @@ public:
     bool movesExtras(uint32_t target) const { return mMovesExtras[target]; }
 
 private:
-    // The most active-list entries one frame can write: the position/normal terms, then with
-    // extra attributes their terms and the end marker.
+    bool storesScales() const {
+        return (mFlags >> MORPH_FLAG_FORMAT_SHIFT & MORPH_FLAG_FORMAT_MASK) == MORPH_DELTA_SNORM16;
+    }
+    // Where the extra terms start in an active list of `terms` position/normal terms.
+    uint32_t extraTermsStart(uint32_t terms) const { return storesScales() ? 2 * terms : terms; }
+    // The most active-list entries one frame can write: the position/normal terms, their
+    // scales for snorm16, then with extra attributes their terms and the end marker.
     uint32_t activeListCapacity() const {
-        return mTargetCount + (mExtraValueCount != 0 ? mTargetCount + 1 : 0);
+        return extraTermsStart(mTargetCount) + (mExtraValueCount != 0 ? mTargetCount + 1 : 0);
     }
     // Active-list entries beyond the uniform block (at least one: the view must not be empty).
     uint32_t overflowEntries() const {
@@ -116,7 +121,7 @@ private:
     struct Slots {
         uint32_t position = MORPH_SLOT_NONE;  // dense slot, MORPH_SLOT_SPARSE or MORPH_SLOT_NONE
         uint32_t normal = MORPH_SLOT_NONE;
-        float positionScale = 1.0f;  // what the weight is multiplied by (snorm16's scale)
+        float positionScale = 1.0f;  // what a decoded code is multiplied by (snorm16's scale)
         float normalScale = 1.0f;
     };
     struct TexelBuffer {
