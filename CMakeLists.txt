@@ -160,6 +160,7 @@ vkmorph_library(morph_io
     src/io/gltf/sparse.cpp
     src/io/gltf/meshes.cpp
     src/io/gltf/targets.cpp
+    src/io/gltf/quantized_targets.cpp
     src/io/gltf/nodes.cpp
     src/io/gltf/animation.cpp
     src/io/tinygltf_impl.cpp)

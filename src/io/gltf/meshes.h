@@ -43,4 +43,12 @@ bool decodeTargets(Context& ctx, const tinygltf::Primitive& primitive, const std
                    const std::vector<std::string>& targetNames, uint64_t vertexCount,
                    bool hasNormals, AssetPrimitive* out);
 
+// After decodeTargets: when every stored POSITION and NORMAL target delta of the primitive is a
+// BYTE, SHORT or UNSIGNED_BYTE accessor (KHR_mesh_quantization), keeps them as int16 codes times
+// a per-target scale (DeltaFormat::Snorm16, core/delta_format.h's decodeInt16Delta): the mesh's
+// deltas become exactly what the GPU decodes, within half an ulp of the glTF formula. Otherwise
+// the mesh stays f32.
+void keepQuantizedTargets(const Context& ctx, const tinygltf::Primitive& primitive,
+                          AssetPrimitive* out);
+
 }  // namespace morph::io::gltf

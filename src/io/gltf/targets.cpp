@@ -150,6 +150,7 @@ bool decodeTargets(Context& ctx, const tinygltf::Primitive& primitive, const std
             return false;
         }
     }
+    keepQuantizedTargets(ctx, primitive, out);
     // The first texture coordinates and vertex colours reach the shaders and `export` whether
     // or not a target moves them; unmoved, they are extras without deltas.
     for (const char* semantic : {"TEXCOORD_0", "COLOR_0"}) {
