@@ -554,15 +554,42 @@ nlohmann::ordered_json weightsJson(const FrameInput& input) {
     return weights;
 }
 
+int measureFile(BenchRun& run, MorphSource* source);
+
 // bench FILE: the file's meshes, drawn at its frames (--frames N over its time range) or at one
 // pose (--time T, default the range's start; --weights applies either way), on every path.
+// Without --delta-format, vertex and compute store the deltas as the file keeps them (snorm16
+// for a KHR_mesh_quantization file's integer targets), as render does.
 int runFile(BenchRun& run) {
-    const BenchCommand& command = run.command;
-    const SourceArgs& args = command.source.args;
-    const std::unique_ptr<MorphSource> source = openSource(args);
+    const std::unique_ptr<MorphSource> source = openSource(run.command.source.args);
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
+    const std::span<const MorphMesh* const> instances = source->instances();
+    const bool oneStoredFormat =
+        !instances.empty() &&
+        std::all_of(instances.begin(), instances.end(), [&](const MorphMesh* mesh) {
+            return mesh->deltaFormat == instances.front()->deltaFormat;
+        });
+    if (run.command.deltaFormatsGiven || !oneStoredFormat ||
+        instances.front()->deltaFormat == DeltaFormat::F32) {
+        return measureFile(run, source.get());
+    }
+    BenchCommand asStored = run.command;
+    asStored.deltaFormats = {instances.front()->deltaFormat};
+    BenchRun stored{asStored, run.context, run.bandwidthGbs, run.timestamps, {}, {}, {}, {}};
+    const int exitCode = measureFile(stored, source.get());
+    run.timestamps = stored.timestamps;
+    run.records = std::move(stored.records);
+    run.skipped = std::move(stored.skipped);
+    run.quantization = std::move(stored.quantization);
+    run.input = std::move(stored.input);
+    return exitCode;
+}
+
+int measureFile(BenchRun& run, MorphSource* source) {
+    const BenchCommand& command = run.command;
+    const SourceArgs& args = command.source.args;
     const bool animation = args.frameCount.has_value();
     const double stillTime = args.time.value_or(source->startTime());
     const std::vector<double> times =
@@ -620,7 +647,9 @@ int runFile(BenchRun& run) {
         std::vector<const MorphMesh*> drawn(instances.begin(), instances.end());
         bool representable = true;
         std::string error;
-        if (format != DeltaFormat::F32) {
+        // Meshes already in `format` (a quantized file's snorm16) are drawn as loaded.
+        if (!std::all_of(meshes.begin(), meshes.end(),
+                         [format](const MorphMesh* mesh) { return mesh->deltaFormat == format; })) {
             double maxError = 0.0;
             double diagonal = 0.0;
             for (const MorphMesh* mesh : meshes) {
@@ -634,7 +663,7 @@ int runFile(BenchRun& run) {
                 mesh = &quantized[static_cast<size_t>(
                     std::find(meshes.begin(), meshes.end(), mesh) - meshes.begin())];
             }
-            if (representable) {
+            if (representable && format != DeltaFormat::F32) {
                 run.quantization.push_back({vertices, targets, density, format, maxError,
                                             diagonal > 0.0 ? maxError / diagonal : 0.0});
             }
@@ -971,12 +1000,15 @@ void BenchCommand::addOptions(CLI::App* command) {
                                 "contiguous band, in (0, 1]")
                    ->type_name("D,..")
                    ->capture_default_str();
-    command
-        ->add_option("--delta-format", mDeltaFormatText,
-                     "How vertex and compute store the deltas: f32, f16, snorm16 (cpu, seed and "
-                     "unmorphed always run once, with f32)")
-        ->type_name("F,..")
-        ->capture_default_str();
+    mDeltaFormat =
+        command
+            ->add_option(
+                "--delta-format", mDeltaFormatText,
+                "How vertex and compute store the deltas: f32, f16, snorm16 (cpu, seed and "
+                "unmorphed always run once, with f32; bench FILE without it: as the file "
+                "keeps them)")
+            ->type_name("F,..")
+            ->capture_default_str();
     command
         ->add_option("--paths", mPathsText,
                      "seed (the lecture's scalar loop on the CPU), cpu (the reference CPU "
@@ -1004,6 +1036,7 @@ void BenchCommand::addOptions(CLI::App* command) {
 }
 
 bool BenchCommand::finish(std::string* error) {
+    deltaFormatsGiven = mDeltaFormat->count() > 0;
     if (!source.finish(error) ||
         !parseSize(mSizeText, render::kMaxImageSide, &width, &height, error) ||
         !parseCounts("--vertices", mVerticesText, kMinBenchVertices, kMaxBenchVertices,

@@ -191,6 +191,7 @@ struct BenchCommand {
     std::vector<uint32_t> activeCounts;  // empty: all K
     std::vector<double> densities;
     std::vector<DeltaFormat> deltaFormats;
+    bool deltaFormatsGiven = false;  // --delta-format was given (else FILE: the file's format)
     std::vector<render::MorphPath> paths;
     uint32_t repeat = 20;
     uint32_t width = 64;
@@ -215,6 +216,7 @@ private:
     CLI::Option* mTargets = nullptr;
     CLI::Option* mActive = nullptr;
     CLI::Option* mDensity = nullptr;
+    CLI::Option* mDeltaFormat = nullptr;
 };
 int runBench(const DeviceOptions& device, const BenchCommand& command);
 

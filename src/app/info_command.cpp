@@ -1,6 +1,7 @@
 // `vkmorph info`: what an input holds (any kind): every drawn instance by name, the world bounds
 // of the pose at --time T (default the start), and with --time the weights and origin of every
 // instance at that time.
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "core/delta_format.h"
 #include "core/messages.h"
 #include "core/morph.h"
 
@@ -43,6 +45,38 @@ std::optional<Bounds> worldBounds(const MorphSource& source, const FrameInput& f
         }
     }
     return any ? std::optional<Bounds>(bounds) : std::nullopt;
+}
+
+// ", deltas kept quantized: snorm16 (int16 codes), position scale S, normal scale S" for a mesh
+// whose deltas the GPU stores in 16 bits as they came (a KHR_mesh_quantization file's); the
+// distinct per-target scales, in target order, that decode code * scale. Empty for f32.
+std::string quantizedDeltasNote(const MorphMesh& mesh) {
+    if (mesh.deltaFormat == DeltaFormat::F32) {
+        return "";
+    }
+    std::string note = std::string(", deltas kept quantized: ") + toString(mesh.deltaFormat);
+    if (mesh.deltaFormat != DeltaFormat::Snorm16) {
+        return note;
+    }
+    note += " (int16 codes)";
+    for (const bool positions : {true, false}) {
+        std::vector<float> scales;
+        for (const MorphTarget& target : mesh.targets) {
+            const float scale = positions ? target.positionScale : target.normalScale;
+            if (scale != 0.0f && std::find(scales.begin(), scales.end(), scale) == scales.end()) {
+                scales.push_back(scale);
+            }
+        }
+        if (scales.empty()) {
+            continue;
+        }
+        note += positions ? ", position scale" : ", normal scale";
+        note += scales.size() > 1 ? "s" : "";
+        for (size_t i = 0; i < scales.size(); ++i) {
+            note += (i == 0 ? " " : ", ") + formatNumber(scales[i]);
+        }
+    }
+    return note;
 }
 
 }  // namespace
@@ -80,10 +114,11 @@ int runInfo(const InfoCommand& command) {
     const std::span<const MorphMesh* const> instances = source->instances();
     std::printf("instances: %zu\n", instances.size());
     for (size_t i = 0; i < instances.size(); ++i) {
-        std::printf("  instance %zu%s: %s, %s\n", i,
+        std::printf("  instance %zu%s: %s, %s%s\n", i,
                     i < names.size() ? (" " + names[i]).c_str() : "",
                     plural(instances[i]->vertexCount(), "vertex", "vertices").c_str(),
-                    plural(instances[i]->targetCount(), "target", "targets").c_str());
+                    plural(instances[i]->targetCount(), "target", "targets").c_str(),
+                    quantizedDeltasNote(*instances[i]).c_str());
     }
     const FrameInput atT = source->frameAt(t);
     if (const std::optional<Bounds> bounds = worldBounds(*source, atT)) {
