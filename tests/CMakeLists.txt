@@ -36,6 +36,7 @@ vkmorph_test(io_tests
         io/gltf_loader_test.cpp io/gltf_resources_test.cpp io/gltf_accessors_test.cpp
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
         io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
+        io/gltf_quantized_test.cpp
     LIBS morph_io GIF::GIF LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/cli_gpu_support.h"
+#include "core/messages.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/image_checks.h"
 #include "io/image_io.h"
@@ -162,6 +163,21 @@ TEST_F(CliGltfTest, infoDescribesTargetsAndAnimations) {
     ASSERT_EQ(animated.exitCode, 0) << animated.err;
     EXPECT_NE(animated.out.find("CUBICSPLINE"), std::string::npos) << animated.out;
     EXPECT_NE(animated.out.find("STEP"), std::string::npos) << animated.out;
+}
+
+// A KHR_mesh_quantization file's targets stay 16-bit codes: info names the store and its scales
+// (quantized.gltf: unnormalized SHORT positions, normalized BYTE normals); a float file's do not.
+TEST_F(CliGltfTest, infoSaysTheDeltasAreKeptQuantized) {
+    const RunResult r = run({"info", generated("quantized.gltf")});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find(", deltas kept quantized: snorm16 (int16 codes), position scale 1, "
+                         "normal scale " +
+                         formatNumber(static_cast<float>(1.0 / 127.0)) + "\n"),
+              std::string::npos)
+        << r.out;
+    const RunResult floats = run({"info", generated("sparse_targets.gltf")});
+    ASSERT_EQ(floats.exitCode, 0) << floats.err;
+    EXPECT_EQ(floats.out.find("kept quantized"), std::string::npos) << floats.out;
 }
 
 TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {

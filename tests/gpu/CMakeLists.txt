@@ -3,6 +3,8 @@ vkmorph_test(gpu_tests
         determinism_test.cpp validation_teardown_test.cpp planted_bug_test.cpp
         delta_storage_test.cpp extra_attributes_test.cpp
     LIBS morph_render morph_io LABELS gpu)
+# tools/gltf_writer.h, through io/gltf_builder.h: the quantized glTF files of delta_storage_test.
+target_include_directories(gpu_tests PRIVATE ${CMAKE_SOURCE_DIR})
 
 # In AddressSanitizer builds only: passes when LeakSanitizer reports the canary's own leak, with
 # a stack that names the function that leaked it.

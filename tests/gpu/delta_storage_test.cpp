@@ -3,6 +3,7 @@
 // compares equal on lavapipe, as the decodes are exact and the sums run in the same order (a -0
 // may come back +0 where a path skips a zero term); within 1e-5 elsewhere.
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <tuple>
 
@@ -12,6 +13,8 @@
 #include "core/morph.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/random_mesh.h"
+#include "io/gltf_loader.h"
+#include "io/quantized_gltf.h"
 #include "render/morph_renderer.h"
 #include "render/morph_target_buffers.h"
 
@@ -187,6 +190,116 @@ TEST_F(DeltaStorageTest, activeTargetsBeyondTheUniformBlockOverflowInOrder) {
         SCOPED_TRACE(render::toString(path));
         expectReadBackMatches(mesh, path, TargetStorage::Dense, /*allActive=*/true);
     }
+    // snorm16's scale entries follow the terms: past the block too.
+    MorphMesh snorm = mesh;
+    std::string error;
+    ASSERT_TRUE(quantizeDeltas(snorm, DeltaFormat::Snorm16, &error)) << error;
+    expectReadBackMatches(snorm, MorphPath::Compute, TargetStorage::Dense, /*allActive=*/true);
+}
+
+// KHR_mesh_quantization files: the loader keeps the targets' codes and scales (1 / 32767,
+// 1 / 127, 1: not powers of two), and every path decodes code * scale as the CPU reference's
+// deltas hold it, bit for bit on lavapipe, the clamped -32768 / -128 codes included.
+struct QuantizedCase {
+    const char* name;
+    int positionType;
+    bool positionNormalized;
+};
+
+class QuantizedGltfStoreTest : public DeltaStorageTest {
+protected:
+    MorphMesh loadQuantized(const QuantizedCase& c, uint32_t seed) {
+        using namespace io::gltf_test;
+        std::vector<QuantizedTargetSpec> specs(6);
+        for (size_t k = 0; k < specs.size(); ++k) {
+            specs[k].positionType = c.positionType;
+            specs[k].positionNormalized = c.positionNormalized;
+            specs[k].normalType = k % 3 == 1 ? 0 : k % 3 == 2 ? kShort : kByte;
+            specs[k].sparseVertices = k >= 4;
+        }
+        const QuantizedGltf file = quantizedGltf(345, specs, seed);
+        std::string error;
+        const std::optional<Asset> asset = loadDoc(c.name, file.doc, file.blob, &error);
+        EXPECT_TRUE(asset) << error;
+        return asset ? asset->meshes.at(0).primitives.at(0).mesh : MorphMesh{};
+    }
+};
+
+constexpr QuantizedCase kQuantizedCases[] = {{"shortNormalized", io::gltf_test::kShort, true},
+                                             {"byteNormalized", io::gltf_test::kByte, true},
+                                             {"shortUnnormalized", io::gltf_test::kShort, false},
+                                             {"byteUnnormalized", io::gltf_test::kByte, false}};
+
+TEST_F(QuantizedGltfStoreTest, everyPathDecodesTheCodesBitForBit) {
+    for (const QuantizedCase& c : kQuantizedCases) {
+        SCOPED_TRACE(c.name);
+        const MorphMesh mesh = loadQuantized(c, 11);
+        ASSERT_EQ(mesh.deltaFormat, DeltaFormat::Snorm16);
+        for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+            SCOPED_TRACE(render::toString(path));
+            for (TargetStorage storage :
+                 {TargetStorage::Auto, TargetStorage::Dense, TargetStorage::Sparse}) {
+                expectReadBackMatches(mesh, path, storage);
+                if (path == MorphPath::Cpu) {
+                    break;  // the CPU path blends the MorphMesh; the storage does not apply
+                }
+            }
+        }
+    }
+}
+
+TEST_F(QuantizedGltfStoreTest, bundledQuantizedAssetsMatchBitForBit) {
+    for (const char* name :
+         {"assets/gltf/quantized.gltf",
+          "tests/data/gltf/AnimatedMorphCube/glTF-Quantized/AnimatedMorphCube.gltf"}) {
+        SCOPED_TRACE(name);
+        std::string error;
+        const std::optional<Asset> asset =
+            io::loadGltf(std::filesystem::path(VKMORPH_SOURCE_DIR) / name, &error);
+        ASSERT_TRUE(asset) << error;
+        const MorphMesh& mesh = asset->meshes.at(0).primitives.at(0).mesh;
+        ASSERT_EQ(mesh.deltaFormat, DeltaFormat::Snorm16);
+        for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+            SCOPED_TRACE(render::toString(path));
+            expectReadBackMatches(mesh, path, TargetStorage::Auto, /*allActive=*/true);
+        }
+    }
+}
+
+// The store holds 16-bit texels for such a file: 8 bytes per stored delta where f32 takes 12.
+TEST_F(QuantizedGltfStoreTest, storesSixteenBitsPerComponent) {
+    const MorphMesh mesh = loadQuantized(kQuantizedCases[0], 5);
+    ASSERT_EQ(mesh.deltaFormat, DeltaFormat::Snorm16);
+    MorphMesh floats = mesh;
+    std::string error;
+    ASSERT_TRUE(quantizeDeltas(floats, DeltaFormat::F32, &error)) << error;
+    vk::CommandRunner commands(*mContext);
+    auto quantized =
+        render::MorphTargetBuffers::create(*mContext, commands, mesh, TargetStorage::Dense, &error);
+    ASSERT_TRUE(quantized) << error;
+    auto f32 = render::MorphTargetBuffers::create(*mContext, commands, floats, TargetStorage::Dense,
+                                                  &error);
+    ASSERT_TRUE(f32) << error;
+    // Six targets' positions, and the normals of the four with NORMAL (k % 3 != 1).
+    const uint64_t deltas = uint64_t{mesh.vertexCount()} * (6 + 4);
+    EXPECT_EQ(quantized->deltaBytes(), deltas * storedDeltaBytes(DeltaFormat::Snorm16));
+    EXPECT_EQ(quantized->deltaBytes(), deltas * 8);
+    EXPECT_GE(f32->deltaBytes(), deltas * 12);
+}
+
+// A Snorm16 mesh whose deltas are not code * scale would blend other numbers on the GPU than
+// on the CPU: the store refuses it with a message.
+TEST_F(QuantizedGltfStoreTest, refusesDeltasThatAreNotCodesTimesTheScale) {
+    MorphMesh mesh = loadQuantized(kQuantizedCases[0], 5);
+    mesh.targets[0].deltas[7].position.x =
+        std::nextafter(mesh.targets[0].deltas[7].position.x, 2.0f);
+    vk::CommandRunner commands(*mContext);
+    std::string error;
+    EXPECT_FALSE(
+        render::MorphTargetBuffers::create(*mContext, commands, mesh, TargetStorage::Auto, &error));
+    EXPECT_NE(error.find("vertex 7: a delta is not a 16-bit code times the target's snorm16 scale"),
+              std::string::npos)
+        << error;
 }
 
 // Above 128 MiB of deltas, the storage-buffer range of lavapipe that used to be a wall: 1.5 M
