@@ -155,7 +155,12 @@ vkmorph_library(morph_io
     src/io/glb_container.cpp
     src/io/gltf_schema.cpp
     src/io/gltf_loader.cpp
+    src/io/texture_image.cpp
+    src/io/confined_path.cpp
+    src/io/mtl_loader.cpp
+    src/io/obj_materials.cpp
     src/io/gltf/resources.cpp
+    src/io/gltf/materials.cpp
     src/io/gltf/accessors.cpp
     src/io/gltf/sparse.cpp
     src/io/gltf/meshes.cpp

@@ -26,7 +26,8 @@ struct ExportedAttributes {
 ExportedAttributes exportedAttributes(const MorphMesh& mesh, std::span<const float> extras) {
     ExportedAttributes out;
     const std::vector<size_t> offsets = extraAttributeOffsets(mesh);
-    const uint32_t vertexCount = mesh.vertexCount();
+    // The file's vertices only: seam copies (MorphMesh::seamCopyOf) exist for drawing.
+    const uint32_t vertexCount = mesh.fileVertexCount();
     if (const int a = mesh.findExtra("TEXCOORD_0"); a >= 0 && mesh.objTexcoords.empty()) {
         const uint32_t components = mesh.extras[static_cast<size_t>(a)].components;
         const float* values = extras.data() + offsets[static_cast<size_t>(a)];
@@ -133,6 +134,8 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
                 v.normal = length > 0.0 ? glm::vec3(n / length) : v.normal;
             }
         }
+        // An OBJ split at UV seams writes the file's vertices, which come first.
+        vertices->resize(source->instances()[i]->fileVertexCount());
         worldVertices.push_back(std::move(*vertices));
     }
 

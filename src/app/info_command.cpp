@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@
 #include "app/commands.h"
 #include "core/messages.h"
 #include "core/morph.h"
+#include "io/messages.h"
 
 namespace morph::app {
 
@@ -43,6 +45,29 @@ std::optional<Bounds> worldBounds(const MorphSource& source, const FrameInput& f
         }
     }
     return any ? std::optional<Bounds>(bounds) : std::nullopt;
+}
+
+// One line per material the file gives the instance (none: the classic look), e.g.
+//     material 0 'red': OPAQUE, single-sided, base colour (1, 0, 0, 1), texture 512 x 512
+void printMaterials(const MorphMesh& mesh) {
+    for (size_t m = 0; m < mesh.materials.size(); ++m) {
+        const Material& material = mesh.materials[m];
+        const glm::vec4& c = material.baseColorFactor;
+        std::string texture = "no texture";
+        if (material.baseColorTexture && material.baseColorTexture->image) {
+            const Image& image = *material.baseColorTexture->image;
+            texture =
+                "texture " + std::to_string(image.width) + " x " + std::to_string(image.height);
+        }
+        std::printf("    material %zu %s: %s%s, %s, base colour (%.6g, %.6g, %.6g, %.6g), %s\n", m,
+                    io::quote(material.name).c_str(), toString(material.alphaMode),
+                    material.alphaMode == AlphaMode::Mask
+                        ? (" cutoff " + formatNumber(material.alphaCutoff)).c_str()
+                        : "",
+                    material.doubleSided ? "double-sided" : "single-sided",
+                    static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b),
+                    static_cast<double>(c.a), texture.c_str());
+    }
 }
 
 }  // namespace
@@ -82,8 +107,9 @@ int runInfo(const InfoCommand& command) {
     for (size_t i = 0; i < instances.size(); ++i) {
         std::printf("  instance %zu%s: %s, %s\n", i,
                     i < names.size() ? (" " + names[i]).c_str() : "",
-                    plural(instances[i]->vertexCount(), "vertex", "vertices").c_str(),
+                    plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
                     plural(instances[i]->targetCount(), "target", "targets").c_str());
+        printMaterials(*instances[i]);
     }
     const FrameInput atT = source->frameAt(t);
     if (const std::optional<Bounds> bounds = worldBounds(*source, atT)) {

@@ -34,7 +34,7 @@ public:
     std::vector<std::string> describeLines() const override {
         std::vector<std::string> lines;
         lines.push_back("kind: " + std::string(describe(kind())));
-        lines.push_back("mesh: " + std::to_string(mMesh.vertexCount()) + " vertices, " +
+        lines.push_back("mesh: " + std::to_string(mMesh.fileVertexCount()) + " vertices, " +
                         std::to_string(mMesh.triangleIndices.size() / 3) + " triangles, " +
                         std::to_string(mMesh.targetCount()) + " target(s)");
         for (size_t k = 0; k < mTargetNames.size(); ++k) {

@@ -99,6 +99,12 @@ struct MorphMesh {
     // that export writes the faces as they were. A glTF's TEXCOORD_0 is an extra instead.
     std::vector<glm::vec2> objTexcoords;
     std::vector<uint32_t> faceTexcoordIndices;
+    // OBJ input with a textured material only: a `v` whose corners name different `vt`s (a UV
+    // seam) is drawn as one vertex per distinct `vt`. Drawn vertex i < fileVertexCount() is still
+    // the file's vertex i; each further drawn vertex copies the file vertex seamCopyOf[j] (its
+    // position, normal, every target's delta and extra). faceIndices keep the file's numbering,
+    // so export writes the file's vertices and faces as they were.
+    std::vector<uint32_t> seamCopyOf;
     // The format the deltas were quantized to: every delta is exactly representable in it, so
     // the GPU paths store them in this format without further loss (core/delta_format.h).
     DeltaFormat deltaFormat = DeltaFormat::F32;
@@ -110,6 +116,11 @@ struct MorphMesh {
     std::vector<MaterialRange> materialRanges;
 
     uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
+    // The vertices the file has (what `info` reports and export writes): vertexCount() less the
+    // seam copies.
+    uint32_t fileVertexCount() const {
+        return vertexCount() - static_cast<uint32_t>(seamCopyOf.size());
+    }
     uint32_t targetCount() const { return static_cast<uint32_t>(targets.size()); }
     // The index of the extra attribute named `semantic`, or -1.
     int findExtra(const std::string& semantic) const;

@@ -16,6 +16,7 @@
 #include "io/glb_container.h"
 #include "io/gltf/animation.h"
 #include "io/gltf/context.h"
+#include "io/gltf/materials.h"
 #include "io/gltf/meshes.h"
 #include "io/gltf/nodes.h"
 #include "io/gltf/resources.h"
@@ -65,6 +66,9 @@ std::string tinygltfError(std::string_view err) {
                "missing (glTF 2.0 5.2)";
     }
     const size_t decode = text.find("Failed to decode 'uri'");
+    if (decode != std::string::npos && text.find("for image[", decode) != std::string::npos) {
+        return "images: an image's data: URI is not valid base64: " + text;
+    }
     if (decode != std::string::npos) {
         return "buffers: BUFFER_BYTE_LENGTH_MISMATCH: a buffer's data: URI is not valid base64 "
                "or does not decode to its declared byteLength";
@@ -287,11 +291,12 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
         glbBinBytes = chunks->bin ? chunks->bin->size() : 0;
     }
     gltf::Context ctx{model, limits, *asset, {}, {}};
+    ctx.resources = &guard;
     // In dependency order: nodes refer to meshes, animations to nodes and meshes.
-    const bool converted = checkAsset(ctx) && checkExtensions(ctx) &&
-                           gltf::checkBuffers(ctx, glbBinBytes) && gltf::convertMeshes(ctx) &&
-                           gltf::convertCameras(ctx) && gltf::convertNodes(ctx) && gltf::convertScenes(ctx) &&
-                           gltf::convertAnimations(ctx);
+    const bool converted =
+        checkAsset(ctx) && checkExtensions(ctx) && gltf::checkBuffers(ctx, glbBinBytes) &&
+        gltf::checkMaterials(ctx) && gltf::convertMeshes(ctx) && gltf::convertCameras(ctx) &&
+        gltf::convertNodes(ctx) && gltf::convertScenes(ctx) && gltf::convertAnimations(ctx);
     if (!converted) {
         return fail(ctx.problem);
     }

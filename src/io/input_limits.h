@@ -57,6 +57,16 @@ inline constexpr double kMaxAbsTime = 1e6;
 inline constexpr double kMaxAbsCoordinate = 1e6;
 }  // namespace scene_limits
 
+// Texture images (glTF images, OBJ map_Kd), checked against the width and height a PNG or JPEG
+// header states before a pixel is decoded, since decoding allocates width * height * 4 bytes at
+// once: a 20-byte header may claim 100000 x 100000.
+namespace texture_limits {
+// Vulkan guarantees maxImageDimension2D >= 4096; desktop GPUs and lavapipe offer 16384.
+inline constexpr uint32_t kMaxSide = 16384;
+// 64 Mpixel, 256 MiB of RGBA8: a 8192 x 8192 texture fits, a hostile header cannot ask for more.
+inline constexpr uint64_t kMaxPixels = uint64_t{1} << 26;
+}  // namespace texture_limits
+
 // The limits of both configurable loaders.
 struct InputLimits {
     ObjLimits obj;

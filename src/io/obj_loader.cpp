@@ -2,6 +2,8 @@
 #include "core/morph.h"
 #include "io/file_read.h"
 #include "io/messages.h"
+#include "io/obj_materials.h"
+#include "io/obj_text.h"
 
 #include <cerrno>
 #include <charconv>
@@ -18,6 +20,10 @@
 namespace morph::io {
 namespace {
 
+using obj_text::NumberStatus;
+using obj_text::parseFloat;
+using obj_text::Tokens;
+
 // Marks a corner that names no `vn`.
 constexpr uint32_t kNoNormal = std::numeric_limits<uint32_t>::max();
 
@@ -29,37 +35,6 @@ constexpr uint64_t kMaxIndexableCount = uint64_t{std::numeric_limits<uint32_t>::
 // float roundings of a normalized vector, as exporters print them with 6 to 9 digits.
 constexpr float kUnitTolerance = 1e-5f;
 
-bool isSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
-}
-
-// Splits a line into whitespace-separated tokens without allocating.
-class Tokens {
-public:
-    explicit Tokens(std::string_view line) : mRest(line) {}
-
-    bool next(std::string_view* token) {
-        size_t begin = 0;
-        while (begin < mRest.size() && isSpace(mRest[begin])) {
-            ++begin;
-        }
-        if (begin == mRest.size()) {
-            mRest = {};
-            return false;
-        }
-        size_t end = begin;
-        while (end < mRest.size() && !isSpace(mRest[end])) {
-            ++end;
-        }
-        *token = mRest.substr(begin, end - begin);
-        mRest.remove_prefix(end);
-        return true;
-    }
-
-private:
-    std::string_view mRest;
-};
-
 // A kind of element with its plural, for "the file has 38 vertices".
 struct Noun {
     const char* singular;
@@ -70,35 +45,6 @@ struct Noun {
 constexpr Noun kVertices{"vertex", "vertices"};
 constexpr Noun kNormals{"normal", "normals"};
 constexpr Noun kTexCoords{"texture coordinate", "texture coordinates"};
-
-enum class NumberStatus { Ok, Garbage, NonFinite };
-
-NumberStatus parseFloat(std::string_view token, float* value) {
-    // from_chars rejects a leading '+', which some exporters write.
-    if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+') {
-        token.remove_prefix(1);
-    }
-    const char* first = token.data();
-    const char* last = token.data() + token.size();
-    if (first == last) {
-        return NumberStatus::Garbage;
-    }
-    auto [ptr, ec] = std::from_chars(first, last, *value);
-    if (ec == std::errc::result_out_of_range && ptr == last) {
-        // Out of float range: a tiny value is an honest zero, a huge one cannot be stored.
-        double wide = 0.0;
-        auto [widePtr, wideEc] = std::from_chars(first, last, wide);
-        if (wideEc != std::errc() || widePtr != last) {
-            return NumberStatus::NonFinite;
-        }
-        *value = static_cast<float>(wide);
-        return std::isfinite(*value) ? NumberStatus::Ok : NumberStatus::NonFinite;
-    }
-    if (ec != std::errc() || ptr != last) {
-        return NumberStatus::Garbage;
-    }
-    return std::isfinite(*value) ? NumberStatus::Ok : NumberStatus::NonFinite;
-}
 
 bool parseInteger(std::string_view token, int64_t* value) {
     const char* last = token.data() + token.size();
@@ -116,6 +62,7 @@ struct Parser {
 
     uint64_t lineNumber = 0;
     Mesh mesh;
+    ObjMaterialUse materialUse;
     std::vector<glm::vec3> fileNormals;
     uint64_t texCoordCount = 0;
     std::vector<uint32_t> cornerNormals;    // per corner: index into fileNormals, or kNoNormal
@@ -354,8 +301,21 @@ struct Parser {
         if (keyword == "f") {
             return parseFace(tokens);
         }
-        // o, g, s, usemtl, mtllib, l, p and statements of the wider format (vp, curv, ...)
-        // carry nothing a morph pose needs; skipping them lets any exporter's output load.
+        if (keyword == "mtllib" || keyword == "usemtl") {
+            const std::string_view name = tokens.rest();
+            if (name.empty()) {
+                return fail("`" + std::string(keyword) + "` needs a name");
+            }
+            if (keyword == "mtllib") {
+                materialUse.libraries.push_back({std::string(name), lineNumber});
+            } else {
+                materialUse.runs.push_back(
+                    {static_cast<uint32_t>(mesh.faceSizes.size()), std::string(name), lineNumber});
+            }
+            return true;
+        }
+        // o, g, s, l, p and statements of the wider format (vp, curv, ...) carry nothing a
+        // morph pose needs; skipping them lets any exporter's output load.
         return true;
     }
 
@@ -511,28 +471,32 @@ struct Parser {
 }  // namespace
 
 std::optional<Mesh> parseObj(std::string_view text, std::string_view fileName, std::string* error,
-                             const ObjLimits& limits) {
+                             const ObjLimits& limits, ObjMaterialUse* materialUse) {
     Parser parser(fileName, error, limits);
     if (!parser.parse(text)) {
         return std::nullopt;
+    }
+    if (materialUse != nullptr) {
+        *materialUse = std::move(parser.materialUse);
     }
     return std::move(parser.mesh);
 }
 
 std::optional<Mesh> loadObj(const std::filesystem::path& path, std::string* error,
-                            const ObjLimits& limits) {
+                            const ObjLimits& limits, ObjMaterialUse* materialUse) {
     const std::optional<std::string> text = readFileBounded(path, limits.maxFileBytes, error);
     if (!text) {
         return std::nullopt;
     }
-    return parseObj(*text, path.string(), error, limits);
+    return parseObj(*text, path.string(), error, limits, materialUse);
 }
 
 std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPath,
                                          std::span<const std::string> targetPaths,
                                          std::string* error, const ObjLimits& limits) {
     std::vector<std::string> names{neutralPath.string()};
-    std::optional<Mesh> neutral = loadObj(neutralPath, error, limits);
+    ObjMaterialUse materialUse;
+    std::optional<Mesh> neutral = loadObj(neutralPath, error, limits, &materialUse);
     if (!neutral) {
         return std::nullopt;
     }
@@ -546,7 +510,12 @@ std::optional<MorphMesh> loadObjMorphSet(const std::filesystem::path& neutralPat
         targets.push_back(std::move(*target));
         names.push_back(path);
     }
-    return buildMorphMesh(*neutral, targets, names, error);
+    std::optional<MorphMesh> mesh = buildMorphMesh(*neutral, targets, names, error);
+    // Only the neutral's materials: the targets are poses of the same surface.
+    if (!mesh || !attachObjMaterials(neutralPath, materialUse, limits, &*mesh, error)) {
+        return std::nullopt;
+    }
+    return mesh;
 }
 
 }  // namespace morph::io

@@ -3,11 +3,13 @@
 // and the glTF reader (io/gltf/context.h). The options change inline code of the header (TinyGLTF's
 // default callbacks), so they must be the same in every translation unit (the one-definition rule).
 //
-// - No stb_image / stb_image_write: vkmorph draws geometry only, so images are never decoded;
-//   io/gltf/resources.cpp installs a no-op image callback (tinygltf requires one for images stored
-//   in buffer views).
-// - TINYGLTF_NO_EXTERNAL_IMAGE: external image files are never opened, so a texture URI cannot
-//   make the loader touch the file system at all.
+// - No stb_image / stb_image_write in tinygltf: it never decodes an image. io/gltf/resources.cpp
+//   installs an image callback that only keeps the bytes of data: URI images, and
+//   io/gltf/materials.cpp decodes the images that drawn primitives use (io/texture_image.h: PNG
+//   and JPEG, size-checked before decoding) from those bytes, from buffer views it has checked,
+//   or from files read through the same sandbox as buffers.
+// - TINYGLTF_NO_EXTERNAL_IMAGE: tinygltf never opens an external image file, so a texture URI
+//   reaches the file system only through that sandbox.
 //
 // tinygltf is third-party code that does not build cleanly under our warning flags, so its
 // warnings are silenced around the include only.

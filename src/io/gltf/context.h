@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,12 +33,19 @@ inline constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 // rounding of a float quaternion written with 6 or more digits, well below any real mistake.
 inline constexpr double kUnitLengthTolerance = 0.005;
 
+struct ResourceGuard;
+
 struct Context {
     const tinygltf::Model& model;
     const GltfLimits& limits;
     Asset& asset;
     std::string problem;              // the fatal problem, once a step has failed
     std::vector<char> boundsChecked;  // per accessor: min/max compared already
+    // Where images come from (io/gltf/resources.h): external files through the sandbox, and the
+    // bytes of data: URIs. Null: the asset's images cannot be read (every texture is ignored).
+    ResourceGuard* resources = nullptr;
+    // Per image: decoded once, on its first use by a drawn primitive, then shared.
+    std::vector<std::shared_ptr<const Image>> decodedImages;
 
     // Records the problem; returns false so that a step can `return ctx.fail(...)`.
     bool fail(std::string text) {

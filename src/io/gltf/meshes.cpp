@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/morph.h"
+#include "io/gltf/materials.h"
 
 namespace morph::io::gltf {
 namespace {
@@ -249,7 +250,18 @@ bool convertPrimitive(Context& ctx, const tinygltf::Primitive& primitive, const 
         generateNormals(mesh);
         out->flatNormals = true;
     }
-    return decodeTargets(ctx, primitive, where, targetNames, vertexCount, hasNormals, out);
+    if (!decodeTargets(ctx, primitive, where, targetNames, vertexCount, hasNormals, out)) {
+        return false;
+    }
+    // One material for the whole primitive (§3.7.2.1), the spec's default without one.
+    Material material;
+    if (!primitiveMaterial(ctx, primitive.material, mesh.findExtra("TEXCOORD_0") >= 0, where,
+                           &material)) {
+        return false;
+    }
+    mesh.materials = {std::move(material)};
+    mesh.materialRanges = {MaterialRange{0, static_cast<uint32_t>(mesh.triangleIndices.size()), 0}};
+    return true;
 }
 
 bool convertMesh(Context& ctx, size_t meshIndex, AssetMesh* out) {

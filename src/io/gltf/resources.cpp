@@ -1,5 +1,7 @@
 #include "io/gltf/resources.h"
 
+#include "io/confined_path.h"
+
 #include <cctype>
 #include <fstream>
 #include <system_error>
@@ -49,35 +51,6 @@ bool startsWithNoCase(std::string_view text, std::string_view prefix) {
     return true;
 }
 
-bool hasDotDotComponent(std::string_view uri) {
-    size_t begin = 0;
-    while (begin <= uri.size()) {
-        size_t end = uri.find_first_of("/\\", begin);
-        if (end == std::string_view::npos) {
-            end = uri.size();
-        }
-        if (uri.substr(begin, end - begin) == "..") {
-            return true;
-        }
-        begin = end + 1;
-    }
-    return false;
-}
-
-// True when `path` is `folder` or lies below it; both canonical.
-bool isInside(const fs::path& folder, const fs::path& path) {
-    auto p = path.begin();
-    for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
-        if (f->empty()) {
-            continue;  // a trailing separator yields an empty last element
-        }
-        if (p == path.end() || *p != *f) {
-            return false;
-        }
-    }
-    return true;
-}
-
 // Maps the path tinygltf built (base dir + '/' + percent-decoded URI) back to the URI and checks
 // it. Returns false without a refusal for paths that are not ours to judge: tinygltf also tries
 // "./uri" (the working directory) after the base directory, which must simply not be found.
@@ -89,10 +62,7 @@ bool resolveResource(ResourceGuard& guard, const std::string& joined, fs::path* 
     if (uri.empty()) {
         return false;
     }
-    if (uri.find('\0') != std::string_view::npos) {
-        guard.reject(uri, "a NUL byte is not allowed");
-        return false;
-    }
+    // Before the path rule: a URI scheme would otherwise be read as a relative file name.
     if (startsWithNoCase(uri, "file:")) {
         guard.reject(uri, "file: URIs are not allowed (use a relative path)");
         return false;
@@ -101,24 +71,11 @@ bool resolveResource(ResourceGuard& guard, const std::string& joined, fs::path* 
         guard.reject(uri, "only relative paths and base64 data: URIs are supported");
         return false;
     }
-    if (uri[0] == '/' || uri[0] == '\\') {
-        guard.reject(uri, "absolute paths are not allowed");
+    std::string why;
+    if (!confinedPath(guard.folder, guard.folder, uri, resolved, &why)) {
+        guard.reject(uri, why);
         return false;
     }
-    if (hasDotDotComponent(uri)) {
-        guard.reject(uri, "'..' path components are not allowed");
-        return false;
-    }
-    std::error_code ec;
-    const fs::path candidate = fs::weakly_canonical(guard.folder / fs::path(std::string(uri)), ec);
-    if (ec) {
-        return false;
-    }
-    if (!isInside(guard.folder, candidate)) {
-        guard.reject(uri, "it resolves (through a symbolic link) outside the asset's folder");
-        return false;
-    }
-    *resolved = candidate;
     return true;
 }
 
@@ -184,25 +141,51 @@ bool refuseWriteWholeFile(std::string* err, const std::string&, const std::vecto
     return false;
 }
 
-// Images are never decoded: vkmorph draws geometry only. tinygltf insists on a loader for
-// images stored in buffer views; this one accepts them without touching the bytes.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
+// tinygltf calls this for images in data: URIs (bytes already base64-decoded) and in buffer
+// views. Nothing is decoded here: materials.cpp decodes only the images that drawn primitives
+// use. A data: URI's bytes exist nowhere else afterwards, so they are kept; a buffer view's
+// are read again after the views have been checked (tinygltf hands them over unchecked).
+bool keepEmbeddedImage(tinygltf::Image* image, const int index, std::string*, std::string*, int,
+                       int, const unsigned char* bytes, int size, void* userData) {
+    if (image->bufferView >= 0 || bytes == nullptr || size <= 0) {
+        return true;
+    }
+    auto& guard = *static_cast<ResourceGuard*>(userData);
+    ResourceGuard::EmbeddedImage& kept = guard.embeddedImages[index];
+    kept.bytes.assign(bytes, bytes + size);
+    kept.mimeType = image->mimeType;
     return true;
+}
+
+int hexDigit(char c) {
+    if (c >= '0' && c <= '9') {
+        return c - '0';
+    }
+    const int lower = std::tolower(static_cast<unsigned char>(c));
+    return lower >= 'a' && lower <= 'f' ? lower - 'a' + 10 : -1;
+}
+
+// RFC 3986 §2.1: "%XY" is the byte 0xXY; anything else is kept as written.
+std::string percentDecoded(std::string_view uri) {
+    std::string out;
+    out.reserve(uri.size());
+    for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size() && hexDigit(uri[i + 1]) >= 0 &&
+            hexDigit(uri[i + 2]) >= 0) {
+            out.push_back(static_cast<char>(hexDigit(uri[i + 1]) * 16 + hexDigit(uri[i + 2])));
+            i += 2;
+        } else {
+            out.push_back(uri[i]);
+        }
+    }
+    return out;
 }
 
 }  // namespace
 
 bool guardResources(const fs::path& path, uint64_t maxFileBytes, ResourceGuard* guard,
                     tinygltf::TinyGLTF* loader, std::string* problem) {
-    fs::path parent = path.parent_path();
-    if (parent.empty()) {
-        parent = ".";
-    }
-    std::error_code ec;
-    guard->folder = fs::weakly_canonical(fs::absolute(parent, ec), ec);
-    if (ec) {
-        *problem = "cannot resolve its folder: " + ec.message();
+    if (!canonicalFolderOf(path, &guard->folder, problem)) {
         return false;
     }
     const std::string baseDir = guard->folder.string();
@@ -216,8 +199,27 @@ bool guardResources(const fs::path& path, uint64_t maxFileBytes, ResourceGuard* 
     callbacks.WriteWholeFile = &refuseWriteWholeFile;
     callbacks.user_data = guard;
     loader->SetFsCallbacks(callbacks);
-    loader->SetImageLoader(&skipImage, nullptr);
+    loader->SetImageLoader(&keepEmbeddedImage, guard);
     return true;
+}
+
+bool readResource(ResourceGuard& guard, std::string_view uri, std::vector<uint8_t>* bytes,
+                  std::string* problem) {
+    const std::string joined = guard.prefix + percentDecoded(uri);
+    std::string err;
+    if (guardedReadWholeFile(bytes, &err, joined, &guard)) {
+        return true;
+    }
+    if (!guard.rejection.empty()) {
+        *problem = guard.rejection;
+    } else {
+        std::error_code ec;
+        *problem = quoteEscaped(uri) + ": " +
+                   (fs::exists(guard.folder / fs::path(joined.substr(guard.prefix.size())), ec)
+                        ? "cannot be read (" + err + ")"
+                        : std::string("no such file in the asset's folder"));
+    }
+    return false;
 }
 
 // In a GLB (§4.4.3.3) only buffers[0] may be the BIN chunk, which may be longer than its

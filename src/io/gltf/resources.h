@@ -7,9 +7,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/gltf/context.h"
 
@@ -20,6 +22,15 @@ struct ResourceGuard {
     std::string prefix;            // folder as tinygltf joins it, ending in '/'
     uint64_t maxFileBytes = 0;
     std::string rejection;  // the first refusal, reported instead of tinygltf's "not found"
+    // The bytes of each image given as a data: URI, by image index, with the media type the
+    // URI states ("" for application/octet-stream and the like): tinygltf decodes the base64
+    // and hands the bytes to the image callback, which keeps them here for io/gltf/materials.cpp
+    // (tinygltf keeps no uri for such an image).
+    struct EmbeddedImage {
+        std::vector<uint8_t> bytes;
+        std::string mimeType;
+    };
+    std::map<int, EmbeddedImage> embeddedImages;
 
     void reject(std::string_view uri, std::string_view why);
 };
@@ -29,6 +40,12 @@ struct ResourceGuard {
 // cannot be resolved.
 bool guardResources(const std::filesystem::path& path, uint64_t maxFileBytes, ResourceGuard* guard,
                     tinygltf::TinyGLTF* loader, std::string* problem);
+
+// Reads a file the asset refers to by `uri` (percent-encoded, relative to the asset's folder)
+// through the same sandbox and size limit as its buffers. False with *problem (the sandbox's
+// refusal, or why the file cannot be read) otherwise.
+bool readResource(ResourceGuard& guard, std::string_view uri, std::vector<uint8_t>* bytes,
+                  std::string* problem);
 
 // Buffer rules tinygltf does not check: a data: URI's media type (§5.10), and in a GLB
 // (glbBinBytes: the BIN chunk's length, 0 without one; nullopt for .gltf) which buffer may be the
