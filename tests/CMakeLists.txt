@@ -35,6 +35,7 @@ vkmorph_test(io_tests
     SOURCES io/obj_loader_test.cpp io/obj_writer_test.cpp io/image_io_test.cpp io/animation_output_test.cpp io/scene_loader_test.cpp
         io/gltf_loader_test.cpp io/gltf_resources_test.cpp io/gltf_accessors_test.cpp
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
+        io/gltf_materials_test.cpp io/texture_image_test.cpp io/obj_materials_test.cpp
         io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
     LIBS morph_io GIF::GIF LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
