@@ -19,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -28,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/image_io.h"
 #include "tools/gltf_writer.h"
 
 namespace {
@@ -68,6 +70,13 @@ void addObjFiles(std::vector<OutputFile>& files) {
         {"huge_neutral.obj", "v 1e36 0 0\nv 0 1e36 0\nv 0 0 1e36\nf 1 2 3\n"},
         {"huge_target.obj", "v 2e36 0 0\nv 0 2e36 0\nv 0 0 2e36\nf 1 2 3\n"},
         {"empty.obj", ""},
+        // Materials (io/obj_materials.h): the library, and OBJs whose mtllib or usemtl fail.
+        {"materials.mtl", "newmtl skin\nKd 1 0.5 0.25\nd 0.5\n"},
+        {"broken_map.mtl", "newmtl broken_map\nmap_Kd ../gltf/valid_base.gltf\n"},
+        {"map_kd_dotdot.obj", std::string("mtllib broken_map.mtl\n") + kNeutralObj},
+        {"mtllib_missing.obj", std::string("mtllib no_such_library.mtl\n") + kNeutralObj},
+        {"mtllib_dotdot.obj", std::string("mtllib ../obj/materials.mtl\n") + kNeutralObj},
+        {"usemtl_unknown.obj", std::string("mtllib materials.mtl\nusemtl bone\n") + kNeutralObj},
         {"only_comments.obj", "# nothing here\n# but comments\n\n   # and blanks\n"},
         {"garbage_lines_only.obj", "hello world\nthis is not an obj file\n@@@ ### !!!\n"},
         {"garbage_token_in_vertex.obj", "v 0 0 0\nv 1 zork 0\nv 0 1 0\nf 1 2 3\n"},
@@ -201,6 +210,138 @@ void setBuffer(Json& g, const BufferValues& values) {
 
 Json identityMatrix() {
     return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+}
+
+// ------------------------------------------------------------------ materials and images
+
+// A 4 x 4 PNG, encoded by vkmorph's own encoder (io/image_io.h) at a fixed level.
+Bytes smallPng() {
+    morph::Image image;
+    image.width = 4;
+    image.height = 4;
+    image.rgba.assign(4 * 4 * 4, 0);
+    for (size_t i = 0; i < image.rgba.size(); ++i) {
+        image.rgba[i] = static_cast<uint8_t>(i * 7);
+    }
+    std::string error;
+    const std::optional<std::string> png = morph::io::encodePng(image, 9, &error);
+    return png ? Bytes(png->begin(), png->end()) : Bytes{};
+}
+
+// The first bytes of a baseline JPEG of 8 x 8 grey pixels: SOI, SOF0, then with `scan` the
+// start of a scan (SOS) and entropy-coded bytes, never the end-of-image marker.
+Bytes jpegStart(bool scan) {
+    Bytes b = {0xff, 0xd8,                                        // SOI
+               0xff, 0xc0, 0, 11, 8, 0, 8, 0, 8, 1, 1, 0x11, 0};  // SOF0: 8x8, 1 component
+    if (scan) {
+        const Bytes sos = {0xff, 0xda, 0, 8, 1, 1, 0, 0, 63, 0, 0x12, 0x34, 0x56, 0x78};
+        b.insert(b.end(), sos.begin(), sos.end());
+    }
+    return b;
+}
+
+// A PNG signature and IHDR (CRC included) claiming 100000 x 100000 RGBA pixels, and no more.
+Bytes oversizePngHeader() {
+    return {0x89, 'P',  'N',  'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I',  'H',  'D',  'R', 0,
+            1,    0x86, 0xa0, 0,   1,    0x86, 0xa0, 8,    6, 0, 0, 0,  0xa8, 0x52, 0x0b, 0xc8};
+}
+
+std::string imageDataUri(const char* mimeType, const Bytes& bytes) {
+    return std::string("data:") + mimeType + ";base64," + writer::base64(bytes);
+}
+
+// Gives the base asset's primitive TEXCOORD_0 (the sparse values' 24 bytes, as three VEC2) and
+// material 0, whose base colour texture is `image`.
+void texture(Json& g, const Json& image) {
+    g["accessors"].push_back(accessor(6, writer::kFloat, 3, "VEC2"));
+    Json& primitive = g["meshes"][0]["primitives"][0];
+    primitive["attributes"]["TEXCOORD_0"] = g["accessors"].size() - 1;
+    primitive["material"] = 0;
+    g["materials"] =
+        Json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+    g["textures"] = Json::array({{{"source", 0}}});
+    g["images"] = Json::array({image});
+}
+
+void addMaterialFiles(std::vector<OutputFile>& files) {
+    Bytes truncatedPng = smallPng();
+    truncatedPng.resize(truncatedPng.size() / 2);
+    Bytes corruptPng = smallPng();
+    corruptPng[corruptPng.size() - 16] ^= 0x5a;  // inside IDAT: its CRC fails
+    using Edit = std::function<void(Json&)>;
+    const std::pair<const char*, Edit> edits[] = {
+        {"material_alpha_mode_invalid.gltf",
+         [](Json& g) {
+             g["materials"] = Json::array({{{"alphaMode", "GLASS"}}});
+             g["meshes"][0]["primitives"][0]["material"] = 0;
+         }},
+        {"material_index_out_of_range.gltf",
+         [](Json& g) { g["meshes"][0]["primitives"][0]["material"] = 3; }},
+        {"material_base_color_factor_out_of_range.gltf",
+         [](Json& g) {
+             g["materials"] = Json::array(
+                 {{{"pbrMetallicRoughness", {{"baseColorFactor", {1.0, 1.5, 0.0, 1.0}}}}}});
+             g["meshes"][0]["primitives"][0]["material"] = 0;
+         }},
+        {"texture_index_out_of_range.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "texture.png"}});
+             g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 9;
+         }},
+        {"texture_source_out_of_range.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "texture.png"}});
+             g["textures"][0]["source"] = 5;
+         }},
+        {"sampler_wrap_invalid.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "texture.png"}});
+             g["samplers"] = Json::array({{{"wrapS", 1234}}});
+             g["textures"][0]["sampler"] = 0;
+         }},
+        {"image_uri_dotdot.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "../obj/neutral.obj"}});
+         }},
+        {"image_uri_absolute.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "/etc/passwd"}});
+         }},
+        {"image_missing.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", "no_such_texture.png"}});
+         }},
+        {"image_png_truncated.gltf",
+         [&](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/png", truncatedPng)}});
+         }},
+        {"image_png_corrupt.gltf",
+         [&](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/png", corruptPng)}});
+         }},
+        {"image_jpeg_truncated.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/jpeg", jpegStart(true))}});
+         }},
+        {"image_jpeg_corrupt.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/jpeg", jpegStart(false))}});
+         }},
+        {"image_png_oversize_header.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/png", oversizePngHeader())}});
+         }},
+        {"image_gif.gltf",
+         [](Json& g) {
+             texture(g, {{"uri", imageDataUri("image/gif", {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1,
+                                                            0, 0, 0, 0})}});
+         }},
+    };
+    for (const auto& [name, edit] : edits) {
+        Json g = baseGltf();
+        edit(g);
+        files.push_back({std::string("gltf/") + name, pretty(g)});
+    }
 }
 
 // Each defect as an edit of the base asset.
@@ -385,6 +526,8 @@ void addGltfFiles(std::vector<OutputFile>& files) {
     shortBin.resize(100);
     files.push_back({"gltf/short.bin", toString(shortBin)});
 
+    addMaterialFiles(files);
+
     // Not JSON at all, or not complete JSON.
     files.push_back({"gltf/invalid_json.gltf",
                      "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [ {\"nodes\": [0] } ,\n"});
@@ -509,6 +652,28 @@ void addGlbFiles(std::vector<OutputFile>& files) {
         Json g = baseGlbJson();
         g["accessors"][0]["count"] = 0;
         files.push_back({"glb/accessor_count_zero.glb", canonicalGlb(g, bin)});
+    }
+    // Images in a bufferView of the BIN chunk, after the base buffer's 124 bytes.
+    const std::pair<const char*, std::pair<const char*, Bytes>> images[] = {
+        {"image_bufferview_jpeg_truncated.glb", {"image/jpeg", jpegStart(true)}},
+        {"image_bufferview_png_corrupt.glb",
+         {"image/png",
+          [] {
+              Bytes png = smallPng();
+              png[png.size() - 16] ^= 0x5a;
+              return png;
+          }()}},
+        {"image_bufferview_png_oversize_header.glb", {"image/png", oversizePngHeader()}},
+    };
+    for (const auto& [name, image] : images) {
+        Bytes withImage = bin;
+        withImage.insert(withImage.end(), image.second.begin(), image.second.end());
+        Json g = baseGlbJson();
+        g["buffers"][0]["byteLength"] = withImage.size();
+        g["bufferViews"].push_back(
+            bufferView(kBaseBufferBytes, static_cast<int>(image.second.size())));
+        texture(g, {{"bufferView", g["bufferViews"].size() - 1}, {"mimeType", image.first}});
+        files.push_back({std::string("glb/") + name, canonicalGlb(g, withImage)});
     }
 }
 
