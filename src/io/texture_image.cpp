@@ -148,17 +148,33 @@ std::optional<Image> decodeTextureImage(std::span<const uint8_t> bytes, std::str
     }
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int length = static_cast<int>(bytes.size());
-    // The header alone: the stated size is checked before decoding allocates for it.
-    int width = 0;
-    int height = 0;
-    int channels = 0;
-    if (stbi_info_from_memory(data, length, &width, &height, &channels) == 0) {
-        *problem = std::string("corrupt ") + formatName + ": " + stbi_failure_reason();
+    // The header alone: the stated size is checked before decoding allocates for it. A PNG's
+    // comes from its IHDR chunk (signature, length, "IHDR", width, height; big-endian), read
+    // here because stb_image's header scan refuses images over 2^30 bytes as "unknown image
+    // type" instead of saying how big they are.
+    uint64_t w = 0;
+    uint64_t h = 0;
+    if (format == Format::Png && bytes.size() >= 24 &&
+        std::memcmp(bytes.data() + 12, "IHDR", 4) == 0) {
+        w = bigEndian32(bytes.data() + 16);
+        h = bigEndian32(bytes.data() + 20);
+    } else {
+        int width = 0;
+        int height = 0;
+        int channels = 0;
+        if (stbi_info_from_memory(data, length, &width, &height, &channels) == 0) {
+            *problem = std::string("corrupt ") + formatName + ": " + stbi_failure_reason();
+            return std::nullopt;
+        }
+        w = static_cast<uint64_t>(std::max(width, 0));
+        h = static_cast<uint64_t>(std::max(height, 0));
+    }
+    if (w == 0 || h == 0) {
+        *problem = std::string("corrupt ") + formatName + ": it states a size of " + str(w) +
+                   " x " + str(h) + " pixels";
         return std::nullopt;
     }
-    const auto w = static_cast<uint64_t>(width);
-    const auto h = static_cast<uint64_t>(height);
-    if (width <= 0 || height <= 0 || w > texture_limits::kMaxSide || h > texture_limits::kMaxSide ||
+    if (w > texture_limits::kMaxSide || h > texture_limits::kMaxSide ||
         w * h > texture_limits::kMaxPixels) {
         *problem = std::string(formatName) + " of " + str(w) + " x " + str(h) +
                    " pixels, more than the limit of " + str(texture_limits::kMaxSide) +
@@ -168,10 +184,18 @@ std::optional<Image> decodeTextureImage(std::span<const uint8_t> bytes, std::str
     if (format == Format::Png ? !checkPngChunks(bytes, problem) : !checkJpegEnd(bytes, problem)) {
         return std::nullopt;
     }
+    int width = 0;
+    int height = 0;
+    int channels = 0;
     std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
         stbi_load_from_memory(data, length, &width, &height, &channels, 4), &stbi_image_free);
     if (!pixels) {
         *problem = std::string("corrupt ") + formatName + ": " + stbi_failure_reason();
+        return std::nullopt;
+    }
+    if (static_cast<uint64_t>(width) != w || static_cast<uint64_t>(height) != h) {
+        *problem = std::string("corrupt ") + formatName + ": it decodes to " + str(width) + " x " +
+                   str(height) + " pixels, not the " + str(w) + " x " + str(h) + " it states";
         return std::nullopt;
     }
     Image image;
