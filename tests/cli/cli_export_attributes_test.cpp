@@ -12,6 +12,7 @@
 #include "core/asset.h"
 #include "core/morph.h"
 #include "io/gltf_loader.h"
+#include "io/image_io.h"
 #include "io/obj_loader.h"
 
 namespace morph::test {
@@ -74,6 +75,73 @@ TEST_F(CliExportAttributesTest, objTextureCoordinatesRoundTripTheirCorners) {
         EXPECT_EQ(linesOf(written, "f"), linesOf(faces, "f")) << written;
         EXPECT_EQ(linesOf(written, "vt"), linesOf(texcoords, "vt")) << written;
     }
+}
+
+TEST_F(CliExportAttributesTest, objTexturedMaterialSplitAtSeamsExportsTheFileAsItWas) {
+    // The grid above with a map_Kd material: vertex 5 has vt 5, 3 and 4 and vertex 2 has vt 8
+    // and 7, so drawing splits them, and export must still write the file's 9 vertices and its
+    // faces, exactly as without the material.
+    const std::string faces =
+        "f 1/9/1 2/8/2 5/5/5 4/6/4\n"
+        "f 2/7/2 3/1/3 6/2/6 5/3/5\n"
+        "f 4//4 5//5 8//8 7//7\n"
+        "f 5/4/5 6/4/6 9/4/9 8/4/8\n";
+    const std::string texcoords =
+        "vt 0 0\nvt 0.5 0\nvt 1 0\nvt 0 0.5\nvt 0.5 0.5\nvt 1 0.5\nvt 0 1\nvt 0.5 1\nvt 1 1\n";
+    auto pose = [&](float lift, const std::string& head) {
+        std::string text = head;
+        for (int i = 0; i < 9; ++i) {
+            text += "v " + std::to_string(i % 3) + " " + std::to_string(i / 3) + " " +
+                    std::to_string(lift * static_cast<float>(i)) + "\n";
+        }
+        for (int i = 0; i < 9; ++i) {
+            text += "vn 0 0 1\n";
+        }
+        return text + texcoords + faces;
+    };
+    // A 2 x 2 PNG of (255, 128, 0, 255) pixels, written by the project's own encoder.
+    Image image;
+    image.width = 2;
+    image.height = 2;
+    image.rgba = {255, 128, 0, 255, 255, 128, 0, 255, 255, 128, 0, 255, 255, 128, 0, 255};
+    std::string error;
+    ASSERT_TRUE(io::writePng(mDir / "albedo.png", image, &error)) << error;
+    std::ofstream(mDir / "grid.mtl") << "newmtl painted\nKd 1 1 1\nmap_Kd albedo.png\n";
+    const fs::path plain = mDir / "plain_neutral.obj";
+    const fs::path textured = mDir / "textured_neutral.obj";
+    const fs::path target = mDir / "textured_lifted.obj";
+    std::ofstream(plain) << pose(0.0f, "");
+    std::ofstream(textured) << pose(0.0f, "mtllib grid.mtl\nusemtl painted\n");
+    std::ofstream(target) << pose(0.25f, "");
+    const auto mesh = io::loadObjMorphSet(textured, {}, &error);
+    ASSERT_TRUE(mesh) << error;
+    ASSERT_FALSE(mesh->seamCopyOf.empty()) << "the test needs a seam";
+    for (const char* path : {"vertex", "compute", "cpu"}) {
+        SCOPED_TRACE(path);
+        std::string written[2];
+        for (int t = 0; t < 2; ++t) {
+            const fs::path out = mDir / (std::string(path) + std::to_string(t) + ".obj");
+            const RunResult r =
+                run({"--validation", "export", (t == 0 ? plain : textured).string(), "--target",
+                     target.string(), "--weights", "0.5", "--path", path, "--out", out.string()});
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            written[t] = readText(out);
+        }
+        for (const char* keyword : {"v", "vn", "vt", "f"}) {
+            EXPECT_EQ(linesOf(written[1], keyword), linesOf(written[0], keyword)) << keyword;
+        }
+        EXPECT_EQ(linesOf(written[1], "v").size(), 9u);
+        EXPECT_EQ(linesOf(written[1], "f"), linesOf(faces, "f"));
+    }
+    const RunResult info = run({"info", textured.string(), "--target", target.string()});
+    ASSERT_EQ(info.exitCode, 0) << info.err;
+    EXPECT_NE(info.out.find("mesh: 9 vertices"), std::string::npos) << info.out;
+    EXPECT_NE(info.out.find("instance 0: 9 vertices"), std::string::npos) << info.out;
+    EXPECT_NE(
+        info.out.find("    material 0 'painted': OPAQUE, double-sided, base colour (1, 1, 1, 1), "
+                      "texture 2 x 2\n"),
+        std::string::npos)
+        << info.out;
 }
 
 // A little-endian float blob for a glTF buffer.
