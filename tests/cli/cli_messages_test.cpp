@@ -11,6 +11,7 @@
 
 #include "cli/cli_support.h"
 #include "io/obj_loader.h"
+#include "test_data.h"
 
 namespace morph::test {
 namespace {
@@ -155,6 +156,26 @@ TEST_F(CliTest, infoShowsInstancesWorldBoundsAndTheWeightsAtTime) {
     ASSERT_EQ(timed.exitCode, 0) << timed.err;
     EXPECT_NE(timed.out.find("at t = 0.5 s:"), std::string::npos) << timed.out;
     EXPECT_NE(timed.out.find("weights ["), std::string::npos) << timed.out;
+
+    // Each instance's materials, after its line: MorphPrimitivesTest's two primitives are red and
+    // green, both with the 512 x 512 JPEG.
+    const RunResult textured =
+        run({"info", khronosSample("MorphPrimitivesTest/glTF/MorphPrimitivesTest.gltf").string()});
+    ASSERT_EQ(textured.exitCode, 0) << textured.err;
+    EXPECT_NE(
+        textured.out.find(" mesh.mesh.0: 21 vertices, 1 target\n    material 0 'red': OPAQUE, "
+                          "single-sided, base colour (1, 0, 0, 1), texture 512 x 512\n"),
+        std::string::npos)
+        << textured.out;
+    EXPECT_NE(textured.out.find("    material 0 'green': OPAQUE, single-sided, base colour "
+                                "(0, 1, 0, 1), texture 512 x 512\n"),
+              std::string::npos)
+        << textured.out;
+    // A primitive without a material draws with the spec's default, and says so.
+    EXPECT_NE(glb.out.find("    material 0 '': OPAQUE, single-sided, base colour (1, 1, 1, 1), "
+                           "no texture\n"),
+              std::string::npos)
+        << glb.out;
 }
 
 // The plan's rows as name -> value maps.
