@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +14,7 @@
 #include "core/delta_format.h"
 #include "core/messages.h"
 #include "core/morph.h"
+#include "io/messages.h"
 
 namespace morph::app {
 
@@ -79,6 +81,29 @@ std::string quantizedDeltasNote(const MorphMesh& mesh) {
     return note;
 }
 
+// One line per material the file gives the instance (none: the classic look), e.g.
+//     material 0 'red': OPAQUE, single-sided, base colour (1, 0, 0, 1), texture 512 x 512
+void printMaterials(const MorphMesh& mesh) {
+    for (size_t m = 0; m < mesh.materials.size(); ++m) {
+        const Material& material = mesh.materials[m];
+        const glm::vec4& c = material.baseColorFactor;
+        std::string texture = "no texture";
+        if (material.baseColorTexture && material.baseColorTexture->image) {
+            const Image& image = *material.baseColorTexture->image;
+            texture =
+                "texture " + std::to_string(image.width) + " x " + std::to_string(image.height);
+        }
+        std::printf("    material %zu %s: %s%s, %s, base colour (%.6g, %.6g, %.6g, %.6g), %s\n", m,
+                    io::quote(material.name).c_str(), toString(material.alphaMode),
+                    material.alphaMode == AlphaMode::Mask
+                        ? (" cutoff " + formatNumber(material.alphaCutoff)).c_str()
+                        : "",
+                    material.doubleSided ? "double-sided" : "single-sided",
+                    static_cast<double>(c.r), static_cast<double>(c.g), static_cast<double>(c.b),
+                    static_cast<double>(c.a), texture.c_str());
+    }
+}
+
 }  // namespace
 
 void InfoCommand::addOptions(CLI::App* command) {
@@ -119,6 +144,11 @@ int runInfo(const InfoCommand& command) {
                     plural(instances[i]->vertexCount(), "vertex", "vertices").c_str(),
                     plural(instances[i]->targetCount(), "target", "targets").c_str(),
                     quantizedDeltasNote(*instances[i]).c_str());
+}
+
+                    plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
+                    plural(instances[i]->targetCount(), "target", "targets").c_str());
+        printMaterials(*instances[i]);
     }
     const FrameInput atT = source->frameAt(t);
     if (const std::optional<Bounds> bounds = worldBounds(*source, atT)) {
