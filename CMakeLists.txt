@@ -50,7 +50,8 @@ find_program(SPIRV_VAL spirv-val REQUIRED)
 # specialization constant, captures (so the tested binary is the drawn one);
 # morph_vert_no_stores is the same code without the capture store, for devices that lack
 # vertexPipelineStoresAndAtomics; morph_vert_streamsN read the first N position deltas as vertex
-# attributes (see morph.vert).
+# attributes (see morph.vert). The *_shading vertex shaders add the outputs of the shading views
+# (shading.frag, shared/shading_attributes.glsl) and draw only (no stores, no delta streams).
 set(VKMORPH_SHADERS
     "morph_vert|morph.vert|"
     "morph_vert_no_stores|morph.vert|-DMORPH_NO_VERTEX_STORES"
@@ -60,6 +61,9 @@ set(VKMORPH_SHADERS
     "morph_vert_streams8|morph.vert|-DMORPH_DELTA_STREAMS=8"
     "mesh_vert|mesh.vert|"
     "mesh_frag|mesh.frag|"
+    "morph_vert_shading|morph.vert|-DMORPH_SHADING_VIEWS -DMORPH_NO_VERTEX_STORES"
+    "mesh_vert_shading|mesh.vert|-DMORPH_SHADING_VIEWS"
+    "shading_frag|shading.frag|"
     "morph_comp|morph.comp|")
 set(VKMORPH_SHADER_HEADERS)
 set(VKMORPH_SHADER_SPVS)
@@ -76,6 +80,7 @@ foreach(entry ${VKMORPH_SHADERS})
     set(defines "")
     if(partCount GREATER 2)
         list(GET parts 2 defines)
+        separate_arguments(defines UNIX_COMMAND "${defines}")
     endif()
     set(header ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.h)
     set(spv ${VKMORPH_GENERATED_DIR}/shaders/${symbol}.spv)

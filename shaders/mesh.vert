@@ -6,6 +6,11 @@
 #include "morph_common.glsl"
 #include "morph_targets.glsl"
 #include "draw_attributes.glsl"
+#ifdef MORPH_SHADING_VIEWS
+#include "shading_attributes.glsl"
+// The neutral position, a second vertex stream, for the displacement of the weights view.
+layout(location = 2) in vec3 inNeutralPosition;
+#endif
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
@@ -36,4 +41,7 @@ void main() {
                         color != MORPH_NO_EXTRA,
                         color != MORPH_NO_EXTRA ? morphedExtra(color, v) : vec4(1.0),
                         color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
+#ifdef MORPH_SHADING_VIEWS
+    writeShadingAttributes(inPosition, inNeutralPosition, texcoord != MORPH_NO_EXTRA);
+#endif
 }

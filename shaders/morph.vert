@@ -31,6 +31,9 @@ layout(location = 2) in vec3 inDeltaStreams[MORPH_DELTA_STREAMS];
 #endif
 
 #include "draw_attributes.glsl"
+#ifdef MORPH_SHADING_VIEWS
+#include "shading_attributes.glsl"
+#endif
 
 #ifndef MORPH_NO_VERTEX_STORES
 layout(constant_id = MORPH_SPEC_CAPTURE) const bool kCapture = false;
@@ -88,4 +91,7 @@ void main() {
                         color != MORPH_NO_EXTRA, color != MORPH_NO_EXTRA ? morphExtra(color, v)
                                                                          : vec4(1.0),
                         color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
+#ifdef MORPH_SHADING_VIEWS
+    writeShadingAttributes(position, inPosition, texcoord != MORPH_NO_EXTRA);
+#endif
 }

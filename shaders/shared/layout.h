@@ -80,6 +80,16 @@
 // Specialization constants. MORPH_SPEC_CAPTURE: morph.vert also stores what it computed into
 // MORPH_BINDING_OUTPUT (the vertex path's read-back); false when drawing.
 #define MORPH_SPEC_CAPTURE 0
+// shading.frag: which view (MORPH_SHADING_*, render::Shading's order after Lit) and the
+// weights view's top of scale.
+#define MORPH_SPEC_SHADING 1
+#define MORPH_SPEC_DISPLACEMENT_SCALE 2
+#define MORPH_SHADING_NORMALS 1u
+#define MORPH_SHADING_WIREFRAME 2u
+#define MORPH_SHADING_UV 3u
+#define MORPH_SHADING_WEIGHTS 4u
+// The uv view's flat grey for a mesh without TEXCOORD_0.
+#define MORPH_SHADING_NO_TEXCOORD_GREY 0.5
 
 // Vertex is six packed floats: position xyz, normal xyz.
 #define MORPH_FLOATS_PER_VERTEX 6

@@ -139,7 +139,9 @@ int runCommandLine(int argc, char** argv) {
         "render",
         "Render a still (--time or --weights) or an animation with a contact sheet (--frames) "
         "of an OBJ pose set, a scene file or a glTF asset, framed on what is drawn (--up, "
-        "--camera, --look-at, --fov, --background and --gltf-camera change the view). Example: "
+        "--camera, --look-at, --fov, --background and --gltf-camera change the view; --shading "
+        "shows "
+        "normals, wireframe, uv or morph weights). Example: "
         "vkmorph render assets/default.json --frames 144 --out out/default");
     render.addOptions(renderApp);
 
@@ -175,7 +177,9 @@ int runCommandLine(int argc, char** argv) {
         "view",
         "Open an OBJ pose set, a scene file or a glTF asset in a window (GLFW, Dear ImGui "
         "panel): orbit, pan and zoom with the mouse, weight sliders, timeline, morph path "
-        "switch, frame times. Needs a display; `render` is the headless equivalent. Example: "
+        "switch, frame times; render's view options (--camera, --fov, --background, --shading, ..) "
+        "set "
+        "where it starts. Needs a display; `render` is the headless equivalent. Example: "
         "vkmorph view assets/default.json");
     view.addOptions(viewApp);
 

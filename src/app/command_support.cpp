@@ -163,6 +163,25 @@ bool requireDrawable(const MorphSource& source) {
     return true;
 }
 
+void prepareShading(const MorphSource& source, std::span<const double> times,
+                    render::RendererOptions& options) {
+    if (options.shading == render::Shading::Uv) {
+        size_t without = 0;
+        for (const MorphMesh* mesh : source.instances()) {
+            without += mesh->findExtra("TEXCOORD_0") < 0 ? 1 : 0;
+        }
+        if (without > 0) {
+            std::fprintf(stderr,
+                         "vkmorph: warning: %s: --shading uv: %zu of %zu drawn meshes have no "
+                         "TEXCOORD_0 and are drawn flat grey\n",
+                         source.path().c_str(), without, source.instances().size());
+        }
+    }
+    if (options.shading == render::Shading::Weights) {
+        options.displacementScale = source.largestDisplacement(times);
+    }
+}
+
 int listGpus() {
     std::string error;
     const std::optional<std::vector<vk::GpuInfo>> gpus = vk::Context::listGpus(&error);
@@ -219,6 +238,7 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     options.path = command.path;
     options.multisample = command.multisample;
     options.background = command.view.background;
+    options.shading = command.view.shading;
     return options;
 }
 
@@ -251,9 +271,14 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
         return kExitFailure;
     }
     PushLog pushLog(command.pushLog);
+    const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     ProgressLine progress("render", span.end - span.first, command.quiet);
     for (uint32_t frame = span.first; frame < span.end; ++frame) {
         const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
+        // An animated --gltf-camera node moves the camera with the frame.
+        if (const std::optional<Camera> camera = source.frameCamera(input, aspect)) {
+            session.renderer->setCamera(*camera);
+        }
         Image image = renderInput(session, input);
         pushLog.add(frame, input.time, session.renderer->lastPushConstants());
         if (!outputs.addFrame(frame, input.time, std::move(image), &error)) {

@@ -62,6 +62,13 @@ bool requireDrawable(const MorphSource& source);
 
 render::RendererOptions rendererOptions(const RenderCommand& command);
 
+// What a --shading view needs from the input: uv warns on stderr, naming the file, when a drawn
+// mesh has no TEXCOORD_0 (shown flat grey rather than refused, so the other meshes of a scene
+// still show theirs); weights sets options.displacementScale to the largest displacement over
+// `times`, the frames that are drawn, so one colour means one displacement across them.
+void prepareShading(const MorphSource& source, std::span<const double> times,
+                    render::RendererOptions& options);
+
 // For `export`, which draws nothing a person sees: the smallest target keeps the set-up cheap.
 render::RendererOptions exportRendererOptions(render::MorphPath path);
 

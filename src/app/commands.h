@@ -61,13 +61,15 @@ private:
     CLI::Option* mPeriod = nullptr;
 };
 
-// How `render` sees its input (core/camera.h does the math): --up, --camera, --look-at, --fov,
-// --background and --gltf-camera. Every number is checked: finite, yaw any angle, pitch in
+// How `render` and `view` see their input (core/camera.h does the math): --up, --camera,
+// --look-at, --fov, --background, --gltf-camera, and --shading (render::Shading). Every number is
+// checked: finite, yaw any angle, pitch in
 // [-90, 90], distance > 0, fov in (0, 180), colour components in [0, 1], EYE != TARGET.
 struct ViewOptions {
     ViewArgs view;
     // The image's background, R, G, B, A in [0, 1] as written to the PNG (0.5 -> 128).
     std::array<float, 4> background = render::kDefaultBackground;
+    render::Shading shading = render::Shading::Lit;
 
     void add(CLI::App* command);
     // Moves the parsed values into view, background and the source's up axis and camera.
@@ -78,6 +80,7 @@ private:
     std::string mCameraText;
     std::string mLookAtText;
     std::string mBackgroundText;
+    std::string mShadingText = "lit";
     float mFovDegrees = kDefaultFovDegrees;
     int mGltfCamera = -1;
     CLI::Option* mCamera = nullptr;
@@ -222,6 +225,7 @@ int runBench(const DeviceOptions& device, const BenchCommand& command);
 // `render`; the automation options make it scriptable for tests (app/view/).
 struct ViewCommand {
     SourceOptions source;  // --time T: where playback starts
+    ViewOptions view;      // the initial camera, the background and the shading, as `render`
     render::MorphPath path = render::MorphPath::Vertex;
     uint32_t width = 960;  // the window's initial size
     uint32_t height = 640;

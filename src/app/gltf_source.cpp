@@ -102,7 +102,9 @@ public:
           mPose(std::move(pose)),
           mItems(std::move(items)),
           mCameraIndex(cameraIndex) {
-        mUsesFileCamera = cameraIndex >= 0;
+        if (cameraIndex >= 0) {
+            mFileCamera = mAsset.cameras[static_cast<size_t>(cameraIndex)];
+        }
         for (const DrawItem& item : mItems) {
             mInstances.push_back(&meshOf(item));
             const AssetNode& node = mAsset.nodes[item.node];
@@ -132,31 +134,25 @@ public:
     std::vector<std::string> describeLines() const override;
 
 protected:
-    std::optional<std::pair<AssetCamera, glm::dmat4>> fileCamera(double t) const override {
-        AssetPose pose = mPose;
-        pose.time = t;
-        std::string error;
-        std::vector<CameraItem> cameras;
-        evaluateAsset(mAsset, pose, &error, &cameras);
-        // The first node that carries the camera, in draw order; openGltf checked there is one.
-        for (const CameraItem& item : cameras) {
-            if (item.camera == mCameraIndex) {
-                return std::make_pair(mAsset.cameras[static_cast<size_t>(item.camera)], item.world);
-            }
-        }
-        return std::nullopt;
-    }
-
     FrameInput evaluate(double t) const override {
         AssetPose pose = mPose;
         pose.time = t;
         std::string error;
-        const std::optional<std::vector<DrawItem>> items = evaluateAsset(mAsset, pose, &error);
+        std::vector<CameraItem> cameras;
+        const std::optional<std::vector<DrawItem>> items =
+            evaluateAsset(mAsset, pose, &error, mCameraIndex >= 0 ? &cameras : nullptr);
         // openGltfSource evaluated this pose once already; only the time differs, and no check
         // of evaluateAsset depends on the time.
         assert(items && items->size() == mItems.size());
         FrameInput input;
         input.time = t;
+        // The first node that carries the camera, in draw order; openGltf checked there is one.
+        for (const CameraItem& item : cameras) {
+            if (item.camera == mCameraIndex) {
+                input.cameraWorld = item.world;
+                break;
+            }
+        }
         for (const DrawItem& item : *items) {
             input.weights.push_back(item.weights);
             input.models.push_back(glm::mat4(item.world));

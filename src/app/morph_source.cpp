@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -223,6 +224,9 @@ FrameInput MorphSource::frameAt(double t) const {
         for (glm::mat4& model : input.models) {
             model = mUpRotation * model;
         }
+        if (input.cameraWorld) {
+            *input.cameraWorld = glm::dmat4(mUpRotation) * *input.cameraWorld;
+        }
     }
     return input;
 }
@@ -265,24 +269,46 @@ bool MorphSource::framesStayFinite(std::span<const double> times) const {
     return true;
 }
 
-std::optional<std::pair<AssetCamera, glm::dmat4>> MorphSource::fileCamera(double) const {
-    return std::nullopt;
+std::optional<Camera> MorphSource::frameCamera(const FrameInput& input, float aspectRatio) const {
+    if (!mFileCamera || !input.cameraWorld) {
+        return std::nullopt;
+    }
+    const AssetCamera& camera = *mFileCamera;
+    const glm::dmat4& world = *input.cameraWorld;
+    // The image's aspect ratio, not the camera's aspectRatio: the picture is never stretched
+    // (glTF 2.0 §3.10.1 lets the viewport decide). An orthographic camera keeps its ymag and
+    // widens or narrows xmag to match.
+    return camera.orthographic
+               ? orthographicAt(world, std::abs(camera.ymag) * aspectRatio, std::abs(camera.ymag),
+                                camera.znear, *camera.zfar)
+               : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
+}
+
+float MorphSource::largestDisplacement(std::span<const double> times) const {
+    float largestSquared = 0.0f;
+    std::vector<Vertex> morphed;
+    for (double t : times) {
+        const FrameInput input = frameAt(t);
+        for (size_t i = 0; i < input.weights.size() && i < mInstances.size(); ++i) {
+            const MorphMesh& mesh = *mInstances[i];
+            morphed.resize(mesh.vertexCount());
+            blendMorphTargets(mesh, input.weights[i].data(), input.weights[i].size(),
+                              morphed.data());
+            for (size_t v = 0; v < morphed.size(); ++v) {
+                const glm::vec3 d = morphed[v].position - mesh.neutral[v].position;
+                largestSquared = std::max(largestSquared, glm::dot(d, d));
+            }
+        }
+    }
+    return std::sqrt(largestSquared);
 }
 
 Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> times,
                                float aspectRatio) const {
     const double firstTime = times.empty() ? mStartTime : times.front();
-    if (mUsesFileCamera) {
-        if (const auto placed = fileCamera(firstTime)) {
-            const auto& [camera, node] = *placed;
-            // The image's aspect ratio, not the camera's aspectRatio: the picture is never
-            // stretched (glTF 2.0 §3.10.1 lets the viewport decide). An orthographic camera keeps
-            // its ymag and widens or narrows xmag to match.
-            const glm::dmat4 world = glm::dmat4(mUpRotation) * node;
-            return camera.orthographic
-                       ? orthographicAt(world, std::abs(camera.ymag) * aspectRatio,
-                                        std::abs(camera.ymag), camera.znear, *camera.zfar)
-                       : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
+    if (mFileCamera) {
+        if (const std::optional<Camera> camera = frameCamera(frameAt(firstTime), aspectRatio)) {
+            return *camera;
         }
     }
     const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)

@@ -85,6 +85,9 @@ struct FrameInput {
     // The keyframe state behind instance 0's transform where the input has keyframes (scenes):
     // the eased fraction, the path's velocity and the squash and stretch, for `plan`.
     std::optional<TransformSample> motion;
+    // With --gltf-camera: the camera node's world matrix at this time (--up applied), from the
+    // same evaluation as the instances, so an animated camera node is followed frame by frame.
+    std::optional<glm::dmat4> cameraWorld;
 };
 
 class MorphSource {
@@ -128,11 +131,19 @@ public:
     FrameInput frameAt(double t) const;
 
     // The one camera of a render, for every input kind: the glTF camera of --gltf-camera (its
-    // node at the first of `times`), else a camera placed by `view` that sees every morphed
-    // vertex of every instance at each of `times` (the frames that are drawn), computed once.
-    // Framed (no --look-at, no distance), it fits those points exactly (core/camera.h,
-    // fitPerspective) for the image's aspect ratio, whatever the weights.
+    // node at the first of `times`; frameCamera follows it per frame), else a camera placed by
+    // `view` that sees every morphed vertex of every instance at each of `times` (the frames that
+    // are drawn), computed once. Framed (no --look-at, no distance), it fits those points exactly
+    // (core/camera.h, fitPerspective) for the image's aspect ratio, whatever the weights.
     Camera viewCamera(const ViewArgs& view, std::span<const double> times, float aspectRatio) const;
+    // The --gltf-camera as placed at `input`'s time (its node may be animated), for an image of
+    // `aspectRatio`; nullopt without --gltf-camera.
+    std::optional<Camera> frameCamera(const FrameInput& input, float aspectRatio) const;
+
+    // The largest object-space displacement |p_morphed - p_neutral| of any vertex of any
+    // instance at any of `times`: the top of the weights view's colour map
+    // (render::Shading::Weights), fixed for a whole animation.
+    float largestDisplacement(std::span<const double> times) const;
 
     // Whether every instance of the frame at each time stays finite in float32 on every path
     // (core/morph.h, morphStaysFinite): finite inputs can still overflow, e.g. weights of 1000 on
@@ -151,9 +162,9 @@ protected:
     virtual FrameInput evaluate(double t) const = 0;
     // Called once after the instances are set: caches each mesh's largest magnitudes.
     void finishInstances();
-    // The world matrix of the --gltf-camera node at t, and the camera (glTF sources only; the
-    // source checked the index when it opened).
-    virtual std::optional<std::pair<AssetCamera, glm::dmat4>> fileCamera(double t) const;
+    // The --gltf-camera (glTF sources only; the source checked the index when it opened);
+    // evaluate() sets FrameInput::cameraWorld where it is set.
+    std::optional<AssetCamera> mFileCamera;
 
     std::vector<const MorphMesh*> mInstances;
     std::vector<std::string> mInstanceNames;
@@ -166,7 +177,6 @@ protected:
     std::optional<double> mFrameRate;
     std::optional<std::vector<float>> mWeightsOverride;
     glm::mat4 mUpRotation{1.0f};
-    bool mUsesFileCamera = false;
 
 private:
     InputKind mKind;

@@ -196,9 +196,11 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
         (animation && !clearStaleFrames(command, frameSpan(command, *args.frameCount)))) {
         return kExitUsage;
     }
+    render::RendererOptions options = rendererOptions(command);
+    prepareShading(*source, times, options);
     int openExitCode = kExitOk;
     std::optional<Session> session =
-        openSession(device, source->instances(), rendererOptions(command), &openExitCode);
+        openSession(device, source->instances(), options, &openExitCode);
     if (!session) {
         return openExitCode;
     }

@@ -1,5 +1,5 @@
-// `render`'s view options: where the camera is, which way is up, and what the background is.
-// Only parsing and range checks live here; core/camera.h places the camera.
+// `render`'s and `view`'s view options: where the camera is, which way is up, and what the
+// background is. Only parsing and range checks live here; core/camera.h places the camera.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -92,6 +92,19 @@ void ViewOptions::add(CLI::App* command) {
                          "orthographic, placed by its node)")
             ->type_name("N");
     mGltfCameraOption->excludes(mCamera)->excludes(mLookAt)->excludes(fov);
+    std::vector<std::string> shadings;
+    for (render::Shading shading : render::kShadings) {
+        shadings.emplace_back(render::toString(shading));
+    }
+    command
+        ->add_option("--shading", mShadingText,
+                     "What the surface shows: lit; normals (the morphed world normal as "
+                     "0.5 + 0.5 n); wireframe (the triangle edges); uv (TEXCOORD_0: fract(u, v) "
+                     "in red, green, a checker in blue; flat grey without one); weights (each "
+                     "vertex's displacement |sum w_k d_k|, black where no target moves to pale "
+                     "yellow at the largest over the frames drawn)")
+        ->check(CLI::IsMember(shadings))
+        ->capture_default_str();
 }
 
 bool ViewOptions::finish(SourceArgs& source, std::string* error) {
@@ -182,6 +195,7 @@ bool ViewOptions::finish(SourceArgs& source, std::string* error) {
         }
         background[3] = values->size() == 4 ? static_cast<float>((*values)[3]) : 1.0f;
     }
+    shading = *render::parseShading(mShadingText);
     if (mGltfCameraOption->count() > 0) {
         if (mGltfCamera < 0) {
             *error =

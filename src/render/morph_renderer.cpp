@@ -9,13 +9,16 @@
 #include "core/morph.h"
 #include "shaders/mesh_frag.h"
 #include "shaders/mesh_vert.h"
+#include "shaders/mesh_vert_shading.h"
 #include "shaders/morph_comp.h"
 #include "shaders/morph_vert.h"
 #include "shaders/morph_vert_no_stores.h"
+#include "shaders/morph_vert_shading.h"
 #include "shaders/morph_vert_streams1.h"
 #include "shaders/morph_vert_streams2.h"
 #include "shaders/morph_vert_streams4.h"
 #include "shaders/morph_vert_streams8.h"
+#include "shaders/shading_frag.h"
 #include "vk/check.h"
 #include "vk/descriptor_writer.h"
 #include "vk/pipeline.h"
@@ -51,6 +54,31 @@ std::optional<MorphPath> parseMorphPath(std::string_view name) {
     for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
         if (name == toString(path)) {
             return path;
+        }
+    }
+    return std::nullopt;
+}
+
+const char* toString(Shading shading) {
+    switch (shading) {
+        case Shading::Lit:
+            return "lit";
+        case Shading::Normals:
+            return "normals";
+        case Shading::Wireframe:
+            return "wireframe";
+        case Shading::Uv:
+            return "uv";
+        case Shading::Weights:
+            return "weights";
+    }
+    return "?";
+}
+
+std::optional<Shading> parseShading(std::string_view name) {
+    for (Shading shading : kShadings) {
+        if (name == toString(shading)) {
+            return shading;
         }
     }
     return std::nullopt;
@@ -127,6 +155,11 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         *error = "image size " + std::to_string(mOptions.width) + "x" +
                  std::to_string(mOptions.height) + " is out of range (1.." +
                  std::to_string(maxSide) + " per side)";
+        return false;
+    }
+    if (mOptions.shading == Shading::Wireframe && !mContext.fillModeNonSolid()) {
+        *error = "device " + mContext.gpu().name +
+                 " lacks fillModeNonSolid, which the wireframe view (polygonMode LINE) needs";
         return false;
     }
     if (instances.empty()) {
@@ -306,7 +339,11 @@ vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
 
 void MorphRenderer::createPipelines() {
     const VkDevice device = mContext.device();
-    if (mOptions.path == MorphPath::Vertex) {
+    const bool shadingView = mOptions.shading != Shading::Lit;
+    if (mOptions.path == MorphPath::Vertex && shadingView) {
+        // A view, not a measurement: no delta streams, so one binary serves every mesh.
+        mMorphPipelines[0] = createShadingPipeline(vk::spirvOf(morph_vert_shading_spv), false);
+    } else if (mOptions.path == MorphPath::Vertex) {
         // Delta streams need the capture-capable binaries (the streams variants are built from
         // them) and one attribute format for every mesh drawn.
         uint32_t maxTargets = 0;
@@ -328,6 +365,8 @@ void MorphRenderer::createPipelines() {
         for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
             mMorphPipelines[variant] = createMorphPipeline(variant, false);
         }
+    } else if (shadingView) {
+        mMeshPipeline = createShadingPipeline(vk::spirvOf(mesh_vert_shading_spv), true);
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
@@ -372,6 +411,41 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
         desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
         desc.rasterizerDiscard = true;
     }
+    return vk::createGraphicsPipeline(device, desc);
+}
+
+vk::Pipeline MorphRenderer::createShadingPipeline(std::span<const uint32_t> vertexSpirv,
+                                                  bool neutralStream) const {
+    const VkDevice device = mContext.device();
+    vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
+    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
+    vk::GraphicsPipelineDesc desc = vertexInputDesc();
+    desc.vertexShader = vertex.get();
+    desc.fragmentShader = fragment.get();
+    if (neutralStream) {
+        desc.bindings.push_back({1, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX});
+        desc.attributes.push_back({2, 1, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)});
+    }
+    // polygonMode LINE rather than edges from barycentrics in the fragment shader: the latter
+    // needs every triangle's corners apart (no shared indexed vertices) or the
+    // fragment-shader-barycentric extension, while LINE draws the same indexed mesh, on every
+    // path, with the device's own line rasterization.
+    if (mOptions.shading == Shading::Wireframe) {
+        desc.polygonMode = VK_POLYGON_MODE_LINE;
+    }
+    struct {
+        uint32_t shading;
+        float displacementScale;
+    } constants{static_cast<uint32_t>(mOptions.shading), mOptions.displacementScale};
+    static_assert(static_cast<uint32_t>(Shading::Normals) == MORPH_SHADING_NORMALS &&
+                  static_cast<uint32_t>(Shading::Wireframe) == MORPH_SHADING_WIREFRAME &&
+                  static_cast<uint32_t>(Shading::Uv) == MORPH_SHADING_UV &&
+                  static_cast<uint32_t>(Shading::Weights) == MORPH_SHADING_WEIGHTS);
+    const VkSpecializationMapEntry entries[] = {
+        {MORPH_SPEC_SHADING, 0, sizeof(uint32_t)},
+        {MORPH_SPEC_DISPLACEMENT_SCALE, sizeof(uint32_t), sizeof(float)}};
+    const VkSpecializationInfo specialization{2, entries, sizeof(constants), &constants};
+    desc.fragmentSpecialization = &specialization;
     return vk::createGraphicsPipeline(device, desc);
 }
 
@@ -530,8 +604,12 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
             const size_t variant = bindMorphVertexBuffers(cmd, instance, frames[i].weights);
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mMorphPipelines[variant].get());
         } else {
-            const VkDeviceSize offset = 0;
-            vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+            // The shading views' mesh.vert also reads the neutral vertices, for the
+            // displacement.
+            const VkBuffer buffers[] = {vertexBuffer, mesh.neutral.get()};
+            const VkDeviceSize offsets[] = {0, 0};
+            const uint32_t count = mOptions.shading != Shading::Lit ? 2 : 1;
+            vkCmdBindVertexBuffers(cmd, 0, count, buffers, offsets);
         }
         vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
         vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);

@@ -39,6 +39,18 @@ const char* toString(MorphPath path);
 // The user-facing paths of render and export only (vertex, compute, cpu); bench parses its own.
 std::optional<MorphPath> parseMorphPath(std::string_view name);
 
+// What the fragment stage shows: the lit picture (mesh.frag), or one quantity as colour
+// (shading.frag): the world-space normal as 0.5 + 0.5 n; the triangle edges; TEXCOORD_0 as
+// fract(uv) in R, G with a checker in B (flat grey without one); the displacement
+// |p_morphed - p_neutral| through a black-to-yellow colour map, 0 at black and
+// RendererOptions::displacementScale at the top. The same on every path.
+enum class Shading { Lit, Normals, Wireframe, Uv, Weights };
+
+const char* toString(Shading shading);
+std::optional<Shading> parseShading(std::string_view name);
+inline constexpr Shading kShadings[] = {Shading::Lit, Shading::Normals, Shading::Wireframe,
+                                        Shading::Uv, Shading::Weights};
+
 // What the last renderFrame cost, as the host and the device measured it. The GPU times come
 // from timestamp queries and are nullopt where the queue has no timestamps.
 struct FrameTimings {
@@ -63,6 +75,11 @@ struct RendererOptions {
     // Where alpha is below 1, the frame read back has straight (not premultiplied) alpha: see
     // unmixBackground.
     std::array<float, 4> background = kDefaultBackground;
+    Shading shading = Shading::Lit;
+    // Shading::Weights: the object-space displacement drawn at the top of the colour map (a
+    // caller fixes it for a whole animation, e.g. largestDisplacement over its frames); 0 draws
+    // every vertex at the bottom.
+    float displacementScale = 0.0f;
 };
 
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
@@ -170,6 +187,10 @@ private:
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture) const;
+    // A shading view's pipeline (shading.frag): `vertexSpirv` is a *_shading vertex shader;
+    // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition).
+    vk::Pipeline createShadingPipeline(std::span<const uint32_t> vertexSpirv,
+                                       bool neutralStream) const;
     // Binds the vertex path's vertex buffers for one instance (the neutral vertices, then one
     // stream per leading dense term) and returns the stream variant they fit.
     size_t bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,

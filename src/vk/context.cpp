@@ -392,6 +392,9 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
     }
     enabled.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
     context->mVertexPipelineStores = available.vertexPipelineStoresAndAtomics == VK_TRUE;
+    // Needed only by the wireframe shading view (polygonMode LINE).
+    enabled.fillModeNonSolid = available.fillModeNonSolid;
+    context->mFillModeNonSolid = available.fillModeNonSolid == VK_TRUE;
 
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(context->mPhysicalDevice, &familyCount, nullptr);

@@ -79,6 +79,7 @@ public:
 
     // Optional features that the device offered and that were enabled.
     bool vertexPipelineStores() const { return mVertexPipelineStores; }
+    bool fillModeNonSolid() const { return mFillModeNonSolid; }
     bool timestamps() const { return mTimestamps; }
     VkSampleCountFlagBits maxColorDepthSamples() const { return mMaxSamples; }
 
@@ -122,6 +123,7 @@ private:
     VkPhysicalDeviceMemoryProperties mMemoryProperties{};
     GpuInfo mGpu;
     bool mVertexPipelineStores = false;
+    bool mFillModeNonSolid = false;
     bool mTimestamps = false;
     bool mValidation = false;
     VkSampleCountFlagBits mMaxSamples = VK_SAMPLE_COUNT_1_BIT;

@@ -52,6 +52,7 @@ Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& des
         stages[stageCount].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stages[stageCount].module = desc.fragmentShader;
         stages[stageCount].pName = "main";
+        stages[stageCount].pSpecializationInfo = desc.fragmentSpecialization;
         ++stageCount;
     }
 
@@ -74,7 +75,7 @@ Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& des
     VkPipelineRasterizationStateCreateInfo raster{
         VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.rasterizerDiscardEnable = desc.rasterizerDiscard ? VK_TRUE : VK_FALSE;
-    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.polygonMode = desc.polygonMode;
     // No culling: OBJ files from arbitrary exporters disagree on winding, and the fragment
     // shader lights back faces with the flipped normal.
     raster.cullMode = VK_CULL_MODE_NONE;

@@ -29,12 +29,15 @@ struct GraphicsPipelineDesc {
     VkShaderModule vertexShader = VK_NULL_HANDLE;
     const VkSpecializationInfo* vertexSpecialization = nullptr;  // null: the constants' defaults
     VkShaderModule fragmentShader = VK_NULL_HANDLE;  // may be null with rasterizerDiscard
+    const VkSpecializationInfo* fragmentSpecialization = nullptr;
     std::vector<VkVertexInputBindingDescription> bindings;
     std::vector<VkVertexInputAttributeDescription> attributes;
     VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     bool depthTest = true;
     bool rasterizerDiscard = false;
+    // LINE draws triangle edges and needs the device's fillModeNonSolid (Context).
+    VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass renderPass = VK_NULL_HANDLE;
 };

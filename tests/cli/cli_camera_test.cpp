@@ -4,6 +4,7 @@
 // cameras against the projection of the exported vertices, a transparent background, and a
 // single OBJ as input. Drawn pixels are found against a background colour no model has.
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <random>
@@ -15,6 +16,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "cli/animated_camera_gltf.h"
 #include "cli/cli_gpu_support.h"
 #include "gpu/image_checks.h"
 #include "io/image_io.h"
@@ -357,6 +359,39 @@ TEST_F(CliCameraTest, gltfCamerasProjectAsTheFileSays) {
         }
         expectBoundsNear(drawn, projectedBounds(view, kSize, [](const glm::dvec3& q) {
                              return glm::dvec2(q.x, q.y) / 5.0;
+                         }));
+    }
+}
+
+// An animated camera node is followed frame by frame: the quad of animated_camera_gltf.h lands
+// where the camera of each frame's time projects it (the camera slides right, the quad left).
+TEST_F(CliCameraTest, animatedGltfCameraIsFollowedPerFrame) {
+    constexpr uint32_t kSize = 96;
+    const fs::path file = mDir / "moving_camera.gltf";
+    writeAnimatedCameraGltf(file);
+    const fs::path out = mDir / "frames";
+    const RunResult r =
+        run({"--validation", "render", file.string(), "--frames", "3", "--gltf-camera", "0",
+             "--background", kBackground, "--size", "96x96", "--no-msaa", "--out", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    // An open animation over [0, 1] in 3 frames: t = 0, 0.5, 1.
+    const double times[] = {0.0, 0.5, 1.0};
+    for (int frame = 0; frame < 3; ++frame) {
+        SCOPED_TRACE(frame);
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.png", frame);
+        const std::optional<Image> image = readImage(out / name);
+        ASSERT_TRUE(image);
+        const glm::dvec3 eye(animatedCameraX(times[frame]), 0.0, kAnimatedCameraDistance);
+        std::vector<glm::dvec3> view;
+        for (const glm::dvec3 corner : {glm::dvec3(-0.5, -0.5, 0), glm::dvec3(0.5, -0.5, 0),
+                                        glm::dvec3(0.5, 0.5, 0), glm::dvec3(-0.5, 0.5, 0)}) {
+            view.push_back(corner - eye);
+        }
+        const double t = std::tan(0.5 * kAnimatedCameraYfov);
+        expectBoundsNear(drawnBounds(*image),
+                         projectedBounds(view, kSize, [&](const glm::dvec3& q) {
+                             return glm::dvec2(q.x, q.y) / (-q.z * t);
                          }));
     }
 }

@@ -85,14 +85,16 @@ std::vector<Option> options(const Input& input) {
         {"--no-ui", {"--no-ui"}, kAllKinds, {"view"}},
         {"--script", {"--script", ""}, kAllKinds, {"view"}},
         {"--screenshot", {"--screenshot", ""}, kAllKinds, {"view"}},
-        // The view options are render's; every input kind has a picture to turn, orbit or
-        // clear, and the glTF files of the matrix carry a camera each (tools/make_gltf_assets).
-        {"--up", {"--up", "z"}, kAllKinds, {"render"}},
-        {"--camera", {"--camera", "120,35"}, kAllKinds, {"render"}},
-        {"--look-at", {"--look-at", "2,3,9:0,0,0"}, kAllKinds, {"render"}},
-        {"--fov", {"--fov", "90"}, kAllKinds, {"render"}},
-        {"--background", {"--background", "1,1,1,0"}, kAllKinds, {"render"}},
-        {"--gltf-camera", {"--gltf-camera", "0"}, kGltfKinds, {"render"}},
+        // The view options are render's and view's; every input kind has a picture to turn,
+        // orbit, clear or shade, and the glTF files of the matrix carry a camera each
+        // (tools/make_gltf_assets). view's picture is its --screenshot (kPictureOptions).
+        {"--up", {"--up", "z"}, kAllKinds, {"render", "view"}},
+        {"--camera", {"--camera", "120,35"}, kAllKinds, {"render", "view"}},
+        {"--look-at", {"--look-at", "2,3,9:0,0,0"}, kAllKinds, {"render", "view"}},
+        {"--fov", {"--fov", "90"}, kAllKinds, {"render", "view"}},
+        {"--background", {"--background", "1,1,1,0"}, kAllKinds, {"render", "view"}},
+        {"--gltf-camera", {"--gltf-camera", "0"}, kGltfKinds, {"render", "view"}},
+        {"--shading", {"--shading", "normals"}, kAllKinds, {"render", "view"}},
         {"--png-compression", {"--png-compression", "0"}, kAllKinds, {"render"}},
         // render's --quiet drops the summary line; bench's only the progress line, which a test
         // never sees (it is drawn on terminals: CliOutputTest checks it on a pseudo-terminal).
@@ -112,6 +114,11 @@ std::vector<Option> options(const Input& input) {
         {"--overwrite", {"--overwrite"}, kAllKinds, {"render"}, false, true, kAnimation},
     };
 }
+
+// The options whose effect on `view` is in the picture alone: both view runs compared (with and
+// without the option) write a --screenshot.
+const std::set<std::string> kPictureOptions = {
+    "--up", "--camera", "--look-at", "--fov", "--background", "--gltf-camera", "--shading"};
 
 // Whether an option makes `render` write an animation (a folder) rather than a still.
 bool rendersAnimation(const std::string& option) {
@@ -299,6 +306,9 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         const fs::path out = mDir / (std::string("with") + option.name);
         if (option.args[0] == "--screenshot") {
             option.args[1] = out.string() + ".png";
+        }
+        if (command == "view" && kPictureOptions.count(option.args[0]) > 0) {
+            option.base = {"--screenshot", "@OUT@.png"};
         }
         const auto withOut = [](std::vector<std::string> args, const fs::path& path) {
             for (std::string& a : args) {

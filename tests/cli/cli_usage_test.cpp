@@ -103,8 +103,9 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
     }
 }
 
-// The view options of `render`: every malformed or out-of-range value, every combination that
-// contradicts itself, and every input that has no camera to give, is one line naming the option.
+// The view options of `render` and `view`: every malformed or out-of-range value, every
+// combination that contradicts itself, and every input that has no camera to give, is one line
+// naming the option (view's before any window opens).
 TEST_F(CliTest, viewOptionBadValuesExitTwoWithOneLineNamingTheOption) {
     const std::string n = asset("blob_neutral.obj");
     const std::string gltf = (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf").string();
@@ -147,17 +148,25 @@ TEST_F(CliTest, viewOptionBadValuesExitTwoWithOneLineNamingTheOption) {
         {{"--gltf-camera", "0"}, "--gltf-camera applies to glTF input"},
         {{"--gltf-camera", "0", "--fov", "30"}, "--gltf-camera"},
         {{"--gltf-camera", "0", "--camera", "1,2"}, "--gltf-camera"},
+        {{"--shading", "flat"}, "--shading"},
+        {{"--shading", "Normals"}, "--shading"},
+        {{"--shading"}, "--shading"},
     };
-    for (const auto& [extra, needle] : cases) {
-        std::vector<std::string> args = {"render", n, "--time", "0", "--out", png};
-        args.insert(args.end(), extra.begin(), extra.end());
-        std::string joined;
-        for (const std::string& a : extra) {
-            joined += a + " ";
+    for (const char* command : {"render", "view"}) {
+        for (const auto& [extra, needle] : cases) {
+            std::vector<std::string> args = {command, n, "--time", "0"};
+            if (command == std::string("render")) {
+                args.insert(args.end(), {"--out", png});
+            }
+            args.insert(args.end(), extra.begin(), extra.end());
+            std::string joined = std::string(command) + " ";
+            for (const std::string& a : extra) {
+                joined += a + " ";
+            }
+            SCOPED_TRACE(joined);
+            expectOneErrorLine(run(args), needle);
+            EXPECT_FALSE(fs::exists(png));
         }
-        SCOPED_TRACE(joined);
-        expectOneErrorLine(run(args), needle);
-        EXPECT_FALSE(fs::exists(png));
     }
     // A camera index the file cannot give: out of range, or a file without cameras.
     expectOneErrorLine(run({"render", gltf + "/weights_animation.gltf", "--time", "0",
@@ -167,13 +176,13 @@ TEST_F(CliTest, viewOptionBadValuesExitTwoWithOneLineNamingTheOption) {
                             "0", "--out", png}),
                        "--gltf-camera 0: the glTF asset has no cameras");
     EXPECT_FALSE(fs::exists(png));
-    // The view options are render's: the other commands reject them by name.
+    // The view options are render's and view's: the other commands reject them by name.
     const std::string obj = (mDir / "x.obj").string();
     const std::vector<std::vector<std::string>> commands = {
         {"export", n, "--time", "0", "--out", obj}, {"plan", n, "--frames", "2"}, {"info", n}};
     for (const std::vector<std::string>& command : commands) {
-        for (const char* option :
-             {"--up", "--camera", "--look-at", "--fov", "--background", "--gltf-camera"}) {
+        for (const char* option : {"--up", "--camera", "--look-at", "--fov", "--background",
+                                   "--gltf-camera", "--shading"}) {
             SCOPED_TRACE(command[0] + " " + option);
             std::vector<std::string> args = command;
             args.insert(args.end(), {option, "1"});

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "app/view/orbit_camera.h"
+#include "cli/animated_camera_gltf.h"
 #include "cli/cli_gpu_support.h"
 #include "cli/xvfb_support.h"
 #include "gpu/image_checks.h"
@@ -97,10 +98,10 @@ protected:
 
     // `render`'s frame kComparedFrame of kRenderFrames at the view's size.
     Image renderReference(const std::vector<std::string>& input, const std::string& path,
-                          const std::string& size) {
+                          const std::string& size, const std::string& label = "") {
         std::vector<std::string> args = {"--validation", "render"};
         args.insert(args.end(), input.begin(), input.end());
-        const fs::path out = mDir / ("render_" + path + "_" + size);
+        const fs::path out = mDir / ("render_" + path + "_" + size + label);
         args.insert(args.end(), {"--frames", std::to_string(kRenderFrames), "--size", size,
                                  "--path", path, "--out", out.string()});
         const RunResult r = run(args);
@@ -161,6 +162,62 @@ INSTANTIATE_TEST_SUITE_P(EveryPathEveryKind, CliViewPathTest,
                          ::testing::Combine(::testing::ValuesIn(kViewPaths),
                                             ::testing::ValuesIn(kViewInputs)),
                          pathCaseName);
+
+// render's view options mean the same in view: --camera and --fov place the initial orbit
+// camera, --background is the clear colour, --shading picks the view; the window's frame
+// matches render's with the same options, and differs from render's without them.
+class CliViewShadingTest : public CliViewTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(CliViewShadingTest, viewOptionsMatchRenderWithTheSameOptions) {
+    const std::vector<std::string> input = inputArgs(kViewInputs[2]);
+    const std::vector<std::string> options = {"--camera",  "120,35",       "--fov",
+                                              "60",        "--background", "0.9,0.8,0.1",
+                                              "--shading", GetParam()};
+    const std::string time = frameTime(input, kComparedFrame);
+    const fs::path script = writeScript("pause.txt", "0 key space\n");
+    const fs::path shot = mDir / "shot.png";
+    std::vector<std::string> args = input;
+    args.insert(args.end(), options.begin(), options.end());
+    args.insert(args.end(), {"--time", time, "--frames", "4", "--size", kSize, "--no-ui",
+                             "--script", script.string(), "--screenshot", shot.string()});
+    const RunResult r = view(args);
+    expectCleanRun(r);
+    std::vector<std::string> withOptions = input;
+    withOptions.insert(withOptions.end(), options.begin(), options.end());
+    const Image window = readImage(shot);
+    const ImageVerdict same =
+        goldenVerdict(renderReference(withOptions, "vertex", kSize, "_options"), window);
+    EXPECT_TRUE(same.ok) << same.message;
+    EXPECT_FALSE(goldenVerdict(renderReference(input, "vertex", kSize), window).ok);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryShading, CliViewShadingTest,
+                         ::testing::Values("lit", "normals", "wireframe", "uv", "weights"));
+
+// --gltf-camera: the view looks through the file's camera, following its animated node: paused
+// at t = 1 the window shows what render's still at t = 1 shows (the node's place then, not at
+// the start).
+TEST_F(CliViewTest, gltfCameraFollowsItsAnimatedNode) {
+    const fs::path file = mDir / "moving_camera.gltf";
+    writeAnimatedCameraGltf(file);
+    const fs::path script = writeScript("pause.txt", "0 key space\n");
+    const fs::path shot = mDir / "shot.png";
+    const RunResult r =
+        view({file.string(), "--gltf-camera", "0", "--time", "1", "--frames", "3", "--size", kSize,
+              "--no-ui", "--script", script.string(), "--screenshot", shot.string()});
+    expectCleanRun(r);
+    const fs::path still = mDir / "still.png";
+    const auto renderAt = [&](const char* t, const fs::path& out) {
+        const RunResult rendered = run({"--validation", "render", file.string(), "--gltf-camera",
+                                        "0", "--time", t, "--size", kSize, "--out", out.string()});
+        EXPECT_EQ(rendered.exitCode, 0) << rendered.err;
+        return readImage(out);
+    };
+    const Image window = readImage(shot);
+    const ImageVerdict atOne = goldenVerdict(renderAt("1", still), window);
+    EXPECT_TRUE(atOne.ok) << atOne.message;
+    EXPECT_FALSE(goldenVerdict(renderAt("0", mDir / "start.png"), window).ok);
+}
 
 TEST_F(CliViewTest, resizeAndMinimizeKeepRendering) {
     const std::vector<std::string> input = inputArgs(kViewInputs[1]);

@@ -5,10 +5,14 @@
 //
 // The goldens are lavapipe renders (assets/golden/default/). To regenerate after an intended
 // change of the picture:  VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='Golden*'
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <tuple>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "core/morph.h"
@@ -24,10 +28,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using render::MorphPath;
+using render::Shading;
 
 // The tolerance (tests/gpu/image_checks.h): 8/255 per channel on at most 0.5% of the pixels, and
 // no localized cluster of differing pixels.
 constexpr uint32_t kSize = 256;
+constexpr uint32_t kShadingSize = 128;
 
 struct GoldenCase {
     const char* name;
@@ -84,6 +90,85 @@ TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
         EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << outputDir;
     }
 }
+
+// The shading views of the default morph set at the star/twist pose, one golden per view at
+// assets/golden/shading/, written by the CPU path and matched by every path. The OBJ files have
+// no texture coordinates, so the uv golden gives the mesh a TEXCOORD_0 from the neutral
+// positions' longitude and latitude (two turns round, so the tiling shows).
+class GoldenShadingTest : public GpuTest,
+                          public ::testing::WithParamInterface<std::tuple<MorphPath, Shading>> {};
+
+void addSphericalTexcoord(MorphMesh& mesh) {
+    ExtraAttribute texcoord;
+    texcoord.semantic = "TEXCOORD_0";
+    texcoord.components = 2;
+    texcoord.targetDeltas.resize(mesh.targetCount());
+    for (const Vertex& v : mesh.neutral) {
+        const glm::vec3 d = glm::normalize(v.position + glm::vec3(1e-6f));
+        texcoord.neutral.push_back(2.0f * (0.5f + std::atan2(d.x, d.z) / 6.2831853f));
+        texcoord.neutral.push_back(0.5f + std::asin(std::clamp(d.y, -1.0f, 1.0f)) / 3.1415927f);
+    }
+    mesh.extras.push_back(std::move(texcoord));
+}
+
+TEST_P(GoldenShadingTest, defaultMorphSetViewMatchesGolden) {
+    if (!isLavapipe()) {
+        GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
+    }
+    const auto [path, shading] = GetParam();
+    std::string error;
+    std::optional<MorphMesh> mesh = loadDefaultMorphSet(&error);
+    ASSERT_TRUE(mesh) << error;
+    if (shading == Shading::Uv) {
+        addSphericalTexcoord(*mesh);
+    }
+    const std::vector<float> weights = {0.0f, 0.6f, 0.5f};
+    std::vector<Vertex> morphed(mesh->vertexCount());
+    blendMorphTargets(*mesh, weights.data(), weights.size(), morphed.data());
+    float largest = 0.0f;
+    for (size_t v = 0; v < morphed.size(); ++v) {
+        largest = std::max(largest, glm::length(morphed[v].position - mesh->neutral[v].position));
+    }
+    render::RendererOptions options;
+    options.width = kShadingSize;
+    options.height = kShadingSize;
+    options.path = path;
+    options.shading = shading;
+    options.displacementScale = largest;
+    auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
+    ASSERT_TRUE(renderer) << error;
+    const Image actual = renderer->renderFrame(weights, glm::mat4(1.0f));
+
+    const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "shading";
+    const fs::path outputDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "golden";
+    const std::string fileName = std::string("star_twist_") + render::toString(shading) + "_" +
+                                 std::to_string(kShadingSize) + "x" + std::to_string(kShadingSize);
+    const fs::path goldenPath = goldenDir / (fileName + ".png");
+    if (std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr && path == MorphPath::Cpu) {
+        fs::create_directories(goldenDir);
+        ASSERT_TRUE(io::writePng(goldenPath, actual, &error)) << error;
+    }
+    const std::optional<Image> golden = io::readPng(goldenPath, &error);
+    ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
+    const ImageVerdict verdict = goldenVerdict(*golden, actual);
+    if (!verdict.ok) {
+        fs::create_directories(outputDir);
+        const std::string stem = fileName + "_" + render::toString(path);
+        io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
+        io::writePng(outputDir / (stem + "_diff.png"), verdict.comparison.diff, &error);
+    }
+    EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << outputDir;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPathsAllViews, GoldenShadingTest,
+                         ::testing::Combine(::testing::Values(MorphPath::Cpu, MorphPath::Vertex,
+                                                              MorphPath::Compute),
+                                            ::testing::Values(Shading::Normals, Shading::Wireframe,
+                                                              Shading::Uv, Shading::Weights)),
+                         [](const ::testing::TestParamInfo<std::tuple<MorphPath, Shading>>& param) {
+                             return std::string(render::toString(std::get<0>(param.param))) + "_" +
+                                    render::toString(std::get<1>(param.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, GoldenTest,
                          ::testing::Values(MorphPath::Cpu, MorphPath::Vertex, MorphPath::Compute),

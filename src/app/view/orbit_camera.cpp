@@ -11,13 +11,15 @@ namespace morph::app::view {
 void OrbitCamera::setFraming(const Camera& framing) {
     mFraming = framing;
     // perspectiveRH_ZO: P[2][2] = f / (n - f), P[3][2] = -f n / (f - n), so n = P32 / P22 and
-    // f = P32 / (P22 + 1).
+    // f = P32 / (P22 + 1). A glTF camera may be orthographic (P[2][3] = 0) or have no far plane
+    // (P[2][2] = -1): its depth range is kept as the file gives it.
     const float p22 = framing.projection[2][2];
     const float p32 = framing.projection[3][2];
-    mNear = p32 / p22;
-    mFar = p32 / (p22 + 1.0f);
+    mFinitePerspective = framing.projection[2][3] == -1.0f && p22 != -1.0f;
+    mNear = mFinitePerspective ? p32 / p22 : std::abs(p32);
+    mFar = mFinitePerspective ? p32 / (p22 + 1.0f) : 100.0f * std::max(mNear, 1e-3f);
     // The pivot: the framed points' depth centre; a camera framed on nothing (an empty mesh)
-    // turns about the middle of its depth range instead.
+    // or a file's camera turns about the middle of its depth range instead.
     mDistance = framing.focusDistance > 0.0f ? framing.focusDistance : 0.5f * (mNear + mFar);
 }
 
@@ -67,6 +69,9 @@ Camera OrbitCamera::camera() const {
     Camera camera = mFraming;
     camera.view = viewSpace * mFraming.view * world;
     camera.eye = glm::vec3(glm::inverse(camera.view) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    if (!mFinitePerspective) {
+        return camera;
+    }
     // Zoom moves the eye along the view axis: the depth range moves with it (and keeps
     // near at least 1 % of the distance).
     const float shift = mDistance * mZoom - mDistance;

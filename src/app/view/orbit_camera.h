@@ -41,9 +41,10 @@ private:
     float mDistance = 1.0f;  // eye to pivot
     float mNear = 0.1f;
     float mFar = 10.0f;
-    float mYaw = 0.0f;    // radians about the up axis
-    float mPitch = 0.0f;  // radians about the view's x axis
-    float mPanX = 0.0f;   // view-space offsets of the pivot
+    bool mFinitePerspective = true;  // false: the framing's depth range is kept as it is
+    float mYaw = 0.0f;               // radians about the up axis
+    float mPitch = 0.0f;             // radians about the view's x axis
+    float mPanX = 0.0f;              // view-space offsets of the pivot
     float mPanY = 0.0f;
     float mZoom = 1.0f;  // distance factor
     UpAxis mUp = UpAxis::Y;

@@ -8,6 +8,7 @@ namespace morph::app {
 
 void ViewCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOnly);
+    view.add(command);
     addPathOption(command, mPathText,
                   "The morph path to start with (vertex, compute, cpu); P or the panel switches "
                   "it while the window is open");
@@ -36,7 +37,7 @@ void ViewCommand::addOptions(CLI::App* command) {
 }
 
 bool ViewCommand::finish(std::string* error) {
-    if (!source.finish(error) ||
+    if (!source.finish(error) || !view.finish(source.args, error) ||
         !parseSize(mSizeText, render::kMaxImageSide, &width, &height, error)) {
         return false;
     }

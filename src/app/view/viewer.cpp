@@ -84,6 +84,8 @@ private:
     void advanceClock(double seconds);
     double posedTime() const;
     void reframe();
+    // The shading view's scale (and uv's warning) over the frames the view frames on.
+    void prepareViewShading();
     render::MorphRenderer& renderer();
     bool reopenSource(int animation);
     bool writeScreenshot(const Image& image, const std::string& path);
@@ -108,6 +110,7 @@ private:
     std::unique_ptr<Presenter> mPresenter;
 
     render::MorphPath mPath;
+    render::RendererOptions mShadingOptions;  // shading and displacementScale
     OrbitCamera mCamera;
     bool mShowPanel;
     double mTime = 0.0;
@@ -167,6 +170,7 @@ bool Viewer::open(int* exitCode) {
     if (!mSource->framesStayFinite(times)) {
         return false;
     }
+    prepareViewShading();
     *exitCode = kExitFailure;
     std::string error;
     mWindow = Window::open(mCommand.width, mCommand.height, "vkmorph view " + mArgs.path, &error);
@@ -210,7 +214,12 @@ void Viewer::reframe() {
     // The camera `render --frames kViewFramingFrames` uses: framed once on the union of those
     // frames, so the whole animation stays in view while it plays or is scrubbed.
     const std::vector<double> times = mSource->frameTimes(kViewFramingFrames);
-    mCamera.setFraming(mSource->viewCamera(ViewArgs{}, times, aspect));
+    mCamera.setFraming(mSource->viewCamera(mCommand.view.view, times, aspect));
+}
+
+void Viewer::prepareViewShading() {
+    mShadingOptions.shading = mCommand.view.shading;
+    prepareShading(*mSource, mSource->frameTimes(kViewFramingFrames), mShadingOptions);
 }
 
 render::MorphRenderer& Viewer::renderer() {
@@ -221,6 +230,9 @@ render::MorphRenderer& Viewer::renderer() {
         options.height = mPresenter->extent().height;
         options.path = mPath;
         options.multisample = mCommand.multisample;
+        options.background = mCommand.view.background;
+        options.shading = mShadingOptions.shading;
+        options.displacementScale = mShadingOptions.displacementScale;
         std::string error;
         slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error);
         if (!slot) {
@@ -247,6 +259,7 @@ bool Viewer::reopenSource(int animation) {
     mSource = std::move(source);
     mArgs = args;
     mTime = mSource->startTime();
+    prepareViewShading();
     reframe();
     return true;
 }
@@ -529,9 +542,16 @@ int Viewer::loop() {
         advanceClock(frameCount ? kAutomationStepSeconds : std::min(wallSeconds, 0.1));
 
         render::MorphRenderer& active = renderer();
-        active.setCamera(mCamera.camera());
         mLastPosedTime = posedTime();
         FrameInput input = mSource->frameAt(mLastPosedTime);
+        // --gltf-camera: the file's camera as its node is placed now (it may be animated), with
+        // the user's orbit, pan and zoom on top.
+        if (const std::optional<Camera> fileCamera =
+                mSource->frameCamera(input, static_cast<float>(mPresenter->extent().width) /
+                                                static_cast<float>(mPresenter->extent().height))) {
+            mCamera.setFraming(*fileCamera);
+        }
+        active.setCamera(mCamera.camera());
         if (mManualWeights) {
             for (size_t i = 0; i < input.weights.size(); ++i) {
                 const size_t count =
