@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/commands.h"
+#include "core/cpu_morph.h"
 #include "core/morph.h"
 #include "core/timing.h"
 
@@ -284,22 +285,47 @@ std::optional<Camera> MorphSource::frameCamera(const FrameInput& input, float as
                : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
 }
 
-float MorphSource::largestDisplacement(std::span<const double> times) const {
-    float largestSquared = 0.0f;
+void MorphSource::forEachMorphedInstance(std::span<const double> times,
+                                         const MorphedInstanceVisitor& visit) const {
+    // A mesh of more than one tile gets a CpuMorph (tiled, on every core, bit-exact with
+    // blendMorphTargets): its layout costs about one reference blend and each frame after that
+    // a fraction of one, so framing an animation of a big mesh no longer blends it serially per
+    // frame. Smaller meshes, where its threads would cost more than they save (a glTF file may
+    // hold hundreds), take the reference itself; the result is the same bits either way.
+    std::vector<std::pair<const MorphMesh*, std::unique_ptr<CpuMorph>>> morphs;
     std::vector<Vertex> morphed;
     for (double t : times) {
         const FrameInput input = frameAt(t);
-        for (size_t i = 0; i < input.weights.size() && i < mInstances.size(); ++i) {
+        for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
             const MorphMesh& mesh = *mInstances[i];
             morphed.resize(mesh.vertexCount());
-            blendMorphTargets(mesh, input.weights[i].data(), input.weights[i].size(),
-                              morphed.data());
-            for (size_t v = 0; v < morphed.size(); ++v) {
-                const glm::vec3 d = morphed[v].position - mesh.neutral[v].position;
-                largestSquared = std::max(largestSquared, glm::dot(d, d));
+            const std::vector<float>& weights = input.weights[i];
+            if (mesh.vertexCount() <= CpuMorph::kTileVertices) {
+                blendMorphTargets(mesh, weights.data(), weights.size(), morphed.data());
+            } else {
+                auto found = std::find_if(morphs.begin(), morphs.end(),
+                                          [&](const auto& entry) { return entry.first == &mesh; });
+                if (found == morphs.end()) {
+                    morphs.emplace_back(&mesh, std::make_unique<CpuMorph>(mesh));
+                    found = morphs.end() - 1;
+                }
+                found->second->blend(weights, morphed.data());
             }
+            visit(i, input.models[i], morphed);
         }
     }
+}
+
+float MorphSource::largestDisplacement(std::span<const double> times) const {
+    float largestSquared = 0.0f;
+    forEachMorphedInstance(times,
+                           [&](size_t instance, const glm::mat4&, std::span<const Vertex> morphed) {
+                               const std::vector<Vertex>& neutral = mInstances[instance]->neutral;
+                               for (size_t v = 0; v < morphed.size(); ++v) {
+                                   const glm::vec3 d = morphed[v].position - neutral[v].position;
+                                   largestSquared = std::max(largestSquared, glm::dot(d, d));
+                               }
+                           });
     return std::sqrt(largestSquared);
 }
 
@@ -313,23 +339,15 @@ Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> tim
     }
     const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
                                         : orbitBasis(view.yawDegrees, view.pitchDegrees);
-    // Every vertex that is drawn, morphed by the CPU reference at each frame's weights and carried
-    // by its instance's world matrix.
+    // Every vertex that is drawn, morphed at each frame's weights (bit-exact with the CPU
+    // reference) and carried by its instance's world matrix.
     FramingPoints points(basis);
-    std::vector<Vertex> morphed;
-    for (double t : times) {
-        const FrameInput input = frameAt(t);
-        for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
-            const MorphMesh& mesh = *mInstances[i];
-            morphed.resize(mesh.vertexCount());
-            blendMorphTargets(mesh, input.weights[i].data(), input.weights[i].size(),
-                              morphed.data());
-            const glm::mat4& model = input.models[i];
-            for (const Vertex& v : morphed) {
-                points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
-            }
-        }
-    }
+    forEachMorphedInstance(times,
+                           [&](size_t, const glm::mat4& model, std::span<const Vertex> morphed) {
+                               for (const Vertex& v : morphed) {
+                                   points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+                               }
+                           });
     if (view.lookAt) {
         return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
     }

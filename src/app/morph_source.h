@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -179,6 +180,12 @@ protected:
     glm::mat4 mUpRotation{1.0f};
 
 private:
+    // visit(instance, model, morphed vertices) for every instance at each of `times`, in order.
+    using MorphedInstanceVisitor =
+        std::function<void(size_t, const glm::mat4&, std::span<const Vertex>)>;
+    void forEachMorphedInstance(std::span<const double> times,
+                                const MorphedInstanceVisitor& visit) const;
+
     InputKind mKind;
     std::string mPath;
     std::vector<std::shared_ptr<const MorphMagnitudes>> mMagnitudes;  // per instance

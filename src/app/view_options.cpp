@@ -93,8 +93,8 @@ void ViewOptions::add(CLI::App* command) {
             ->type_name("N");
     mGltfCameraOption->excludes(mCamera)->excludes(mLookAt)->excludes(fov);
     std::vector<std::string> shadings;
-    for (render::Shading shading : render::kShadings) {
-        shadings.emplace_back(render::toString(shading));
+    for (render::Shading each : render::kShadings) {
+        shadings.emplace_back(render::toString(each));
     }
     command
         ->add_option("--shading", mShadingText,

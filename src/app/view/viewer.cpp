@@ -70,7 +70,9 @@ public:
           mCommand(command),
           mArgs(command.source.args),
           mPath(command.path),
-          mShowPanel(command.showPanel) {}
+          mShowPanel(command.showPanel) {
+        mShadingOptions.shading = command.view.shading;
+    }
 
     int run();
 
@@ -218,7 +220,6 @@ void Viewer::reframe() {
 }
 
 void Viewer::prepareViewShading() {
-    mShadingOptions.shading = mCommand.view.shading;
     prepareShading(*mSource, mSource->frameTimes(kViewFramingFrames), mShadingOptions);
 }
 
@@ -390,6 +391,21 @@ void Viewer::buildPanel() {
                                render::toString(kPaths[2])};
     if (ImGui::Combo("path (P)", &path, pathNames, static_cast<int>(std::size(pathNames)))) {
         mPath = kPaths[path];
+    }
+    int shading = static_cast<int>(mShadingOptions.shading);
+    const char* shadingNames[std::size(render::kShadings)];
+    for (size_t i = 0; i < std::size(render::kShadings); ++i) {
+        shadingNames[i] = render::toString(render::kShadings[i]);
+    }
+    if (ImGui::Combo("shading", &shading, shadingNames,
+                     static_cast<int>(std::size(shadingNames)))) {
+        // The view is a pipeline of each renderer: they are rebuilt on their next use.
+        MORPH_VK_CHECK(vkDeviceWaitIdle(mContext->device()));
+        for (auto& r : mRenderers) {
+            r.reset();
+        }
+        mShadingOptions.shading = render::kShadings[shading];
+        prepareViewShading();
     }
 
     if (mSource->animated()) {
