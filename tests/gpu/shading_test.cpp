@@ -57,6 +57,7 @@ MorphMesh shadingGrid(bool withTexcoord) {
             mesh.faceSizes.insert(mesh.faceSizes.end(), {3, 3});
         }
     }
+    mesh.faceIndices = mesh.triangleIndices;
     mesh.targets = {push, turn};
     if (withTexcoord) {
         mesh.extras.push_back(texcoord);
@@ -173,7 +174,8 @@ TEST_P(ShadingTest, weightsAreBlackWhereNothingMovesAndHotWhereTheTargetActs) {
     const glm::vec3 black(0.0f);
     const glm::vec3 top(1.0f, 0.95f, 0.65f);  // shading.frag's last stop
     // Weights 0: nothing moves anywhere; target 1 moves normals and UVs, no position.
-    for (const auto& weights : {std::array<float, 2>{0.0f, 0.0f}, {0.0f, 1.0f}}) {
+    for (const std::array<float, 2>& weights :
+         {std::array<float, 2>{0.0f, 0.0f}, std::array<float, 2>{0.0f, 1.0f}}) {
         const Image image = renderer->renderFrame(weights, glm::mat4(1.0f));
         expectColor(pixelAt(image, camera, -0.6f, 0.0f), black, 0);
         expectColor(pixelAt(image, camera, 0.6f, 0.0f), black, 0);
