@@ -12,6 +12,10 @@ layout(constant_id = MORPH_SPEC_DISPLACEMENT_SCALE) const float kDisplacementSca
 layout(location = 0) in vec3 inWorldPosition;
 layout(location = 1) in vec3 inWorldNormal;
 layout(location = 2) in vec2 inTexcoord;
+// COLOR_0 is not shown by any view; declared so the interface matches what every vertex shader
+// writes (draw_attributes.glsl).
+layout(location = 3) in vec4 inColor;
+layout(location = 4) flat in uint inHasColor;
 layout(location = 5) in float inDisplacement;
 layout(location = 6) flat in uint inHasTexcoord;
 
