@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <tuple>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "core/morph.h"
 #include "gpu/default_morph_set.h"
