@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/commands.h"
+#include "core/cpu_morph.h"
 #include "core/morph.h"
 #include "core/timing.h"
 
@@ -223,6 +225,9 @@ FrameInput MorphSource::frameAt(double t) const {
         for (glm::mat4& model : input.models) {
             model = mUpRotation * model;
         }
+        if (input.cameraWorld) {
+            *input.cameraWorld = glm::dmat4(mUpRotation) * *input.cameraWorld;
+        }
     }
     return input;
 }
@@ -265,45 +270,84 @@ bool MorphSource::framesStayFinite(std::span<const double> times) const {
     return true;
 }
 
-std::optional<std::pair<AssetCamera, glm::dmat4>> MorphSource::fileCamera(double) const {
-    return std::nullopt;
+std::optional<Camera> MorphSource::frameCamera(const FrameInput& input, float aspectRatio) const {
+    if (!mFileCamera || !input.cameraWorld) {
+        return std::nullopt;
+    }
+    const AssetCamera& camera = *mFileCamera;
+    const glm::dmat4& world = *input.cameraWorld;
+    // The image's aspect ratio, not the camera's aspectRatio: the picture is never stretched
+    // (glTF 2.0 §3.10.1 lets the viewport decide). An orthographic camera keeps its ymag and
+    // widens or narrows xmag to match.
+    return camera.orthographic
+               ? orthographicAt(world, std::abs(camera.ymag) * aspectRatio, std::abs(camera.ymag),
+                                camera.znear, *camera.zfar)
+               : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
 }
 
-Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> times,
-                               float aspectRatio) const {
-    const double firstTime = times.empty() ? mStartTime : times.front();
-    if (mUsesFileCamera) {
-        if (const auto placed = fileCamera(firstTime)) {
-            const auto& [camera, node] = *placed;
-            // The image's aspect ratio, not the camera's aspectRatio: the picture is never
-            // stretched (glTF 2.0 §3.10.1 lets the viewport decide). An orthographic camera keeps
-            // its ymag and widens or narrows xmag to match.
-            const glm::dmat4 world = glm::dmat4(mUpRotation) * node;
-            return camera.orthographic
-                       ? orthographicAt(world, std::abs(camera.ymag) * aspectRatio,
-                                        std::abs(camera.ymag), camera.znear, *camera.zfar)
-                       : perspectiveAt(world, camera.yfov, aspectRatio, camera.znear, camera.zfar);
-        }
-    }
-    const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
-                                        : orbitBasis(view.yawDegrees, view.pitchDegrees);
-    // Every vertex that is drawn, morphed by the CPU reference at each frame's weights and carried
-    // by its instance's world matrix.
-    FramingPoints points(basis);
+void MorphSource::forEachMorphedInstance(std::span<const double> times,
+                                         const MorphedInstanceVisitor& visit) const {
+    // A mesh of more than one tile gets a CpuMorph (tiled, on every core, bit-exact with
+    // blendMorphTargets): its layout costs about one reference blend and each frame after that
+    // a fraction of one, so framing an animation of a big mesh no longer blends it serially per
+    // frame. Smaller meshes, where its threads would cost more than they save (a glTF file may
+    // hold hundreds), take the reference itself; the result is the same bits either way.
+    std::vector<std::pair<const MorphMesh*, std::unique_ptr<CpuMorph>>> morphs;
     std::vector<Vertex> morphed;
     for (double t : times) {
         const FrameInput input = frameAt(t);
         for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
             const MorphMesh& mesh = *mInstances[i];
             morphed.resize(mesh.vertexCount());
-            blendMorphTargets(mesh, input.weights[i].data(), input.weights[i].size(),
-                              morphed.data());
-            const glm::mat4& model = input.models[i];
-            for (const Vertex& v : morphed) {
-                points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+            const std::vector<float>& weights = input.weights[i];
+            if (mesh.vertexCount() <= CpuMorph::kTileVertices) {
+                blendMorphTargets(mesh, weights.data(), weights.size(), morphed.data());
+            } else {
+                auto found = std::find_if(morphs.begin(), morphs.end(),
+                                          [&](const auto& entry) { return entry.first == &mesh; });
+                if (found == morphs.end()) {
+                    morphs.emplace_back(&mesh, std::make_unique<CpuMorph>(mesh));
+                    found = morphs.end() - 1;
+                }
+                found->second->blend(weights, morphed.data());
             }
+            visit(i, input.models[i], morphed);
         }
     }
+}
+
+float MorphSource::largestDisplacement(std::span<const double> times) const {
+    float largestSquared = 0.0f;
+    forEachMorphedInstance(times,
+                           [&](size_t instance, const glm::mat4&, std::span<const Vertex> morphed) {
+                               const std::vector<Vertex>& neutral = mInstances[instance]->neutral;
+                               for (size_t v = 0; v < morphed.size(); ++v) {
+                                   const glm::vec3 d = morphed[v].position - neutral[v].position;
+                                   largestSquared = std::max(largestSquared, glm::dot(d, d));
+                               }
+                           });
+    return std::sqrt(largestSquared);
+}
+
+Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> times,
+                               float aspectRatio) const {
+    const double firstTime = times.empty() ? mStartTime : times.front();
+    if (mFileCamera) {
+        if (const std::optional<Camera> camera = frameCamera(frameAt(firstTime), aspectRatio)) {
+            return *camera;
+        }
+    }
+    const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
+                                        : orbitBasis(view.yawDegrees, view.pitchDegrees);
+    // Every vertex that is drawn, morphed at each frame's weights (bit-exact with the CPU
+    // reference) and carried by its instance's world matrix.
+    FramingPoints points(basis);
+    forEachMorphedInstance(times,
+                           [&](size_t, const glm::mat4& model, std::span<const Vertex> morphed) {
+                               for (const Vertex& v : morphed) {
+                                   points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+                               }
+                           });
     if (view.lookAt) {
         return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
     }
