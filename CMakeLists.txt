@@ -180,6 +180,7 @@ vkmorph_library(morph_vk
 target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 
 vkmorph_library(morph_render
+    src/render/material_resources.cpp
     src/render/morph_target_buffers.cpp
     src/render/morph_renderer.cpp
     src/render/offscreen_target.cpp)

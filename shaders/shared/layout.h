@@ -23,6 +23,19 @@
     13  // storage: morphed extra attributes (compute output,
         // vertex capture, the CPU paths' blend)
 
+// Descriptor set 1: the material of the range being drawn (mesh.frag), one set per material.
+#define MORPH_SET_MATERIAL 1
+#define MORPH_MATERIAL_BINDING_FACTORS 0     // uniform: MaterialBlock (render::MaterialUniforms)
+#define MORPH_MATERIAL_BINDING_BASE_COLOR 1  // combined image sampler: the base-colour texture
+                                             // (sRGB), a 1x1 white one where there is none
+
+// MaterialBlock.modes.x: how mesh.frag shades and what it does with alpha. CLASSIC is the look
+// of a mesh without materials (and of --no-materials): one fixed colour, both sides lit.
+#define MORPH_SHADING_CLASSIC 0u
+#define MORPH_SHADING_OPAQUE 1u  // alpha ignored, written as 1
+#define MORPH_SHADING_MASK 2u    // discarded where alpha < alphaCutoff, else written as 1
+#define MORPH_SHADING_BLEND 3u   // alpha written for the blending pipeline
+
 // MorphPush.flags. ACTIVE_LIST: the terms come from the active list in MORPH_BINDING_WEIGHTS
 // (else from pushedWeights); the delta format (bits 1-2); SPARSE: some targets are sparse.
 #define MORPH_FLAG_ACTIVE_LIST 1u

@@ -16,6 +16,7 @@ layout(std140, set = 0, binding = MORPH_BINDING_CAMERA) uniform CameraBlock {
     mat4 viewProjection;
     vec4 eye;             // world-space camera position
     vec4 lightDirection;  // world-space direction towards the key light
+    vec4 fillLightDirection;  // towards the fill light (materials only)
 } camera;
 
 vec3 objectToWorld(vec3 p) {

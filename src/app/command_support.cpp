@@ -218,6 +218,7 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     options.height = command.height;
     options.path = command.path;
     options.multisample = command.multisample;
+    options.materials = command.materials;
     options.background = command.view.background;
     return options;
 }

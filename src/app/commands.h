@@ -90,6 +90,10 @@ private:
 // (render::toString), so the list cannot drift.
 void addPathOption(CLI::App* command, std::string& pathText, const std::string& help);
 
+// --no-materials, for the commands that draw (render, view): every mesh in the classic single
+// colour with both sides lit, whatever materials its file gives.
+void addNoMaterialsOption(CLI::App* command, bool& noMaterials);
+
 // `vkmorph render`: a still (--time or --weights) as FILE.png, or an animation (--frames) as a
 // folder of frames with a contact sheet, and optionally as an animated GIF and y4m video.
 struct RenderCommand {
@@ -99,8 +103,9 @@ struct RenderCommand {
     uint32_t width = 512;
     uint32_t height = 512;
     bool multisample = true;
-    std::string out;      // FILE.png for a still, a directory for --frames
-    std::string pushLog;  // optional CSV of the push constants of every frame
+    bool materials = true;  // false with --no-materials
+    std::string out;        // FILE.png for a still, a directory for --frames
+    std::string pushLog;    // optional CSV of the push constants of every frame
     int pngCompression = io::kDefaultPngCompression;  // --png-compression, zlib's 0..9
     std::string gifPath;                              // --gif FILE.gif
     std::string y4mPath;                              // --y4m FILE.y4m, or "-" for standard output
@@ -120,6 +125,7 @@ private:
     std::string mFrameRangeText;
     double mFps = 0.0;
     bool mNoMsaa = false;
+    bool mNoMaterials = false;
     bool mNoFrames = false;
     CLI::Option* mFpsOption = nullptr;
 };
@@ -226,6 +232,7 @@ struct ViewCommand {
     uint32_t width = 960;  // the window's initial size
     uint32_t height = 640;
     bool multisample = true;
+    bool materials = true;  // false with --no-materials
     bool vsync = true;
     bool showPanel = true;
     std::optional<uint32_t> frameCount;  // --frames N: run N frames, then exit
@@ -239,6 +246,7 @@ private:
     std::string mSizeText = "960x640";
     std::string mPathText = "vertex";
     bool mNoMsaa = false;
+    bool mNoMaterials = false;
     bool mNoVsync = false;
     bool mNoUi = false;
     uint32_t mFrameCount = 0;

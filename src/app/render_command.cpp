@@ -55,6 +55,12 @@ void addPathOption(CLI::App* command, std::string& pathText, const std::string& 
         ->capture_default_str();
 }
 
+void addNoMaterialsOption(CLI::App* command, bool& noMaterials) {
+    command->add_flag("--no-materials", noMaterials,
+                      "Ignore the files' materials: draw every mesh in the classic single colour, "
+                      "both sides lit");
+}
+
 void RenderCommand::addOptions(CLI::App* command) {
     source.add(command, SourceOptions::Timing::TimeOrFrames);
     view.add(command);
@@ -64,6 +70,7 @@ void RenderCommand::addOptions(CLI::App* command) {
                   "Morph on the GPU in the vertex shader, in a compute shader, or on the CPU");
     command->add_option("--size", mSizeText, "Image size")->type_name("WxH")->capture_default_str();
     command->add_flag("--no-msaa", mNoMsaa, "One sample per pixel instead of 4x MSAA");
+    addNoMaterialsOption(command, mNoMaterials);
     command->add_option("--out", out, "FILE.png for a still, a directory for --frames")
         ->required()
         ->type_name("FILE.png|DIR");
@@ -134,6 +141,7 @@ bool RenderCommand::finish(std::string* error) {
     }
     path = *render::parseMorphPath(mPathText);
     multisample = !mNoMsaa;
+    materials = !mNoMaterials;
     writeFrames = !mNoFrames;
     // The options that shape an animation's outputs need one.
     const std::pair<bool, const char*> animationOnly[] = {

@@ -31,8 +31,17 @@ struct CameraUniforms {
     glm::mat4 viewProjection;
     glm::vec4 eye;
     glm::vec4 lightDirection;
+    glm::vec4 fillLightDirection;
 };
-static_assert(sizeof(CameraUniforms) == 96, "must match CameraBlock (std140)");
+static_assert(sizeof(CameraUniforms) == 112, "must match CameraBlock (std140)");
+
+// Mirrors MaterialBlock in shaders/mesh.frag (std140).
+struct MaterialUniforms {
+    glm::vec4 baseColorFactor;  // linear RGBA
+    glm::vec4 factors;          // metallic, roughness, alphaCutoff, 0
+    uint32_t modes[4];          // MORPH_SHADING_*, doubleSided, 0, 0
+};
+static_assert(sizeof(MaterialUniforms) == 48, "must match MaterialBlock (std140)");
 
 // Fills modelRows and normalRows from an object -> world matrix (its last row is ignored: the
 // keyframe transforms vkmorph pushes are affine).

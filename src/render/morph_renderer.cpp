@@ -1,10 +1,13 @@
 #include "render/morph_renderer.h"
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cstring>
 
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 
 #include "core/morph.h"
 #include "shaders/mesh_frag.h"
@@ -187,6 +190,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             gpu.indices = vk::createBufferWithData(
                 mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, mesh->triangleIndices.data(),
                 mesh->triangleIndices.size() * sizeof(uint32_t));
+            gpu.center = morphBounds(*mesh).center();
             mMeshes.push_back(std::move(gpu));
         }
         const VkDeviceSize vertexBytes = VkDeviceSize{mesh->vertexCount()} * sizeof(Vertex);
@@ -215,6 +219,21 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             blendsOnHost() ? vk::MemoryKind::HostVisible : vk::MemoryKind::DeviceLocal);
         mInstances.push_back(std::move(instance));
     }
+    std::vector<const MorphMesh*> distinct;
+    for (const MeshGpu& mesh : mMeshes) {
+        distinct.push_back(mesh.mesh);
+    }
+    std::optional<MaterialResources> materials =
+        MaterialResources::create(mContext, mCommands, distinct, mOptions.materials, error);
+    if (!materials) {
+        return false;
+    }
+    mMaterials = std::move(*materials);
+    size_t blendDraws = 0;
+    for (const InstanceGpu& instance : mInstances) {
+        blendDraws += mMaterials.blendDrawCount(instance.mesh);
+    }
+    mBlendDraws.reserve(blendDraws);
     mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                                vk::MemoryKind::HostVisible);
     mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
@@ -289,8 +308,9 @@ void MorphRenderer::createDescriptors() {
     }
     writer.update(device);
 
+    const VkDescriptorSetLayout setLayouts[] = {setLayout, mMaterials.setLayout()};
     mPipelineLayout =
-        vk::createPipelineLayout(device, setLayout, kPushStages, sizeof(MorphPushConstants));
+        vk::createPipelineLayout(device, setLayouts, kPushStages, sizeof(MorphPushConstants));
 }
 
 vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
@@ -304,8 +324,37 @@ vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
     return desc;
 }
 
+void MorphRenderer::applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc) {
+    const size_t faces = variant % kBlendOffset;
+    desc.alphaBlend = variant >= kBlendOffset;
+    desc.cullMode = faces == kBothSides ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
+    // The projection keeps the picture upright in Vulkan's Y-down framebuffer, so a triangle
+    // counter-clockwise seen from its front (glTF's front) stays counter-clockwise on screen,
+    // unless the instance's transform mirrors it (negative determinant, glTF §3.7.4).
+    desc.frontFace =
+        faces == kCullClockwiseFront ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE;
+}
+
+uint32_t MorphRenderer::neededPipelineVariants() const {
+    uint32_t needed = 0;
+    for (size_t m = 0; m < mMeshes.size(); ++m) {
+        for (const MaterialDraw& draw : mMaterials.draws(m)) {
+            const size_t blend = draw.blend ? size_t{kBlendOffset} : 0;
+            if (draw.cullBack) {
+                // Whether an instance mirrors is known per frame, so both windings are ready.
+                needed |= 1u << (kCullCounterClockwiseFront + blend);
+                needed |= 1u << (kCullClockwiseFront + blend);
+            } else {
+                needed |= 1u << (kBothSides + blend);
+            }
+        }
+    }
+    return needed;
+}
+
 void MorphRenderer::createPipelines() {
     const VkDevice device = mContext.device();
+    const uint32_t needed = neededPipelineVariants();
     if (mOptions.path == MorphPath::Vertex) {
         // Delta streams need the capture-capable binaries (the streams variants are built from
         // them) and one attribute format for every mesh drawn.
@@ -326,15 +375,24 @@ void MorphRenderer::createPipelines() {
             }
         }
         for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
-            mMorphPipelines[variant] = createMorphPipeline(variant, false);
+            for (size_t p = 0; p < kPipelineVariantCount; ++p) {
+                if ((needed >> p) & 1u) {
+                    mMorphPipelines[variant][p] = createMorphPipeline(variant, false, p);
+                }
+            }
         }
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-        vk::GraphicsPipelineDesc desc = vertexInputDesc();
-        desc.vertexShader = vertex.get();
-        desc.fragmentShader = fragment.get();
-        mMeshPipeline = vk::createGraphicsPipeline(device, desc);
+        for (size_t p = 0; p < kPipelineVariantCount; ++p) {
+            if ((needed >> p) & 1u) {
+                vk::GraphicsPipelineDesc desc = vertexInputDesc();
+                desc.vertexShader = vertex.get();
+                desc.fragmentShader = fragment.get();
+                applyPipelineVariant(p, desc);
+                mMeshPipelines[p] = vk::createGraphicsPipeline(device, desc);
+            }
+        }
     }
     if (mOptions.path == MorphPath::Compute) {
         vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
@@ -342,7 +400,8 @@ void MorphRenderer::createPipelines() {
     }
 }
 
-vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture) const {
+vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture,
+                                                size_t pipelineVariant) const {
     const VkDevice device = mContext.device();
     const uint32_t streams = kStreamVariants[streamVariant];
     // One binary draws and captures where the device allows vertex-stage stores, so the
@@ -363,6 +422,7 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
         desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
         desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
     }
+    applyPipelineVariant(pipelineVariant, desc);
     const VkBool32 captureOn = VK_TRUE;
     const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(captureOn)};
     const VkSpecializationInfo specialization{1, &entry, sizeof(captureOn), &captureOn};
@@ -401,8 +461,11 @@ void MorphRenderer::setCamera(const Camera& camera) {
     CameraUniforms uniforms;
     uniforms.viewProjection = camera.viewProjection();
     uniforms.eye = glm::vec4(camera.eye, 1.0f);
-    // A key light above, left of and in front of the default three-quarter view.
+    // A key light above, left of and in front of the default three-quarter view, and a dimmer
+    // fill from the right, lower, that materials are lit by too.
     uniforms.lightDirection = glm::vec4(glm::normalize(glm::vec3(-0.45f, 0.8f, 0.6f)), 0.0f);
+    uniforms.fillLightDirection = glm::vec4(glm::normalize(glm::vec3(0.8f, 0.15f, 0.45f)), 0.0f);
+    mView = camera.view;
     std::memcpy(mCamera.mapped(), &uniforms, sizeof(uniforms));
 }
 
@@ -466,6 +529,46 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
                          static_cast<float*>(instance.extras.mapped()));
 }
 
+size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights) {
+    const InstanceGpu& instance = mInstances[i];
+    const MeshGpu& mesh = mMeshes[instance.mesh];
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
+                            &instance.set, 0, nullptr);
+    pushAll(cmd, mLastPush[i]);
+    size_t streamVariant = 0;
+    if (mOptions.path == MorphPath::Vertex) {
+        streamVariant = bindMorphVertexBuffers(cmd, instance, weights);
+    } else {
+        const VkBuffer vertexBuffer = mOptions.path == MorphPath::Compute ? instance.morphed.get()
+                                      : blendsOnHost() ? instance.cpuVertices.get()
+                                                       : mesh.neutral.get();
+        const VkDeviceSize offset = 0;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+    }
+    vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+    return streamVariant;
+}
+
+void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool mirrored,
+                               const MaterialDraw& draw, VkPipeline& bound) {
+    size_t variant = kBothSides;
+    if (draw.cullBack) {
+        variant = mirrored ? kCullClockwiseFront : kCullCounterClockwiseFront;
+    }
+    variant += draw.blend ? size_t{kBlendOffset} : 0;
+    const VkPipeline pipeline = mOptions.path == MorphPath::Vertex
+                                    ? mMorphPipelines[streamVariant][variant].get()
+                                    : mMeshPipelines[variant].get();
+    assert(pipeline != VK_NULL_HANDLE);
+    if (pipeline != bound) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+        bound = pipeline;
+    }
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(),
+                            MORPH_SET_MATERIAL, 1, &draw.set, 0, nullptr);
+    vkCmdDrawIndexed(cmd, draw.indexCount, 1, draw.firstIndex, 0, 0);
+}
+
 Image MorphRenderer::renderFrame(std::span<const InstanceFrame> frames) {
     Image image;
     renderFrame(frames, image);
@@ -511,30 +614,43 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kMorphDone);
 
     beginRenderPass(cmd);
-    if (mOptions.path != MorphPath::Vertex) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mMeshPipeline.get());
-    }
+    // Every opaque and masked run of every instance first, then the blended runs over them,
+    // farthest instance first (by the view depth of its world-space centre).
+    VkPipeline bound = VK_NULL_HANDLE;
+    mBlendDraws.clear();
     for (size_t i = 0; i < mInstances.size(); ++i) {
-        const InstanceGpu& instance = mInstances[i];
-        const MeshGpu& mesh = mMeshes[instance.mesh];
-        VkBuffer vertexBuffer = mesh.neutral.get();
-        if (mOptions.path == MorphPath::Compute) {
-            vertexBuffer = instance.morphed.get();
-        } else if (blendsOnHost()) {
-            vertexBuffer = instance.cpuVertices.get();
+        const size_t streamVariant = bindInstance(cmd, i, frames[i].weights);
+        const bool mirrored = glm::determinant(glm::mat3(frames[i].model)) < 0.0f;
+        const std::span<const MaterialDraw> draws = mMaterials.draws(mInstances[i].mesh);
+        for (size_t d = 0; d < draws.size(); ++d) {
+            if (draws[d].blend) {
+                const glm::vec4 center =
+                    mView * frames[i].model * glm::vec4(mMeshes[mInstances[i].mesh].center, 1.0f);
+                // The view looks down -Z: the depth ahead of the eye is -z.
+                mBlendDraws.push_back(
+                    {-center.z, static_cast<uint32_t>(i), static_cast<uint32_t>(d)});
+            } else {
+                recordDraw(cmd, streamVariant, mirrored, draws[d], bound);
+            }
         }
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &instance.set, 0, nullptr);
-        pushAll(cmd, mLastPush[i]);
-        if (mOptions.path == MorphPath::Vertex) {
-            const size_t variant = bindMorphVertexBuffers(cmd, instance, frames[i].weights);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mMorphPipelines[variant].get());
-        } else {
-            const VkDeviceSize offset = 0;
-            vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+    }
+    // In-place sort (no allocation); ties keep instance and run order.
+    std::sort(mBlendDraws.begin(), mBlendDraws.end(), [](const BlendDraw& a, const BlendDraw& b) {
+        if (a.depth != b.depth) {
+            return a.depth > b.depth;
         }
-        vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-        vkCmdDrawIndexed(cmd, static_cast<uint32_t>(mesh.mesh->triangleIndices.size()), 1, 0, 0, 0);
+        return a.instance != b.instance ? a.instance < b.instance : a.draw < b.draw;
+    });
+    size_t boundInstance = mInstances.size();
+    size_t streamVariant = 0;
+    for (const BlendDraw& blend : mBlendDraws) {
+        if (blend.instance != boundInstance) {
+            boundInstance = blend.instance;
+            streamVariant = bindInstance(cmd, boundInstance, frames[boundInstance].weights);
+        }
+        const bool mirrored = glm::determinant(glm::mat3(frames[boundInstance].model)) < 0.0f;
+        recordDraw(cmd, streamVariant, mirrored,
+                   mMaterials.draws(mInstances[boundInstance].mesh)[blend.draw], bound);
     }
     vkCmdEndRenderPass(cmd);
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, kDrawDone);

@@ -23,6 +23,7 @@
 #include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
 #include "render/offscreen_target.h"
 #include "vk/buffer.h"
@@ -63,6 +64,9 @@ struct RendererOptions {
     // Where alpha is below 1, the frame read back has straight (not premultiplied) alpha: see
     // unmixBackground.
     std::array<float, 4> background = kDefaultBackground;
+    // Draw what the meshes' materials say (render/material_resources.h); false draws every mesh
+    // in the classic single colour with both sides lit, as a mesh without materials is drawn.
+    bool materials = true;
 };
 
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
@@ -152,6 +156,7 @@ private:
         vk::Buffer indices;
         std::optional<MorphTargetBuffers> targets;
         std::unique_ptr<CpuMorph> cpuMorph;  // the Cpu path's per-frame blend
+        glm::vec3 center{0.0f};  // of morphBounds: where an instance's blended runs sort by
     };
     // Per drawn instance: what differs between two draws of one mesh within a frame.
     struct InstanceGpu {
@@ -163,13 +168,41 @@ private:
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
+    // The graphics pipeline variants a material run may need: which faces are culled (none;
+    // back faces with counter-clockwise or with clockwise fronts, the latter for instances whose
+    // transform mirrors) times opaque or alpha-blended.
+    enum PipelineVariant : size_t {
+        kBothSides,
+        kCullCounterClockwiseFront,
+        kCullClockwiseFront,
+        kBlendOffset = 3,
+        kPipelineVariantCount = 6
+    };
+    // A blended run waiting for the back-to-front pass: its instance's view depth.
+    struct BlendDraw {
+        float depth = 0.0f;
+        uint32_t instance = 0;
+        uint32_t draw = 0;  // into the mesh's MaterialResources::draws
+    };
+
     MorphRenderer(const vk::Context& context, const RendererOptions& options);
     bool init(std::span<const MorphMesh* const> instances, std::string* error);
     void createDescriptors();
     void createPipelines();
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
     vk::GraphicsPipelineDesc vertexInputDesc() const;
-    vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture) const;
+    vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
+                                     size_t pipelineVariant = kBothSides) const;
+    // Sets the culling and blending state of `variant` on a desc.
+    static void applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc);
+    // Which variants the meshes' runs use, as a bit mask.
+    uint32_t neededPipelineVariants() const;
+    // Binds instance i's set 0, push constants and vertex and index buffers; returns the
+    // vertex path's stream variant (0 on the other paths).
+    size_t bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights);
+    // Records one material run of instance i, binding its pipeline and set 1 as needed.
+    void recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool mirrored,
+                    const MaterialDraw& draw, VkPipeline& bound);
     // Binds the vertex path's vertex buffers for one instance (the neutral vertices, then one
     // stream per leading dense term) and returns the stream variant they fit.
     size_t bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,
@@ -203,6 +236,9 @@ private:
     vk::Buffer mCamera;  // host-visible uniform
     OffscreenTarget mTarget;
 
+    MaterialResources mMaterials;
+    std::vector<BlendDraw> mBlendDraws;  // reserved for every blended run: no per-frame growth
+    glm::mat4 mView{1.0f};               // the camera's, for the blended runs' depth order
     vk::DescriptorSetLayout mSetLayout;
     vk::DescriptorPool mDescriptorPool;
     vk::PipelineLayout mPipelineLayout;
@@ -212,12 +248,15 @@ private:
     // constant on, rasterizer discard, for read-back) on first use.
     static constexpr uint32_t kStreamVariants[] = {0, 1, 2, 4, 8};
     static constexpr size_t kStreamVariantCount = std::size(kStreamVariants);
-    std::array<vk::Pipeline, kStreamVariantCount> mMorphPipelines;
+    // Indexed [stream variant][pipeline variant]; only the variants the runs need are built.
+    std::array<std::array<vk::Pipeline, kPipelineVariantCount>, kStreamVariantCount>
+        mMorphPipelines;
     std::array<vk::Pipeline, kStreamVariantCount> mCapturePipelines;
     size_t mMaxStreamVariant = 0;  // index into kStreamVariants
     VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
     uint32_t mStreamStride = 0;
-    vk::Pipeline mMeshPipeline;        // mesh.vert + mesh.frag
+    // mesh.vert + mesh.frag, by pipeline variant.
+    std::array<vk::Pipeline, kPipelineVariantCount> mMeshPipelines;
     vk::Pipeline mComputePipeline;     // morph.comp
     vk::TimestampQueries mTimestamps;  // frame start, morph done, render pass done
 };

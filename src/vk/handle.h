@@ -55,6 +55,7 @@ using CommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
 using Fence = DeviceHandle<VkFence, vkDestroyFence>;
 using QueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
 using ImageView = DeviceHandle<VkImageView, vkDestroyImageView>;
+using Sampler = DeviceHandle<VkSampler, vkDestroySampler>;
 using DeviceMemory = DeviceHandle<VkDeviceMemory, vkFreeMemory>;
 using BufferHandle = DeviceHandle<VkBuffer, vkDestroyBuffer>;
 using BufferView = DeviceHandle<VkBufferView, vkDestroyBufferView>;

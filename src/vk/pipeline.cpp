@@ -13,12 +13,13 @@ ShaderModule createShaderModule(VkDevice device, std::span<const uint32_t> spirv
     return ShaderModule(device, module);
 }
 
-PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayout setLayout,
+PipelineLayout createPipelineLayout(VkDevice device,
+                                    std::span<const VkDescriptorSetLayout> setLayouts,
                                     VkShaderStageFlags pushStages, uint32_t pushSizeInBytes) {
     const VkPushConstantRange range{pushStages, 0, pushSizeInBytes};
     VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    info.setLayoutCount = 1;
-    info.pSetLayouts = &setLayout;
+    info.setLayoutCount = static_cast<uint32_t>(setLayouts.size());
+    info.pSetLayouts = setLayouts.data();
     info.pushConstantRangeCount = pushSizeInBytes > 0 ? 1 : 0;
     info.pPushConstantRanges = &range;
     VkPipelineLayout layout = VK_NULL_HANDLE;
@@ -75,10 +76,8 @@ Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& des
         VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.rasterizerDiscardEnable = desc.rasterizerDiscard ? VK_TRUE : VK_FALSE;
     raster.polygonMode = VK_POLYGON_MODE_FILL;
-    // No culling: OBJ files from arbitrary exporters disagree on winding, and the fragment
-    // shader lights back faces with the flipped normal.
-    raster.cullMode = VK_CULL_MODE_NONE;
-    raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    raster.cullMode = desc.cullMode;
+    raster.frontFace = desc.frontFace;
     raster.lineWidth = 1.0f;
 
     VkPipelineMultisampleStateCreateInfo multisample{
@@ -88,10 +87,19 @@ Pipeline createGraphicsPipeline(VkDevice device, const GraphicsPipelineDesc& des
     VkPipelineDepthStencilStateCreateInfo depth{
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = desc.depthTest ? VK_TRUE : VK_FALSE;
-    depth.depthWriteEnable = desc.depthTest ? VK_TRUE : VK_FALSE;
+    depth.depthWriteEnable = desc.depthTest && !desc.alphaBlend ? VK_TRUE : VK_FALSE;
     depth.depthCompareOp = VK_COMPARE_OP_LESS;
 
     VkPipelineColorBlendAttachmentState blendAttachment{};
+    if (desc.alphaBlend) {
+        blendAttachment.blendEnable = VK_TRUE;
+        blendAttachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        blendAttachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blendAttachment.colorBlendOp = VK_BLEND_OP_ADD;
+        blendAttachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blendAttachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blendAttachment.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
     blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     VkPipelineColorBlendStateCreateInfo blend{

@@ -19,8 +19,15 @@ std::span<const uint32_t> spirvOf(const uint32_t (&code)[N]) {
     return {code, N};
 }
 
-PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayout setLayout,
+PipelineLayout createPipelineLayout(VkDevice device,
+                                    std::span<const VkDescriptorSetLayout> setLayouts,
                                     VkShaderStageFlags pushStages, uint32_t pushSizeInBytes);
+inline PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayout setLayout,
+                                           VkShaderStageFlags pushStages,
+                                           uint32_t pushSizeInBytes) {
+    return createPipelineLayout(device, std::span<const VkDescriptorSetLayout>(&setLayout, 1),
+                                pushStages, pushSizeInBytes);
+}
 
 Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader);
 
@@ -35,6 +42,12 @@ struct GraphicsPipelineDesc {
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     bool depthTest = true;
     bool rasterizerDiscard = false;
+    // VK_CULL_MODE_NONE draws both sides; with BACK, frontFace says which winding is the front.
+    VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+    VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    // Alpha blending "over" (colour: src alpha, one minus src alpha; alpha: one, one minus src
+    // alpha, so the stored alpha is a_s + (1 - a_s) a_d), with depth writes off.
+    bool alphaBlend = false;
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VkRenderPass renderPass = VK_NULL_HANDLE;
 };

@@ -83,6 +83,10 @@ std::vector<Option> options(const Input& input) {
         // --screenshot adds the file.
         {"--no-vsync", {"--no-vsync"}, kAllKinds, {"view"}},
         {"--no-ui", {"--no-ui"}, kAllKinds, {"view"}},
+        // Every kind can carry materials (glTF's, OBJ's mtllib, a scene's meshes). The matrix's
+        // inputs give none, so render's picture stays the same (MaterialRenderTest draws the
+        // difference); view's summary line says whether materials are on.
+        {"--no-materials", {"--no-materials"}, kAllKinds, {"render", "view"}, false},
         {"--script", {"--script", ""}, kAllKinds, {"view"}},
         {"--screenshot", {"--screenshot", ""}, kAllKinds, {"view"}},
         // The view options are render's; every input kind has a picture to turn, orbit or
@@ -344,7 +348,8 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         // `info` shows the pose only when asked for one, so --time always adds to its output.
         const bool changes =
             (option.changesOutput && !(option.args[0] == "--quiet" && command == "bench")) ||
-            (option.args[0] == "--time" && command == "info");
+            (option.args[0] == "--time" && command == "info") ||
+            (option.args[0] == "--no-materials" && command == "view");
         if (changes) {
             EXPECT_NE(output, comparedOutput) << "the option left the output unchanged";
         } else {

@@ -1,7 +1,7 @@
 vkmorph_test(gpu_tests
     SOURCES morph_paths_test.cpp golden_test.cpp gltf_gpu_test.cpp soak_test.cpp
         determinism_test.cpp validation_teardown_test.cpp planted_bug_test.cpp
-        delta_storage_test.cpp extra_attributes_test.cpp
+        delta_storage_test.cpp extra_attributes_test.cpp material_render_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 
 # In AddressSanitizer builds only: passes when LeakSanitizer reports the canary's own leak, with

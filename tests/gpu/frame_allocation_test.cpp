@@ -46,7 +46,16 @@ TEST_F(FrameAllocationTest, framesAfterTheFirstAllocateNothing) {
     }
     // 2 targets travel in push constants, 9 in the active list; the 9-target mesh is drawn twice.
     const MorphMesh small = randomMorphMesh(500, 2, 1);
-    const MorphMesh large = randomMorphMesh(700, 9, 2);
+    MorphMesh large = randomMorphMesh(700, 9, 2);
+    // Materials: an opaque single-sided run and a blended one, so the frame also sorts the
+    // blended runs of both instances back to front and picks a winding per instance.
+    const uint32_t half = static_cast<uint32_t>(large.triangleIndices.size() / 6 * 3);
+    Material glass;
+    glass.alphaMode = AlphaMode::Blend;
+    glass.baseColorFactor.a = 0.5f;
+    large.materials = {Material{}, glass};
+    large.materialRanges = {{0, half, 0},
+                            {half, static_cast<uint32_t>(large.triangleIndices.size()) - half, 1}};
     const MorphMesh* const instances[] = {&small, &large, &large};
     for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
         SCOPED_TRACE(render::toString(path));
@@ -64,6 +73,7 @@ TEST_F(FrameAllocationTest, framesAfterTheFirstAllocateNothing) {
         for (size_t i = 0; i < frames.size(); ++i) {
             frames[i].weights = weights[i];
         }
+        frames[2].model[0][0] = -1.0f;  // a mirroring instance: the other winding is front
         Image image;
         renderer->renderFrame(frames, image);  // the first frame may size the image
 

@@ -15,6 +15,7 @@ void ViewCommand::addOptions(CLI::App* command) {
         ->type_name("WxH")
         ->capture_default_str();
     command->add_flag("--no-msaa", mNoMsaa, "One sample per pixel instead of 4x MSAA");
+    addNoMaterialsOption(command, mNoMaterials);
     command->add_flag("--no-vsync", mNoVsync,
                       "Present as fast as frames are drawn (mailbox or immediate) instead of at "
                       "the display's refresh");
@@ -46,6 +47,7 @@ bool ViewCommand::finish(std::string* error) {
     }
     path = *render::parseMorphPath(mPathText);
     multisample = !mNoMsaa;
+    materials = !mNoMaterials;
     vsync = !mNoVsync;
     showPanel = !mNoUi;
     if (mFrames->count() > 0) {

@@ -221,6 +221,7 @@ render::MorphRenderer& Viewer::renderer() {
         options.height = mPresenter->extent().height;
         options.path = mPath;
         options.multisample = mCommand.multisample;
+        options.materials = mCommand.materials;
         std::string error;
         slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error);
         if (!slot) {
@@ -611,10 +612,11 @@ void Viewer::printSummary() const {
     }
     std::printf(
         "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
-        "last frame: %s, %s path, %ux%u, %s, %s, panel %s, weights [%s]\n",
+        "last frame: %s, %s path, %ux%u, %s, materials %s, %s, panel %s, weights [%s]\n",
         mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
-        mCommand.multisample ? "msaa" : "no msaa", presentModeName(mPresenter->presentMode()),
-        mShowPanel ? "shown" : "hidden", weights.c_str());
+        mCommand.multisample ? "msaa" : "no msaa", mCommand.materials ? "on" : "off",
+        presentModeName(mPresenter->presentMode()), mShowPanel ? "shown" : "hidden",
+        weights.c_str());
 }
 
 int Viewer::run() {
