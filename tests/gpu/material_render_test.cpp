@@ -287,10 +287,11 @@ TEST_P(MaterialRenderTest, theTextureIsSampledAtTheMorphedTexcoord) {
     const Rgba green = pixel(render({&mesh}, {}, true, {1.0f}), kMiddle, kMiddle);
     std::printf("weight 0: %d %d %d, weight 1: %d %d %d\n", red.r, red.g, red.b, green.r, green.g,
                 green.b);
+    // The white highlight and ambient reflection add to every channel alike.
     EXPECT_GT(red.r, 80);
-    EXPECT_LT(red.g, 10);
+    EXPECT_GT(red.r, 3 * red.g);
     EXPECT_GT(green.g, 80);
-    EXPECT_LT(green.r, 10);
+    EXPECT_GT(green.g, 3 * green.r);
 }
 
 TEST_P(MaterialRenderTest, gltfsDefaultMaterialReadsAsALightGrey) {
@@ -318,8 +319,8 @@ TEST_P(MaterialRenderTest, withoutMaterialsEveryMeshDrawsTheClassicPicture) {
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, MaterialRenderTest,
                          ::testing::Values(MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu),
-                         [](const ::testing::TestParamInfo<MorphPath>& info) {
-                             return std::string(render::toString(info.param));
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
                          });
 
 // Golden images with materials on (assets/golden/materials/), lavapipe renders written by the
@@ -398,8 +399,8 @@ TEST_P(MaterialGoldenTest, singleSidedFoldWithItsBackFacesCulled) {
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, MaterialGoldenTest,
                          ::testing::Values(MorphPath::Cpu, MorphPath::Vertex, MorphPath::Compute),
-                         [](const ::testing::TestParamInfo<MorphPath>& info) {
-                             return std::string(render::toString(info.param));
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
                          });
 
 }  // namespace
