@@ -239,6 +239,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
     createDescriptors();
     createPipelines();
+    warmPipelines();
     mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
     // Frame the first instance's every pose; callers with several instances set their own.
     const MorphMesh& first = *instances.front();
@@ -527,6 +528,54 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
     // positions'), into the buffer mesh.vert reads.
     blendExtraAttributes(*mesh.mesh, weights.data(), count,
                          static_cast<float*>(instance.extras.mapped()));
+}
+
+void MorphRenderer::warmPipelines() {
+    // llvmpipe (lavapipe) compiles a fragment shader for the sampler state it is first drawn
+    // with, at that draw: one triangle per pipeline and material run now keeps those compiles
+    // out of the frames, whichever stream variant a later frame's weights pick. The next
+    // frame clears what these draws leave.
+    VkCommandBuffer cmd = mCommands.begin();
+    beginRenderPass(cmd);
+    VkPipeline bound = VK_NULL_HANDLE;
+    for (size_t m = 0; m < mMeshes.size(); ++m) {
+        const MeshGpu& mesh = mMeshes[m];
+        size_t instanceIndex = 0;
+        while (mInstances[instanceIndex].mesh != m) {
+            ++instanceIndex;
+        }
+        const InstanceGpu& instance = mInstances[instanceIndex];
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
+                                &instance.set, 0, nullptr);
+        pushAll(cmd, pushConstants(instance, {}, glm::mat4(1.0f)));
+        vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
+        const size_t streamVariants =
+            mOptions.path == MorphPath::Vertex ? mMaxStreamVariant + 1 : 1;
+        for (size_t streamVariant = 0; streamVariant < streamVariants; ++streamVariant) {
+            VkBuffer buffers[1 + 8];
+            VkDeviceSize offsets[1 + 8] = {};
+            buffers[0] = mOptions.path == MorphPath::Compute ? instance.morphed.get()
+                         : blendsOnHost()                    ? instance.cpuVertices.get()
+                                                             : mesh.neutral.get();
+            const uint32_t streams =
+                mOptions.path == MorphPath::Vertex ? kStreamVariants[streamVariant] : 0;
+            for (uint32_t j = 0; j < streams; ++j) {
+                buffers[1 + j] = mesh.targets->densePositions();
+            }
+            vkCmdBindVertexBuffers(cmd, 0, 1 + streams, buffers, offsets);
+            for (const MaterialDraw& draw : mMaterials.draws(m)) {
+                for (const bool mirrored : {false, true}) {
+                    if (!mirrored || draw.cullBack) {
+                        MaterialDraw first = draw;
+                        first.indexCount = 3;
+                        recordDraw(cmd, streamVariant, mirrored, first, bound);
+                    }
+                }
+            }
+        }
+    }
+    vkCmdEndRenderPass(cmd);
+    mCommands.submitAndWait();
 }
 
 size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights) {

@@ -189,6 +189,7 @@ private:
     bool init(std::span<const MorphMesh* const> instances, std::string* error);
     void createDescriptors();
     void createPipelines();
+    void warmPipelines();
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
