@@ -237,6 +237,7 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     options.height = command.height;
     options.path = command.path;
     options.multisample = command.multisample;
+    options.materials = command.materials;
     options.background = command.view.background;
     options.shading = command.view.shading;
     return options;

@@ -141,13 +141,9 @@ int runInfo(const InfoCommand& command) {
     for (size_t i = 0; i < instances.size(); ++i) {
         std::printf("  instance %zu%s: %s, %s%s\n", i,
                     i < names.size() ? (" " + names[i]).c_str() : "",
-                    plural(instances[i]->vertexCount(), "vertex", "vertices").c_str(),
+                    plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
                     plural(instances[i]->targetCount(), "target", "targets").c_str(),
                     quantizedDeltasNote(*instances[i]).c_str());
-}
-
-                    plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
-                    plural(instances[i]->targetCount(), "target", "targets").c_str());
         printMaterials(*instances[i]);
     }
     const FrameInput atT = source->frameAt(t);
