@@ -291,7 +291,9 @@ void MorphSource::forEachMorphedInstance(std::span<const double> times,
     // blendMorphTargets): its layout costs about one reference blend and each frame after that
     // a fraction of one, so framing an animation of a big mesh no longer blends it serially per
     // frame. Smaller meshes, where its threads would cost more than they save (a glTF file may
-    // hold hundreds), take the reference itself; the result is the same bits either way.
+    // hold hundreds), and a still (one time: the layout would cost more than the one blend it
+    // serves, and hold a second copy of the deltas), take the reference itself; the result is
+    // the same bits either way.
     std::vector<std::pair<const MorphMesh*, std::unique_ptr<CpuMorph>>> morphs;
     std::vector<Vertex> morphed;
     for (double t : times) {
@@ -300,7 +302,7 @@ void MorphSource::forEachMorphedInstance(std::span<const double> times,
             const MorphMesh& mesh = *mInstances[i];
             morphed.resize(mesh.vertexCount());
             const std::vector<float>& weights = input.weights[i];
-            if (mesh.vertexCount() <= CpuMorph::kTileVertices) {
+            if (mesh.vertexCount() <= CpuMorph::kTileVertices || times.size() == 1) {
                 blendMorphTargets(mesh, weights.data(), weights.size(), morphed.data());
             } else {
                 auto found = std::find_if(morphs.begin(), morphs.end(),

@@ -273,7 +273,6 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
     createDescriptors();
     createPipelines();
-    warmPipelines();
     mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
     // Frame the first instance's every pose; callers with several instances set their own.
     const MorphMesh& first = *instances.front();
@@ -281,6 +280,9 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     setCamera(
         frameSphere(center, morphRadius(first, center),
                     static_cast<float>(mOptions.width) / static_cast<float>(mOptions.height)));
+    // After the camera: the warm-up draws read its uniform block (valgrind saw lavapipe's
+    // rasterizer branch on the uninitialised block when they ran before it).
+    warmPipelines();
     return true;
 }
 

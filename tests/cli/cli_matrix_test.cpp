@@ -359,7 +359,12 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
         const bool changes =
             (option.changesOutput && !(option.args[0] == "--quiet" && command == "bench")) ||
             (option.args[0] == "--time" && command == "info") ||
-            (option.args[0] == "--no-materials" && command == "view");
+            // A glTF mesh always has a material (the spec's default where it names none), so
+            // --no-materials changes its picture; the bundled OBJ poses have no mtllib and draw
+            // classic either way (view still says "materials off" in its summary line).
+            (option.args[0] == "--no-materials" &&
+             (command == "view" || input.kind == Kind::Gltf || input.kind == Kind::Glb ||
+              input.kind == Kind::SceneOnGltf));
         if (changes) {
             EXPECT_NE(output, comparedOutput) << "the option left the output unchanged";
         } else {
