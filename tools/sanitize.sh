@@ -28,6 +28,12 @@ echo "vkmorph sanitize: running ctest in $root/build-san"
 # code that the rest of this stage already runs under the sanitizers. The command x input x option
 # matrix and the README examples re-run whole renders to check CLI wiring (each option once more);
 # the 10,000-frame soak, the 144 MB delta-store test and the 2 M-vertex sparse face rig check
-# sizes and memory growth, not new code (and ASan's shadow memory would swamp the rig's peak). Together they were about 30 % of this stage's test time (a -j1 run on this 2-core machine).
-repeats='CliMatrixTest\.|CliReadmeTest\.|SoakTest\.|DeltaStorageTest\.deltasBeyond128MiB|CliGltfTest\.sparseTargetsOnABigMesh'
+# sizes and memory growth, not new code (and ASan's shadow memory would swamp the rig's peak);
+# bench's file and device-limit runs repeat its smoke run's code over more configurations, and
+# the sample goldens re-render through the loader and renderer code the glTF GPU tests already
+# run here. In an older -j1 run on this 2-core machine these were about 40 % of the stage's
+# test time.
+repeats='CliMatrixTest\.|CliReadmeTest\.|SoakTest\.|DeltaStorageTest\.deltasBeyond128MiB'
+repeats+='|CliGltfTest\.sparseTargetsOnABigMesh|CliGltfTest\.renderedSamplesMatchGoldens'
+repeats+='|CliBenchTest\.benchFileMeasures|CliBenchTest\.configurationBeyondTheDevice'
 ctest --test-dir "$root/build-san" --output-on-failure -j2 --timeout 300 -E "$repeats" "$@"

@@ -1,7 +1,7 @@
 // Every `build/vkmorph ...` example in README.md runs, as written, on the bundled assets: each
-// in a fresh folder that holds `assets` (a link to the repository's), with every `build/vkmorph`
-// of the line replaced by the binary under test and --validation added, so a validation message
-// fails it.
+// in a fresh folder that holds `assets` and `tests/data` (links to the repository's), with every
+// `build/vkmorph` of the line replaced by the binary under test and --validation added, so a
+// validation message fails it.
 #include <fstream>
 #include <sstream>
 
@@ -57,6 +57,13 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
         const fs::path dir = mDir / ("example" + std::to_string(index++));
         fs::create_directories(dir);
         fs::create_directory_symlink(fs::path(VKMORPH_SOURCE_DIR) / "assets", dir / "assets");
+        // The Khronos samples the README renders are test data (tests/data/gltf, with their
+        // licences), not bundled assets.
+        fs::create_directories(dir / "tests");
+        // Where the README's rendered pictures go (docs/images in the repository).
+        fs::create_directories(dir / "docs" / "images");
+        fs::create_directory_symlink(fs::path(VKMORPH_SOURCE_DIR) / "tests" / "data",
+                                     dir / "tests" / "data");
         // Every call in the line, so an example may chain them (render, then diff the result).
         std::string line = command;
         std::string environment;
