@@ -17,6 +17,7 @@
 
 #include "core/morph.h"
 #include "gpu/default_morph_set.h"
+#include "gpu/golden_check.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/image_checks.h"
 #include "io/image_io.h"
@@ -63,31 +64,14 @@ TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
     auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
     ASSERT_TRUE(renderer) << error;
 
-    const bool update = std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr;
     const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "default";
-    const fs::path outputDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "golden";
     for (const GoldenCase& c : kCases) {
         SCOPED_TRACE(c.name);
         const Image actual = renderer->renderFrame(c.weights, glm::mat4(1.0f));
-        const std::string fileName =
-            std::string(c.name) + "_" + std::to_string(kSize) + "x" + std::to_string(kSize);
-        const fs::path goldenPath = goldenDir / (fileName + ".png");
-        if (update && path == MorphPath::Cpu) {
-            // The CPU path is the reference, so it is the one that writes the goldens.
-            fs::create_directories(goldenDir);
-            ASSERT_TRUE(io::writePng(goldenPath, actual, &error)) << error;
-        }
-        const std::optional<Image> golden = io::readPng(goldenPath, &error);
-        ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
-        const ImageVerdict verdict = goldenVerdict(*golden, actual);
-        std::printf("golden %s %s: %s\n", c.name, render::toString(path), verdict.message.c_str());
-        if (!verdict.ok) {
-            fs::create_directories(outputDir);
-            const std::string stem = fileName + "_" + render::toString(path);
-            io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
-            io::writePng(outputDir / (stem + "_diff.png"), verdict.comparison.diff, &error);
-        }
-        EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << outputDir;
+        expectMatchesGolden(
+            goldenDir,
+            std::string(c.name) + "_" + std::to_string(kSize) + "x" + std::to_string(kSize), path,
+            actual);
     }
 }
 
@@ -139,25 +123,10 @@ TEST_P(GoldenShadingTest, defaultMorphSetViewMatchesGolden) {
     ASSERT_TRUE(renderer) << error;
     const Image actual = renderer->renderFrame(weights, glm::mat4(1.0f));
 
-    const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "shading";
-    const fs::path outputDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "golden";
-    const std::string fileName = std::string("star_twist_") + render::toString(shading) + "_" +
-                                 std::to_string(kShadingSize) + "x" + std::to_string(kShadingSize);
-    const fs::path goldenPath = goldenDir / (fileName + ".png");
-    if (std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr && path == MorphPath::Cpu) {
-        fs::create_directories(goldenDir);
-        ASSERT_TRUE(io::writePng(goldenPath, actual, &error)) << error;
-    }
-    const std::optional<Image> golden = io::readPng(goldenPath, &error);
-    ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
-    const ImageVerdict verdict = goldenVerdict(*golden, actual);
-    if (!verdict.ok) {
-        fs::create_directories(outputDir);
-        const std::string stem = fileName + "_" + render::toString(path);
-        io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
-        io::writePng(outputDir / (stem + "_diff.png"), verdict.comparison.diff, &error);
-    }
-    EXPECT_TRUE(verdict.ok) << verdict.message << "; see " << outputDir;
+    expectMatchesGolden(fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "shading",
+                        std::string("star_twist_") + render::toString(shading) + "_" +
+                            std::to_string(kShadingSize) + "x" + std::to_string(kShadingSize),
+                        path, actual);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPathsAllViews, GoldenShadingTest,

@@ -18,6 +18,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/asset.h"
+#include "gpu/golden_check.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/image_checks.h"
 #include "io/gltf_loader.h"
@@ -329,28 +330,9 @@ INSTANTIATE_TEST_SUITE_P(AllPaths, MaterialRenderTest,
 class MaterialGoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {
 protected:
     void expectGolden(const std::string& name, const Image& actual) {
-        namespace fs = std::filesystem;
-        const MorphPath path = GetParam();
-        const fs::path goldenDir = fs::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "materials";
-        const fs::path goldenPath = goldenDir / (name + ".png");
-        std::string error;
-        if (std::getenv("VKMORPH_UPDATE_GOLDEN") != nullptr && path == MorphPath::Cpu) {
-            fs::create_directories(goldenDir);
-            ASSERT_TRUE(io::writePng(goldenPath, actual, &error)) << error;
-        }
-        const std::optional<Image> golden = io::readPng(goldenPath, &error);
-        ASSERT_TRUE(golden) << error << " (regenerate with VKMORPH_UPDATE_GOLDEN=1)";
-        const ImageVerdict verdict = goldenVerdict(*golden, actual);
-        std::printf("golden %s %s: %s\n", name.c_str(), render::toString(path),
-                    verdict.message.c_str());
-        if (!verdict.ok) {
-            const fs::path outputDir = fs::path(VKMORPH_BINARY_DIR) / "test-output" / "golden";
-            fs::create_directories(outputDir);
-            const std::string stem = name + "_" + render::toString(path);
-            io::writePng(outputDir / (stem + "_actual.png"), actual, &error);
-            io::writePng(outputDir / (stem + "_diff.png"), verdict.comparison.diff, &error);
-        }
-        EXPECT_TRUE(verdict.ok) << verdict.message;
+        expectMatchesGolden(
+            std::filesystem::path(VKMORPH_SOURCE_DIR) / "assets" / "golden" / "materials", name,
+            GetParam(), actual);
     }
     render::RendererOptions options(uint32_t size) const {
         render::RendererOptions result;
