@@ -40,30 +40,31 @@ std::vector<std::string> linesOf(const std::string& text, const std::string& key
     return lines;
 }
 
+// A 2x2 grid pose of 9 vertices lifted by `lift` * i along z, after `head` (mtllib/usemtl
+// lines or nothing): the `vt` indices differ from the `v` indices, and one face has none.
+std::string gridPose(float lift, const std::string& head = "") {
+    std::string text = head;
+    for (int i = 0; i < 9; ++i) {
+        text += "v " + std::to_string(i % 3) + " " + std::to_string(i / 3) + " " +
+                std::to_string(lift * static_cast<float>(i)) + "\n";
+    }
+    for (int i = 0; i < 9; ++i) {
+        text += "vn 0 0 1\n";
+    }
+    return text +
+           "vt 0 0\nvt 0.5 0\nvt 1 0\nvt 0 0.5\nvt 0.5 0.5\nvt 1 0.5\nvt 0 1\nvt 0.5 1\nvt 1 1\n"
+           "f 1/9/1 2/8/2 5/5/5 4/6/4\n"
+           "f 2/7/2 3/1/3 6/2/6 5/3/5\n"
+           "f 4//4 5//5 8//8 7//7\n"
+           "f 5/4/5 6/4/6 9/4/9 8/4/8\n";
+}
+
 TEST_F(CliExportAttributesTest, objTextureCoordinatesRoundTripTheirCorners) {
     // A 2x2 grid: the `vt` indices differ from the `v` indices, one face has none.
-    const std::string faces =
-        "f 1/9/1 2/8/2 5/5/5 4/6/4\n"
-        "f 2/7/2 3/1/3 6/2/6 5/3/5\n"
-        "f 4//4 5//5 8//8 7//7\n"
-        "f 5/4/5 6/4/6 9/4/9 8/4/8\n";
-    const std::string texcoords =
-        "vt 0 0\nvt 0.5 0\nvt 1 0\nvt 0 0.5\nvt 0.5 0.5\nvt 1 0.5\nvt 0 1\nvt 0.5 1\nvt 1 1\n";
-    auto pose = [&](float lift) {
-        std::string text;
-        for (int i = 0; i < 9; ++i) {
-            text += "v " + std::to_string(i % 3) + " " + std::to_string(i / 3) + " " +
-                    std::to_string(lift * static_cast<float>(i)) + "\n";
-        }
-        for (int i = 0; i < 9; ++i) {
-            text += "vn 0 0 1\n";
-        }
-        return text + texcoords + faces;
-    };
     const fs::path neutral = mDir / "grid_neutral.obj";
     const fs::path target = mDir / "grid_lifted.obj";
-    std::ofstream(neutral) << pose(0.0f);
-    std::ofstream(target) << pose(0.25f);
+    std::ofstream(neutral) << gridPose(0.0f);
+    std::ofstream(target) << gridPose(0.25f);
     for (const char* path : {"vertex", "compute", "cpu"}) {
         SCOPED_TRACE(path);
         const fs::path out = mDir / (std::string(path) + ".obj");
@@ -72,8 +73,8 @@ TEST_F(CliExportAttributesTest, objTextureCoordinatesRoundTripTheirCorners) {
                  "--weights", "0.5", "--path", path, "--out", out.string()});
         ASSERT_EQ(r.exitCode, 0) << r.err;
         const std::string written = readText(out);
-        EXPECT_EQ(linesOf(written, "f"), linesOf(faces, "f")) << written;
-        EXPECT_EQ(linesOf(written, "vt"), linesOf(texcoords, "vt")) << written;
+        EXPECT_EQ(linesOf(written, "f"), linesOf(gridPose(0.0f), "f")) << written;
+        EXPECT_EQ(linesOf(written, "vt"), linesOf(gridPose(0.0f), "vt")) << written;
     }
 }
 
@@ -81,24 +82,6 @@ TEST_F(CliExportAttributesTest, objTexturedMaterialSplitAtSeamsExportsTheFileAsI
     // The grid above with a map_Kd material: vertex 5 has vt 5, 3 and 4 and vertex 2 has vt 8
     // and 7, so drawing splits them, and export must still write the file's 9 vertices and its
     // faces, exactly as without the material.
-    const std::string faces =
-        "f 1/9/1 2/8/2 5/5/5 4/6/4\n"
-        "f 2/7/2 3/1/3 6/2/6 5/3/5\n"
-        "f 4//4 5//5 8//8 7//7\n"
-        "f 5/4/5 6/4/6 9/4/9 8/4/8\n";
-    const std::string texcoords =
-        "vt 0 0\nvt 0.5 0\nvt 1 0\nvt 0 0.5\nvt 0.5 0.5\nvt 1 0.5\nvt 0 1\nvt 0.5 1\nvt 1 1\n";
-    auto pose = [&](float lift, const std::string& head) {
-        std::string text = head;
-        for (int i = 0; i < 9; ++i) {
-            text += "v " + std::to_string(i % 3) + " " + std::to_string(i / 3) + " " +
-                    std::to_string(lift * static_cast<float>(i)) + "\n";
-        }
-        for (int i = 0; i < 9; ++i) {
-            text += "vn 0 0 1\n";
-        }
-        return text + texcoords + faces;
-    };
     // A 2 x 2 PNG of (255, 128, 0, 255) pixels, written by the project's own encoder.
     Image image;
     image.width = 2;
@@ -110,9 +93,9 @@ TEST_F(CliExportAttributesTest, objTexturedMaterialSplitAtSeamsExportsTheFileAsI
     const fs::path plain = mDir / "plain_neutral.obj";
     const fs::path textured = mDir / "textured_neutral.obj";
     const fs::path target = mDir / "textured_lifted.obj";
-    std::ofstream(plain) << pose(0.0f, "");
-    std::ofstream(textured) << pose(0.0f, "mtllib grid.mtl\nusemtl painted\n");
-    std::ofstream(target) << pose(0.25f, "");
+    std::ofstream(plain) << gridPose(0.0f);
+    std::ofstream(textured) << gridPose(0.0f, "mtllib grid.mtl\nusemtl painted\n");
+    std::ofstream(target) << gridPose(0.25f);
     const auto mesh = io::loadObjMorphSet(textured, {}, &error);
     ASSERT_TRUE(mesh) << error;
     ASSERT_FALSE(mesh->seamCopyOf.empty()) << "the test needs a seam";
@@ -131,7 +114,7 @@ TEST_F(CliExportAttributesTest, objTexturedMaterialSplitAtSeamsExportsTheFileAsI
             EXPECT_EQ(linesOf(written[1], keyword), linesOf(written[0], keyword)) << keyword;
         }
         EXPECT_EQ(linesOf(written[1], "v").size(), 9u);
-        EXPECT_EQ(linesOf(written[1], "f"), linesOf(faces, "f"));
+        EXPECT_EQ(linesOf(written[1], "f"), linesOf(gridPose(0.0f), "f"));
     }
     const RunResult info = run({"info", textured.string(), "--target", target.string()});
     ASSERT_EQ(info.exitCode, 0) << info.err;
