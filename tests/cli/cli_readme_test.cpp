@@ -1,7 +1,9 @@
-// Every `build/vkmorph ...` example in README.md runs, as written, on the bundled assets: each
+// Every `build/vkmorph ...` example in README.md and docs/USAGE.md runs, as written, on the
+// bundled assets (a line both files give runs once): each
 // in a fresh folder that holds `assets` and `tests/data` (links to the repository's), with every
 // `build/vkmorph` of the line replaced by the binary under test and --validation added, so a
 // validation message fails it.
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -13,11 +15,11 @@
 namespace morph::test {
 namespace {
 
-// The README's shell commands that start with `build/vkmorph `, with backslash continuations
-// joined, from its ```sh blocks.
-std::vector<std::string> readmeCommands() {
-    std::ifstream in(fs::path(VKMORPH_SOURCE_DIR) / "README.md");
-    std::vector<std::string> commands;
+// The shell commands of `file` that start with `build/vkmorph `, with backslash continuations
+// joined, from its ```sh blocks, appended to `commands` unless already there.
+void appendVkmorphCommands(const fs::path& file, std::vector<std::string>& commands) {
+    std::ifstream in(file);
+    EXPECT_TRUE(in.good()) << file;
     bool inShell = false;
     std::string pending;
     for (std::string line; std::getline(in, line);) {
@@ -34,10 +36,18 @@ std::vector<std::string> readmeCommands() {
         const bool continues = !line.empty() && line.back() == '\\';
         pending += continues ? line.substr(0, line.size() - 1) : line;
         if (!continues) {
-            commands.push_back(pending);
+            if (std::find(commands.begin(), commands.end(), pending) == commands.end()) {
+                commands.push_back(pending);
+            }
             pending.clear();
         }
     }
+}
+
+std::vector<std::string> readmeCommands() {
+    std::vector<std::string> commands;
+    appendVkmorphCommands(fs::path(VKMORPH_SOURCE_DIR) / "README.md", commands);
+    appendVkmorphCommands(fs::path(VKMORPH_SOURCE_DIR) / "docs" / "USAGE.md", commands);
     return commands;
 }
 
@@ -49,8 +59,9 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
     // wait for a person to close the window, with --frames 3 added where they give no count.
     std::string xvfbReason;
     const std::unique_ptr<XvfbServer> xvfb = XvfbServer::start(&xvfbReason);
-    // README has examples for OBJ poses, scenes and glTF; fewer means the extraction broke.
-    ASSERT_GE(commands.size(), 15u);
+    // README and USAGE have examples for OBJ poses, scenes and glTF, every command and every
+    // view option; fewer means the extraction broke.
+    ASSERT_GE(commands.size(), 30u);
     size_t index = 0;
     for (const std::string& command : commands) {
         SCOPED_TRACE(command);
