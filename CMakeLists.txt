@@ -127,14 +127,16 @@ vkmorph_library(morph_core
     src/core/animation.cpp
     src/core/transform_track.cpp
     src/core/scene.cpp
-    src/core/asset.cpp)
+    src/core/asset.cpp
+    src/core/skin.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(morph_core PUBLIC glm::glm PRIVATE Threads::Threads)
 # CpuMorph must equal the reference bit for bit, so both must round every w * d before adding it:
 # GCC's default -ffp-contract=fast would fuse them into FMAs on any -march that has FMA.
+# The skinning reference (skin.cpp) is unfused too, as skin.glsl's `precise` keeps the shaders.
 # -fno-math-errno lets GCC vectorize sqrtf in CpuMorph's renormalization; it changes no value
 # (only whether sqrt of a negative sets errno, and a sum of squares is never negative).
-set_source_files_properties(src/core/morph.cpp src/core/cpu_morph.cpp
+set_source_files_properties(src/core/morph.cpp src/core/cpu_morph.cpp src/core/skin.cpp
     PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 set_property(SOURCE src/core/cpu_morph.cpp APPEND PROPERTY COMPILE_OPTIONS
     "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>")
@@ -172,6 +174,7 @@ vkmorph_library(morph_io
     src/io/gltf/targets.cpp
     src/io/gltf/quantized_targets.cpp
     src/io/gltf/nodes.cpp
+    src/io/gltf/skins.cpp
     src/io/gltf/animation.cpp
     src/io/tinygltf_impl.cpp)
 target_link_libraries(morph_io PUBLIC morph_core PRIVATE PkgConfig::STB ZLIB::ZLIB GIF::GIF nlohmann_json::nlohmann_json Threads::Threads)
@@ -194,6 +197,7 @@ vkmorph_library(morph_render
     src/render/material_resources.cpp
     src/render/morph_target_buffers.cpp
     src/render/morph_renderer.cpp
+    src/render/skin_buffers.cpp
     src/render/offscreen_target.cpp)
 add_dependencies(morph_render vkmorph_shaders)
 target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}

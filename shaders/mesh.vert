@@ -8,7 +8,9 @@
 #include "draw_attributes.glsl"
 #ifdef MORPH_SHADING_VIEWS
 #include "shading_attributes.glsl"
-// The neutral position, a second vertex stream, for the displacement of the weights view.
+#include "skin.glsl"
+// The neutral position, a second vertex stream, for the displacement of the weights view
+// (skinned here, as the morphed vertices were, where a skin moves the instance).
 layout(location = 2) in vec3 inNeutralPosition;
 #endif
 
@@ -42,6 +44,10 @@ void main() {
                         color != MORPH_NO_EXTRA ? morphedExtra(color, v) : vec4(1.0),
                         color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
 #ifdef MORPH_SHADING_VIEWS
-    writeShadingAttributes(inPosition, inNeutralPosition, texcoord != MORPH_NO_EXTRA);
+    vec3 neutralPosition = inNeutralPosition;
+    if (isSkinned()) {
+        neutralPosition = skinPosition(skinMatrix(v), inNeutralPosition);
+    }
+    writeShadingAttributes(inPosition, neutralPosition, texcoord != MORPH_NO_EXTRA);
 #endif
 }

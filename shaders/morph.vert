@@ -11,6 +11,7 @@
 // MORPH_NO_VERTEX_STORES, which leaves the store out (and read-back is then unavailable).
 #include "morph_common.glsl"
 #include "morph_targets.glsl"
+#include "skin.glsl"
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
@@ -59,6 +60,16 @@ void main() {
     firstPositionTerm = uint(MORPH_DELTA_STREAMS);
 #endif
     applyMorphTargets(v, firstPositionTerm, position, normal);
+    // Then the skin (glTF 2.0 §3.7.3: the morphed position is the one that is skinned), and the
+    // neutral the same way, for the shading views' displacement.
+    vec3 neutralPosition = inPosition;
+    mat4 skin = mat4(1.0);
+    if (isSkinned()) {
+        skin = skinMatrix(v);
+        position = skinPosition(skin, position);
+        normal = skinNormal(skin, normal);
+        neutralPosition = skinPosition(skin, inPosition);
+    }
 
 #ifndef MORPH_NO_VERTEX_STORES
     if (kCapture) {
@@ -73,6 +84,9 @@ void main() {
         for (uint a = 0u; a < extraCount; ++a) {
             vec4 value = morphExtra(a, v);
             ExtraLayout extra = extraLayout(a);
+            if (isSkinned() && extra.kind == MORPH_EXTRA_KIND_TANGENT && extra.components >= 3u) {
+                value.xyz = skinTangent(skin, value.xyz);
+            }
             uint first = extraValueIndex(extra, v);
             for (uint c = 0u; c < min(extra.components, 4u); ++c) {
                 capturedExtras[first + c] = value[c];
@@ -93,6 +107,6 @@ void main() {
                                                                          : vec4(1.0),
                         color != MORPH_NO_EXTRA ? extraLayout(color).components : 4u);
 #ifdef MORPH_SHADING_VIEWS
-    writeShadingAttributes(position, inPosition, texcoord != MORPH_NO_EXTRA);
+    writeShadingAttributes(position, neutralPosition, texcoord != MORPH_NO_EXTRA);
 #endif
 }

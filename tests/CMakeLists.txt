@@ -29,6 +29,7 @@ vkmorph_test(core_tests
         core/easing_test.cpp core/animation_test.cpp core/curve_test.cpp
         core/transform_track_test.cpp core/scene_test.cpp core/asset_test.cpp
         core/bench_mesh_test.cpp core/delta_format_test.cpp core/messages_test.cpp
+        core/skin_test.cpp
     LIBS morph_core LABELS core)
 
 vkmorph_test(io_tests
@@ -37,7 +38,7 @@ vkmorph_test(io_tests
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
         io/gltf_materials_test.cpp io/texture_image_test.cpp io/obj_materials_test.cpp
         io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
-        io/gltf_quantized_test.cpp
+        io/gltf_quantized_test.cpp io/gltf_skins_test.cpp
     LIBS morph_io GIF::GIF LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})

@@ -263,6 +263,8 @@ void texture(Json& g, const Json& image) {
     g["images"] = Json::array({image});
 }
 
+void addSkinFiles(std::vector<OutputFile>& files);
+
 void addMaterialFiles(std::vector<OutputFile>& files) {
     Bytes truncatedPng = smallPng();
     truncatedPng.resize(truncatedPng.size() / 2);
@@ -527,6 +529,7 @@ void addGltfFiles(std::vector<OutputFile>& files) {
     files.push_back({"gltf/short.bin", toString(shortBin)});
 
     addMaterialFiles(files);
+    addSkinFiles(files);
 
     // Not JSON at all, or not complete JSON.
     files.push_back({"gltf/invalid_json.gltf",
@@ -542,6 +545,125 @@ void addGltfFiles(std::vector<OutputFile>& files) {
     files.push_back({"gltf/deep_extras.gltf", deepExtras + "\n"});
     // The same in a GLB's JSON chunk (no BIN chunk).
     files.push_back({"glb/deep_json_chunk.glb", writer::glb(deepExtras, {})});
+}
+
+// ---------------------------------------------------------------------------------- skins
+
+// The skin's buffer (buffers[1] of the skinned base): JOINTS_0 (UNSIGNED_BYTE, 12 bytes),
+// WEIGHTS_0 (FLOAT, 48) and two inverse bind matrices (128); the parameters are the values some
+// defects change.
+struct SkinValues {
+    std::vector<double> joints = {0, 1, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
+    std::vector<double> weights = {0.5, 0.5, 0, 0, 1, 0, 0, 0, 0.25, 0.75, 0, 0};
+    double ibmLastRow = 1.0;  // the last element of the second matrix
+};
+constexpr int kSkinBufferBytes = 188;
+
+Bytes skinBuffer(const SkinValues& values = {}) {
+    Bytes b;
+    for (double joint : values.joints) {
+        writer::appendComponent(b, writer::kUnsignedByte, joint);  //   0: joints, 12 bytes
+    }
+    appendFloats(b, values.weights);  //  12: weights, 48
+    // 60: translations by (0, -1, 0) and (-1, -1, 0), the inverses of where the joints are bound.
+    appendFloats(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1});
+    appendFloats(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, -1, 0, values.ibmLastRow});
+    return b;
+}
+
+Json skinBufferView(int byteOffset, int byteLength) {
+    return Json{{"buffer", 1}, {"byteOffset", byteOffset}, {"byteLength", byteLength}};
+}
+
+// The base asset, skinned: node 0 draws its mesh with skin 0, whose joints are node 1 ("hip", a
+// root) and its child node 2 ("knee"); JOINTS_0 is accessor 5, WEIGHTS_0 accessor 6, the inverse
+// bind matrices accessor 7.
+Json skinnedGltf(const SkinValues& values = {}) {
+    Json g = baseGltf();
+    g["buffers"].push_back(
+        {{"byteLength", kSkinBufferBytes}, {"uri", writer::dataUri(skinBuffer(values))}});
+    g["bufferViews"].push_back(skinBufferView(0, 12));
+    g["bufferViews"].push_back(skinBufferView(12, 48));
+    g["bufferViews"].push_back(skinBufferView(60, 128));
+    g["accessors"].push_back(accessor(7, writer::kUnsignedByte, 3, "VEC4"));
+    g["accessors"].push_back(accessor(8, writer::kFloat, 3, "VEC4"));
+    g["accessors"].push_back(accessor(9, writer::kFloat, 2, "MAT4"));
+    g["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 5;
+    g["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = 6;
+    g["nodes"][0]["skin"] = 0;
+    g["nodes"].push_back({{"name", "hip"}, {"children", {2}}, {"translation", {0, 1, 0}}});
+    g["nodes"].push_back({{"name", "knee"}, {"translation", {1, 0, 0}}});
+    g["scenes"][0]["nodes"] = {0, 1};
+    g["skins"] = Json::array({{{"joints", {1, 2}}, {"inverseBindMatrices", 7}, {"skeleton", 1}}});
+    return g;
+}
+
+void setSkinBuffer(Json& g, const SkinValues& values) {
+    g["buffers"][1]["uri"] = writer::dataUri(skinBuffer(values));
+}
+
+// Each skin defect as an edit of the skinned base (docs/GLTF.md, "Skins").
+void addSkinFiles(std::vector<OutputFile>& files) {
+    using Edit = std::function<void(Json&)>;
+    const std::pair<const char*, Edit> edits[] = {
+        {"skin_valid.gltf", [](Json&) {}},
+        {"skin_joint_index_past_joints.gltf",
+         [](Json& g) {
+             SkinValues values;
+             values.joints[1] = 5;  // vertex 0's second joint, weight 0.5
+             setSkinBuffer(g, values);
+         }},
+        {"skin_joint_not_a_node.gltf",
+         [](Json& g) {
+             g["skins"][0]["joints"] = {1, 9};
+         }},
+        {"skin_joints_without_weights.gltf",
+         [](Json& g) { g["meshes"][0]["primitives"][0]["attributes"].erase("WEIGHTS_0"); }},
+        {"skin_weights_without_joints.gltf",
+         [](Json& g) { g["meshes"][0]["primitives"][0]["attributes"].erase("JOINTS_0"); }},
+        {"skin_weight_negative.gltf",
+         [](Json& g) {
+             SkinValues values;
+             values.weights[0] = 1.5;
+             values.weights[1] = -0.5;
+             setSkinBuffer(g, values);
+         }},
+        {"skin_weights_not_normalized.gltf",
+         [](Json& g) {
+             SkinValues values;
+             values.weights[4] = 0.5;  // vertex 1 sums to 0.5
+             setSkinBuffer(g, values);
+         }},
+        {"skin_joints_float.gltf", [](Json& g) { g["accessors"][5]["componentType"] = 5126; }},
+        {"skin_ibm_count_short.gltf", [](Json& g) { g["accessors"][7]["count"] = 1; }},
+        {"skin_ibm_type_vec4.gltf",
+         [](Json& g) {
+             g["accessors"][7]["type"] = "VEC4";
+             g["accessors"][7]["count"] = 8;
+         }},
+        {"skin_ibm_projective.gltf", [](Json& g) { setSkinBuffer(g, {.ibmLastRow = 2.0}); }},
+        {"skin_no_joints.gltf", [](Json& g) { g["skins"][0]["joints"] = Json::array(); }},
+        {"skin_no_common_root.gltf",
+         [](Json& g) {
+             g["nodes"][1].erase("children");
+             g["scenes"][0]["nodes"] = {0, 1, 2};
+             g["skins"][0].erase("skeleton");
+         }},
+        {"skin_skeleton_invalid.gltf", [](Json& g) { g["skins"][0]["skeleton"] = 2; }},
+        {"skin_out_of_range.gltf", [](Json& g) { g["nodes"][0]["skin"] = 4; }},
+        {"skin_on_unskinned_mesh.gltf",
+         [](Json& g) {
+             auto& attributes = g["meshes"][0]["primitives"][0]["attributes"];
+             attributes.erase("JOINTS_0");
+             attributes.erase("WEIGHTS_0");
+         }},
+        {"skin_without_mesh.gltf", [](Json& g) { g["nodes"][1]["skin"] = 0; }},
+    };
+    for (const auto& [name, edit] : edits) {
+        Json g = skinnedGltf();
+        edit(g);
+        files.push_back({std::string("gltf/") + name, pretty(g)});
+    }
 }
 
 // ---------------------------------------------------------------------------------- GLB

@@ -1,7 +1,7 @@
 // vkmorph_make_gltf_assets OUTPUT_DIR: writes the small glTF 2.0 test assets committed in
 // assets/gltf/, each aimed at one part of the loader and of evaluateAsset: sparse targets,
 // weight animations, node weights and transforms, many targets, KHR_mesh_quantization, strips,
-// fans and points with an external buffer, and a GLB hierarchy.
+// fans and points with an external buffer, a GLB hierarchy, and skins with morph targets.
 //
 // The output must be byte-identical on every run, so that regenerating never produces a spurious
 // diff: no randomness, geometry built in double from exact operations and converted to float
@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
@@ -774,6 +775,277 @@ OutputFile makeHierarchy() {
     return {"hierarchy.glb", morph::gltf_writer::glb(root.dump(2), bin)};
 }
 
+// ---------------------------------------------------------------------------------- skins
+
+// A square tube along +Y: rings r = 0..4 at y = 0.5 r, corners (cx +- 0.25, z +- 0.25) in the
+// order (+,+), (-,+), (-,-), (+,-) (counter-clockwise seen from +Y), vertex 4 r + c; normals
+// point out through the corners. Each side of each segment is two counter-clockwise triangles
+// seen from outside.
+constexpr int kTubeRings = 5;
+constexpr double kTubeCorners[4][2] = {{0.25, 0.25}, {-0.25, 0.25}, {-0.25, -0.25}, {0.25, -0.25}};
+
+Grid makeTube(double cx) {
+    Grid tube;
+    const double n = 1.0 / std::sqrt(2.0);
+    for (int r = 0; r < kTubeRings; ++r) {
+        for (const auto& corner : kTubeCorners) {
+            tube.positions.insert(tube.positions.end(), {cx + corner[0], 0.5 * r, corner[1]});
+            tube.normals.insert(tube.normals.end(),
+                                {corner[0] > 0 ? n : -n, 0.0, corner[1] > 0 ? n : -n});
+        }
+    }
+    for (int r = 0; r + 1 < kTubeRings; ++r) {
+        for (int c = 0; c < 4; ++c) {
+            const int a = 4 * r + c;
+            const int b = 4 * r + (c + 1) % 4;
+            const int d = 4 * (r + 1) + (c + 1) % 4;
+            const int e = 4 * (r + 1) + c;
+            for (int index : {a, e, d, a, d, b}) {
+                tube.indices.push_back(static_cast<double>(index));
+            }
+        }
+    }
+    return tube;
+}
+
+// The lower joint's weight of ring r: rings 0 and 1 follow the lower joint, ring 2 both halves,
+// rings 3 and 4 the upper joint.
+constexpr double kLowerWeight[kTubeRings] = {1.0, 1.0, 0.5, 0.0, 0.0};
+
+Json translation(double x, double y, double z) {
+    return Json::array({1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, x, y, z, 1});
+}
+
+// Inverse bind matrices: translations, column-major, 16 floats each.
+int addTranslations(Builder& builder, const std::vector<glm::dvec3>& offsets) {
+    std::vector<double> values;
+    for (const glm::dvec3& t : offsets) {
+        for (const auto& v : translation(t.x, t.y, t.z)) {
+            values.push_back(v.get<double>());
+        }
+    }
+    const int view = builder.addView(encode(values, kFloat, 1, 0), kNoTarget, 0);
+    Json accessor;
+    accessor["bufferView"] = view;
+    accessor["componentType"] = kFloat;
+    accessor["count"] = offsets.size();
+    accessor["type"] = "MAT4";
+    return builder.addAccessor(std::move(accessor));
+}
+
+// A rotation channel of `node` about `axis` (x, y or z as 0, 1, 2): keys at 0, 1 and 2 s of
+// 0, `degrees` and 0.
+void addSwing(Builder& builder, Json& animation, int node, int axis, double degrees) {
+    const double half = degrees * std::acos(-1.0) / 360.0;
+    std::vector<double> keys;
+    for (double angle : {0.0, half, 0.0}) {
+        double q[4] = {0.0, 0.0, 0.0, std::cos(angle)};
+        q[axis] = std::sin(angle);
+        keys.insert(keys.end(), std::begin(q), std::end(q));
+    }
+    const int input = builder.addDense({0.0, 1.0, 2.0}, kFloat, "SCALAR", kNoTarget, false, true);
+    const int output = builder.addDense(keys, kFloat, "VEC4", kNoTarget);
+    const int samplerIndex = static_cast<int>(animation["samplers"].size());
+    animation["samplers"].push_back(sampler(input, "LINEAR", output));
+    Json channel;
+    channel["sampler"] = samplerIndex;
+    channel["target"] = {{"node", node}, {"path", "rotation"}};
+    animation["channels"].push_back(std::move(channel));
+}
+
+// d. Morph targets and a skin together: the tube (cx = 0) bends at the elbow while its middle
+// ring bulges. Joints "shoulder" (node 0, at the origin) and its child "elbow" (node 1, at
+// (0, 1, 0)); inverse bind matrices identity and T(0, -1, 0), so at rest every joint matrix is
+// the identity. The skinned node "arm" (node 2) has a transform of its own (translation
+// (5, 0, 0), a turn about Y, scale 2) under a parent "carrier" (node 3, translation (0, 3, 0)):
+// neither may move the skinned mesh (§3.7.3). FLOAT weights, 4 influences (kLowerWeight). The
+// target "bulge" moves ring 2 outward by (+-0.25, 0, +-0.25). Animation "bend": the elbow turns
+// about Z by 0, 90, 0 degrees at 0, 1, 2 s, and the bulge's weight goes 0, 1, 0. Animation
+// "reach" turns it about X instead, to 45 degrees at 1 s. A perspective camera (node 4) looks at
+// the arm from +Z. One double-sided material ("clay"), since the tube is open at its ends.
+OutputFile makeSkinnedMorph() {
+    Builder builder;
+    Json root = makeRoot();
+    const Grid tube = makeTube(0.0);
+    Json primitive = gridPrimitive(builder, tube);
+    std::vector<double> joints;
+    std::vector<double> weights;
+    std::vector<double> bulge;
+    for (int r = 0; r < kTubeRings; ++r) {
+        for (const auto& corner : kTubeCorners) {
+            joints.insert(joints.end(), {0, 1, 0, 0});
+            weights.insert(weights.end(), {kLowerWeight[r], 1.0 - kLowerWeight[r], 0.0, 0.0});
+            const double out = r == 2 ? 1.0 : 0.0;
+            bulge.insert(bulge.end(), {out * corner[0], 0.0, out * corner[1]});
+        }
+    }
+    primitive["attributes"]["JOINTS_0"] =
+        builder.addDense(joints, kUnsignedByte, "VEC4", kArrayBuffer);
+    primitive["attributes"]["WEIGHTS_0"] = builder.addDense(weights, kFloat, "VEC4", kArrayBuffer);
+    primitive["targets"] = Json::array(
+        {{{"POSITION", builder.addDense(bulge, kFloat, "VEC3", kArrayBuffer, false, true)}}});
+    primitive["material"] = 0;
+    Json mesh;
+    mesh["name"] = "arm";
+    mesh["primitives"] = Json::array({std::move(primitive)});
+    mesh["weights"] = {0.0};
+    mesh["extras"]["targetNames"] = {"bulge"};
+
+    Json skin;
+    skin["name"] = "arm_skin";
+    skin["joints"] = {0, 1};
+    skin["skeleton"] = 0;
+    skin["inverseBindMatrices"] = addTranslations(builder, {{0, 0, 0}, {0, -1, 0}});
+
+    Json animation;
+    animation["name"] = "bend";
+    animation["samplers"] = Json::array();
+    animation["channels"] = Json::array();
+    addSwing(builder, animation, 1, 2, 90.0);
+    const int times = builder.addDense({0.0, 1.0, 2.0}, kFloat, "SCALAR", kNoTarget, false, true);
+    const int bulgeWeights = builder.addDense({0.0, 1.0, 0.0}, kFloat, "SCALAR", kNoTarget);
+    animation["samplers"].push_back(sampler(times, "LINEAR", bulgeWeights));
+    animation["channels"].push_back(weightsChannel(1, 2));
+    // "reach": the elbow turns about X, 0 then 45 degrees at 0 and 1 s, and stays there.
+    Json reach;
+    reach["name"] = "reach";
+    const int reachTimes = builder.addDense({0.0, 1.0}, kFloat, "SCALAR", kNoTarget, false, true);
+    const double half = std::acos(-1.0) / 8.0;
+    const int reachKeys = builder.addDense(
+        {0.0, 0.0, 0.0, 1.0, std::sin(half), 0.0, 0.0, std::cos(half)}, kFloat, "VEC4", kNoTarget);
+    reach["samplers"] = Json::array({sampler(reachTimes, "LINEAR", reachKeys)});
+    reach["channels"] =
+        Json::array({{{"sampler", 0}, {"target", {{"node", 1}, {"path", "rotation"}}}}});
+
+    Json nodes = Json::array();
+    nodes.push_back({{"name", "shoulder"}, {"children", {1}}});
+    nodes.push_back({{"name", "elbow"}, {"translation", {0.0, 1.0, 0.0}}});
+    nodes.push_back({{"name", "arm"},
+                     {"mesh", 0},
+                     {"skin", 0},
+                     {"translation", {5.0, 0.0, 0.0}},
+                     {"rotation", {0.0, 0.7071068, 0.0, 0.7071068}},
+                     {"scale", {2.0, 2.0, 2.0}}});
+    nodes.push_back({{"name", "carrier"}, {"children", {2}}, {"translation", {0.0, 3.0, 0.0}}});
+    // A camera 5 in front of the arm's middle: `render --gltf-camera 0`.
+    nodes.push_back({{"name", "front_camera"}, {"camera", 0}, {"translation", {0.0, 1.0, 5.0}}});
+    root["cameras"] = Json::array({{{"name", "front"},
+                                    {"type", "perspective"},
+                                    {"perspective", {{"yfov", 0.8}, {"znear", 0.1}}}}});
+    root["materials"] = Json::array({{{"name", "clay"},
+                                      {"pbrMetallicRoughness",
+                                       {{"baseColorFactor", {0.85, 0.45, 0.25, 1.0}},
+                                        {"metallicFactor", 0.0},
+                                        {"roughnessFactor", 0.6}}},
+                                      {"doubleSided", true}}});
+    root["scene"] = 0;
+    root["scenes"] = oneScene({0, 3, 4});
+    root["nodes"] = std::move(nodes);
+    root["meshes"] = Json::array({std::move(mesh)});
+    root["skins"] = Json::array({std::move(skin)});
+    root["animations"] = Json::array({std::move(animation), std::move(reach)});
+    return {"skinned_morph.gltf", builder.finishEmbedded(root)};
+}
+
+// e. Several skins in one file, one skin moving two meshes, one mesh moved by two skins, and an
+// unskinned mesh beside them. Chain a: "a_root" (node 0, at (-1, 0, 0)) and "a_tip" (node 1,
+// its child at (0, 1, 0)); chain b: "b_root" (node 2, at (2, 0, 0)) and "b_tip" (node 3, at
+// (0, 1, 0) below it). Skin 0 (a_root, a_tip) binds at rest: inverse bind matrices T(1, 0, 0)
+// and T(1, -1, 0). Skin 1 (b_root, b_tip) was bound one unit left of its rest pose: T(-1, 0, 0)
+// and T(-1, -1, 0), so at rest its joint matrices are T(1, 0, 0).
+// Mesh 0, the tube at cx = -1, has 8 influences: JOINTS_0 = a_root four times with normalized
+// UNSIGNED_BYTE weights, JOINTS_1 = a_tip four times with normalized UNSIGNED_SHORT weights,
+// splitting each ring's weight (kLowerWeight, with 0.2 / 0.8 for ring 2, which bytes hold
+// exactly: 51 / 255) over the four entries. Mesh 1, the tube at cx = 0, has 4 influences with
+// normalized UNSIGNED_BYTE weights (255, 0), (51, 204), (0, 255). Node "tube_a" draws mesh 0 with
+// skin 0, "tube_b" mesh 1 with skin 0, "tube_c" mesh 1 with skin 1 (at rest one unit right:
+// x = 1), "plain" a 2 x 2 grid without a skin at (0, 3, 0). Animation "swing": a_tip turns about
+// Z and b_tip about X, 0, 60, 0 degrees at 0, 1, 2 s.
+constexpr double kLowerByteCodes[kTubeRings] = {255, 255, 51, 0, 0};
+
+OutputFile makeSkinnedShared() {
+    Builder builder;
+    Json root = makeRoot();
+    Json meshes = Json::array();
+    for (int m = 0; m < 2; ++m) {
+        const Grid tube = makeTube(m == 0 ? -1.0 : 0.0);
+        Json primitive = gridPrimitive(builder, tube);
+        std::vector<double> joints0;
+        std::vector<double> joints1;
+        std::vector<double> weights0;
+        std::vector<double> weights1;
+        for (int r = 0; r < kTubeRings; ++r) {
+            const double lower = kLowerByteCodes[r];
+            for (int c = 0; c < 4; ++c) {
+                if (m == 0) {
+                    // The ring's byte codes over four entries (63 or 64, 12 or 13 each), and the
+                    // upper joint's share of 65535 likewise, so each vertex sums to 1.
+                    const double upper = 257.0 * (255.0 - lower);  // 65535 = 257 * 255
+                    joints0.insert(joints0.end(), {0, 0, 0, 0});
+                    joints1.insert(joints1.end(), {1, 1, 1, 1});
+                    for (int i = 0; i < 4; ++i) {
+                        weights0.push_back(std::floor((lower + i) / 4.0));
+                        weights1.push_back(std::floor((upper + i) / 4.0));
+                    }
+                } else {
+                    joints0.insert(joints0.end(), {0, 1, 0, 0});
+                    weights0.insert(weights0.end(), {lower, 255.0 - lower, 0.0, 0.0});
+                }
+            }
+        }
+        primitive["attributes"]["JOINTS_0"] =
+            builder.addDense(joints0, kUnsignedByte, "VEC4", kArrayBuffer);
+        primitive["attributes"]["WEIGHTS_0"] =
+            builder.addDense(weights0, kUnsignedByte, "VEC4", kArrayBuffer, true);
+        if (m == 0) {
+            primitive["attributes"]["JOINTS_1"] =
+                builder.addDense(joints1, kUnsignedShort, "VEC4", kArrayBuffer);
+            primitive["attributes"]["WEIGHTS_1"] =
+                builder.addDense(weights1, kUnsignedShort, "VEC4", kArrayBuffer, true);
+        }
+        Json mesh;
+        mesh["name"] = m == 0 ? "tube_eight" : "tube_four";
+        mesh["primitives"] = Json::array({std::move(primitive)});
+        meshes.push_back(std::move(mesh));
+    }
+    Json plain;
+    plain["name"] = "plain";
+    plain["primitives"] = Json::array({gridPrimitive(builder, makeGrid(2, 0.5))});
+    meshes.push_back(std::move(plain));
+
+    Json skins = Json::array();
+    skins.push_back({{"name", "a"},
+                     {"joints", {0, 1}},
+                     {"inverseBindMatrices", addTranslations(builder, {{1, 0, 0}, {1, -1, 0}})}});
+    skins.push_back({{"name", "b"},
+                     {"joints", {2, 3}},
+                     {"inverseBindMatrices", addTranslations(builder, {{-1, 0, 0}, {-1, -1, 0}})}});
+
+    Json animation;
+    animation["name"] = "swing";
+    animation["samplers"] = Json::array();
+    animation["channels"] = Json::array();
+    addSwing(builder, animation, 1, 2, 60.0);
+    addSwing(builder, animation, 3, 0, 60.0);
+
+    Json nodes = Json::array();
+    nodes.push_back({{"name", "a_root"}, {"children", {1}}, {"translation", {-1.0, 0.0, 0.0}}});
+    nodes.push_back({{"name", "a_tip"}, {"translation", {0.0, 1.0, 0.0}}});
+    nodes.push_back({{"name", "b_root"}, {"children", {3}}, {"translation", {2.0, 0.0, 0.0}}});
+    nodes.push_back({{"name", "b_tip"}, {"translation", {0.0, 1.0, 0.0}}});
+    nodes.push_back({{"name", "tube_a"}, {"mesh", 0}, {"skin", 0}});
+    nodes.push_back({{"name", "tube_b"}, {"mesh", 1}, {"skin", 0}});
+    nodes.push_back({{"name", "tube_c"}, {"mesh", 1}, {"skin", 1}});
+    nodes.push_back({{"name", "plain"}, {"mesh", 2}, {"translation", {0.0, 3.0, 0.0}}});
+    root["scene"] = 0;
+    root["scenes"] = oneScene({0, 2, 4, 5, 6, 7});
+    root["nodes"] = std::move(nodes);
+    root["meshes"] = std::move(meshes);
+    root["skins"] = std::move(skins);
+    root["animations"] = Json::array({std::move(animation)});
+    return {"skinned_shared.gltf", builder.finishEmbedded(root)};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -782,7 +1054,8 @@ int main(int argc, char** argv) {
                      "usage: vkmorph_make_gltf_assets OUTPUT_DIR\n"
                      "writes the glTF test assets (sparse_targets.gltf, weights_animation.gltf,\n"
                      "node_weights.gltf, targets_1024.gltf, quantized.gltf, strips_fans.gltf\n"
-                     "with strips_fans.bin, hierarchy.glb)\n");
+                     "with strips_fans.bin, hierarchy.glb, skinned_morph.gltf,\n"
+                     "skinned_shared.gltf)\n");
         return 2;
     }
     const std::filesystem::path outputDir = argv[1];
@@ -804,6 +1077,8 @@ int main(int argc, char** argv) {
         files.push_back(std::move(file));
     }
     files.push_back(makeHierarchy());
+    files.push_back(makeSkinnedMorph());
+    files.push_back(makeSkinnedShared());
 
     for (const OutputFile& file : files) {
         const std::filesystem::path path = outputDir / file.name;

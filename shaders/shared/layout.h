@@ -22,12 +22,18 @@
 #define MORPH_BINDING_EXTRA_OUTPUT \
     13  // storage: morphed extra attributes (compute output,
         // vertex capture, the CPU paths' blend)
+// Skinning (glTF 2.0 section 3.7.3, shaders/shared/skin.glsl), applied after the morph: the
+// instance's joint matrices of the frame, a read-only storage buffer, and the mesh's joints and
+// weights per vertex, a uniform texel buffer.
+#define MORPH_BINDING_JOINTS 20
+#define MORPH_BINDING_SKIN_INFLUENCES 21
 
 // Descriptor set 1: the material of the range being drawn (mesh.frag), one set per material.
 #define MORPH_SET_MATERIAL 1
-#define MORPH_MATERIAL_BINDING_FACTORS 0     // uniform: MaterialBlock (render::MaterialUniforms)
-#define MORPH_MATERIAL_BINDING_BASE_COLOR 1  // combined image sampler: the base-colour texture
-                                             // (sRGB), a 1x1 white one where there is none
+#define MORPH_MATERIAL_BINDING_FACTORS 0  // uniform: MaterialBlock (render::MaterialUniforms)
+#define MORPH_MATERIAL_BINDING_BASE_COLOR \
+    1  // combined image sampler: the base-colour texture
+       // (sRGB), a 1x1 white one where there is none
 
 // MaterialBlock.modes.x: how mesh.frag shades and what it does with alpha. CLASSIC is the look
 // of a mesh without materials (and of --no-materials): one fixed colour, both sides lit.
@@ -45,6 +51,11 @@
 // EXTRAS: the mesh has extra attributes (TANGENT, TEXCOORD_n, COLOR_n), laid out as the extra
 // table says; without it the shaders read none of the extra bindings.
 #define MORPH_FLAG_EXTRAS 16u
+// SKINNED: a skin moves the instance after the morph (shaders/shared/skin.glsl), with the
+// mesh's JOINTS_n sets counted in bits 8-9.
+#define MORPH_FLAG_SKINNED 32u
+#define MORPH_FLAG_SKIN_SETS_SHIFT 8u
+#define MORPH_FLAG_SKIN_SETS_MASK 3u
 
 // The extra table, one uint per texel, for A attributes and K targets:
 //   [0] A; [1] the attribute index of TEXCOORD_0 and [2] of COLOR_0, or MORPH_NO_EXTRA; [3] 0;

@@ -623,8 +623,21 @@ int measureFile(BenchRun& run, MorphSource* source) {
             std::vector<float> values(&m[0][0], &m[0][0] + 16);
             models.push_back(values);
         }
-        frames.push_back(
-            {{"time", input.time}, {"weights", weightsJson(input)}, {"models", models}});
+        nlohmann::ordered_json frame = {
+            {"time", input.time}, {"weights", weightsJson(input)}, {"models", models}};
+        if (!input.skinJoints.empty()) {
+            // Each skin's joint matrices (column-major, 16 each): what moves a skinned instance.
+            nlohmann::ordered_json skins = nlohmann::ordered_json::array();
+            for (const std::vector<glm::mat4>& joints : input.skinJoints) {
+                nlohmann::ordered_json matrices = nlohmann::ordered_json::array();
+                for (const glm::mat4& m : joints) {
+                    matrices.push_back(std::vector<float>(&m[0][0], &m[0][0] + 16));
+                }
+                skins.push_back(std::move(matrices));
+            }
+            frame["joints"] = std::move(skins);
+        }
+        frames.push_back(std::move(frame));
     }
     run.input["frames"] = frames;
 
@@ -689,7 +702,7 @@ int measureFile(BenchRun& run, MorphSource* source) {
         for (const FrameInput& input : inputs) {
             std::vector<render::InstanceFrame> perInstance;
             for (size_t i = 0; i < input.models.size(); ++i) {
-                perInstance.push_back({input.weights[i], input.models[i]});
+                perInstance.push_back({input.weights[i], input.models[i], input.jointsOf(i)});
             }
             frameList.push_back(std::move(perInstance));
         }
@@ -705,7 +718,8 @@ int measureFile(BenchRun& run, MorphSource* source) {
             }
             std::string createError;
             std::unique_ptr<render::MorphRenderer> renderer = render::MorphRenderer::create(
-                run.context, drawn, benchRendererOptions(command, path), &createError);
+                run.context, drawn, benchRendererOptions(command, path), &createError,
+                source->instanceJointCounts());
             if (!renderer) {
                 run.skipped.push_back(
                     {render::toString(path), vertices, targets, density, format, createError});

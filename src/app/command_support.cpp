@@ -114,7 +114,8 @@ Image downscale(const Image& image, uint32_t factor) {
 
 std::optional<Session> openSession(const DeviceOptions& device,
                                    std::span<const MorphMesh* const> instances,
-                                   const render::RendererOptions& options, int* exitCode) {
+                                   const render::RendererOptions& options, int* exitCode,
+                                   std::span<const uint32_t> jointCounts) {
     std::string error;
     Session session;
     vk::ContextOptions contextOptions;
@@ -126,7 +127,8 @@ std::optional<Session> openSession(const DeviceOptions& device,
         *exitCode = error.rfind("--gpu", 0) == 0 ? kExitUsage : kExitFailure;
         return std::nullopt;
     }
-    session.renderer = render::MorphRenderer::create(*session.context, instances, options, &error);
+    session.renderer =
+        render::MorphRenderer::create(*session.context, instances, options, &error, jointCounts);
     if (!session.renderer) {
         printError(error);
         *exitCode = kExitFailure;
@@ -255,7 +257,7 @@ render::RendererOptions exportRendererOptions(render::MorphPath path) {
 Image renderInput(const Session& session, const FrameInput& input) {
     std::vector<render::InstanceFrame> frames(input.models.size());
     for (size_t i = 0; i < frames.size(); ++i) {
-        frames[i] = {input.weights[i], input.models[i]};
+        frames[i] = {input.weights[i], input.models[i], input.jointsOf(i)};
     }
     return session.renderer->renderFrame(frames);
 }

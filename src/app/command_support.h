@@ -33,9 +33,11 @@ struct Session {
 };
 
 // Creates the device and the renderer; prints the error and sets *exitCode on failure.
+// `jointCounts`: MorphSource::instanceJointCounts, for the skinned instances.
 std::optional<Session> openSession(const DeviceOptions& device,
                                    std::span<const MorphMesh* const> instances,
-                                   const render::RendererOptions& options, int* exitCode);
+                                   const render::RendererOptions& options, int* exitCode,
+                                   std::span<const uint32_t> jointCounts = {});
 
 // Ends the session and gives the run's verdict: destroys the renderer, then the device and the
 // instance, and only then reads the validation count, which covers everything from instance

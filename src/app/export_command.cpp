@@ -103,21 +103,24 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     }
     int exitCode = kExitOk;
     std::optional<Session> session =
-        openSession(device, source->instances(), exportRendererOptions(command.path), &exitCode);
+        openSession(device, source->instances(), exportRendererOptions(command.path), &exitCode,
+                    source->instanceJointCounts());
     if (!session) {
         return exitCode;
     }
     const FrameInput frame = source->frameAt(time);
 
     // Morphed on the device (object space: displacements come before the model transform, as
-    // glTF requires), then carried to world space: positions by the model matrix, normals by its
-    // inverse transpose, renormalized. An identity model (OBJ input) leaves them as they are.
+    // glTF requires) and skinned there where a skin moves the instance (the joints put it in
+    // world space already), then carried to world space: positions by the model matrix, normals
+    // by its inverse transpose, renormalized. An identity model (OBJ input, a skinned glTF
+    // instance) leaves them as they are.
     std::vector<std::vector<Vertex>> worldVertices;
     std::vector<ExportedAttributes> attributes;
     std::string error;
     for (size_t i = 0; i < source->instances().size(); ++i) {
         std::optional<render::MorphedMesh> morphed =
-            session->renderer->readBackMorphed(frame.weights[i], &error, i);
+            session->renderer->readBackMorphed(frame.weights[i], &error, i, frame.jointsOf(i));
         if (!morphed) {
             printError(error);
             return kExitFailure;

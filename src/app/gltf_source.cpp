@@ -87,6 +87,20 @@ std::string joined(const std::vector<std::string>& items, const char* separator)
     return out;
 }
 
+// ", skinned: 8 influences per vertex (JOINTS_0, JOINTS_1), joints up to 18 weighted".
+std::string skinnedNote(const SkinInfluences& influences) {
+    if (influences.empty()) {
+        return "";
+    }
+    std::vector<std::string> sets;
+    for (uint32_t s = 0; s < influences.influencesPerVertex / 4; ++s) {
+        sets.push_back("JOINTS_" + std::to_string(s));
+    }
+    return ", skinned: " + std::to_string(influences.influencesPerVertex) +
+           " influences per vertex (" + joined(sets, ", ") + "), joints up to " +
+           std::to_string(influences.largestJoint) + " weighted";
+}
+
 std::string formatted(const char* format, double a, double b, double c) {
     char text[160];
     std::snprintf(text, sizeof(text), format, a, b, c);
@@ -106,7 +120,12 @@ public:
             mFileCamera = mAsset.cameras[static_cast<size_t>(cameraIndex)];
         }
         for (const DrawItem& item : mItems) {
+            mSkinned = mSkinned || item.skin >= 0;
             mInstances.push_back(&meshOf(item));
+            mInstanceJointCounts.push_back(
+                item.skin >= 0 ? static_cast<uint32_t>(
+                                     mAsset.skins[static_cast<size_t>(item.skin)].joints.size())
+                               : 0);
             const AssetNode& node = mAsset.nodes[item.node];
             const AssetMesh& mesh = mAsset.meshes[item.mesh];
             mInstanceNames.push_back(sanitizedName(node.name, "node" + std::to_string(item.node)) +
@@ -139,12 +158,13 @@ protected:
         pose.time = t;
         std::string error;
         std::vector<CameraItem> cameras;
+        FrameInput input;
         const std::optional<std::vector<DrawItem>> items =
-            evaluateAsset(mAsset, pose, &error, mCameraIndex >= 0 ? &cameras : nullptr);
+            evaluateAsset(mAsset, pose, &error, mCameraIndex >= 0 ? &cameras : nullptr,
+                          mSkinned ? &input.skinJoints : nullptr);
         // openGltfSource evaluated this pose once already; only the time differs, and no check
         // of evaluateAsset depends on the time.
         assert(items && items->size() == mItems.size());
-        FrameInput input;
         input.time = t;
         // The first node that carries the camera, in draw order; openGltf checked there is one.
         for (const CameraItem& item : cameras) {
@@ -155,7 +175,11 @@ protected:
         }
         for (const DrawItem& item : *items) {
             input.weights.push_back(item.weights);
-            input.models.push_back(glm::mat4(item.world));
+            // §3.7.3: only the joint transforms move a skinned mesh, not its node's.
+            input.models.push_back(item.skin >= 0 ? glm::mat4(1.0f) : glm::mat4(item.world));
+            if (mSkinned) {
+                input.instanceSkins.push_back(item.skin);
+            }
         }
         return input;
     }
@@ -169,6 +193,7 @@ private:
     AssetPose mPose;
     std::vector<DrawItem> mItems;  // at the first evaluation; the list is the same at any time
     int mCameraIndex = -1;         // --gltf-camera
+    bool mSkinned = false;         // some instance is moved by a skin
 };
 
 std::vector<std::string> GltfSource::describeLines() const {
@@ -194,8 +219,21 @@ std::vector<std::string> GltfSource::describeLines() const {
         const AssetNode& node = asset.nodes[n];
         if (!node.name.empty() || node.mesh >= 0) {
             lines.push_back("  node " + std::to_string(n) + " '" + node.name + "'" +
-                            (node.mesh >= 0 ? ": mesh " + std::to_string(node.mesh) : ""));
+                            (node.mesh >= 0 ? ": mesh " + std::to_string(node.mesh) : "") +
+                            (node.skin >= 0 ? ", skin " + std::to_string(node.skin) : ""));
         }
+    }
+    for (size_t s = 0; s < asset.skins.size(); ++s) {
+        const AssetSkin& skin = asset.skins[s];
+        std::vector<std::string> joints;
+        for (const int joint : skin.joints) {
+            joints.push_back(std::to_string(joint));
+        }
+        lines.push_back("skin " + std::to_string(s) + " '" + skin.name +
+                        "': " + std::to_string(skin.joints.size()) + " joint(s), nodes " +
+                        joined(joints, ", ") +
+                        (skin.skeleton >= 0 ? "; skeleton node " + std::to_string(skin.skeleton)
+                                            : std::string()));
     }
     for (size_t m = 0; m < asset.meshes.size(); ++m) {
         const AssetMesh& mesh = asset.meshes[m];
@@ -212,10 +250,12 @@ std::vector<std::string> GltfSource::describeLines() const {
         }
         for (size_t p = 0; p < mesh.primitives.size(); ++p) {
             const AssetPrimitive& primitive = mesh.primitives[p];
+            const SkinInfluences& influences = primitive.mesh.skin;
             lines.push_back("  primitive " + std::to_string(p) + ": " +
                             std::to_string(primitive.mesh.vertexCount()) + " vertices, " +
                             std::to_string(primitive.mesh.triangleIndices.size() / 3) +
-                            " triangles" + (primitive.flatNormals ? ", generated normals" : ""));
+                            " triangles" + (primitive.flatNormals ? ", generated normals" : "") +
+                            skinnedNote(influences));
             for (size_t k = 0; k < primitive.movedAttributes.size(); ++k) {
                 lines.push_back("    target " + std::to_string(k) + " moves " +
                                 (primitive.movedAttributes[k].empty()

@@ -14,6 +14,7 @@
 #include "core/delta_format.h"
 #include "core/messages.h"
 #include "core/morph.h"
+#include "core/skin.h"
 #include "io/messages.h"
 
 namespace morph::app {
@@ -26,7 +27,8 @@ struct Bounds {
 };
 
 // The axis-aligned box around every drawn vertex at the frame: each instance's mesh blended on
-// the CPU (the reference every path matches) with its weights, carried by its model matrix.
+// the CPU (the reference every path matches) with its weights, skinned where a skin moves it,
+// carried by its model matrix.
 // Empty when nothing is drawn.
 std::optional<Bounds> worldBounds(const MorphSource& source, const FrameInput& frame) {
     Bounds bounds;
@@ -38,6 +40,7 @@ std::optional<Bounds> worldBounds(const MorphSource& source, const FrameInput& f
         morphed.resize(mesh.vertexCount());
         const std::vector<float>& weights = frame.weights[i];
         blendMorphTargets(mesh, weights.data(), weights.size(), morphed.data());
+        skinVertices(mesh.skin, frame.jointsOf(i), morphed);
         const glm::dmat4 model(frame.models[i]);
         for (const Vertex& v : morphed) {
             const glm::dvec3 p(model * glm::dvec4(glm::dvec3(v.position), 1.0));
@@ -138,12 +141,17 @@ int runInfo(const InfoCommand& command) {
     const std::vector<std::string>& names = source->instanceNames();
     const std::span<const MorphMesh* const> instances = source->instances();
     std::printf("instances: %zu\n", instances.size());
+    const std::vector<uint32_t>& jointCounts = source->instanceJointCounts();
     for (size_t i = 0; i < instances.size(); ++i) {
-        std::printf("  instance %zu%s: %s, %s%s\n", i,
-                    i < names.size() ? (" " + names[i]).c_str() : "",
-                    plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
-                    plural(instances[i]->targetCount(), "target", "targets").c_str(),
-                    quantizedDeltasNote(*instances[i]).c_str());
+        const uint32_t joints = i < jointCounts.size() ? jointCounts[i] : 0;
+        std::printf(
+            "  instance %zu%s: %s, %s%s%s\n", i, i < names.size() ? (" " + names[i]).c_str() : "",
+            plural(instances[i]->fileVertexCount(), "vertex", "vertices").c_str(),
+            plural(instances[i]->targetCount(), "target", "targets").c_str(),
+            quantizedDeltasNote(*instances[i]).c_str(),
+            joints > 0
+                ? (", skinned by " + plural(joints, "joint", "joints") + " after the morph").c_str()
+                : "");
         printMaterials(*instances[i]);
     }
     const FrameInput atT = source->frameAt(t);

@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "core/cpu_morph.h"
 #include "core/morph.h"
+#include "core/skin.h"
 #include "core/timing.h"
 
 namespace morph::app {
@@ -233,6 +234,7 @@ FrameInput MorphSource::frameAt(double t) const {
 }
 
 void MorphSource::finishInstances() {
+    mInstanceJointCounts.resize(mInstances.size(), 0);
     mMagnitudes.clear();
     // Per distinct mesh: its largest magnitudes, shared by its instances.
     std::vector<std::pair<const MorphMesh*, std::shared_ptr<const MorphMagnitudes>>> known;
@@ -248,11 +250,31 @@ void MorphSource::finishInstances() {
     }
 }
 
+namespace {
+
+// |model| · skinBoundMatrix(joints), entry by entry: bounds |model · S_v · x| for every skin
+// matrix S_v of the joints, as morphStaysFinite bounds |world · x|.
+glm::dmat4 skinnedBound(const glm::mat4& model, std::span<const glm::mat4> joints) {
+    glm::dmat4 magnitude(0.0);
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            magnitude[c][r] = std::abs(static_cast<double>(model[c][r]));
+        }
+    }
+    return magnitude * skinBoundMatrix(joints);
+}
+
+}  // namespace
+
 bool MorphSource::framesStayFinite(std::span<const double> times) const {
     for (double t : times) {
         const FrameInput input = frameAt(t);
         for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
-            const glm::dmat4 world(input.models[i]);
+            // A skinned vertex is a convex combination of its joints' transforms (weights >= 0,
+            // summing to 1), so the joints' largest entries bound it, then the model.
+            const std::span<const glm::mat4> joints = input.jointsOf(i);
+            const glm::dmat4 world = joints.empty() ? glm::dmat4(input.models[i])
+                                                    : skinnedBound(input.models[i], joints);
             std::string problem;
             if (morphBoundStaysFinite(*mMagnitudes[i], input.weights[i], world) ||
                 morphStaysFinite(*mInstances[i], input.weights[i], world, &problem)) {
@@ -293,7 +315,8 @@ void MorphSource::forEachMorphedInstance(std::span<const double> times,
     // frame. Smaller meshes, where its threads would cost more than they save (a glTF file may
     // hold hundreds), and a still (one time: the layout would cost more than the one blend it
     // serves, and hold a second copy of the deltas), take the reference itself; the result is
-    // the same bits either way.
+    // the same bits either way. A skinned instance is then skinned by the reference
+    // (core/skin.h).
     std::vector<std::pair<const MorphMesh*, std::unique_ptr<CpuMorph>>> morphs;
     std::vector<Vertex> morphed;
     for (double t : times) {
@@ -313,16 +336,26 @@ void MorphSource::forEachMorphedInstance(std::span<const double> times,
                 }
                 found->second->blend(weights, morphed.data());
             }
-            visit(i, input.models[i], morphed);
+            const std::span<const glm::mat4> joints = input.jointsOf(i);
+            skinVertices(mesh.skin, joints, morphed);
+            visit(i, input.models[i], morphed, joints);
         }
     }
 }
 
 float MorphSource::largestDisplacement(std::span<const double> times) const {
     float largestSquared = 0.0f;
+    std::vector<Vertex> skinnedNeutral;
     forEachMorphedInstance(times,
-                           [&](size_t instance, const glm::mat4&, std::span<const Vertex> morphed) {
-                               const std::vector<Vertex>& neutral = mInstances[instance]->neutral;
+                           [&](size_t instance, const glm::mat4&, std::span<const Vertex> morphed,
+                               std::span<const glm::mat4> joints) {
+                               const MorphMesh& mesh = *mInstances[instance];
+                               std::span<const Vertex> neutral = mesh.neutral;
+                               if (!joints.empty()) {
+                                   skinnedNeutral = mesh.neutral;
+                                   skinVertices(mesh.skin, joints, skinnedNeutral);
+                                   neutral = skinnedNeutral;
+                               }
                                for (size_t v = 0; v < morphed.size(); ++v) {
                                    const glm::vec3 d = morphed[v].position - neutral[v].position;
                                    largestSquared = std::max(largestSquared, glm::dot(d, d));
@@ -341,15 +374,15 @@ Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> tim
     }
     const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
                                         : orbitBasis(view.yawDegrees, view.pitchDegrees);
-    // Every vertex that is drawn, morphed at each frame's weights (bit-exact with the CPU
-    // reference) and carried by its instance's world matrix.
+    // Every vertex that is drawn, morphed at each frame's weights and skinned (bit-exact with
+    // the CPU reference) and carried by its instance's world matrix.
     FramingPoints points(basis);
-    forEachMorphedInstance(times,
-                           [&](size_t, const glm::mat4& model, std::span<const Vertex> morphed) {
-                               for (const Vertex& v : morphed) {
-                                   points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
-                               }
-                           });
+    forEachMorphedInstance(times, [&](size_t, const glm::mat4& model,
+                                      std::span<const Vertex> morphed, std::span<const glm::mat4>) {
+        for (const Vertex& v : morphed) {
+            points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+        }
+    });
     if (view.lookAt) {
         return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
     }

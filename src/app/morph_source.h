@@ -78,11 +78,26 @@ struct ViewArgs {
     float fovDegrees = kDefaultFovDegrees;
 };
 
-// What one frame draws: per instance, its weights and its object -> world transform.
+// What one frame draws: per instance, its weights and its object -> world transform, and for
+// skinned instances (glTF skins, core/skin.h) the joint matrices that move them after the morph.
 struct FrameInput {
     double time = 0.0;
     std::vector<std::vector<float>> weights;
+    // A skinned instance's model holds only what comes after the skin (--up, a scene's
+    // keyframes): its joints already place it in the glTF world, and the spec leaves its node's
+    // own transform out.
     std::vector<glm::mat4> models;
+    // Every skin's joint matrices at this time (core/asset.h, evaluateAsset), and per instance
+    // the skin that moves it, or -1; both empty for inputs without skins.
+    std::vector<std::vector<glm::mat4>> skinJoints;
+    std::vector<int> instanceSkins;
+    // Instance i's joint matrices; empty when no skin moves it.
+    std::span<const glm::mat4> jointsOf(size_t instance) const {
+        if (instance >= instanceSkins.size() || instanceSkins[instance] < 0) {
+            return {};
+        }
+        return skinJoints[static_cast<size_t>(instanceSkins[instance])];
+    }
     // The keyframe state behind instance 0's transform where the input has keyframes (scenes):
     // the eased fraction, the path's velocity and the squash and stretch, for `plan`.
     std::optional<TransformSample> motion;
@@ -106,6 +121,9 @@ public:
     // Per instance, a name for export groups ("node.mesh.primitive"); empty when the input is
     // one anonymous mesh (OBJ poses, scenes on OBJ), which is exported without groups.
     const std::vector<std::string>& instanceNames() const { return mInstanceNames; }
+    // Per instance, how many joint matrices the skin that moves it has; 0 for an instance no
+    // skin moves (every instance of an input without skins).
+    const std::vector<uint32_t>& instanceJointCounts() const { return mInstanceJointCounts; }
     // Names of the targets where the input has them (OBJ file names, glTF targetNames).
     const std::vector<std::string>& targetNames() const { return mTargetNames; }
     // The animations the input offers to choose from (glTF: each by name, or "animation N"
@@ -143,7 +161,8 @@ public:
 
     // The largest object-space displacement |p_morphed - p_neutral| of any vertex of any
     // instance at any of `times`: the top of the weights view's colour map
-    // (render::Shading::Weights), fixed for a whole animation.
+    // (render::Shading::Weights), fixed for a whole animation. For a skinned instance both are
+    // skinned first (|S p_morphed - S p_neutral|), as the shaders draw it.
     float largestDisplacement(std::span<const double> times) const;
 
     // Whether every instance of the frame at each time stays finite in float32 on every path
@@ -168,6 +187,7 @@ protected:
     std::optional<AssetCamera> mFileCamera;
 
     std::vector<const MorphMesh*> mInstances;
+    std::vector<uint32_t> mInstanceJointCounts;  // filled by finishInstances where left empty
     std::vector<std::string> mInstanceNames;
     std::vector<std::string> mTargetNames;
     std::vector<std::string> mAnimationNames;
@@ -180,9 +200,10 @@ protected:
     glm::mat4 mUpRotation{1.0f};
 
 private:
-    // visit(instance, model, morphed vertices) for every instance at each of `times`, in order.
-    using MorphedInstanceVisitor =
-        std::function<void(size_t, const glm::mat4&, std::span<const Vertex>)>;
+    // visit(instance, model, morphed and skinned vertices, its joint matrices) for every instance
+    // at each of `times`, in order.
+    using MorphedInstanceVisitor = std::function<void(
+        size_t, const glm::mat4&, std::span<const Vertex>, std::span<const glm::mat4>)>;
     void forEachMorphedInstance(std::span<const double> times,
                                 const MorphedInstanceVisitor& visit) const;
 

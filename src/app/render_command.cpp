@@ -207,8 +207,8 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     render::RendererOptions options = rendererOptions(command);
     prepareShading(*source, times, options);
     int openExitCode = kExitOk;
-    std::optional<Session> session =
-        openSession(device, source->instances(), options, &openExitCode);
+    std::optional<Session> session = openSession(device, source->instances(), options,
+                                                 &openExitCode, source->instanceJointCounts());
     if (!session) {
         return openExitCode;
     }

@@ -21,6 +21,7 @@ public:
         : MorphSource(InputKind::Scene, path), mScene(std::move(scene)), mBody(std::move(body)) {
         const std::span<const MorphMesh* const> bodyInstances = mBody->instances();
         mInstances.assign(bodyInstances.begin(), bodyInstances.end());
+        mInstanceJointCounts = mBody->instanceJointCounts();
         mInstanceNames = mBody->instanceNames();
         mTargetNames = mBody->targetNames();
         for (const MorphMesh* mesh : mInstances) {
@@ -78,6 +79,9 @@ protected:
             input.weights.emplace_back(state.weights.begin(), state.weights.begin() + targetCount);
             input.models.push_back(model * mRest.models[i]);
         }
+        // A skinned glTF body keeps its rest pose's joints; the scene moves the skinned result.
+        input.skinJoints = mRest.skinJoints;
+        input.instanceSkins = mRest.instanceSkins;
         return input;
     }
 

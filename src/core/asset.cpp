@@ -197,6 +197,60 @@ bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const 
     return true;
 }
 
+// The world matrix of every node (every scene's, so that a joint outside the drawn scene still
+// has one), each parent's before its children's: a node's chain up to the first node already
+// known is collected, then multiplied down, so each node is visited once and a deep hierarchy
+// costs no recursion.
+std::vector<glm::dmat4> worldMatrices(const Asset& asset, const std::vector<NodePose>& poses) {
+    const size_t count = asset.nodes.size();
+    std::vector<int> parents(count, -1);
+    for (size_t n = 0; n < count; ++n) {
+        for (const int child : asset.nodes[n].children) {
+            assert(child >= 0 && static_cast<size_t>(child) < count);
+            parents[static_cast<size_t>(child)] = static_cast<int>(n);
+        }
+    }
+    std::vector<glm::dmat4> worlds(count);
+    std::vector<char> known(count, 0);
+    std::vector<int> chain;
+    for (size_t n = 0; n < count; ++n) {
+        chain.clear();
+        for (int at = static_cast<int>(n); at != -1 && !known[static_cast<size_t>(at)];
+             at = parents[static_cast<size_t>(at)]) {
+            chain.push_back(at);
+            assert(chain.size() <= count);  // the loader refuses cycles (NODE_LOOP)
+        }
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const size_t node = static_cast<size_t>(*it);
+            const int parent = parents[node];
+            const glm::dmat4 local = localMatrix(asset.nodes[node], poses[node]);
+            worlds[node] = parent == -1 ? local : worlds[static_cast<size_t>(parent)] * local;
+            known[node] = 1;
+        }
+    }
+    return worlds;
+}
+
+// J_j = globalTransform(joint_j) · inverseBindMatrix_j for every skin (§3.7.3.1).
+void skinJointMatrices(const Asset& asset, const std::vector<NodePose>& poses,
+                       std::vector<std::vector<glm::mat4>>& out) {
+    out.assign(asset.skins.size(), {});
+    if (asset.skins.empty()) {
+        return;
+    }
+    const std::vector<glm::dmat4> worlds = worldMatrices(asset, poses);
+    for (size_t s = 0; s < asset.skins.size(); ++s) {
+        const AssetSkin& skin = asset.skins[s];
+        assert(skin.inverseBindMatrices.size() == skin.joints.size());
+        out[s].resize(skin.joints.size());
+        for (size_t j = 0; j < skin.joints.size(); ++j) {
+            const int joint = skin.joints[j];
+            assert(joint >= 0 && static_cast<size_t>(joint) < worlds.size());
+            out[s][j] = glm::mat4(worlds[static_cast<size_t>(joint)] * skin.inverseBindMatrices[j]);
+        }
+    }
+}
+
 }  // namespace
 
 double AssetAnimation::startTime() const {
@@ -312,9 +366,9 @@ void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, f
     }
 }
 
-std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
-                                                   std::string* error,
-                                                   std::vector<CameraItem>* cameras) {
+std::optional<std::vector<DrawItem>> evaluateAsset(
+    const Asset& asset, const AssetPose& pose, std::string* error, std::vector<CameraItem>* cameras,
+    std::vector<std::vector<glm::mat4>>* jointMatrices) {
     const int sceneIndex = pose.scene == -1 ? asset.defaultScene : pose.scene;
     if (sceneIndex < 0 || static_cast<size_t>(sceneIndex) >= asset.scenes.size()) {
         fail(error, outOfRange("scene", sceneIndex, asset.scenes.size()));
@@ -336,6 +390,9 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
     }
     if (pose.animation != -1) {
         applyAnimation(asset, pose.animation, pose, nodes);
+    }
+    if (jointMatrices != nullptr) {
+        skinJointMatrices(asset, nodes, *jointMatrices);
     }
 
     // Depth-first pre-order with an explicit stack, so a deep (or hostile) hierarchy cannot
@@ -365,7 +422,10 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
             }
             const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-                items.push_back({index, node.mesh, static_cast<int>(p), world, weights});
+                // A primitive without JOINTS_0 on a skinned node keeps the node's transform.
+                const bool skinned = node.skin >= 0 && !mesh.primitives[p].mesh.skin.empty();
+                items.push_back({index, node.mesh, static_cast<int>(p), world, weights,
+                                 skinned ? node.skin : -1});
             }
         }
         if (node.camera != -1 && cameras != nullptr) {

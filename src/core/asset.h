@@ -48,6 +48,16 @@ struct AssetNode {
     int camera = -1;  // an index into Asset::cameras, or -1
     std::vector<int> children;
     std::vector<float> weights;  // node.weights (empty = none given)
+    int skin = -1;               // an index into Asset::skins, or -1
+};
+
+// A skin (§3.7.3): the nodes that are its joints, in the order JOINTS_n indexes them, and one
+// inverse bind matrix per joint (identity where the file gives none).
+struct AssetSkin {
+    std::string name;
+    std::vector<int> joints;
+    std::vector<glm::dmat4> inverseBindMatrices;
+    int skeleton = -1;  // the file's `skeleton` (informative: joint matrices do not depend on it)
 };
 
 enum class Interpolation { Step, Linear, CubicSpline };
@@ -95,9 +105,10 @@ struct Asset {
     std::vector<std::vector<int>> scenes;  // root nodes of each scene
     int defaultScene = 0;                  // glTF `scene`, or 0
     std::vector<AssetAnimation> animations;
+    std::vector<AssetSkin> skins;
     std::vector<std::string> extensionsUsed;
     std::vector<std::string> extensionsRequired;
-    std::vector<std::string> warnings;  // unsupported features skipped, e.g. skins, points
+    std::vector<std::string> warnings;  // unsupported features skipped, e.g. points and lines
 };
 
 // Samples one animation sampler at time t. Times outside the input range clamp to the first or
@@ -116,6 +127,9 @@ struct DrawItem {
     int primitive = 0;
     glm::dmat4 world{1.0};
     std::vector<float> weights;  // one per target of the mesh
+    // The skin that moves this primitive (its node's, where the primitive has JOINTS_0), or -1.
+    // A skinned primitive is drawn by its joints alone: `world` is not applied to it.
+    int skin = -1;
 };
 
 // A camera node of the evaluated scene: which camera, on which node, with the node's world matrix.
@@ -139,9 +153,13 @@ struct AssetPose {
 // animation, or an override whose length differs from a mesh's target count. The asset must be
 // as the loader validates it (strict trees, every index in range, samplers matched to their
 // channels, weight arrays matched to their meshes); that is asserted, not re-checked.
-// With `cameras`, also lists the scene's camera nodes in the same order.
-std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
-                                                   std::string* error,
-                                                   std::vector<CameraItem>* cameras = nullptr);
+// With `cameras`, also lists the scene's camera nodes in the same order. With `jointMatrices`,
+// also gives every skin of the asset its joint matrices at the pose, one per joint in the skin's
+// order: J_j = globalTransform(joint_j) · inverseBindMatrix_j (§3.7.3.1, core/skin.h), each
+// joint's global transform taken through its own parents (computed in double, stored as float).
+std::optional<std::vector<DrawItem>> evaluateAsset(
+    const Asset& asset, const AssetPose& pose, std::string* error,
+    std::vector<CameraItem>* cameras = nullptr,
+    std::vector<std::vector<glm::mat4>>* jointMatrices = nullptr);
 
 }  // namespace morph

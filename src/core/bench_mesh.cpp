@@ -89,4 +89,53 @@ MorphMesh makeBenchMesh(const BenchMeshSpec& spec) {
     return mesh;
 }
 
+void skinBenchMesh(MorphMesh& mesh, uint32_t joints) {
+    const uint32_t count = std::max(joints, 1u);
+    SkinInfluences& skin = mesh.skin;
+    skin.influencesPerVertex = 4;
+    skin.joints.resize(size_t{mesh.vertexCount()} * 4);
+    skin.weights.resize(size_t{mesh.vertexCount()} * 4);
+    skin.largestJoint = 0;
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        const double x = mesh.neutral[v].position.x;
+        const double s = (x + 1.0) * 0.5 * count - 0.5;
+        const double base = std::floor(s);
+        const double f = s - base;
+        // The uniform cubic B-spline basis: (1-f)^3, 3f^3 - 6f^2 + 4, -3f^3 + 3f^2 + 3f + 1, f^3,
+        // over 6.
+        const double basis[4] = {
+            (1.0 - f) * (1.0 - f) * (1.0 - f) / 6.0, (3.0 * f * f * f - 6.0 * f * f + 4.0) / 6.0,
+            (-3.0 * f * f * f + 3.0 * f * f + 3.0 * f + 1.0) / 6.0, f * f * f / 6.0};
+        for (uint32_t i = 0; i < 4; ++i) {
+            const double joint = std::clamp(base - 1.0 + i, 0.0, static_cast<double>(count - 1));
+            skin.joints[size_t{v} * 4 + i] = static_cast<uint16_t>(joint);
+            skin.weights[size_t{v} * 4 + i] = static_cast<float>(basis[i]);
+            if (basis[i] > 0.0) {
+                skin.largestJoint =
+                    std::max<uint32_t>(skin.largestJoint, static_cast<uint32_t>(joint));
+            }
+        }
+    }
+}
+
+std::vector<glm::mat4> benchJointMatrices(uint32_t joints, uint32_t frame) {
+    const uint32_t count = std::max(joints, 1u);
+    std::vector<glm::mat4> matrices(count);
+    for (uint32_t j = 0; j < count; ++j) {
+        const float pivot =
+            -1.0f + 2.0f * (static_cast<float>(j) + 0.5f) / static_cast<float>(count);
+        const float angle =
+            0.2f * std::sin(0.7f * static_cast<float>(frame) + 1.3f * static_cast<float>(j));
+        const float c = std::cos(angle);
+        const float s = std::sin(angle);
+        // T(p) R T(-p): the turn about +Z around (pivot, 0, 0).
+        glm::mat4& m = matrices[j];
+        m = glm::mat4(1.0f);
+        m[0] = glm::vec4(c, s, 0.0f, 0.0f);
+        m[1] = glm::vec4(-s, c, 0.0f, 0.0f);
+        m[3] = glm::vec4(pivot - c * pivot, -s * pivot, 0.0f, 1.0f);
+    }
+    return matrices;
+}
+
 }  // namespace morph

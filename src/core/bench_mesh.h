@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
 
 #include "core/mesh.h"
 
@@ -33,5 +36,16 @@ uint64_t benchMeshBytes(const BenchMeshSpec& spec);
 // values (a sine across the band plus noise) that are never zero; outside it they are zero.
 // Normal deltas are zero everywhere. The deltas are f32: quantize with quantizeDeltas.
 MorphMesh makeBenchMesh(const BenchMeshSpec& spec);
+
+// Skins a bench mesh by `joints` joints (at least 1), 4 influences per vertex, as `bench --joints`
+// measures: joint j stands at x_j = -1 + 2 (j + 0.5) / J along the grid's x axis, and a vertex at
+// s = (x + 1) J / 2 - 0.5 takes the four joints around it, floor(s) - 1 .. floor(s) + 2 (clamped
+// to the ends), weighted by the uniform cubic B-spline basis of s - floor(s): non-negative,
+// summing to 1, smooth across the grid. Deterministic.
+void skinBenchMesh(MorphMesh& mesh, uint32_t joints);
+
+// The joint matrices of frame `frame`: joint j turns about +Z around (x_j, 0, 0) by
+// 0.2 sin(0.7 frame + 1.3 j) radians, so every frame moves every joint a little differently.
+std::vector<glm::mat4> benchJointMatrices(uint32_t joints, uint32_t frame);
 
 }  // namespace morph

@@ -115,6 +115,20 @@ struct ExtraAttribute {
                                                    // empty when that target does not move it
 };
 
+// Which joints move each vertex of a skinned mesh, and by how much (glTF 2.0 §3.7.3 "Skins":
+// the JOINTS_n and WEIGHTS_n attributes, four influences per set). Vertex-major: vertex v's
+// influence i is joints[v * influencesPerVertex + i] (an index into its skin's joint list) with
+// weight weights[v * influencesPerVertex + i]. The loader leaves every vertex's weights
+// non-negative and summing to 1 (core/skin.h says how it gets there).
+struct SkinInfluences {
+    uint32_t influencesPerVertex = 0;  // 0: no skin moves the mesh; otherwise 4 per set
+    std::vector<uint16_t> joints;
+    std::vector<float> weights;
+    uint32_t largestJoint = 0;  // the largest joint index any vertex uses
+
+    bool empty() const { return influencesPerVertex == 0; }
+};
+
 // A neutral mesh plus K targets, each a list of difference vectors. This is the whole input of
 // every morph path: the CPU reference, the vertex-shader path and the compute path.
 struct MorphMesh {
@@ -146,6 +160,9 @@ struct MorphMesh {
     // primitive is one range; an OBJ has one per run of faces under one usemtl).
     std::vector<Material> materials;
     std::vector<MaterialRange> materialRanges;
+    // glTF JOINTS_n / WEIGHTS_n; empty for a mesh without them. Whether an instance is skinned
+    // is its node's affair (a mesh may be drawn by a skinned and an unskinned node alike).
+    SkinInfluences skin;
 
     uint32_t vertexCount() const { return static_cast<uint32_t>(neutral.size()); }
     // The vertices the file has (what `info` reports and export writes): vertexCount() less the

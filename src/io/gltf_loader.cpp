@@ -20,6 +20,7 @@
 #include "io/gltf/meshes.h"
 #include "io/gltf/nodes.h"
 #include "io/gltf/resources.h"
+#include "io/gltf/skins.h"
 #include "io/gltf_schema.h"
 #include "io/json_depth.h"
 #include "io/messages.h"
@@ -176,9 +177,6 @@ bool checkExtensions(Context& ctx) {
                      ", which vkmorph cannot decode; reading the uncompressed fallback data");
         }
     }
-    if (!ctx.model.skins.empty()) {
-        ctx.warn("skins are not applied");
-    }
     return true;
 }
 
@@ -292,11 +290,13 @@ bool parseBytes(std::string_view text, const fs::path& path, const GltfLimits& l
     }
     gltf::Context ctx{model, limits, *asset, {}, {}};
     ctx.resources = &guard;
-    // In dependency order: nodes refer to meshes, animations to nodes and meshes.
-    const bool converted =
-        checkAsset(ctx) && checkExtensions(ctx) && gltf::checkBuffers(ctx, glbBinBytes) &&
-        gltf::checkMaterials(ctx) && gltf::convertMeshes(ctx) && gltf::convertCameras(ctx) &&
-        gltf::convertNodes(ctx) && gltf::convertScenes(ctx) && gltf::convertAnimations(ctx);
+    // In dependency order: nodes refer to meshes, skins to nodes and meshes, animations to
+    // nodes and meshes.
+    const bool converted = checkAsset(ctx) && checkExtensions(ctx) &&
+                           gltf::checkBuffers(ctx, glbBinBytes) && gltf::checkMaterials(ctx) &&
+                           gltf::convertMeshes(ctx) && gltf::convertCameras(ctx) &&
+                           gltf::convertNodes(ctx) && gltf::convertSkins(ctx) &&
+                           gltf::convertScenes(ctx) && gltf::convertAnimations(ctx);
     if (!converted) {
         return fail(ctx.problem);
     }

@@ -14,15 +14,14 @@
 
 namespace morph::io {
 
-
 // The size in bytes of one component of a glTF accessor's componentType (glTF 2.0 spec
 // §3.6.2.2): 1, 2 or 4; 0 for a number that is not a glTF 2.0 component type.
 uint32_t gltfComponentSize(int componentType);
 
 // On failure returns nullopt and sets *error to one line naming the file, the object (e.g.
 // "accessor 7" or "accessors[7].byteOffset"), the Khronos glTF-Validator's code where it has one
-// (docs/GLTF.md lists them) and the problem. Unsupported but ignorable features (skins, cameras,
-// points and lines, Draco when not required) become Asset::warnings; a required extension that
+// (docs/GLTF.md lists them) and the problem. Unsupported but ignorable features (points and
+// lines, Draco when not required) become Asset::warnings; a required extension that
 // cannot be honoured is an error.
 std::optional<Asset> loadGltf(const std::filesystem::path& path, std::string* error,
                               const GltfLimits& limits = {});

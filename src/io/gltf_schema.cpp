@@ -56,6 +56,9 @@ constexpr Property kProperties[] = {
     {"animations[].channels[].target.node", Rule::Index},
     {"animations[].samplers[].input", Rule::Index},
     {"animations[].samplers[].output", Rule::Index},
+    {"skins[].joints[]", Rule::Index},
+    {"skins[].skeleton", Rule::Index},
+    {"skins[].inverseBindMatrices", Rule::Index},
 };
 // Objects whose every member is an accessor index: attribute semantics are open-ended.
 constexpr const char* kIndexMaps[] = {

@@ -33,11 +33,18 @@ struct GltfLimits {
     // Nesting levels of the JSON (the root object is level 1), checked before tinygltf, whose
     // reader recurses once per level. Real assets stay below 10, even with deep `extras`.
     uint32_t maxJsonDepth = 64;
+    // Joints per skin: JOINTS_n holds UNSIGNED_SHORT indices at most, so no vertex can reach a
+    // joint past 65535. Each joint is a matrix per frame, on the host and on the device.
+    uint64_t maxSkinJoints = 65536;
     // Recoverable validator errors (docs/GLTF.md: declared min/max that do not match the data,
     // a rotation slightly off unit length, ...) are warnings, read as the table says; strict
     // makes each of them fatal instead. The CLI's --strict sets it.
     bool strict = false;
 };
+
+// Joint influences per vertex of a skinned glTF primitive: two JOINTS_n / WEIGHTS_n sets of four
+// (what Babylon.js and Filament read), which the shaders unroll.
+inline constexpr uint32_t kMaxSkinInfluences = 8;
 
 // Scene files (docs/SCENES.md).
 namespace scene_limits {

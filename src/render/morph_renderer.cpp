@@ -10,6 +10,7 @@
 #include <glm/matrix.hpp>
 
 #include "core/morph.h"
+#include "core/skin.h"
 #include "shaders/mesh_frag.h"
 #include "shaders/mesh_vert.h"
 #include "shaders/mesh_vert_shading.h"
@@ -99,9 +100,10 @@ MorphRenderer::~MorphRenderer() {
 std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
                                                      std::span<const MorphMesh* const> instances,
                                                      const RendererOptions& options,
-                                                     std::string* error) {
+                                                     std::string* error,
+                                                     std::span<const uint32_t> jointCounts) {
     std::unique_ptr<MorphRenderer> renderer(new MorphRenderer(context, options));
-    if (!renderer->init(instances, error)) {
+    if (!renderer->init(instances, jointCounts, error)) {
         return nullptr;
     }
     return renderer;
@@ -150,7 +152,8 @@ bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t verte
     return true;
 }
 
-bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
+bool MorphRenderer::init(std::span<const MorphMesh* const> instances,
+                         std::span<const uint32_t> jointCounts, std::string* error) {
     const uint32_t maxSide =
         std::min(kMaxImageSide, mContext.properties().limits.maxImageDimension2D);
     if (mOptions.width == 0 || mOptions.height == 0 || mOptions.width > maxSide ||
@@ -197,6 +200,13 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         }
     }
 
+    assert(jointCounts.empty() || jointCounts.size() == instances.size());
+    for (size_t i = 0; i < jointCounts.size(); ++i) {
+        if (jointCounts[i] > 0 &&
+            !checkSkinLimits(mContext, *instances[i], jointCounts[i], error)) {
+            return false;
+        }
+    }
     for (const MorphMesh* mesh : instances) {
         size_t meshIndex = 0;
         while (meshIndex < mMeshes.size() && mMeshes[meshIndex].mesh != mesh) {
@@ -224,11 +234,15 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                 mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, mesh->triangleIndices.data(),
                 mesh->triangleIndices.size() * sizeof(uint32_t));
             gpu.center = morphBounds(*mesh).center();
+            gpu.skin = SkinInfluenceBuffer::create(mContext, mCommands, *mesh);
             mMeshes.push_back(std::move(gpu));
         }
         const VkDeviceSize vertexBytes = VkDeviceSize{mesh->vertexCount()} * sizeof(Vertex);
         InstanceGpu instance;
         instance.mesh = meshIndex;
+        const uint32_t jointCount = jointCounts.empty() ? 0 : jointCounts[mInstances.size()];
+        instance.skinned = jointCount > 0 && !mesh->skin.empty();
+        instance.joints = JointMatrixBuffer::create(mContext, instance.skinned ? jointCount : 0);
         instance.weights = mMeshes[meshIndex].targets->createWeightBuffer(mContext);
         instance.morphed = vk::createBuffer(mContext, vertexBytes,
                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
@@ -299,6 +313,7 @@ void MorphRenderer::createDescriptors() {
                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     bindings.push_back({MORPH_BINDING_EXTRA_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
+    appendSkinLayoutBindings(VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, bindings);
     VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     layoutInfo.bindingCount = static_cast<uint32_t>(bindings.size());
     layoutInfo.pBindings = bindings.data();
@@ -342,6 +357,7 @@ void MorphRenderer::createDescriptors() {
             .buffer(instance.set, MORPH_BINDING_EXTRA_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                     instance.extras.get());
         mesh.targets->writeDescriptors(writer, instance.set, instance.weights);
+        writeSkinDescriptors(writer, instance.set, mesh.skin, instance.joints);
     }
     writer.update(device);
 
@@ -556,6 +572,7 @@ MorphPushConstants MorphRenderer::pushConstants(const InstanceGpu& instance,
     MorphPushConstants push{};
     setModelTransform(model, push);
     mMeshes[instance.mesh].targets->setWeights(weights, push, instance.weights);
+    push.flags |= skinFlags(mMeshes[instance.mesh].skin, instance.skinned);
     return push;
 }
 
@@ -591,12 +608,19 @@ void MorphRenderer::beginRenderPass(VkCommandBuffer cmd) {
 }
 
 Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4& model) {
-    const InstanceFrame frame{weights, model};
+    const InstanceFrame frame{weights, model, {}};
     return renderFrame(std::span<const InstanceFrame>(&frame, 1));
 }
 
+void MorphRenderer::writeJoints(const InstanceGpu& instance,
+                                std::span<const glm::mat4> joints) const {
+    if (instance.skinned) {
+        instance.joints.write(joints);
+    }
+}
+
 void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
-                                Vertex* out) const {
+                                std::span<const glm::mat4> joints, Vertex* out) const {
     const MeshGpu& mesh = mMeshes[instance.mesh];
     const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
     if (mOptions.path == MorphPath::Seed) {
@@ -606,8 +630,14 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
     }
     // The extra attributes through the reference itself (their cost is small beside the
     // positions'), into the buffer mesh.vert reads.
-    blendExtraAttributes(*mesh.mesh, weights.data(), count,
-                         static_cast<float*>(instance.extras.mapped()));
+    auto* extras = static_cast<float*>(instance.extras.mapped());
+    blendExtraAttributes(*mesh.mesh, weights.data(), count, extras);
+    // Then the skin, by the reference (core/skin.h), as the shaders do after their morph.
+    if (instance.skinned) {
+        skinVertices(mesh.mesh->skin, joints, {out, mesh.mesh->vertexCount()});
+        skinExtraAttributes(*mesh.mesh, joints,
+                            {extras, static_cast<size_t>(mesh.targets->extraValueCount())});
+    }
 }
 
 void MorphRenderer::warmPipelines() {
@@ -718,10 +748,11 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     for (size_t i = 0; i < mInstances.size(); ++i) {
         const InstanceGpu& instance = mInstances[i];
         mLastPush[i] = pushConstants(instance, frames[i].weights, frames[i].model);
+        // The previous frame's fence was waited for, so nothing reads these buffers now.
+        writeJoints(instance, frames[i].joints);
         if (blendsOnHost()) {
-            // The previous frame's fence was waited for, so nothing reads this buffer now.
             const auto start = std::chrono::steady_clock::now();
-            blendOnHost(instance, frames[i].weights,
+            blendOnHost(instance, frames[i].weights, frames[i].joints,
                         static_cast<Vertex*>(instance.cpuVertices.mapped()));
             mLastTimings.hostMorphMs +=
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -818,9 +849,9 @@ void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags 
 }
 
 std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
-                                                                std::string* error,
-                                                                size_t instance) {
-    std::optional<MorphedMesh> morphed = readBackMorphed(weights, error, instance);
+                                                                std::string* error, size_t instance,
+                                                                std::span<const glm::mat4> joints) {
+    std::optional<MorphedMesh> morphed = readBackMorphed(weights, error, instance, joints);
     if (!morphed) {
         return std::nullopt;
     }
@@ -828,8 +859,8 @@ std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const 
 }
 
 std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float> weights,
-                                                          std::string* error,
-                                                          size_t instanceIndex) {
+                                                          std::string* error, size_t instanceIndex,
+                                                          std::span<const glm::mat4> joints) {
     assert(instanceIndex < mInstances.size());
     const InstanceGpu& instance = mInstances[instanceIndex];
     const MorphMesh& mesh = meshOf(instance);
@@ -855,10 +886,11 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
         vk::createBuffer(mContext, instance.extras.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                          vk::MemoryKind::HostVisible);
     const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
+    // The CPU path's frame writes these buffers on the host and the vertex stage reads them; no
+    // submitted work uses them now (every submission is waited for).
+    writeJoints(instance, joints);
     if (blendsOnHost()) {
-        // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
-        // submitted work uses it now (every submission is waited for).
-        blendOnHost(instance, weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        blendOnHost(instance, weights, joints, static_cast<Vertex*>(instance.cpuVertices.mapped()));
     }
     VkCommandBuffer cmd = mCommands.begin();
     if (blendsOnHost()) {

@@ -26,6 +26,7 @@
 #include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
 #include "render/offscreen_target.h"
+#include "render/skin_buffers.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/image.h"
@@ -90,10 +91,14 @@ struct RendererOptions {
 inline constexpr uint32_t kMaxImageSide = 4096;
 
 // One drawn object per frame: which instance (see MorphRenderer::create), its weights (index k =
-// target k; fewer than K means zero for the rest) and its object -> world transform.
+// target k; fewer than K means zero for the rest) and its object -> world transform. For an
+// instance created with joints (create's jointCounts), `joints` holds its skin's joint matrices
+// this frame, one per joint: the morphed vertices are skinned by them (core/skin.h) before
+// `model` is applied.
 struct InstanceFrame {
     std::span<const float> weights;
     glm::mat4 model{1.0f};
+    std::span<const glm::mat4> joints;
 };
 
 // One instance's morph as a path computed it: the vertices, and every extra attribute
@@ -108,11 +113,12 @@ public:
     // `instances` lists the meshes drawn each frame, in order; a mesh may appear more than once
     // (glTF nodes sharing a mesh) and is uploaded once. `context` and the meshes must outlive the
     // renderer. Fails with a clear message for sizes out of range or meshes the device cannot
-    // hold.
+    // hold. `jointCounts`, empty or one per instance, says how many joint matrices skin each
+    // instance after its morph (0: none; a mesh without JOINTS_0 is never skinned).
     static std::unique_ptr<MorphRenderer> create(const vk::Context& context,
                                                  std::span<const MorphMesh* const> instances,
-                                                 const RendererOptions& options,
-                                                 std::string* error);
+                                                 const RendererOptions& options, std::string* error,
+                                                 std::span<const uint32_t> jointCounts = {});
     // One mesh, one instance.
     static std::unique_ptr<MorphRenderer> create(const vk::Context& context, const MorphMesh& mesh,
                                                  const RendererOptions& options,
@@ -144,13 +150,16 @@ public:
     // its output buffer, the CPU path blends into the vertex buffer it draws from and copies
     // that buffer back on the device. Fails if the vertex path's capture needs a feature the
     // device lacks.
+    // A skinned instance is skinned by `joints` (one per joint of its skin) after the morph.
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
-                                                     std::string* error, size_t instance = 0);
+                                                     std::string* error, size_t instance = 0,
+                                                     std::span<const glm::mat4> joints = {});
     // The same with the morphed extra attributes, computed by the same path the same way:
     // in the shader that morphs the vertices (captured, or written by the compute pass), or by
-    // morph::blendExtraAttributes on the CPU paths.
+    // morph::blendExtraAttributes on the CPU paths (and a skinned TANGENT by the skin).
     std::optional<MorphedMesh> readBackMorphed(std::span<const float> weights, std::string* error,
-                                               size_t instance = 0);
+                                               size_t instance = 0,
+                                               std::span<const glm::mat4> joints = {});
 
     // The push constants of the last renderFrame, one per instance: what the shaders received,
     // for --push-log and for tests that check the pushed transform and weights.
@@ -173,15 +182,18 @@ private:
         vk::Buffer indices;
         std::optional<MorphTargetBuffers> targets;
         std::unique_ptr<CpuMorph> cpuMorph;  // the Cpu path's per-frame blend
-        glm::vec3 center{0.0f};  // of morphBounds: where an instance's blended runs sort by
+        glm::vec3 center{0.0f};    // of morphBounds: where an instance's blended runs sort by
+        SkinInfluenceBuffer skin;  // JOINTS_n / WEIGHTS_n (a placeholder without them)
     };
     // Per drawn instance: what differs between two draws of one mesh within a frame.
     struct InstanceGpu {
         size_t mesh = 0;
-        vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
-        vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
-        vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu/Seed path writes per frame
-        vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu/Seed paths)
+        vk::Buffer weights;        // host visible; read when K > kMaxPushedWeights
+        vk::Buffer morphed;        // compute output / vertex capture; vertex buffer of mesh.vert
+        vk::Buffer cpuVertices;    // host-visible vertex buffer the Cpu/Seed path writes per frame
+        vk::Buffer extras;         // morphed extra attributes (host visible on the Cpu/Seed paths)
+        JointMatrixBuffer joints;  // this frame's joint matrices where a skin moves it
+        bool skinned = false;
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
@@ -203,7 +215,8 @@ private:
     };
 
     MorphRenderer(const vk::Context& context, const RendererOptions& options);
-    bool init(std::span<const MorphMesh* const> instances, std::string* error);
+    bool init(std::span<const MorphMesh* const> instances, std::span<const uint32_t> jointCounts,
+              std::string* error);
     void createDescriptors();
     void createPipelines();
     void warmPipelines();
@@ -242,7 +255,9 @@ private:
         return mOptions.path == MorphPath::Cpu || mOptions.path == MorphPath::Seed;
     }
     void blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
-                     Vertex* out) const;
+                     std::span<const glm::mat4> joints, Vertex* out) const;
+    // Writes a skinned instance's joint matrices for the next submission.
+    void writeJoints(const InstanceGpu& instance, std::span<const glm::mat4> joints) const;
     const MorphMesh& meshOf(const InstanceGpu& instance) const {
         return *mMeshes[instance.mesh].mesh;
     }

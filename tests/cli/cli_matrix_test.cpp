@@ -24,17 +24,27 @@ struct Input {
     Kind kind;
     bool animated;        // glTF: has an animation (the others always have a time range)
     const char* weights;  // one weight per target, different from any pose the base shows
+    // Only the options that pose, time or frame the input (kPoseOptions): the skinned file's
+    // case checks that the skin follows each of them, while the output options' wiring, the
+    // same for every glTF file, is the plain glTF case's.
+    bool poseOptionsOnly = false;
 };
 
 // weights_animation.gltf: 3 targets, animations 'cubic' and 'step' over [0, 2] s.
 // hierarchy.glb: three meshes of 1 target each, no animation.
+// skinned_morph.gltf: a skinned mesh of 1 target, animations 'bend' and 'reach', a camera.
 const Input kInputs[] = {
     {"obj", Kind::Obj, true, "0.37"},
     {"scene", Kind::Scene, true, "0.37,0.21,0.6"},
     {"scene_on_gltf", Kind::SceneOnGltf, true, "0.37,0.21,0.6"},
     {"gltf", Kind::Gltf, true, "0.37,0.21,0.6"},
     {"glb", Kind::Glb, false, "0.37"},
+    {"skinned_gltf", Kind::Gltf, true, "0.37", true},
 };
+
+const std::set<std::string> kPoseOptions = {
+    "--scene", "--animation", "--loop",        "--weights", "--time",        "--frames",
+    "--up",    "--camera",    "--gltf-camera", "--shading", "--no-materials"};
 
 const char* const kCommands[] = {"render", "export", "plan", "info", "bench", "view"};
 
@@ -158,8 +168,8 @@ protected:
         return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();
     }
 
-    std::vector<std::string> inputArgs(Kind kind) const {
-        switch (kind) {
+    std::vector<std::string> inputArgs(const Input& input) const {
+        switch (input.kind) {
             case Kind::Obj:
                 return {asset("blob_neutral.obj"), "--target", asset("blob_cube.obj")};
             case Kind::Scene:
@@ -167,7 +177,8 @@ protected:
             case Kind::SceneOnGltf:
                 return {(mDir / "on_gltf.json").string()};
             case Kind::Gltf:
-                return {gltf("weights_animation.gltf")};
+                return {gltf(input.name == std::string("skinned_gltf") ? "skinned_morph.gltf"
+                                                                       : "weights_animation.gltf")};
             case Kind::Glb:
                 return {gltf("hierarchy.glb")};
         }
@@ -261,7 +272,7 @@ protected:
 TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
     const std::string command = std::get<0>(GetParam());
     const Input input = std::get<1>(GetParam());
-    const std::vector<std::string> inputArguments = inputArgs(input.kind);
+    const std::vector<std::string> inputArguments = inputArgs(input);
 
     auto runWith = [&](const std::vector<std::string>& extra, const std::string& option,
                        const fs::path& out) {
@@ -299,6 +310,9 @@ TEST_P(CliMatrixTest, everyOptionWorksWhereItAppliesAndIsRejectedElsewhere) {
 
     size_t applied = 0;
     for (Option option : options(input)) {
+        if (input.poseOptionsOnly && kPoseOptions.count(option.name) == 0) {
+            continue;
+        }
         SCOPED_TRACE(command + " " + input.name + " " + option.name);
         if (option.args[0] == "--target") {
             option.args[1] = asset("blob_star.obj");

@@ -67,3 +67,38 @@ TEST(BenchMesh, seedBlendEqualsReferenceOnABenchMesh) {
 
 }  // namespace
 }  // namespace morph
+
+namespace morph {
+namespace {
+
+// bench --joints: every vertex's four weights are the cubic B-spline basis, >= 0 and summing to
+// 1; they reach only joints 0..J-1; a joint's matrix turns about its own pivot, which stays put.
+TEST(BenchMesh, skinningByJJointsIsAPartitionOfUnity) {
+    for (uint32_t joints : {1u, 4u, 37u}) {
+        SCOPED_TRACE(joints);
+        MorphMesh mesh = makeBenchMesh({1000, 1, 1.0, 7});
+        skinBenchMesh(mesh, joints);
+        ASSERT_EQ(mesh.skin.influencesPerVertex, 4u);
+        for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+            double sum = 0.0;
+            for (uint32_t i = 0; i < 4; ++i) {
+                const float w = mesh.skin.weights[size_t{v} * 4 + i];
+                EXPECT_GE(w, 0.0f);
+                EXPECT_LT(mesh.skin.joints[size_t{v} * 4 + i], joints);
+                sum += w;
+            }
+            EXPECT_NEAR(sum, 1.0, 1e-6) << "vertex " << v;
+        }
+        EXPECT_EQ(mesh.skin.largestJoint, joints - 1);
+        const std::vector<glm::mat4> matrices = benchJointMatrices(joints, 3);
+        ASSERT_EQ(matrices.size(), joints);
+        const float pivot = -1.0f + 1.0f / static_cast<float>(joints);  // joint 0's
+        const glm::vec4 moved = matrices[0] * glm::vec4(pivot, 0.0f, 0.0f, 1.0f);
+        EXPECT_NEAR(moved.x, pivot, 1e-6f);
+        EXPECT_NEAR(moved.y, 0.0f, 1e-6f);
+        EXPECT_NE(matrices[0][0][1], 0.0f);  // it does turn
+    }
+}
+
+}  // namespace
+}  // namespace morph

@@ -56,17 +56,18 @@ TEST(GltfExtensions, requiredExtensions) {
     EXPECT_TRUE(hasWarning(*asset, "KHR_draco_mesh_compression")) << allWarnings(*asset);
 }
 
-TEST(GltfExtensions, skinsAreWarningsAndCamerasAreLoaded) {
+// Skins are read (tests/io/gltf_skins_test.cpp); a camera on a mesh node is loaded, not warned
+// about.
+TEST(GltfExtensions, camerasAreLoaded) {
     Blob blob = triangleBlob();
     Doc doc = triangleDoc();
-    doc.nodes = R"([{"mesh": 0, "skin": 0, "camera": 0}])";
-    doc.more = R"(, "skins": [{"joints": [0]}],
-                   "cameras": [{"type": "perspective", "perspective": {"yfov": 1, "znear": 0.1}}])";
+    doc.nodes = R"([{"mesh": 0, "camera": 0}])";
+    doc.more =
+        R"(, "cameras": [{"type": "perspective", "perspective": {"yfov": 1, "znear": 0.1}}])";
     std::string error;
-    const auto asset = loadDoc("skins", doc, blob, &error);
+    const auto asset = loadDoc("cameras", doc, blob, &error);
     ASSERT_TRUE(asset) << error;
-    EXPECT_TRUE(hasWarning(*asset, "skins are not applied")) << allWarnings(*asset);
-    EXPECT_FALSE(hasWarning(*asset, "camera")) << allWarnings(*asset);
+    EXPECT_TRUE(asset->warnings.empty()) << allWarnings(*asset);
     ASSERT_EQ(asset->cameras.size(), 1u);
     EXPECT_FALSE(asset->cameras[0].orthographic);
     EXPECT_DOUBLE_EQ(asset->cameras[0].yfov, 1.0);

@@ -236,7 +236,8 @@ render::MorphRenderer& Viewer::renderer() {
         options.displacementScale = mShadingOptions.displacementScale;
         options.materials = mCommand.materials;
         std::string error;
-        slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error);
+        slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error,
+                                             mSource->instanceJointCounts());
         if (!slot) {
             // The first renderer was made before the loop, so this is a later size or path the
             // device cannot hold: not the input's fault, and not recoverable here.
@@ -578,7 +579,7 @@ int Viewer::loop() {
         }
         std::vector<render::InstanceFrame> frames;
         for (size_t i = 0; i < input.weights.size(); ++i) {
-            frames.push_back({input.weights[i], input.models[i]});
+            frames.push_back({input.weights[i], input.models[i], input.jointsOf(i)});
         }
         const auto renderStart = std::chrono::steady_clock::now();
         active.renderFrame(frames, frameImage);

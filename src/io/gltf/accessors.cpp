@@ -306,8 +306,10 @@ const char* componentName(int componentType) {
     }
 }
 
-// Components of the vector types. Matrices are only used by skins, which vkmorph skips, and
-// would need the column padding rules of §3.6.2.4, so they are not decoded.
+// Components of the vector types, and of MAT4: a skin's inverse bind matrices, which are FLOAT
+// (§3.7.3.1), so their columns need no padding. MAT2 and MAT3 of 1- or 2-byte components would
+// need the column padding rules of §3.6.2.4; nothing vkmorph reads uses them, so they are not
+// decoded.
 uint32_t typeComponents(int type) {
     switch (type) {
         case TINYGLTF_TYPE_SCALAR:
@@ -318,6 +320,8 @@ uint32_t typeComponents(int type) {
             return 3;
         case TINYGLTF_TYPE_VEC4:
             return 4;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;
         default:
             return 0;
     }

@@ -13,7 +13,7 @@ namespace morph::io::gltf {
 
 const char* componentName(int componentType);  // "UNSIGNED_SHORT"
 const char* typeName(int type);                // "VEC3"
-uint32_t typeComponents(int type);             // 1 to 4 for SCALAR to VEC4; 0 for matrices
+uint32_t typeComponents(int type);             // 1 to 4 for SCALAR to VEC4, 16 for MAT4; else 0
 
 // An accessor decoded to floats: `count` elements of `components` floats. Kept sparse
 // (`sparse`, see decodeFloats): `values` holds the elements listed in sparseIndices (strictly

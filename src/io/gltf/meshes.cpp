@@ -8,6 +8,7 @@
 
 #include "core/morph.h"
 #include "io/gltf/materials.h"
+#include "io/gltf/skins.h"
 
 namespace morph::io::gltf {
 namespace {
@@ -250,7 +251,8 @@ bool convertPrimitive(Context& ctx, const tinygltf::Primitive& primitive, const 
         generateNormals(mesh);
         out->flatNormals = true;
     }
-    if (!decodeTargets(ctx, primitive, where, targetNames, vertexCount, hasNormals, out)) {
+    if (!decodeTargets(ctx, primitive, where, targetNames, vertexCount, hasNormals, out) ||
+        !decodeSkinInfluences(ctx, primitive, where, vertexCount, &mesh.skin)) {
         return false;
     }
     // One material for the whole primitive (§3.7.2.1), the spec's default without one.
