@@ -86,6 +86,12 @@ TEST(SkinReference, normalsFollowTheInverseTransposeAndTangentsTheMatrix) {
     const float f = 1.0f / std::sqrt(5.0f);
     expectVec3(skinNormal(stretch, {h, h, 0.0f}), {f, 2.0f * f, 0.0f}, 1e-7f);
     expectVec3(skinTangent(stretch, {h, h, 0.0f}), {2.0f * f, f, 0.0f}, 1e-7f);
+    // skinVertices takes the same rules: the vertex (1, 0, 0) goes to (2, 0, 0).
+    std::vector<Vertex> vertex = {{{1.0f, 0.0f, 0.0f}, {h, h, 0.0f}}};
+    skinVertices(influences({0, 0, 0, 0}, {1.0f, 0.0f, 0.0f, 0.0f}),
+                 std::vector<glm::mat4>{stretch}, vertex);
+    expectVec3(vertex[0].position, {2.0f, 0.0f, 0.0f});
+    expectVec3(vertex[0].normal, {f, 2.0f * f, 0.0f}, 1e-7f);
 
     const glm::mat4 mirror = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
     expectVec3(skinNormal(mirror, {1.0f, 0.0f, 0.0f}), {-1.0f, 0.0f, 0.0f});
