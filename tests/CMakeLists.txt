@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 
 # Sanitizer builds (tools/sanitized_build.sh set the flags): the corpus bounds memory with ASan's
-# limits instead of `ulimit -v`, the leak canary is built, and the valgrind test is left out.
+# limits instead of `ulimit -v`, the leak canary is built, and the valgrind test runs the
+# unsanitized VKMORPH_PLAIN_VKMORPH.
 set(VKMORPH_SANITIZED OFF)
 set(VKMORPH_ADDRESS_SANITIZED OFF)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
@@ -10,18 +11,66 @@ endif()
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[a-z,-]*address")
     set(VKMORPH_ADDRESS_SANITIZED ON)
 endif()
-include(GoogleTest)
+# Options for the test sources only, not the libraries they test. tools/sanitized_build.sh sets
+# -O0: test code is mostly assertions, and compiling it unoptimized halves the sanitized build's
+# test compile time while the libraries under test stay at the build's -O1.
+set(VKMORPH_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for test sources")
+# Where an unsanitized vkmorph is, in a sanitized build: the valgrind test runs it under memcheck
+# (ASan and memcheck cannot share a process), and the host-memory test measures its peak, the
+# memory a user sees, not ASan's shadow and quarantine. tools/sanitized_build.sh points it at
+# build/vkmorph. Empty: the build's own vkmorph (and, in a sanitized build, no valgrind test).
+set(VKMORPH_PLAIN_VKMORPH "" CACHE FILEPATH "An unsanitized vkmorph for a sanitized build's tests")
 
+# The headers nearly every test includes, parsed once per test executable instead of once per
+# source file: in clang builds, where the suite's tests are built (build-san/). GCC 12 at -O2
+# with this header precompiled reports a false -Warray-bounds inside std::string's operator+
+# (a known false positive of GCC 12), so gcc builds go without.
+set(VKMORPH_TEST_PRECOMPILED_HEADERS
+    <gtest/gtest.h> <algorithm> <cmath> <cstdint> <filesystem> <fstream> <map> <memory>
+    <optional> <set> <sstream> <string> <vector> <glm/glm.hpp>)
+
+# A test executable, and its CTest tests: one per group of at most GROUP_SIZE tests of a suite,
+# run in one process (tests/cmake/list_gtest_groups.cmake, run after each link, as
+# gtest_discover_tests would). GROUP_SIZE 1 gives one CTest test per test, for executables whose
+# tests each start child processes (the CLI tests), where grouping saves nothing and costs
+# parallelism.
 function(vkmorph_test name)
-    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+    cmake_parse_arguments(T "" "GROUP_SIZE;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+    if(NOT T_GROUP_SIZE)
+        set(T_GROUP_SIZE 10)
+    endif()
+    if(NOT T_TIMEOUT)
+        set(T_TIMEOUT 600)
+    endif()
     add_executable(${name} ${T_SOURCES})
-    target_compile_options(${name} PRIVATE ${VKMORPH_WARNINGS})
+    target_compile_options(${name} PRIVATE ${VKMORPH_WARNINGS} ${VKMORPH_TEST_COMPILE_OPTIONS})
+    if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+        target_precompile_headers(${name} PRIVATE ${VKMORPH_TEST_PRECOMPILED_HEADERS})
+    endif()
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
     target_compile_definitions(${name} PRIVATE
         VKMORPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
         VKMORPH_BINARY_DIR="${CMAKE_BINARY_DIR}")
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-    gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+    set(groups ${CMAKE_CURRENT_BINARY_DIR}/${name}_groups.cmake)
+    string(REPLACE ";" "," labels "${T_LABELS}")
+    add_custom_command(TARGET ${name} POST_BUILD
+        COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${groups}
+            -DGROUP_SIZE=${T_GROUP_SIZE} -DLABELS=${labels} -DTIMEOUT=${T_TIMEOUT}
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_SOURCE_DIR}/tests/cmake/list_gtest_groups.cmake
+        BYPRODUCTS ${groups}
+        VERBATIM)
+    # CTest reads the groups when it runs; before the first link there are none, and a test
+    # that says so fails instead of the executable's tests silently missing.
+    set(include ${CMAKE_CURRENT_BINARY_DIR}/${name}_include.cmake)
+    file(WRITE ${include}
+        "if(EXISTS [==[${groups}]==])\n"
+        "  include([==[${groups}]==])\n"
+        "else()\n"
+        "  add_test([==[${name}_NOT_BUILT]==] [==[${name}_NOT_BUILT]==])\n"
+        "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include})
 endfunction()
 
 vkmorph_test(core_tests

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Configures (once) and builds build-san/: the whole project, its tests and the libFuzzer
+# Configures and builds build-san/: the whole project, its tests and the libFuzzer
 # harnesses, compiled by clang with AddressSanitizer + UndefinedBehaviorSanitizer. One build
 # serves both tools/sanitize.sh (runs ctest in it) and tools/fuzz.sh (runs the harnesses).
 #
@@ -9,12 +9,14 @@
 #   -fsanitize=address,undefined   ASan (with LeakSanitizer at exit) and UBSan everywhere;
 #   -fno-sanitize-recover=...      a UBSan report aborts, so it fails the test instead of
 #                                  scrolling past;
-#   -fsanitize=fuzzer-no-link      coverage for libFuzzer in the libraries the harnesses link;
-#                                  the test binaries run with it too, at a small cost;
 #   -fno-omit-frame-pointer        whole stacks from ASan's fast unwinder;
 #   -O1 -gline-tables-only         what the ASan documentation suggests: fast enough for the GPU
-#                                  suite, file:line in every report, and cheap to build (about
-#                                  2.5 minutes for everything on two cores).
+#                                  suite, file:line in every report, and cheap to build;
+#   tests at -O0                   (VKMORPH_TEST_COMPILE_OPTIONS) the test sources only: they are
+#                                  assertions, and unoptimized they compile in half the time;
+#   fuzzer-no-link                 libFuzzer's coverage, on the loaders only (fuzz/CMakeLists.txt).
+# VKMORPH_PLAIN_VKMORPH names the unsanitized build/vkmorph (tools/setup.sh builds it) for the two
+# tests that need it: valgrind's memcheck, and the host-memory peak a user sees.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -30,14 +32,14 @@ for tool in clang clang++; do
     fi
 done
 
-flags="-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined"
-flags+=" -fno-omit-frame-pointer"
-if [[ ! -f "$build/build.ninja" ]]; then
-    echo "vkmorph sanitized build: configuring $build (clang, ASan + UBSan, -O1)"
-    CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja \
-        -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
-        -DCMAKE_CXX_FLAGS="$flags" -DVKMORPH_FUZZ=ON
-fi
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# Configured every time (a no-op when nothing changed), so a build-san/ configured with other
+# flags by an older checkout takes these.
+echo "vkmorph sanitized build: configuring $build (clang, ASan + UBSan, -O1, tests -O0)"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -Wno-dev \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
+    -DCMAKE_CXX_FLAGS="$flags" -DVKMORPH_FUZZ=ON -DVKMORPH_WERROR=ON \
+    -DVKMORPH_TEST_COMPILE_OPTIONS=-O0 -DVKMORPH_PLAIN_VKMORPH="$root/build/vkmorph" >/dev/null
 echo "vkmorph sanitized build: building ${*:-everything} in $build with $jobs jobs"
 cmake --build "$build" -j"$jobs" ${1:+--target "$@"}

@@ -2,9 +2,12 @@
 # vkmorph set-up, shared by tools/demo.sh and tools/test.sh (Debian 12, as root or with sudo):
 #   1. installs the Debian packages below that are missing (apt-get, only when something is missing),
 #   2. configures build/ with CMake + Ninja (only when build/build.ninja does not exist yet, or
-#      when VKMORPH_WERROR=ON|OFF differs from how build/ was configured),
+#      when VKMORPH_WERROR=ON|OFF differs from how build/ was configured), warnings as errors
+#      unless VKMORPH_WERROR=OFF: the demo and the suite configure build/ the same way, so one
+#      never rebuilds what the other built,
 #   3. builds the CMake targets named as arguments, or everything without any (a no-op when
-#      nothing changed): tools/demo.sh builds only `vkmorph`, tools/test.sh everything.
+#      nothing changed): tools/demo.sh and tools/test.sh build only `vkmorph` here (the suite's
+#      tests are built in build-san/, tools/sanitized_build.sh).
 # Run it (`bash tools/setup.sh`) or source it; it works from any current directory. Sourcing runs
 # it in a subshell, so the caller's shell options are left alone; a failure still returns non-zero.
 
@@ -77,19 +80,17 @@ vkmorph_setup_main() {
     fi
 
     # -- 2. configure (once; again when VKMORPH_WERROR asks for a different setting) -------------
-    # tools/test.sh sets VKMORPH_WERROR=ON, so the suite builds with warnings as errors.
-    local werror=()
-    if [[ -n "${VKMORPH_WERROR:-}" ]]; then
-        werror=(-DVKMORPH_WERROR="$VKMORPH_WERROR")
-    fi
+    # Warnings are errors (VKMORPH_WERROR=ON) unless the caller says OFF, so a warning cannot
+    # land unseen, and the demo's build/ is the suite's.
+    local want_werror="${VKMORPH_WERROR:-ON}"
     local configured_werror=""
     if [[ -f "$build/CMakeCache.txt" ]]; then
         configured_werror="$(sed -n 's/^VKMORPH_WERROR:BOOL=//p' "$build/CMakeCache.txt")"
     fi
-    if [[ ! -f "$build/build.ninja" ]] ||
-        { [[ -n "${VKMORPH_WERROR:-}" ]] && [[ "$configured_werror" != "$VKMORPH_WERROR" ]]; }; then
-        echo "vkmorph setup: configuring $build (Ninja, RelWithDebInfo${werror:+, ${werror[*]}})"
-        if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${werror[@]}"; then
+    if [[ ! -f "$build/build.ninja" ]] || [[ "$configured_werror" != "$want_werror" ]]; then
+        echo "vkmorph setup: configuring $build (Ninja, RelWithDebInfo, VKMORPH_WERROR=$want_werror)"
+        if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+            -DVKMORPH_WERROR="$want_werror"; then
             echo "vkmorph setup: error: CMake configure failed" >&2
             if [[ -f "$build/CMakeCache.txt" ]]; then
                 echo "vkmorph setup: (if $build was configured differently before, remove it" \

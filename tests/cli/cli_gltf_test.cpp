@@ -294,7 +294,9 @@ TEST_F(CliGltfTest, exportOfKeptSparseTargetsEqualsTheDenseFile) {
 }
 
 // A run of the binary and the peak resident memory of that one child (wait4's rusage): what a
-// user sees as the command's memory, not this test process's.
+// user sees as the command's memory, not this test process's. In a sanitized build it runs the
+// unsanitized binary (VKMORPH_PLAIN_EXE, tests/CMakeLists.txt), whose memory is the user's and not
+// ASan's shadow and quarantine.
 struct MeasuredRun {
     int exitCode = -1;
     uint64_t peakKiB = 0;
@@ -302,7 +304,7 @@ struct MeasuredRun {
 };
 
 MeasuredRun runMeasuringPeakMemory(const fs::path& dir, const std::vector<std::string>& args) {
-    std::vector<std::string> words = {VKMORPH_EXE};
+    std::vector<std::string> words = {VKMORPH_PLAIN_EXE};
     words.insert(words.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& w : words) {

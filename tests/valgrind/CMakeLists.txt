@@ -1,7 +1,12 @@
-# A short render under valgrind's memcheck (tests/valgrind/run_valgrind.sh). Not in sanitizer
-# builds: ASan and memcheck cannot share a process, and ASan covers that build itself.
-if(VKMORPH_SANITIZED)
+# A short render under valgrind's memcheck (tests/valgrind/run_valgrind.sh). ASan and memcheck
+# cannot share a process, so a sanitized build runs it on VKMORPH_PLAIN_VKMORPH, the unsanitized
+# binary tools/sanitized_build.sh names (build/vkmorph), and has no valgrind test without one.
+if(VKMORPH_PLAIN_VKMORPH)
+    set(vkmorph_valgrind_binary ${VKMORPH_PLAIN_VKMORPH})
+elseif(VKMORPH_SANITIZED)
     return()
+else()
+    set(vkmorph_valgrind_binary $<TARGET_FILE:vkmorph>)
 endif()
 find_program(VKMORPH_BASH bash REQUIRED)
 find_program(VKMORPH_VALGRIND valgrind)
@@ -11,7 +16,7 @@ if(NOT VKMORPH_VALGRIND)
 endif()
 add_test(NAME valgrind.renderShortAnimation
     COMMAND ${VKMORPH_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/run_valgrind.sh ${VKMORPH_VALGRIND}
-        $<TARGET_FILE:vkmorph> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out)
+        ${vkmorph_valgrind_binary} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out)
 # 77: no Vulkan device outside CI (see the script).
 set_tests_properties(valgrind.renderShortAnimation PROPERTIES
     LABELS "gpu;valgrind" TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -18,6 +18,11 @@ binary=$2
 source_dir=$3
 outdir=$4
 
+if [ ! -x "$binary" ]; then
+    # A sanitized build runs the unsanitized build/vkmorph here, which tools/test.sh builds first.
+    echo "FAIL: $binary is not built (bash tools/setup.sh vkmorph builds it)"
+    exit 1
+fi
 if ! "$binary" --list-gpus >/dev/null 2>&1; then
     if [ "${VKMORPH_REQUIRE_GPU:-}" = 1 ]; then
         echo "FAIL: no Vulkan device, and VKMORPH_REQUIRE_GPU=1"
