@@ -2,7 +2,8 @@
 // core/skin.h on the CPU path), for the generated skinned assets (assets/gltf/skinned_*.gltf):
 // every instance's read-back, extra attributes included, equals the CPU reference (blend, then
 // skin) at several animation times, and a picture of each file on each path matches its golden
-// (assets/golden/skin/, written by the CPU path with VKMORPH_UPDATE_GOLDEN=1).
+// (assets/golden/skin/, written by the CPU path with VKMORPH_UPDATE_GOLDEN=1); a joint count
+// past the device's limit is refused.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -243,6 +244,32 @@ TEST_P(SkinPathTest, picturesMatchTheGoldensAndTheCpuPath) {
             EXPECT_TRUE(image.rgba == cpu.rgba) << "differs from the CPU path's picture";
         }
     }
+}
+
+// The joint count is checked against the device's storage-buffer range before anything of that
+// size is allocated: 2^22 joints need 256 MiB of matrices, past the 2^27 bytes lavapipe (and
+// most devices) allow a storage buffer.
+using SkinLimitTest = GpuTest;
+
+TEST_F(SkinLimitTest, tooManyJointsForTheDeviceAreRefused) {
+    MorphMesh mesh;
+    mesh.neutral = {{{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f}},
+                    {{1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 1.0f}},
+                    {{0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}};
+    mesh.triangleIndices = {0, 1, 2};
+    mesh.skin.influencesPerVertex = 4;
+    mesh.skin.joints.assign(12, 0);
+    mesh.skin.weights = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    const uint64_t range = mContext->properties().limits.maxStorageBufferRange;
+    const uint32_t joints = static_cast<uint32_t>(range / sizeof(glm::mat4) + 1);
+    const uint32_t jointCounts[] = {joints};
+    const MorphMesh* instances[] = {&mesh};
+    render::RendererOptions options;
+    options.width = options.height = 16;
+    std::string error;
+    EXPECT_FALSE(render::MorphRenderer::create(*mContext, instances, options, &error, jointCounts));
+    EXPECT_NE(error.find(std::to_string(joints) + " joints need"), std::string::npos) << error;
+    EXPECT_NE(error.find("storage-buffer range"), std::string::npos) << error;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, SkinPathTest,
