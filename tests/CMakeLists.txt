@@ -15,11 +15,18 @@ endif()
 # -O0: test code is mostly assertions, and compiling it unoptimized halves the sanitized build's
 # test compile time while the libraries under test stay at the build's -O1.
 set(VKMORPH_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for test sources")
-# Where an unsanitized vkmorph is, in a sanitized build: the valgrind test runs it under memcheck
-# (ASan and memcheck cannot share a process), and the host-memory test measures its peak, the
-# memory a user sees, not ASan's shadow and quarantine. tools/sanitized_build.sh points it at
-# build/vkmorph. Empty: the build's own vkmorph (and, in a sanitized build, no valgrind test).
-set(VKMORPH_PLAIN_VKMORPH "" CACHE FILEPATH "An unsanitized vkmorph for a sanitized build's tests")
+# An unsanitized build beside a sanitized one (tools/sanitized_build.sh names build/), for the
+# three tests that cannot run sanitized: valgrind's memcheck runs its vkmorph (memcheck and ASan
+# cannot share a process), the host-memory test measures its vkmorph's peak (the memory a user
+# sees, not ASan's shadow and quarantine), and the frame-allocation test runs its
+# gpu_allocation_tests (its counting operator new cannot replace ASan's). tools/test.sh builds
+# both targets there. Empty: the build's own.
+set(VKMORPH_PLAIN_BUILD "" CACHE PATH "An unsanitized build tree for a sanitized build's tests")
+if(VKMORPH_PLAIN_BUILD)
+    set(VKMORPH_PLAIN_VKMORPH ${VKMORPH_PLAIN_BUILD}/vkmorph)
+else()
+    set(VKMORPH_PLAIN_VKMORPH "")
+endif()
 
 # The headers nearly every test includes, parsed once per test executable instead of once per
 # source file: in clang builds, where the suite's tests are built (build-san/). GCC 12 at -O2

@@ -15,8 +15,9 @@
 #   tests at -O0                   (VKMORPH_TEST_COMPILE_OPTIONS) the test sources only: they are
 #                                  assertions, and unoptimized they compile in half the time;
 #   fuzzer-no-link                 libFuzzer's coverage, on the loaders only (fuzz/CMakeLists.txt).
-# VKMORPH_PLAIN_VKMORPH names the unsanitized build/vkmorph (tools/setup.sh builds it) for the two
-# tests that need it: valgrind's memcheck, and the host-memory peak a user sees.
+# VKMORPH_PLAIN_BUILD names the unsanitized build/ (tools/test.sh builds vkmorph and
+# gpu_allocation_tests there) for the three tests that cannot run sanitized: valgrind's memcheck,
+# the host-memory peak a user sees, and the frame-allocation count (tests/CMakeLists.txt).
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -40,6 +41,6 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -Wno-dev \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
     -DCMAKE_CXX_FLAGS="$flags" -DVKMORPH_FUZZ=ON -DVKMORPH_WERROR=ON \
-    -DVKMORPH_TEST_COMPILE_OPTIONS=-O0 -DVKMORPH_PLAIN_VKMORPH="$root/build/vkmorph" >/dev/null
+    -DVKMORPH_TEST_COMPILE_OPTIONS=-O0 -DVKMORPH_PLAIN_BUILD="$root/build" >/dev/null
 echo "vkmorph sanitized build: building ${*:-everything} in $build with $jobs jobs"
 cmake --build "$build" -j"$jobs" ${1:+--target "$@"}

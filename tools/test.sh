@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Runs the whole vkmorph test suite (the README's second command; .ci/run calls it):
 #   build     tools/setup.sh installs what is missing and builds vkmorph in build/ (gcc, the
-#             build tools/demo.sh makes, so after the demo it is a no-op); then
+#             build tools/demo.sh makes, so after the demo only gpu_allocation_tests is left to
+#             build: the one test that cannot run under ASan); then
 #             tools/sanitized_build.sh builds everything, tests and fuzzers included, in
 #             build-san/ (clang, ASan + UBSan).
 #   ctest     every test once, in build-san/ (tools/sanitize.sh): unit, GPU (on lavapipe, with the
-#             validation layer), CLI, the bad-input corpus, the goldens and the bench; the valgrind
-#             test runs build/vkmorph under memcheck, which cannot share a process with ASan.
+#             validation layer), CLI, the bad-input corpus, the goldens and the bench. Three run
+#             the unsanitized build/ (tests/CMakeLists.txt, VKMORPH_PLAIN_BUILD): memcheck,
+#             the host-memory peak, and the frame-allocation count.
 #   fuzz      libFuzzer on the OBJ, scene and glTF/GLB loaders, VKMORPH_FUZZ_SECONDS each
 #             (default 30; tools/fuzz.sh).
 # With CI set (or VKMORPH_REQUIRE_GPU=1), a missing Vulkan device fails the GPU tests instead of
@@ -60,7 +62,8 @@ if [[ "${VKMORPH_QUICK:-}" == 1 ]]; then
 fi
 
 # A failed build stops the run: the stages after it would only fail for the same reason.
-if ! run_stage "build (build/, vkmorph)" bash "$root/tools/setup.sh" vkmorph ||
+# build/: the demo's vkmorph, and the one test executable that cannot be sanitized.
+if ! run_stage "build (build/: vkmorph, gpu_allocation_tests)" bash "$root/tools/setup.sh" vkmorph gpu_allocation_tests ||
     ! run_stage "build (build-san/, everything)" bash "$root/tools/sanitized_build.sh"; then
     print_summary
     exit 1

@@ -8,7 +8,8 @@ vkmorph_test(cli_view_tests SOURCES cli_view_test.cpp view_camera_test.cpp LIBS 
 # tools/gltf_writer.h: the generated glTF of animated_camera_gltf.h.
 target_include_directories(cli_gpu_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_include_directories(cli_view_tests PRIVATE ${CMAKE_SOURCE_DIR})
-# VKMORPH_PLAIN_EXE: the binary whose memory a test measures (tests/CMakeLists.txt).
+# VKMORPH_PLAIN_EXE: the unsanitized binary (tests/CMakeLists.txt), for the host-memory peak and
+# the tests that repeat the command line in every combination (cli_support.h, mExe).
 if(VKMORPH_PLAIN_VKMORPH)
     set(vkmorph_plain_exe ${VKMORPH_PLAIN_VKMORPH})
 else()

@@ -139,6 +139,7 @@ protected:
 
     void SetUp() override {
         CliGpuTest::SetUp();
+        mExe = VKMORPH_PLAIN_EXE;  // cli_support.h: the option wiring, not new code
         if (IsSkipped() || HasFailure()) {
             return;
         }

@@ -91,7 +91,8 @@ TEST_F(CliReadmeTest, everyVkmorphExampleRunsOnTheBundledAssets) {
             }
         }
         const std::string program = "build/vkmorph ";
-        const std::string replacement = quote(VKMORPH_EXE) + " --validation ";
+        // The unsanitized binary in a sanitized build (cli_support.h, mExe).
+        const std::string replacement = quote(VKMORPH_PLAIN_EXE) + " --validation ";
         for (size_t at = 0; (at = line.find(program, at)) != std::string::npos;
              at += replacement.size()) {
             line.replace(at, program.size(), replacement);

@@ -64,7 +64,7 @@ protected:
             }
             command += " ";
         }
-        command += quote(VKMORPH_EXE);
+        command += quote(mExe);
         for (const std::string& a : args) {
             command += " " + quote(a);
         }
@@ -100,6 +100,11 @@ protected:
     }
 
     fs::path mDir;
+    // The binary run(): the build's own. In a sanitized build, the tests whose whole point is
+    // the command line in every combination (the option matrix, the README's examples) run the
+    // unsanitized build's (VKMORPH_PLAIN_EXE, tests/CMakeLists.txt) instead: they repeat, once
+    // per option and example, renders whose code the sanitized tests already run.
+    std::string mExe = VKMORPH_EXE;
 };
 
 inline void expectOneErrorLine(const RunResult& r, const std::string& needle) {

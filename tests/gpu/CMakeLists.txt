@@ -28,7 +28,16 @@ foreach(spv ${VKMORPH_SHADER_SPVS})
     set_tests_properties(spirv_val.${name} PROPERTIES LABELS shaders)
 endforeach()
 
-# Its own executable: it replaces the global operator new to count allocations.
-vkmorph_test(gpu_allocation_tests
-    SOURCES frame_allocation_test.cpp
-    LIBS morph_render LABELS gpu)
+# Its own executable: it replaces the global operator new to count allocations, which cannot be
+# done beside ASan's. An ASan build runs the unsanitized build's executable instead
+# (VKMORPH_PLAIN_BUILD, tests/CMakeLists.txt), as one test.
+if(VKMORPH_ADDRESS_SANITIZED AND VKMORPH_PLAIN_BUILD)
+    set(plain_allocation_tests ${VKMORPH_PLAIN_BUILD}/tests/gpu/gpu_allocation_tests)
+    add_test(NAME FrameAllocationTest.unsanitized COMMAND ${plain_allocation_tests})
+    set_tests_properties(FrameAllocationTest.unsanitized PROPERTIES LABELS gpu TIMEOUT 600
+        SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+else()
+    vkmorph_test(gpu_allocation_tests
+        SOURCES frame_allocation_test.cpp
+        LIBS morph_render LABELS gpu)
+endif()

@@ -1,6 +1,6 @@
 # A short render under valgrind's memcheck (tests/valgrind/run_valgrind.sh). ASan and memcheck
-# cannot share a process, so a sanitized build runs it on VKMORPH_PLAIN_VKMORPH, the unsanitized
-# binary tools/sanitized_build.sh names (build/vkmorph), and has no valgrind test without one.
+# cannot share a process, so a sanitized build runs the vkmorph of VKMORPH_PLAIN_BUILD (the
+# unsanitized build/, tests/CMakeLists.txt), and has no valgrind test without one.
 if(VKMORPH_PLAIN_VKMORPH)
     set(vkmorph_valgrind_binary ${VKMORPH_PLAIN_VKMORPH})
 elseif(VKMORPH_SANITIZED)
