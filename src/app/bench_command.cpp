@@ -57,6 +57,8 @@ constexpr uint32_t kDistinctFrames = 8;
 constexpr uint32_t kTriadPasses = 5;
 constexpr uint32_t kMaxBenchVertices = 1000000000;
 constexpr uint32_t kMaxBenchTargets = 4096;
+// --joints: at most what one glTF skin may have (io::GltfLimits::maxSkinJoints).
+constexpr uint32_t kMaxBenchJoints = 65536;
 
 constexpr MorphPath kBenchPaths[] = {MorphPath::Seed, MorphPath::Cpu, MorphPath::Vertex,
                                      MorphPath::Compute, MorphPath::Unmorphed};
@@ -243,6 +245,7 @@ struct Record {
     double effectiveGbs = 0.0;
     double bandwidthFraction = 0.0;
     std::optional<double> speedupVsSeed;
+    uint32_t joints = 0;  // the skin's joints (generated: --joints; FILE: its largest skin)
 };
 
 struct Skipped {
@@ -417,8 +420,11 @@ std::string describeConfig(MorphPath path, uint32_t n, uint32_t k, double densit
 
 void runGenerated(BenchRun& run) {
     const BenchCommand& command = run.command;
+    // --joints: each mesh once per joint count, 0 (or none given) without a skin.
+    const std::vector<uint32_t> jointList =
+        command.jointCounts.empty() ? std::vector<uint32_t>{0} : command.jointCounts;
     Progress progress(command.vertexCounts.size() * command.targetCounts.size() *
-                          command.densities.size() * runsPerMesh(command),
+                          command.densities.size() * jointList.size() * runsPerMesh(command),
                       command);
     const std::vector<DeltaFormat> formats = meshFormats(command);
     for (uint32_t n : command.vertexCounts) {
@@ -465,8 +471,8 @@ void runGenerated(BenchRun& run) {
                             std::to_string(available >> 20) + " MiB available");
                     continue;
                 }
-                const MorphMesh base = makeBenchMesh(spec);
-                const float diagonal = boundsDiagonal(base);
+                const MorphMesh unskinned = makeBenchMesh(spec);
+                const float diagonal = boundsDiagonal(unskinned);
 
                 // Weights: the first `active` targets move, each frame a little differently; the
                 // rest stay at zero (the renderer's active list skips them, seed does not).
@@ -483,61 +489,84 @@ void runGenerated(BenchRun& run) {
                     }
                 }
 
-                for (DeltaFormat format : formats) {
-                    MorphMesh quantized;
-                    const MorphMesh* mesh = &base;
-                    if (format != DeltaFormat::F32) {
-                        quantized = base;
-                        std::string error;
-                        if (!quantizeDeltas(quantized, format, &error)) {
-                            for (MorphPath path : command.paths) {
-                                if (pathRunsInFormat(command, path, format)) {
-                                    run.skipped.push_back(
-                                        {render::toString(path), n, k, density, format, error});
-                                }
-                            }
-                            continue;
-                        }
-                        const double maxError = maxPositionDeltaError(base, quantized);
-                        run.quantization.push_back({n, k, density, format, maxError,
-                                                    diagonal > 0.0f ? maxError / diagonal : 0.0});
-                        mesh = &quantized;
+                for (const uint32_t joints : jointList) {
+                    MorphMesh skinned;
+                    if (joints > 0) {
+                        skinned = unskinned;
+                        skinBenchMesh(skinned, joints);
                     }
-                    const MeshTraffic traffic = meshTraffic(*mesh);
-                    const MeshTraffic* const trafficOf[] = {&traffic};
-                    for (MorphPath path : command.paths) {
-                        if (!pathRunsInFormat(command, path, format)) {
-                            continue;
-                        }
-                        progress.step(describeConfig(path, n, k, density, format));
-                        std::string error;
-                        std::unique_ptr<render::MorphRenderer> renderer =
-                            render::MorphRenderer::create(
-                                run.context, *mesh, benchRendererOptions(command, path), &error);
-                        if (!renderer) {
-                            run.skipped.push_back(
-                                {render::toString(path), n, k, density, format, error});
-                            continue;
-                        }
-                        run.timestamps = run.timestamps && renderer->hasTimestamps();
-                        for (uint32_t active : actives) {
-                            const std::vector<std::vector<float>>& sets = weightSets[active];
-                            std::vector<std::vector<render::InstanceFrame>> frames;
-                            for (const std::vector<float>& w : sets) {
-                                frames.push_back({render::InstanceFrame{w, glm::mat4(1.0f)}});
+                    const MorphMesh& base = joints > 0 ? skinned : unskinned;
+                    // Joint matrices per distinct frame, in step with the weight sets.
+                    std::vector<std::vector<glm::mat4>> jointFrames;
+                    for (uint32_t f = 0; joints > 0 && f < kDistinctFrames; ++f) {
+                        jointFrames.push_back(benchJointMatrices(joints, f));
+                    }
+                    const uint32_t jointCounts[] = {joints};
+                    for (DeltaFormat format : formats) {
+                        MorphMesh quantized;
+                        const MorphMesh* mesh = &base;
+                        if (format != DeltaFormat::F32) {
+                            quantized = base;
+                            std::string error;
+                            if (!quantizeDeltas(quantized, format, &error)) {
+                                for (MorphPath path : command.paths) {
+                                    if (pathRunsInFormat(command, path, format)) {
+                                        run.skipped.push_back(
+                                            {render::toString(path), n, k, density, format, error});
+                                    }
+                                }
+                                continue;
                             }
-                            const Timings timings =
-                                measure(*renderer, path, frames, command.repeat);
-                            // Every set has `active` nonzero weights, so one stands for all.
-                            const std::span<const float> weights[] = {sets.front()};
-                            const FrameWork work = frameWork(trafficOf, weights, format);
-                            Record record = makeRecord(path, format, timings, work.updates,
-                                                       work.bytes, run.bandwidthGbs);
-                            record.vertices = n;
-                            record.targets = k;
-                            record.active = active;
-                            record.density = density;
-                            run.records.push_back(record);
+                            const double maxError = maxPositionDeltaError(base, quantized);
+                            if (joints == jointList.front()) {  // the skin changes no delta
+                                run.quantization.push_back(
+                                    {n, k, density, format, maxError,
+                                     diagonal > 0.0f ? maxError / diagonal : 0.0});
+                            }
+                            mesh = &quantized;
+                        }
+                        const MeshTraffic traffic = meshTraffic(*mesh);
+                        const MeshTraffic* const trafficOf[] = {&traffic};
+                        for (MorphPath path : command.paths) {
+                            if (!pathRunsInFormat(command, path, format)) {
+                                continue;
+                            }
+                            progress.step(describeConfig(path, n, k, density, format));
+                            std::string error;
+                            const MorphMesh* const drawn[] = {mesh};
+                            std::unique_ptr<render::MorphRenderer> renderer =
+                                render::MorphRenderer::create(run.context, drawn,
+                                                              benchRendererOptions(command, path),
+                                                              &error, jointCounts);
+                            if (!renderer) {
+                                run.skipped.push_back(
+                                    {render::toString(path), n, k, density, format, error});
+                                continue;
+                            }
+                            run.timestamps = run.timestamps && renderer->hasTimestamps();
+                            for (uint32_t active : actives) {
+                                const std::vector<std::vector<float>>& sets = weightSets[active];
+                                std::vector<std::vector<render::InstanceFrame>> frames;
+                                for (size_t f = 0; f < sets.size(); ++f) {
+                                    frames.push_back({render::InstanceFrame{
+                                        sets[f], glm::mat4(1.0f),
+                                        joints > 0 ? std::span<const glm::mat4>(jointFrames[f])
+                                                   : std::span<const glm::mat4>()}});
+                                }
+                                const Timings timings =
+                                    measure(*renderer, path, frames, command.repeat);
+                                // Every set has `active` nonzero weights, so one stands for all.
+                                const std::span<const float> weights[] = {sets.front()};
+                                const FrameWork work = frameWork(trafficOf, weights, format);
+                                Record record = makeRecord(path, format, timings, work.updates,
+                                                           work.bytes, run.bandwidthGbs);
+                                record.vertices = n;
+                                record.targets = k;
+                                record.active = active;
+                                record.density = density;
+                                record.joints = joints;
+                                run.records.push_back(record);
+                            }
                         }
                     }
                 }
@@ -734,6 +763,9 @@ int measureFile(BenchRun& run, MorphSource* source) {
             record.targets = targets;
             record.active = work.maxActive;
             record.density = density;
+            const std::vector<uint32_t>& jointCounts = source->instanceJointCounts();
+            record.joints =
+                jointCounts.empty() ? 0 : *std::max_element(jointCounts.begin(), jointCounts.end());
             run.records.push_back(record);
         }
     }
@@ -745,7 +777,8 @@ void fillSpeedups(std::vector<Record>& records) {
         for (const Record& seed : records) {
             if (seed.path == MorphPath::Seed && seed.vertices == record.vertices &&
                 seed.targets == record.targets && seed.active == record.active &&
-                seed.density == record.density && record.medianMs > 0.0) {
+                seed.density == record.density && seed.joints == record.joints &&
+                record.medianMs > 0.0) {
                 record.speedupVsSeed = seed.medianMs / record.medianMs;
             }
         }
@@ -767,9 +800,9 @@ std::string driverText(const vk::GpuInfo& gpu) {
 }
 
 const char* const kRecordKeys[] = {
-    "path",          "vertices",           "targets",        "active_targets", "density",
-    "delta_format",  "median_ms",          "p95_ms",         "wall_median_ms", "updates_per_s",
-    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed"};
+    "path",          "vertices",           "targets",         "active_targets", "density",
+    "delta_format",  "median_ms",          "p95_ms",          "wall_median_ms", "updates_per_s",
+    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed", "joints"};
 
 // The definitions at the top of this file, carried in the JSON so a result file explains itself.
 nlohmann::ordered_json definitionsJson(bool timestamps) {
@@ -789,7 +822,10 @@ nlohmann::ordered_json definitionsJson(bool timestamps) {
         {"bandwidth_fraction", "effective_gbs / bandwidth_gbs (STREAM triad, same run)"},
         {"speedup_vs_seed",
          "seed's median_ms / this median_ms at the same vertices, targets, "
-         "active_targets and density; null without a seed run"},
+         "active_targets, density and joints; null without a seed run"},
+        {"joints",
+         "the joints that skin every vertex after the morph (4 influences per vertex, --joints); "
+         "0: no skin. bench FILE: the largest skin's joint count"},
     };
 }
 
@@ -809,6 +845,7 @@ nlohmann::ordered_json recordJson(const Record& r) {
     j["bandwidth_fraction"] = r.bandwidthFraction;
     j["speedup_vs_seed"] =
         r.speedupVsSeed ? nlohmann::ordered_json(*r.speedupVsSeed) : nlohmann::ordered_json();
+    j["joints"] = r.joints;
     return j;
 }
 
@@ -889,7 +926,7 @@ std::string csvText(const BenchRun& run) {
             std::snprintf(row, sizeof(row), "%.9g", *r.speedupVsSeed);
             text += row;
         }
-        text += "\n";
+        text += "," + std::to_string(r.joints) + "\n";
     }
     return text;
 }
@@ -905,18 +942,19 @@ void printTable(const BenchRun& run, const TriadResult& triad) {
     std::printf("median/p95: %s; cpu and seed: host blend time\n",
                 run.timestamps ? "GPU timestamps (compute: dispatch; vertex, unmorphed: draw)"
                                : "no GPU timestamps on this device: GPU paths use wall time");
-    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s\n", "path", "N", "K",
+    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s %6s\n", "path", "N", "K",
                 "active", "density", "format", "median_ms", "p95_ms", "wall_ms", "Mupdates/s",
-                "eff_GB/s", "%bw", "vs_seed");
+                "eff_GB/s", "%bw", "vs_seed", "joints");
     for (const Record& r : run.records) {
         char speedup[32] = "-";
         if (r.speedupVsSeed) {
             std::snprintf(speedup, sizeof(speedup), "%.2fx", *r.speedupVsSeed);
         }
-        std::printf("%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s\n",
-                    render::toString(r.path), r.vertices, r.targets, r.active, r.density,
-                    toString(r.format), r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS / 1e6,
-                    r.effectiveGbs, 100.0 * r.bandwidthFraction, speedup);
+        std::printf(
+            "%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s %6u\n",
+            render::toString(r.path), r.vertices, r.targets, r.active, r.density,
+            toString(r.format), r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS / 1e6,
+            r.effectiveGbs, 100.0 * r.bandwidthFraction, speedup, r.joints);
     }
     for (const QuantizationNote& q : run.quantization) {
         std::printf(
@@ -957,9 +995,12 @@ Image plotImage(const BenchRun& run) {
     std::map<PanelKey, std::map<std::string, std::vector<double>>> panels;
     std::vector<std::string> seriesOrder;
     for (const Record& r : run.records) {
-        const std::string label = runsOnF32Only(r.path) ? render::toString(r.path)
-                                                        : std::string(render::toString(r.path)) +
-                                                              " " + toString(r.format);
+        std::string label = runsOnF32Only(r.path)
+                                ? render::toString(r.path)
+                                : std::string(render::toString(r.path)) + " " + toString(r.format);
+        if (r.joints > 0) {
+            label += " J" + std::to_string(r.joints);
+        }
         appendUnique(seriesOrder, label);
         std::vector<double>& values = panels[{r.targets, r.active, r.density}][label];
         values.resize(xs.size(), NAN);
@@ -1008,6 +1049,11 @@ void BenchCommand::addOptions(CLI::App* command) {
                                "Generated meshes: targets with a nonzero weight (default: all K; "
                                "values above K are skipped for that K)")
                   ->type_name("A,..");
+    mJoints = command
+                  ->add_option("--joints", mJointsText,
+                               "Generated meshes: skin each by J joints, 4 influences per vertex, "
+                               "applied after the morph (0: no skin; default: none)")
+                  ->type_name("J,..");
     mDensity = command
                    ->add_option("--density", mDensityText,
                                 "Generated meshes: fraction of the vertices each target moves, a "
@@ -1058,6 +1104,8 @@ bool BenchCommand::finish(std::string* error) {
         !parseCounts("--targets", mTargetsText, 1, kMaxBenchTargets, &targetCounts, error) ||
         (mActive->count() > 0 &&
          !parseCounts("--active", mActiveText, 1, kMaxBenchTargets, &activeCounts, error)) ||
+        (mJoints->count() > 0 &&
+         !parseCounts("--joints", mJointsText, 0, kMaxBenchJoints, &jointCounts, error)) ||
         !parseDensities(mDensityText, &densities, error) ||
         !parseFormats(mDeltaFormatText, &deltaFormats, error) ||
         !parsePaths(mPathsText, &paths, error) || !checkOutputFolder("--json", jsonPath, error) ||
@@ -1071,7 +1119,7 @@ bool BenchCommand::finish(std::string* error) {
     }
     const SourceArgs& args = source.args;
     if (!args.path.empty()) {
-        for (const CLI::Option* option : {mVertices, mTargets, mActive, mDensity}) {
+        for (const CLI::Option* option : {mVertices, mTargets, mActive, mDensity, mJoints}) {
             if (option->count() > 0) {
                 *error = option->get_name() +
                          " sets up the generated meshes; bench FILE measures the file's own";

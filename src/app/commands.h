@@ -199,6 +199,7 @@ struct BenchCommand {
     std::vector<uint32_t> targetCounts;
     std::vector<uint32_t> activeCounts;  // empty: all K
     std::vector<double> densities;
+    std::vector<uint32_t> jointCounts;  // --joints; empty: no skin
     std::vector<DeltaFormat> deltaFormats;
     bool deltaFormatsGiven = false;  // --delta-format was given (else FILE: the file's format)
     std::vector<render::MorphPath> paths;
@@ -218,6 +219,7 @@ private:
     std::string mTargetsText = "1,8,64";
     std::string mActiveText;
     std::string mDensityText = "1";
+    std::string mJointsText;
     std::string mDeltaFormatText = "f32";
     std::string mPathsText = "seed,cpu,vertex,compute,unmorphed";
     std::string mSizeText = "64x64";
@@ -225,6 +227,7 @@ private:
     CLI::Option* mTargets = nullptr;
     CLI::Option* mActive = nullptr;
     CLI::Option* mDensity = nullptr;
+    CLI::Option* mJoints = nullptr;
     CLI::Option* mDeltaFormat = nullptr;
 };
 int runBench(const DeviceOptions& device, const BenchCommand& command);
