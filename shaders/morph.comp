@@ -8,9 +8,23 @@
 
 layout(local_size_x = MORPH_WORKGROUP_SIZE) in;
 
-layout(std430, set = 0, binding = MORPH_BINDING_NEUTRAL) readonly buffer NeutralBlock {
-    float neutral[];
-};
+layout(constant_id = MORPH_SPEC_LEADING_TERMS) const uint kLeadingTerms = 0u;
+layout(constant_id = MORPH_SPEC_NEUTRAL_TEXEL_WORDS) const uint kNeutralTexelWords = 3u;
+
+// The neutral vertices as 12-byte texels, position then normal (render::Vertex): a texel fetch
+// loads a whole vec3 per lane where lavapipe reads a storage buffer one word and one lane at a
+// time (docs/PERFORMANCE.md measures both).
+layout(set = 0, binding = MORPH_BINDING_NEUTRAL) uniform usamplerBuffer neutralVertices;
+
+// Three floats of the neutral vertices from float `first` on (a multiple of 3).
+vec3 neutralAt(uint first) {
+    if (kNeutralTexelWords == 3u) {
+        return uintBitsToFloat(texelFetch(neutralVertices, int(first / 3u)).xyz);
+    }
+    return uintBitsToFloat(uvec3(texelFetch(neutralVertices, int(first)).x,
+                                 texelFetch(neutralVertices, int(first + 1u)).x,
+                                 texelFetch(neutralVertices, int(first + 2u)).x));
+}
 
 layout(std430, set = 0, binding = MORPH_BINDING_OUTPUT) writeonly buffer OutputBlock {
     float morphed[];
@@ -26,9 +40,19 @@ void main() {
         return;
     }
     uint base = v * MORPH_FLOATS_PER_VERTEX;
-    vec3 position = vec3(neutral[base], neutral[base + 1u], neutral[base + 2u]);
-    vec3 normal = vec3(neutral[base + 3u], neutral[base + 4u], neutral[base + 5u]);
-    applyMorphTargets(v, 0u, position, normal);
+    vec3 position = neutralAt(base);
+    vec3 normal = neutralAt(base + 3u);
+    // The leading dense terms in straight-line code (a constant trip count, unrolled): the host
+    // picked this pipeline because its weights have at least kLeadingTerms such terms. Zero
+    // weights add nothing, as in applyMorphTargets.
+    for (uint j = 0u; j < kLeadingTerms; ++j) {
+        MorphTerm term = morphTerm(j);
+        if (term.positionWeight != 0.0) {
+            position += term.positionWeight *
+                        decodeDelta(densePosition(term.positionSlot, v), term.positionScale);
+        }
+    }
+    applyMorphTargets(v, kLeadingTerms, position, normal);
     morphed[base] = position.x;
     morphed[base + 1u] = position.y;
     morphed[base + 2u] = position.z;

@@ -7,7 +7,7 @@
 #define MORPH_BINDING_CAMERA 0         // uniform: view-projection, eye, light
 #define MORPH_BINDING_DELTAS 1         // uniform texel buffer: dense position deltas, target-major
 #define MORPH_BINDING_WEIGHTS 2        // uniform: the active-target list, when K is large
-#define MORPH_BINDING_NEUTRAL 3        // storage, read-only: neutral vertices (compute path input)
+#define MORPH_BINDING_NEUTRAL 3        // uniform texel buffer: neutral vertices (compute input)
 #define MORPH_BINDING_OUTPUT 4         // storage: morphed vertices (compute output, vertex capture)
 #define MORPH_BINDING_DELTA_NORMALS 5  // uniform texel buffer: dense normal deltas
 #define MORPH_BINDING_SPARSE_INDEX 6   // uniform texel buffer: per-vertex entry lists
@@ -22,6 +22,20 @@
 #define MORPH_BINDING_EXTRA_OUTPUT \
     13  // storage: morphed extra attributes (compute output,
         // vertex capture, the CPU paths' blend)
+// Dense position and normal deltas beyond the first view (MORPH_BINDING_DELTAS and
+// MORPH_BINDING_DELTA_NORMALS are view 0): views 1 .. MORPH_MAX_DENSE_VIEWS - 1 of each kind.
+#define MORPH_BINDING_DELTAS_MORE 14         // uniform texel buffers: position views 1, 2, 3
+#define MORPH_BINDING_DELTA_NORMALS_MORE 17  // uniform texel buffers: normal views 1, 2, 3
+// Reserved for skinning (glTF 2.0 section 3.7.3): the joint matrices of the frame, a read-only
+// storage buffer that morph.vert, morph.comp and the CPU reference apply after the morph.
+#define MORPH_BINDING_JOINTS 20
+
+// A dense store is split by target slot into at most this many texel views per kind, each in
+// its own buffer, so that no view exceeds maxTexelBufferElements and no buffer exceeds
+// maxMemoryAllocationSize (render::MorphTargetBuffers chooses the split). Four of each keeps
+// the vertex stage's uniform texel buffers, with the other bindings, within the 16 sampled
+// images per stage that every Vulkan device offers (maxPerStageDescriptorSampledImages).
+#define MORPH_MAX_DENSE_VIEWS 4
 
 // Descriptor set 1: the material of the range being drawn (mesh.frag), one set per material.
 #define MORPH_SET_MATERIAL 1
@@ -96,6 +110,29 @@
 // Specialization constants. MORPH_SPEC_CAPTURE: morph.vert also stores what it computed into
 // MORPH_BINDING_OUTPUT (the vertex path's read-back); false when drawing.
 #define MORPH_SPEC_CAPTURE 0
+// The store's shape, which every shader that reads it is specialized for
+// (render::StoreSpecialization): the delta format, whether the weights come from the active list,
+// whether some targets are sparse, whether some have dense normal deltas, whether the mesh has
+// extra attributes, and into how many views the dense deltas are split. Branches on them are
+// folded away when the pipeline is built, and that matters on lavapipe, whose llvmpipe compiler
+// executes both sides of every branch under a lane mask, uniform or not: unspecialized,
+// morph.comp ran every format's decode and the sparse, normal and extra-attribute code for
+// every vertex (docs/PERFORMANCE.md).
+#define MORPH_SPEC_DELTA_FORMAT 3
+#define MORPH_SPEC_ACTIVE_LIST 4
+#define MORPH_SPEC_SPARSE 5
+#define MORPH_SPEC_DENSE_NORMALS 6
+#define MORPH_SPEC_EXTRAS 7
+#define MORPH_SPEC_DENSE_VIEWS 8
+#define MORPH_SPEC_SLOTS_PER_VIEW 9
+// morph.comp: how many leading terms are dense position terms added in straight-line code
+// before the loop over the rest (render::MorphTargetBuffers::leadingDenseTerms); the host
+// picks the pipeline whose count its weights fill, as morph.vert's delta streams do. On
+// lavapipe a loop iteration costs as much as the texel fetch in it.
+#define MORPH_SPEC_LEADING_TERMS 10
+// morph.comp: 32-bit words per texel of the neutral vertices' view, 3 (R32G32B32_UINT) or 1
+// (R32_UINT, where the device lacks RGB32 uniform texel buffers).
+#define MORPH_SPEC_NEUTRAL_TEXEL_WORDS 11
 // shading.frag: which view (MORPH_SHADING_*, render::Shading's order after Lit) and the
 // weights view's top of scale.
 #define MORPH_SPEC_SHADING 1

@@ -8,7 +8,10 @@
 // one sampler type serves every stored format and the shader decodes them exactly.
 //
 // Dense targets: target-major, texel slot * vertexCount + v, so a target with weight zero is
-// skipped without touching its memory. Only targets that move normals have a normal slot.
+// skipped without touching its memory. Only targets that move normals have a normal slot. A
+// store too big for one texel view (maxTexelBufferElements) or one buffer
+// (maxMemoryAllocationSize) is split by slot: view s / kSlotsPerView holds slot s at
+// (s % kSlotsPerView) * vertexCount + v.
 // Sparse targets: per vertex v, sparseIndex[v] .. sparseIndex[v + 1] are its entries, sorted
 // by target; entry e's target is sparseIndex[vertexCount + 1 + e], its deltas are
 // sparsePositions[e] and sparseNormals[e]. The cost is one entry per moved vertex.
@@ -16,8 +19,24 @@
 // delta array, each attribute and each (target, attribute) block at the offset the extra table
 // gives (layout.h); only the blocks of targets that move an attribute are stored.
 
+// The store's shape (layout.h, MORPH_SPEC_*): the pipeline is built for the mesh it draws.
+layout(constant_id = MORPH_SPEC_DELTA_FORMAT) const uint kDeltaFormat = MORPH_DELTA_F32;
+layout(constant_id = MORPH_SPEC_ACTIVE_LIST) const bool kActiveList = true;
+layout(constant_id = MORPH_SPEC_SPARSE) const bool kSparse = false;
+layout(constant_id = MORPH_SPEC_DENSE_NORMALS) const bool kDenseNormals = false;
+layout(constant_id = MORPH_SPEC_EXTRAS) const bool kExtras = false;
+layout(constant_id = MORPH_SPEC_DENSE_VIEWS) const uint kDenseViews = 1u;
+// Slots per dense view when kDenseViews > 1 (each view but the last is full).
+layout(constant_id = MORPH_SPEC_SLOTS_PER_VIEW) const uint kSlotsPerView = 65535u;
+
 layout(set = 0, binding = MORPH_BINDING_DELTAS) uniform usamplerBuffer deltaPositions;
+layout(set = 0, binding = MORPH_BINDING_DELTAS_MORE) uniform usamplerBuffer deltaPositions1;
+layout(set = 0, binding = MORPH_BINDING_DELTAS_MORE + 1) uniform usamplerBuffer deltaPositions2;
+layout(set = 0, binding = MORPH_BINDING_DELTAS_MORE + 2) uniform usamplerBuffer deltaPositions3;
 layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS) uniform usamplerBuffer deltaNormals;
+layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS_MORE) uniform usamplerBuffer deltaNormals1;
+layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS_MORE + 1) uniform usamplerBuffer deltaNormals2;
+layout(set = 0, binding = MORPH_BINDING_DELTA_NORMALS_MORE + 2) uniform usamplerBuffer deltaNormals3;
 layout(set = 0, binding = MORPH_BINDING_SPARSE_INDEX) uniform usamplerBuffer sparseIndex;
 layout(set = 0, binding = MORPH_BINDING_SPARSE_POSITIONS) uniform usamplerBuffer sparsePositions;
 layout(set = 0, binding = MORPH_BINDING_SPARSE_NORMALS) uniform usamplerBuffer sparseNormals;
@@ -54,13 +73,54 @@ struct MorphTerm {
 };
 
 uint deltaFormat() {
-    return (pc.flags >> MORPH_FLAG_FORMAT_SHIFT) & MORPH_FLAG_FORMAT_MASK;
+    return kDeltaFormat;
+}
+
+// Dense slot `slot` of vertex v, from the view that holds it. The view is uniform across the
+// draw or dispatch (the slot comes from the weights), so a device branches once; lavapipe
+// executes every view's fetch (masked), which is why one view is the common case.
+uvec4 densePosition(uint slot, uint v) {
+    if (kDenseViews == 1u) {
+        return texelFetch(deltaPositions, int(slot * pc.vertexCount + v));
+    }
+    uint view = slot / kSlotsPerView;
+    int texel = int((slot - view * kSlotsPerView) * pc.vertexCount + v);
+    uvec4 value = uvec4(0u);
+    if (view == 0u) {
+        value = texelFetch(deltaPositions, texel);
+    } else if (view == 1u) {
+        value = texelFetch(deltaPositions1, texel);
+    } else if (kDenseViews > 2u && view == 2u) {
+        value = texelFetch(deltaPositions2, texel);
+    } else if (kDenseViews > 3u) {
+        value = texelFetch(deltaPositions3, texel);
+    }
+    return value;
+}
+
+uvec4 denseNormal(uint slot, uint v) {
+    if (kDenseViews == 1u) {
+        return texelFetch(deltaNormals, int(slot * pc.vertexCount + v));
+    }
+    uint view = slot / kSlotsPerView;
+    int texel = int((slot - view * kSlotsPerView) * pc.vertexCount + v);
+    uvec4 value = uvec4(0u);
+    if (view == 0u) {
+        value = texelFetch(deltaNormals, texel);
+    } else if (view == 1u) {
+        value = texelFetch(deltaNormals1, texel);
+    } else if (kDenseViews > 2u && view == 2u) {
+        value = texelFetch(deltaNormals2, texel);
+    } else if (kDenseViews > 3u) {
+        value = texelFetch(deltaNormals3, texel);
+    }
+    return value;
 }
 
 // The term of loop step i.
 MorphTerm morphTerm(uint i) {
     MorphTerm term;
-    if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
+    if (kActiveList) {
         uvec4 entry = activeEntry(i);
         term.target = entry.x;
         term.positionSlot = entry.y & 0xffffu;
@@ -134,17 +194,20 @@ uint sparseTargetAt(uint entry, uint end) {
 void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inout vec3 normal) {
     vec3 neutralNormal = normal;
     SparseCursor cursor = SparseCursor(0u, 0u, MORPH_NO_TARGET);
-    if ((pc.flags & MORPH_FLAG_SPARSE) != 0u) {
+    if (kSparse) {
         cursor.entry = texelFetch(sparseIndex, int(v)).x;
         cursor.end = texelFetch(sparseIndex, int(v + 1u)).x;
         cursor.target = sparseTargetAt(cursor.entry, cursor.end);
     }
-    for (uint i = 0u; i < pc.targetCount; ++i) {
+    // Without normal deltas or sparse targets the terms before firstPositionTerm have nothing
+    // left to add.
+    uint first = kDenseNormals || kSparse ? 0u : firstPositionTerm;
+    for (uint i = first; i < pc.targetCount; ++i) {
         MorphTerm term = morphTerm(i);
         if (term.positionWeight == 0.0 && term.normalWeight == 0.0) {
             continue;  // uniform across the draw: no divergence, and no memory traffic
         }
-        if (term.positionSlot == MORPH_SLOT_SPARSE) {
+        if (kSparse && term.positionSlot == MORPH_SLOT_SPARSE) {
             while (cursor.target < term.target) {
                 ++cursor.entry;
                 cursor.target = sparseTargetAt(cursor.entry, cursor.end);
@@ -163,15 +226,11 @@ void applyMorphTargets(uint v, uint firstPositionTerm, inout vec3 position, inou
         }
         if (term.positionSlot != MORPH_SLOT_NONE && i >= firstPositionTerm) {
             position += term.positionWeight *
-                        decodeDelta(texelFetch(deltaPositions,
-                                               int(term.positionSlot * pc.vertexCount + v)),
-                                    term.positionScale);
+                        decodeDelta(densePosition(term.positionSlot, v), term.positionScale);
         }
-        if (term.normalSlot != MORPH_SLOT_NONE) {
+        if (kDenseNormals && term.normalSlot != MORPH_SLOT_NONE) {
             normal += term.normalWeight *
-                      decodeDelta(texelFetch(deltaNormals,
-                                             int(term.normalSlot * pc.vertexCount + v)),
-                                  term.normalScale);
+                      decodeDelta(denseNormal(term.normalSlot, v), term.normalScale);
         }
     }
     float lengthSquared = dot(normal, normal);
@@ -187,13 +246,13 @@ uint extraTableAt(uint i) {
 }
 
 uint extraAttributeCount() {
-    return (pc.flags & MORPH_FLAG_EXTRAS) != 0u ? extraTableAt(0u) : 0u;
+    return kExtras ? extraTableAt(0u) : 0u;
 }
 
 // The attribute index that header slot MORPH_EXTRA_TEXCOORD0 or MORPH_EXTRA_COLOR0 names, or
 // MORPH_NO_EXTRA.
 uint extraIndexOf(uint headerSlot) {
-    return (pc.flags & MORPH_FLAG_EXTRAS) != 0u ? extraTableAt(headerSlot) : MORPH_NO_EXTRA;
+    return kExtras ? extraTableAt(headerSlot) : MORPH_NO_EXTRA;
 }
 
 struct ExtraLayout {
@@ -240,7 +299,7 @@ vec4 morphExtra(uint a, uint v) {
         value[c] = uintBitsToFloat(texelFetch(extraNeutral, int(first + c)).x);
     }
     vec4 neutral = value;
-    if ((pc.flags & MORPH_FLAG_ACTIVE_LIST) != 0u) {
+    if (kActiveList) {
         // The extra terms follow the position/normal terms (and their snorm16 scales), up to
         // the end marker.
         uint start = deltaFormat() == MORPH_DELTA_SNORM16 ? 2u * pc.targetCount : pc.targetCount;

@@ -35,6 +35,15 @@ constexpr VkShaderStageFlags kPushStages =
 // The timestamps of a frame, in the order they are written.
 enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
+// morph.comp reads the neutral vertices as RGB32 texels where the device offers them as
+// uniform texel buffers (optional in Vulkan), else one word per texel.
+uint32_t neutralTexelWords(const vk::Context& context) {
+    VkFormatProperties properties;
+    vkGetPhysicalDeviceFormatProperties(context.physicalDevice(), VK_FORMAT_R32G32B32_UINT,
+                                        &properties);
+    return properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT ? 3 : 1;
+}
+
 }  // namespace
 
 const char* toString(MorphPath path) {
@@ -218,8 +227,22 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             }
             gpu.neutral = vk::createBufferWithData(
                 mContext, mCommands,
-                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
                 mesh->neutral.data(), uint64_t{mesh->vertexCount()} * sizeof(Vertex));
+            static_assert(sizeof(Vertex) == MORPH_FLOATS_PER_VERTEX * sizeof(float));
+            gpu.neutralView = vk::createBufferView(
+                mContext.device(), gpu.neutral,
+                neutralTexelWords(mContext) == 3 ? VK_FORMAT_R32G32B32_UINT : VK_FORMAT_R32_UINT);
+            const StoreShape shape = gpu.targets->shape();
+            gpu.shape = 0;
+            while (gpu.shape < mShapes.size() && !(mShapes[gpu.shape].shape == shape)) {
+                ++gpu.shape;
+            }
+            if (gpu.shape == mShapes.size()) {
+                mShapes.emplace_back().shape = shape;
+            }
+            mShapes[gpu.shape].maxTargets =
+                std::max(mShapes[gpu.shape].maxTargets, mesh->targetCount());
             gpu.indices = vk::createBufferWithData(
                 mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, mesh->triangleIndices.data(),
                 mesh->triangleIndices.size() * sizeof(uint32_t));
@@ -293,7 +316,7 @@ void MorphRenderer::createDescriptors() {
                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
     MorphTargetBuffers::appendLayoutBindings(
         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, bindings);
-    bindings.push_back({MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+    bindings.push_back({MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1,
                         VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
     bindings.push_back({MORPH_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_COMPUTE_BIT, nullptr});
@@ -335,8 +358,8 @@ void MorphRenderer::createDescriptors() {
         writer
             .buffer(instance.set, MORPH_BINDING_CAMERA, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                     mCamera.get())
-            .buffer(instance.set, MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                    mesh.neutral.get())
+            .texelView(instance.set, MORPH_BINDING_NEUTRAL, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                       mesh.neutralView.get())
             .buffer(instance.set, MORPH_BINDING_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                     instance.morphed.get())
             .buffer(instance.set, MORPH_BINDING_EXTRA_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
@@ -390,15 +413,7 @@ uint32_t MorphRenderer::neededPipelineVariants() const {
 }
 
 void MorphRenderer::createPipelines() {
-    const VkDevice device = mContext.device();
-    const uint32_t needed = neededPipelineVariants();
-    const bool shadingView = mOptions.shading != Shading::Lit;
-    if (mOptions.path == MorphPath::Vertex && shadingView) {
-        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
-        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
-        mMorphPipelines[0][kBothSides] =
-            createShadingPipeline(vk::spirvOf(morph_vert_shading_spv), false);
-    } else if (mOptions.path == MorphPath::Vertex) {
+    if (mOptions.path == MorphPath::Vertex && mOptions.shading == Shading::Lit) {
         // Delta streams need the capture-capable binaries (the streams variants are built from
         // them) and one attribute format for every mesh drawn.
         uint32_t maxTargets = 0;
@@ -417,16 +432,35 @@ void MorphRenderer::createPipelines() {
                 ++mMaxStreamVariant;
             }
         }
+    }
+    const uint32_t needed = neededPipelineVariants();
+    for (size_t shape = 0; shape < mShapes.size(); ++shape) {
+        createShapePipelines(shape, needed);
+    }
+}
+
+void MorphRenderer::createShapePipelines(size_t shapeIndex, uint32_t needed) {
+    const VkDevice device = mContext.device();
+    ShapePipelines& shape = mShapes[shapeIndex];
+    const bool shadingView = mOptions.shading != Shading::Lit;
+    vk::SpecializationConstants constants;
+    shape.shape.specialize(constants);
+    if (mOptions.path == MorphPath::Vertex && shadingView) {
+        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
+        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
+        shape.morph[0][kBothSides] =
+            createShadingPipeline(shapeIndex, vk::spirvOf(morph_vert_shading_spv), false);
+    } else if (mOptions.path == MorphPath::Vertex) {
         for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
             for (size_t p = 0; p < kPipelineVariantCount; ++p) {
                 if ((needed >> p) & 1u) {
-                    mMorphPipelines[variant][p] = createMorphPipeline(variant, false, p);
+                    shape.morph[variant][p] = createMorphPipeline(shapeIndex, variant, false, p);
                 }
             }
         }
     } else if (shadingView) {
-        mMeshPipelines[kBothSides] =
-            createShadingPipeline(vk::spirvOf(mesh_vert_shading_spv), true);
+        shape.mesh[kBothSides] =
+            createShadingPipeline(shapeIndex, vk::spirvOf(mesh_vert_shading_spv), true);
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
@@ -434,19 +468,31 @@ void MorphRenderer::createPipelines() {
             if ((needed >> p) & 1u) {
                 vk::GraphicsPipelineDesc desc = vertexInputDesc();
                 desc.vertexShader = vertex.get();
+                desc.vertexSpecialization = constants.info();
                 desc.fragmentShader = fragment.get();
                 applyPipelineVariant(p, desc);
-                mMeshPipelines[p] = vk::createGraphicsPipeline(device, desc);
+                shape.mesh[p] = vk::createGraphicsPipeline(device, desc);
             }
         }
     }
     if (mOptions.path == MorphPath::Compute) {
+        // One pipeline per count of straight-line leading terms that this shape's meshes can
+        // fill (MORPH_SPEC_LEADING_TERMS).
+        while (shape.maxComputeVariant + 1 < kStreamVariantCount &&
+               kStreamVariants[shape.maxComputeVariant + 1] <= shape.maxTargets) {
+            ++shape.maxComputeVariant;
+        }
         vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
-        mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
+        for (size_t variant = 0; variant <= shape.maxComputeVariant; ++variant) {
+            constants.set(MORPH_SPEC_LEADING_TERMS, kStreamVariants[variant])
+                .set(MORPH_SPEC_NEUTRAL_TEXEL_WORDS, neutralTexelWords(mContext));
+            shape.compute[variant] = vk::createComputePipeline(device, mPipelineLayout.get(),
+                                                               compute.get(), constants.info());
+        }
     }
 }
 
-vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture,
+vk::Pipeline MorphRenderer::createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
                                                 size_t pipelineVariant) const {
     const VkDevice device = mContext.device();
     const uint32_t streams = kStreamVariants[streamVariant];
@@ -469,11 +515,11 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
         desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
     }
     applyPipelineVariant(pipelineVariant, desc);
-    const VkBool32 captureOn = VK_TRUE;
-    const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(captureOn)};
-    const VkSpecializationInfo specialization{1, &entry, sizeof(captureOn), &captureOn};
+    vk::SpecializationConstants constants;
+    mShapes[shape].shape.specialize(constants);
+    constants.set(MORPH_SPEC_CAPTURE, capture ? VK_TRUE : VK_FALSE);
+    desc.vertexSpecialization = constants.info();
     if (capture) {
-        desc.vertexSpecialization = &specialization;
         desc.fragmentShader = VK_NULL_HANDLE;
         desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
         desc.rasterizerDiscard = true;
@@ -481,13 +527,17 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
     return vk::createGraphicsPipeline(device, desc);
 }
 
-vk::Pipeline MorphRenderer::createShadingPipeline(std::span<const uint32_t> vertexSpirv,
+vk::Pipeline MorphRenderer::createShadingPipeline(size_t shape,
+                                                  std::span<const uint32_t> vertexSpirv,
                                                   bool neutralStream) const {
     const VkDevice device = mContext.device();
     vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
     vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
     vk::GraphicsPipelineDesc desc = vertexInputDesc();
     desc.vertexShader = vertex.get();
+    vk::SpecializationConstants vertexConstants;
+    mShapes[shape].shape.specialize(vertexConstants);
+    desc.vertexSpecialization = vertexConstants.info();
     desc.fragmentShader = fragment.get();
     if (neutralStream) {
         desc.bindings.push_back({1, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX});
@@ -525,15 +575,13 @@ size_t MorphRenderer::bindMorphVertexBuffers(VkCommandBuffer cmd, const Instance
     buffers[0] = mesh.neutral.get();
     offsets[0] = 0;
     const uint32_t leading = mesh.targets->leadingDenseTerms(
-        weights, std::span<VkDeviceSize>(offsets + 1, kStreamVariants[mMaxStreamVariant]));
+        weights, std::span<VkBuffer>(buffers + 1, kStreamVariants[mMaxStreamVariant]),
+        std::span<VkDeviceSize>(offsets + 1, kStreamVariants[mMaxStreamVariant]));
     size_t variant = mMaxStreamVariant;
     while (kStreamVariants[variant] > leading) {
         --variant;
     }
     const uint32_t streams = kStreamVariants[variant];
-    for (uint32_t j = 0; j < streams; ++j) {
-        buffers[1 + j] = mesh.targets->densePositions();
-    }
     vkCmdBindVertexBuffers(cmd, 0, 1 + streams, buffers, offsets);
     return variant;
 }
@@ -564,6 +612,7 @@ void MorphRenderer::pushAll(VkCommandBuffer cmd, const MorphPushConstants& push)
 }
 
 void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
+                                       std::span<const float> weights,
                                        const MorphPushConstants& push) {
     // The previous frame's draw read the output as vertices and a read-back may have copied it;
     // both must finish before the shader overwrites it (write-after-read needs only an
@@ -577,7 +626,17 @@ void MorphRenderer::recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& i
                         VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT |
                             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, outputs);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mComputePipeline.get());
+    // The pipeline with the most straight-line leading terms that these weights fill.
+    const MeshGpu& mesh = mMeshes[instance.mesh];
+    const ShapePipelines& shape = mShapes[mesh.shape];
+    VkDeviceSize offsets[kStreamVariants[kStreamVariantCount - 1]];
+    const uint32_t leading = mesh.targets->leadingDenseTerms(
+        weights, {}, std::span<VkDeviceSize>(offsets, kStreamVariants[shape.maxComputeVariant]));
+    size_t variant = shape.maxComputeVariant;
+    while (kStreamVariants[variant] > leading) {
+        --variant;
+    }
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shape.compute[variant].get());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
                             &instance.set, 0, nullptr);
     pushAll(cmd, push);
@@ -616,6 +675,35 @@ void MorphRenderer::warmPipelines() {
     // out of the frames, whichever stream variant a later frame's weights pick. The next
     // frame clears what these draws leave.
     VkCommandBuffer cmd = mCommands.begin();
+    // llvmpipe compiles a compute pipeline at its first dispatch: one empty dispatch of each
+    // (vertexCount 0, so no invocation writes) keeps that out of the frames too.
+    for (size_t m = 0; m < mMeshes.size() && mOptions.path == MorphPath::Compute; ++m) {
+        size_t instanceIndex = 0;
+        while (mInstances[instanceIndex].mesh != m) {
+            ++instanceIndex;
+        }
+        const ShapePipelines& shape = mShapes[mMeshes[m].shape];
+        MorphPushConstants push = pushConstants(mInstances[instanceIndex], {}, glm::mat4(1.0f));
+        push.vertexCount = 0;
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
+                                &mInstances[instanceIndex].set, 0, nullptr);
+        pushAll(cmd, push);
+        for (size_t variant = 0; variant <= shape.maxComputeVariant; ++variant) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shape.compute[variant].get());
+            vkCmdDispatch(cmd, 1, 1, 1);
+        }
+    }
+    if (mOptions.path == MorphPath::Compute) {
+        // Synchronization validation counts the empty dispatches as writes of the outputs that
+        // the warm-up draws read.
+        VkMemoryBarrier written{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+        written.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+        written.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
+        vkCmdPipelineBarrier(
+            cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+            VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, 0, 1,
+            &written, 0, nullptr, 0, nullptr);
+    }
     beginRenderPass(cmd);
     VkPipeline bound = VK_NULL_HANDLE;
     for (size_t m = 0; m < mMeshes.size(); ++m) {
@@ -640,7 +728,7 @@ void MorphRenderer::warmPipelines() {
             uint32_t streams =
                 mOptions.path == MorphPath::Vertex ? kStreamVariants[streamVariant] : 0;
             for (uint32_t j = 0; j < streams; ++j) {
-                buffers[1 + j] = mesh.targets->densePositions();
+                buffers[1 + j] = mesh.neutral.get();  // any buffer: one triangle of the first
             }
             if (mOptions.path != MorphPath::Vertex && mOptions.shading != Shading::Lit) {
                 buffers[1] = mesh.neutral.get();  // the shading views' neutral stream
@@ -652,7 +740,7 @@ void MorphRenderer::warmPipelines() {
                     if (!mirrored || draw.cullBack) {
                         MaterialDraw first = draw;
                         first.indexCount = 3;
-                        recordDraw(cmd, streamVariant, mirrored, first, bound);
+                        recordDraw(cmd, mesh.shape, streamVariant, mirrored, first, bound);
                     }
                 }
             }
@@ -685,16 +773,16 @@ size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<cons
     return streamVariant;
 }
 
-void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool mirrored,
-                               const MaterialDraw& draw, VkPipeline& bound) {
+void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t shape, size_t streamVariant,
+                               bool mirrored, const MaterialDraw& draw, VkPipeline& bound) {
     size_t variant = kBothSides;
     if (draw.cullBack) {
         variant = mirrored ? kCullClockwiseFront : kCullCounterClockwiseFront;
     }
     variant += draw.blend ? size_t{kBlendOffset} : 0;
     const VkPipeline pipeline = mOptions.path == MorphPath::Vertex
-                                    ? mMorphPipelines[streamVariant][variant].get()
-                                    : mMeshPipelines[variant].get();
+                                    ? mShapes[shape].morph[streamVariant][variant].get()
+                                    : mShapes[shape].mesh[variant].get();
     assert(pipeline != VK_NULL_HANDLE);
     if (pipeline != bound) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
@@ -734,7 +822,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
     if (mOptions.path == MorphPath::Compute) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
-            recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
+            recordComputeMorph(cmd, mInstances[i], frames[i].weights, mLastPush[i]);
             // The vertices are read as vertex attributes, the extras by mesh.vert's loads.
             const VkBufferMemoryBarrier written[] = {
                 vk::bufferBarrier(mInstances[i].morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
@@ -766,7 +854,8 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
                 mBlendDraws.push_back(
                     {-center.z, static_cast<uint32_t>(i), static_cast<uint32_t>(d)});
             } else {
-                recordDraw(cmd, streamVariant, mirrored, draws[d], bound);
+                recordDraw(cmd, mMeshes[mInstances[i].mesh].shape, streamVariant, mirrored,
+                           draws[d], bound);
             }
         }
     }
@@ -785,7 +874,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
             streamVariant = bindInstance(cmd, boundInstance, frames[boundInstance].weights);
         }
         const bool mirrored = glm::determinant(glm::mat3(frames[boundInstance].model)) < 0.0f;
-        recordDraw(cmd, streamVariant, mirrored,
+        recordDraw(cmd, mMeshes[mInstances[boundInstance].mesh].shape, streamVariant, mirrored,
                    mMaterials.draws(mInstances[boundInstance].mesh)[blend.draw], bound);
     }
     vkCmdEndRenderPass(cmd);
@@ -867,7 +956,7 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
                           instance.extras, hostExtras);
     } else if (mOptions.path == MorphPath::Compute) {
-        recordComputeMorph(cmd, instance, push);
+        recordComputeMorph(cmd, instance, weights, push);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                           instance.morphed, host);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
@@ -888,10 +977,12 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
                                 &instance.set, 0, nullptr);
         pushAll(cmd, push);
         const size_t variant = bindMorphVertexBuffers(cmd, instance, weights);
-        if (!mCapturePipelines[variant]) {
-            mCapturePipelines[variant] = createMorphPipeline(variant, true);
+        ShapePipelines& shape = mShapes[mMeshes[instance.mesh].shape];
+        if (!shape.capture[variant]) {
+            shape.capture[variant] =
+                createMorphPipeline(mMeshes[instance.mesh].shape, variant, true);
         }
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipelines[variant].get());
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shape.capture[variant].get());
         // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
         // every vertex is captured, also those that no triangle references.
         vkCmdDraw(cmd, vertexCount, 1, 0, 0);

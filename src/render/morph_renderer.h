@@ -169,7 +169,9 @@ private:
     // Uploaded once per distinct mesh.
     struct MeshGpu {
         const MorphMesh* mesh = nullptr;
-        vk::Buffer neutral;  // vertex buffer (vertex path) and storage buffer (compute input)
+        vk::Buffer neutral;          // vertex buffer (vertex path), texel buffer (compute input)
+        vk::BufferView neutralView;  // 12-byte texels, two per vertex (morph.comp)
+        size_t shape = 0;            // into mShapes: the pipelines built for its store
         vk::Buffer indices;
         std::optional<MorphTargetBuffers> targets;
         std::unique_ptr<CpuMorph> cpuMorph;  // the Cpu path's per-frame blend
@@ -211,10 +213,11 @@ private:
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     // A shading view's pipeline (shading.frag): `vertexSpirv` is a *_shading vertex shader;
     // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition).
-    vk::Pipeline createShadingPipeline(std::span<const uint32_t> vertexSpirv,
+    vk::Pipeline createShadingPipeline(size_t shape, std::span<const uint32_t> vertexSpirv,
                                        bool neutralStream) const;
-    vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
+    vk::Pipeline createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
+    void createShapePipelines(size_t shape, uint32_t needed);
     // Sets the culling and blending state of `variant` on a desc.
     static void applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc);
     // Which variants the meshes' runs use, as a bit mask.
@@ -222,8 +225,9 @@ private:
     // Binds instance i's set 0, push constants and vertex and index buffers; returns the
     // vertex path's stream variant (0 on the other paths).
     size_t bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights);
-    // Records one material run of instance i, binding its pipeline and set 1 as needed.
-    void recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool mirrored,
+    // Records one material run of a mesh of store shape `shape`, binding its pipeline and set 1
+    // as needed.
+    void recordDraw(VkCommandBuffer cmd, size_t shape, size_t streamVariant, bool mirrored,
                     const MaterialDraw& draw, VkPipeline& bound);
     // Binds the vertex path's vertex buffers for one instance (the neutral vertices, then one
     // stream per leading dense term) and returns the stream variant they fit.
@@ -232,7 +236,7 @@ private:
     MorphPushConstants pushConstants(const InstanceGpu& instance, std::span<const float> weights,
                                      const glm::mat4& model) const;
     void recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
-                            const MorphPushConstants& push);
+                            std::span<const float> weights, const MorphPushConstants& push);
     void pushAll(VkCommandBuffer cmd, const MorphPushConstants& push);
     void beginRenderPass(VkCommandBuffer cmd);
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
@@ -267,19 +271,27 @@ private:
     // The vertex path's pipelines, one per delta-stream count of kStreamVariants (morph.vert):
     // a draw uses the largest that its leading dense terms fill. Drawing ones are built at
     // create() for every count the meshes can use; capture ones (morph.vert with its capture
-    // constant on, rasterizer discard, for read-back) on first use.
+    // constant on, rasterizer discard, for read-back) on first use. The compute path likewise
+    // has one pipeline per count of straight-line leading terms (morph.comp).
     static constexpr uint32_t kStreamVariants[] = {0, 1, 2, 4, 8};
     static constexpr size_t kStreamVariantCount = std::size(kStreamVariants);
-    // Indexed [stream variant][pipeline variant]; only the variants the runs need are built.
-    std::array<std::array<vk::Pipeline, kPipelineVariantCount>, kStreamVariantCount>
-        mMorphPipelines;
-    std::array<vk::Pipeline, kStreamVariantCount> mCapturePipelines;
+    // Every pipeline is built per store shape (MorphTargetBuffers::shape), the specialization
+    // its meshes' shaders need; meshes of one shape share them.
+    struct ShapePipelines {
+        StoreShape shape;
+        uint32_t maxTargets = 0;  // over the meshes of this shape
+        // Indexed [stream variant][pipeline variant]; only the variants the runs need are built.
+        std::array<std::array<vk::Pipeline, kPipelineVariantCount>, kStreamVariantCount> morph;
+        std::array<vk::Pipeline, kStreamVariantCount> capture;
+        // mesh.vert + mesh.frag, by pipeline variant.
+        std::array<vk::Pipeline, kPipelineVariantCount> mesh;
+        std::array<vk::Pipeline, kStreamVariantCount> compute;  // by leading-term variant
+        size_t maxComputeVariant = 0;
+    };
+    std::vector<ShapePipelines> mShapes;
     size_t mMaxStreamVariant = 0;  // index into kStreamVariants
     VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
     uint32_t mStreamStride = 0;
-    // mesh.vert + mesh.frag, by pipeline variant.
-    std::array<vk::Pipeline, kPipelineVariantCount> mMeshPipelines;
-    vk::Pipeline mComputePipeline;     // morph.comp
     vk::TimestampQueries mTimestamps;  // frame start, morph done, render pass done
 };
 

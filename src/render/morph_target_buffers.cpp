@@ -17,10 +17,88 @@ namespace morph::render {
 
 namespace {
 std::atomic<uint32_t> gUnmorphedVerticesForTests{0};
+std::atomic<uint64_t> gMaxTexelsForTests{0};
+std::atomic<uint64_t> gMaxBufferBytesForTests{0};
+std::atomic<uint64_t> gMaxStorageBytesForTests{0};
+std::atomic<uint64_t> gHeapBytesForTests{0};
+
+uint64_t lowered(uint64_t deviceValue, const std::atomic<uint64_t>& forTests) {
+    const uint64_t value = forTests.load();
+    return value != 0 && (deviceValue == 0 || value < deviceValue) ? value : deviceValue;
+}
 }  // namespace
 
 void setUnmorphedVerticesForTests(uint32_t count) {
     gUnmorphedVerticesForTests.store(count);
+}
+
+void setStoreLimitsForTests(const StoreLimits& limits) {
+    gMaxTexelsForTests.store(limits.maxTexels);
+    gMaxBufferBytesForTests.store(limits.maxBufferBytes);
+    gMaxStorageBytesForTests.store(limits.maxStorageBytes);
+    gHeapBytesForTests.store(limits.heapBytes);
+}
+
+StoreLimits storeLimits(const vk::Context& context) {
+    const VkPhysicalDeviceLimits& device = context.properties().limits;
+    StoreLimits limits;
+    limits.maxTexels =
+        lowered(std::min<uint64_t>(device.maxTexelBufferElements, INT32_MAX), gMaxTexelsForTests);
+    // A device that reports no maximum (0) is bounded by its heap alone.
+    const uint64_t allocation =
+        context.maxMemoryAllocationSize() != 0 ? context.maxMemoryAllocationSize() : UINT64_MAX;
+    limits.maxBufferBytes = lowered(allocation, gMaxBufferBytesForTests);
+    limits.maxStorageBytes = lowered(device.maxStorageBufferRange, gMaxStorageBytesForTests);
+    limits.heapBytes = lowered(vk::largestDeviceLocalHeap(context), gHeapBytesForTests);
+    return limits;
+}
+
+std::optional<DenseSplit> splitDenseSlots(const vk::Context& context, uint64_t vertexCount,
+                                          uint64_t positionSlots, uint64_t normalSlots,
+                                          uint32_t texelBytes, std::string* error) {
+    const StoreLimits limits = storeLimits(context);
+    const uint64_t slotBytes = vertexCount * texelBytes;
+    // One slot is vertexCount texels; a view holds whole slots (the shaders address slot s of
+    // view s / slotsPerView at (s % slotsPerView) * vertexCount + v).
+    const uint64_t byTexels = vertexCount == 0 ? UINT32_MAX : limits.maxTexels / vertexCount;
+    const uint64_t byBytes = slotBytes == 0 ? UINT32_MAX : limits.maxBufferBytes / slotBytes;
+    const uint64_t perView = std::min<uint64_t>({byTexels, byBytes, MORPH_SLOT_SPARSE});
+    if (perView == 0) {
+        *error = std::to_string(vertexCount) + " vertices make one target's dense deltas " +
+                 std::to_string(vertexCount) + " texels of " + std::to_string(slotBytes) +
+                 " bytes, more than one texel view of " + context.gpu().name + " holds (" +
+                 std::to_string(limits.maxTexels) + " texels, maxTexelBufferElements; " +
+                 std::to_string(limits.maxBufferBytes) + " bytes, maxMemoryAllocationSize)";
+        return std::nullopt;
+    }
+    DenseSplit split;
+    split.slotsPerView = static_cast<uint32_t>(perView);
+    const uint64_t positionViews = std::max<uint64_t>((positionSlots + perView - 1) / perView, 1);
+    const uint64_t normalViews = std::max<uint64_t>((normalSlots + perView - 1) / perView, 1);
+    const uint64_t views = std::max(positionViews, normalViews);
+    if (views > MORPH_MAX_DENSE_VIEWS) {
+        *error = std::to_string(std::max(positionSlots, normalSlots)) + " dense targets of " +
+                 std::to_string(vertexCount) + " vertices need " + std::to_string(views) +
+                 " texel views of at most " + std::to_string(perView) + " targets on " +
+                 context.gpu().name + " (" + std::to_string(limits.maxTexels) +
+                 " texels, maxTexelBufferElements; " + std::to_string(limits.maxBufferBytes) +
+                 " bytes, maxMemoryAllocationSize); the shaders have " +
+                 std::to_string(MORPH_MAX_DENSE_VIEWS);
+        return std::nullopt;
+    }
+    split.positionViews = static_cast<uint32_t>(positionViews);
+    split.normalViews = static_cast<uint32_t>(normalViews);
+    return split;
+}
+
+void StoreShape::specialize(vk::SpecializationConstants& constants) const {
+    constants.set(MORPH_SPEC_DELTA_FORMAT, deltaFormat)
+        .set(MORPH_SPEC_ACTIVE_LIST, activeList ? VK_TRUE : VK_FALSE)
+        .set(MORPH_SPEC_SPARSE, sparse ? VK_TRUE : VK_FALSE)
+        .set(MORPH_SPEC_DENSE_NORMALS, denseNormals ? VK_TRUE : VK_FALSE)
+        .set(MORPH_SPEC_EXTRAS, extras ? VK_TRUE : VK_FALSE)
+        .set(MORPH_SPEC_DENSE_VIEWS, denseViews)
+        .set(MORPH_SPEC_SLOTS_PER_VIEW, slotsPerView);
 }
 
 void setModelTransform(const glm::mat4& model, MorphPushConstants& push) {
@@ -190,6 +268,11 @@ bool layOutExtras(const MorphMesh& mesh, ExtraStore* store, std::string* error) 
 
 }  // namespace
 
+DenseTexel denseTexelFormat(const vk::Context& context, DeltaFormat format) {
+    const TexelEncoding encoding = encodingFor(context, format);
+    return {encoding.format, encoding.words};
+}
+
 std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     const vk::Context& context, vk::CommandRunner& commands, const MorphMesh& mesh,
     TargetStorage storage, std::string* error, bool uploadDeltas) {
@@ -271,45 +354,54 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     }
 
     const uint64_t texelBytes = uint64_t{encoding.words} * 4;
-    uint64_t densePositionTexels = uint64_t{densePositionSlots} * vertexCount;
-    uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
     uint64_t sparseIndexTexels = sparseEntries == 0 ? 0 : vertexCount + 1 + sparseEntries;
     uint64_t sparseNormalTexels = sparseNormals ? sparseEntries : 0;
-    // Capped at 2^31 - 1: the shaders address texels with a signed int.
-    const uint64_t maxTexels =
-        std::min<uint64_t>(context.properties().limits.maxTexelBufferElements, uint64_t{INT32_MAX});
+    DenseSplit split;
+    if (uploadDeltas) {
+        std::optional<DenseSplit> dense =
+            splitDenseSlots(context, vertexCount, densePositionSlots, denseNormalSlots,
+                            static_cast<uint32_t>(texelBytes), error);
+        if (!dense) {
+            return std::nullopt;
+        }
+        split = *dense;
+    }
+    // The other parts are one view each.
+    const StoreLimits limits = storeLimits(context);
     const struct {
         const char* what;
         uint64_t texels;
-    } views[] = {{"dense position deltas", densePositionTexels},
-                 {"dense normal deltas", denseNormalTexels},
-                 {"sparse delta entries", sparseIndexTexels},
-                 {"extra attribute values", extras.values},
-                 {"extra attribute deltas", extras.deltaValues},
-                 {"extra attribute table entries", extras.table.size()}};
+        uint64_t bytes;
+    } views[] = {{"sparse delta entries", sparseIndexTexels, sparseEntries * texelBytes},
+                 {"extra attribute values", extras.values, extras.values * 4},
+                 {"extra attribute deltas", extras.deltaValues, extras.deltaValues * 4},
+                 {"extra attribute table entries", extras.table.size(), extras.table.size() * 4}};
     for (const auto& view : views) {
-        if (uploadDeltas && view.texels > maxTexels) {
+        if (uploadDeltas &&
+            (view.texels > limits.maxTexels || view.bytes > limits.maxBufferBytes)) {
             *error = std::to_string(view.texels) + " texels of " + view.what + " (" +
                      std::to_string(vertexCount) + " vertices, " + std::to_string(targetCount) +
-                     " targets) exceed the " + std::to_string(maxTexels) +
-                     "-texel buffer limit of " + context.gpu().name;
+                     " targets) exceed the " + std::to_string(limits.maxTexels) +
+                     "-texel buffer limit or the " + std::to_string(limits.maxBufferBytes) +
+                     "-byte allocation limit of " + context.gpu().name;
             return std::nullopt;
         }
     }
+    const uint64_t densePositionTexels = uint64_t{densePositionSlots} * vertexCount;
+    const uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
     result.mDeltaBytes =
         (densePositionTexels + denseNormalTexels + sparseEntries + sparseNormalTexels) *
             texelBytes +
         (sparseIndexTexels + extras.values + extras.deltaValues) * 4;
     const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
-    const VkDeviceSize heapBytes = vk::largestDeviceLocalHeap(context);
     if (!uploadDeltas) {
         result.mDeltaBytes = 0;
-        densePositionTexels = denseNormalTexels = sparseEntries = sparseNormalTexels = 0;
-        sparseIndexTexels = 0;
-    } else if (heapBytes != 0 && result.mDeltaBytes + neutralBytes > heapBytes) {
+        densePositionSlots = denseNormalSlots = 0;
+        sparseEntries = sparseNormalTexels = sparseIndexTexels = 0;
+    } else if (limits.heapBytes != 0 && result.mDeltaBytes + neutralBytes > limits.heapBytes) {
         *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
                  " vertices need " + std::to_string(result.mDeltaBytes + neutralBytes) +
-                 " bytes of device memory, more than the " + std::to_string(heapBytes) +
+                 " bytes of device memory, more than the " + std::to_string(limits.heapBytes) +
                  " bytes of " + context.gpu().name;
         return std::nullopt;
     }
@@ -330,17 +422,18 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         return texels;
     };
     const uint32_t words = encoding.words;
-    // One attribute's dense slots, target-major; the planted unmorphed vertices stay zero.
-    auto packDense = [&](uint64_t texels, uint32_t Slots::*slotOf, glm::vec3 VertexDelta::*delta,
-                         float MorphTarget::*scale) {
-        std::vector<uint32_t> packed(texels * words);
+    // Slots [firstSlot, endSlot) of one attribute, target-major; the planted unmorphed vertices
+    // stay zero.
+    auto packDense = [&](uint32_t firstSlot, uint32_t endSlot, uint32_t Slots::*slotOf,
+                         glm::vec3 VertexDelta::*delta, float MorphTarget::*scale) {
+        std::vector<uint32_t> packed(uint64_t{endSlot - firstSlot} * vertexCount * words);
         for (uint32_t k = 0; k < targetCount; ++k) {
             const uint32_t slot = result.mSlots[k].*slotOf;
-            if (!uploadDeltas || slot >= MORPH_SLOT_SPARSE) {
+            if (!uploadDeltas || slot < firstSlot || slot >= endSlot) {
                 continue;
             }
             const MorphTarget& target = mesh.targets[k];
-            uint32_t* out = packed.data() + uint64_t{slot} * vertexCount * words;
+            uint32_t* out = packed.data() + uint64_t{slot - firstSlot} * vertexCount * words;
             // The packed words start zero, which decodes to +0.0 in every format: what a sparse
             // target's unlisted vertices hold.
             for (size_t e = 0; e < target.deltas.size(); ++e) {
@@ -353,11 +446,22 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         }
         return packed;
     };
-    std::vector<uint32_t> packed = packDense(densePositionTexels, &Slots::position,
-                                             &VertexDelta::position, &MorphTarget::positionScale);
-    // Also a vertex buffer: the vertex path's delta streams read it as attributes.
-    result.mDensePositions =
-        upload(packed, encoding.format, words, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    // Each view its own buffer of at most slotsPerView slots.
+    auto uploadDense = [&](uint32_t slots, uint32_t Slots::*slotOf, glm::vec3 VertexDelta::*delta,
+                           float MorphTarget::*scale, VkBufferUsageFlags usage) {
+        std::vector<TexelBuffer> viewsOfKind;
+        for (uint32_t first = 0; first == 0 || first < slots; first += split.slotsPerView) {
+            const uint32_t end = std::min(slots, first + split.slotsPerView);
+            std::vector<uint32_t> packed = packDense(first, end, slotOf, delta, scale);
+            viewsOfKind.push_back(upload(packed, encoding.format, words, usage));
+        }
+        return viewsOfKind;
+    };
+    result.mSlotsPerView = split.slotsPerView;
+    // Also vertex buffers: the vertex path's delta streams read them as attributes.
+    result.mPositionViews =
+        uploadDense(densePositionSlots, &Slots::position, &VertexDelta::position,
+                    &MorphTarget::positionScale, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     const VkFormat streamFormats[] = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                       VK_FORMAT_R16G16B16A16_SSCALED};
     const VkFormat streamFormat = streamFormats[static_cast<int>(mesh.deltaFormat)];
@@ -367,9 +471,8 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         result.mStreamFormat = streamFormat;
         result.mStreamStride = words * 4;
     }
-    packed = packDense(denseNormalTexels, &Slots::normal, &VertexDelta::normal,
-                       &MorphTarget::normalScale);
-    result.mDenseNormals = upload(packed, encoding.format, words);
+    result.mNormalViews = uploadDense(denseNormalSlots, &Slots::normal, &VertexDelta::normal,
+                                      &MorphTarget::normalScale, 0);
 
     // Sparse entries, vertex by vertex, targets in increasing order within a vertex.
     std::vector<uint32_t> index;
@@ -461,6 +564,15 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     for (uint32_t k = 0; k < targetCount; ++k) {
         result.mPushable = result.mPushable && result.mSlots[k].position == k;
     }
+    StoreShape& shape = result.mShape;
+    shape.deltaFormat = static_cast<uint32_t>(mesh.deltaFormat);
+    shape.activeList = !result.mPushable;
+    shape.sparse = (result.mFlags & MORPH_FLAG_SPARSE) != 0;
+    shape.denseNormals = denseNormalSlots > 0;
+    shape.extras = (result.mFlags & MORPH_FLAG_EXTRAS) != 0;
+    shape.denseViews =
+        static_cast<uint32_t>(std::max(result.mPositionViews.size(), result.mNormalViews.size()));
+    shape.slotsPerView = shape.denseViews > 1 ? split.slotsPerView : MORPH_SLOT_NONE;
     for (uint32_t k = 0; k < std::min(targetCount, kMaxPushedWeights); ++k) {
         if (result.mSlots[k].normal != MORPH_SLOT_NONE) {
             result.mPushedNormalMask |= 1u << k;
@@ -476,6 +588,12 @@ void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,
           MORPH_BINDING_SPARSE_POSITIONS, MORPH_BINDING_SPARSE_NORMALS, MORPH_BINDING_EXTRA_TABLE,
           MORPH_BINDING_EXTRA_NEUTRAL, MORPH_BINDING_EXTRA_DELTAS}) {
         bindings.push_back({binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr});
+    }
+    for (uint32_t view = 1; view < MORPH_MAX_DENSE_VIEWS; ++view) {
+        for (uint32_t first : {MORPH_BINDING_DELTAS_MORE, MORPH_BINDING_DELTA_NORMALS_MORE}) {
+            bindings.push_back(
+                {first + view - 1, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, stages, nullptr});
+        }
     }
     bindings.push_back(
         {MORPH_BINDING_WEIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, stages, nullptr});
@@ -495,18 +613,31 @@ vk::Buffer MorphTargetBuffers::createWeightBuffer(const vk::Context& context) co
 
 void MorphTargetBuffers::writeDescriptors(vk::DescriptorWriter& writer, VkDescriptorSet set,
                                           const vk::Buffer& weights) const {
+    // Views a mesh does not have point at its first: every binding needs a valid view.
+    auto denseView = [](const std::vector<TexelBuffer>& views, uint32_t view) {
+        return &views[view < views.size() ? view : 0];
+    };
+    for (uint32_t view = 1; view < MORPH_MAX_DENSE_VIEWS; ++view) {
+        writer.texelView(set, MORPH_BINDING_DELTAS_MORE + view - 1,
+                         VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                         denseView(mPositionViews, view)->view.get());
+        writer.texelView(set, MORPH_BINDING_DELTA_NORMALS_MORE + view - 1,
+                         VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
+                         denseView(mNormalViews, view)->view.get());
+    }
     const struct {
         uint32_t binding;
         const TexelBuffer* texels;
-    } texelBindings[] = {{MORPH_BINDING_DELTAS, &mDensePositions},
-                         {MORPH_BINDING_DELTA_NORMALS, &mDenseNormals},
+    } texelBindings[] = {{MORPH_BINDING_DELTAS, &mPositionViews[0]},
+                         {MORPH_BINDING_DELTA_NORMALS, &mNormalViews[0]},
                          {MORPH_BINDING_SPARSE_INDEX, &mSparseIndex},
                          {MORPH_BINDING_SPARSE_POSITIONS, &mSparsePositions},
                          {MORPH_BINDING_SPARSE_NORMALS, &mSparseNormals},
                          {MORPH_BINDING_EXTRA_TABLE, &mExtraTable},
                          {MORPH_BINDING_EXTRA_NEUTRAL, &mExtraNeutral},
                          {MORPH_BINDING_EXTRA_DELTAS, &mExtraDeltas}};
-    static_assert(std::size(texelBindings) == kTexelBufferBindings);
+    static_assert(std::size(texelBindings) + 2 * (MORPH_MAX_DENSE_VIEWS - 1) ==
+                  kTexelBufferBindings);
     for (const auto& texel : texelBindings) {
         writer.texelView(set, texel.binding, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER,
                          texel.texels->view.get());
@@ -592,8 +723,15 @@ void MorphTargetBuffers::setWeights(std::span<const float> weights, MorphPushCon
 }
 
 uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,
+                                               std::span<VkBuffer> streamBuffers,
                                                std::span<VkDeviceSize> streamOffsets) const {
     const uint64_t slotBytes = uint64_t{mVertexCount} * mStreamStride;
+    auto stream = [&](uint32_t leading, uint32_t slot) {
+        if (!streamBuffers.empty()) {
+            streamBuffers[leading] = mPositionViews[slot / mSlotsPerView].buffer.get();
+        }
+        streamOffsets[leading] = (slot % mSlotsPerView) * slotBytes;
+    };
     const size_t count = std::min<size_t>(weights.size(), mTargetCount);
     uint32_t leading = 0;
     if (mPushable) {
@@ -601,7 +739,7 @@ uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,
         // w * d = 0 through its stream where the texel loop would skip the term: the same value
         // (at most a -0 neutral coordinate turns +0, as the CPU reference's own + w * 0 does).
         for (uint32_t k = 0; k < mTargetCount && leading < streamOffsets.size(); ++k) {
-            streamOffsets[leading++] = k * slotBytes;
+            stream(leading++, k);
         }
         return leading;
     }
@@ -616,7 +754,7 @@ uint32_t MorphTargetBuffers::leadingDenseTerms(std::span<const float> weights,
         if (slots.position >= MORPH_SLOT_SPARSE) {
             break;
         }
-        streamOffsets[leading++] = slots.position * slotBytes;
+        stream(leading++, slots.position);
     }
     return leading;
 }

@@ -29,6 +29,7 @@
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/descriptor_writer.h"
+#include "vk/pipeline.h"
 
 namespace morph::render {
 
@@ -41,14 +42,66 @@ enum class TargetStorage { Auto, Dense, Sparse };
 // with the per-vertex list heads that all sparse targets share.
 inline constexpr double kSparseDensity = 0.25;
 
+// The device limits the store and the renderer's buffers are sized against, in one place.
+struct StoreLimits {
+    uint64_t maxTexels = 0;        // maxTexelBufferElements, at most 2^31 - 1 (shaders use int)
+    uint64_t maxBufferBytes = 0;   // maxMemoryAllocationSize: one buffer is one allocation
+    uint64_t maxStorageBytes = 0;  // maxStorageBufferRange
+    uint64_t heapBytes = 0;        // the largest device-local heap; 0 where the device has none
+};
+StoreLimits storeLimits(const vk::Context& context);
+// Tests lower the limits to exercise the split and the refusals at small sizes: every nonzero
+// field replaces the device's value (when smaller) until it is reset with StoreLimits{}.
+void setStoreLimitsForTests(const StoreLimits& limits);
+
+// How the dense slots are split into texel views: slot s lives in view s / slotsPerView. Every
+// view but the last holds slotsPerView slots; each is one buffer of at most maxBufferBytes and
+// at most maxTexels texels.
+struct DenseSplit {
+    uint32_t slotsPerView = 1;
+    uint32_t positionViews = 1;
+    uint32_t normalViews = 1;
+};
+// The split for `positionSlots` and `normalSlots` dense slots of `vertexCount` texels of
+// `texelBytes`, or nullopt (and *error names the limit and the device) where it needs more than
+// MORPH_MAX_DENSE_VIEWS views of a kind, or one slot exceeds a view.
+std::optional<DenseSplit> splitDenseSlots(const vk::Context& context, uint64_t vertexCount,
+                                          uint64_t positionSlots, uint64_t normalSlots,
+                                          uint32_t texelBytes, std::string* error);
+
+// The texel format a dense delta of `format` is stored in, and its 32-bit words: RGB32_UINT (3)
+// for f32 (RGBA32_UINT, 4, where the device lacks RGB32 texel buffers), RG32_UINT (2) for the
+// 16-bit formats. morph_targets.glsl's decodeDelta reads them back.
+struct DenseTexel {
+    VkFormat format = VK_FORMAT_R32G32B32_UINT;
+    uint32_t words = 3;
+};
+DenseTexel denseTexelFormat(const vk::Context& context, DeltaFormat format);
+
+// What the shaders are specialized for (layout.h, MORPH_SPEC_*): pipelines are built per shape,
+// so a mesh's draws run only the code its store needs.
+struct StoreShape {
+    uint32_t deltaFormat = MORPH_DELTA_F32;
+    bool activeList = true;
+    bool sparse = false;
+    bool denseNormals = false;
+    bool extras = false;
+    uint32_t denseViews = 1;
+    uint32_t slotsPerView = MORPH_SLOT_NONE;
+    bool operator==(const StoreShape&) const = default;
+    // Sets the MORPH_SPEC_* constants of the store (ids 3 to 9).
+    void specialize(vk::SpecializationConstants& constants) const;
+};
+
 class MorphTargetBuffers {
 public:
     // Uploads the deltas of `mesh` (device-local where the device has it), in the mesh's
-    // DeltaFormat. Fails with a clear message, before allocating, if they exceed the device's
-    // memory or its texel-buffer size, or if an extra attribute is malformed (components outside
-    // 1..4, arrays of the wrong size). With `uploadDeltas` false (paths that morph on the CPU)
-    // only the weights' side and the extra table are set up: the same push constants, no delta
-    // memory.
+    // DeltaFormat, the dense ones split into as many views as the device's limits require
+    // (splitDenseSlots). Fails with a clear message, before allocating, if they exceed the
+    // device's memory or the views the shaders have, or if an extra attribute is malformed
+    // (components outside 1..4, arrays of the wrong size). With `uploadDeltas` false (paths that
+    // morph on the CPU) only the weights' side and the extra table are set up: the same push
+    // constants, no delta memory.
     static std::optional<MorphTargetBuffers> create(const vk::Context& context,
                                                     vk::CommandRunner& commands,
                                                     const MorphMesh& mesh, TargetStorage storage,
@@ -58,7 +111,7 @@ public:
     // descriptor type one set holds (for pool sizes).
     static void appendLayoutBindings(VkShaderStageFlags stages,
                                      std::vector<VkDescriptorSetLayoutBinding>& bindings);
-    static constexpr uint32_t kTexelBufferBindings = 8;
+    static constexpr uint32_t kTexelBufferBindings = 8 + 2 * (MORPH_MAX_DENSE_VIEWS - 1);
     static constexpr uint32_t kStorageBufferBindings = 1;
     static constexpr uint32_t kActiveEntryBytes = 16;  // one uvec4
 
@@ -80,17 +133,19 @@ public:
     void setWeights(std::span<const float> weights, MorphPushConstants& push,
                     const vk::Buffer& weightBuffer) const;
 
-    // Delta streams (morph.vert): how many of the terms that setWeights put first have dense
-    // position deltas, up to streamOffsets.size(), and for each the byte offset of its slot in
-    // densePositions(), where the vertex path binds it as a vertex attribute stream.
-    uint32_t leadingDenseTerms(std::span<const float> weights,
+    // Delta streams (morph.vert) and straight-line terms (morph.comp): how many of the terms
+    // that setWeights put first have dense position deltas, up to streamOffsets.size(), and for
+    // each the buffer and byte offset of its slot, where the vertex path binds it as a vertex
+    // attribute stream. streamBuffers may be empty (the count alone).
+    uint32_t leadingDenseTerms(std::span<const float> weights, std::span<VkBuffer> streamBuffers,
                                std::span<VkDeviceSize> streamOffsets) const;
-    VkBuffer densePositions() const { return mDensePositions.buffer.get(); }
     // The vertex-attribute format that decodes one stored position delta exactly, and its
     // stride; VK_FORMAT_UNDEFINED where the device cannot fetch it as a vertex attribute.
     VkFormat streamFormat() const { return mStreamFormat; }
     uint32_t streamStride() const { return mStreamStride; }
 
+    StoreShape shape() const { return mShape; }
+    uint32_t densePositionViews() const { return static_cast<uint32_t>(mPositionViews.size()); }
     uint32_t targetCount() const { return mTargetCount; }
     uint32_t vertexCount() const { return mVertexCount; }
     // How target k ended up stored, and the device bytes of all delta storage.
@@ -136,12 +191,14 @@ private:
     std::vector<Slots> mSlots;
     uint32_t mFlags = 0;  // format and sparse bits of MorphPushConstants::flags
     bool mPushable = false;
+    StoreShape mShape;
     uint32_t mPushedNormalMask = 0;
     uint64_t mDeltaBytes = 0;
     VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
     uint32_t mStreamStride = 0;
-    TexelBuffer mDensePositions;
-    TexelBuffer mDenseNormals;
+    uint32_t mSlotsPerView = 1;
+    std::vector<TexelBuffer> mPositionViews;  // at least one (a one-texel view when empty)
+    std::vector<TexelBuffer> mNormalViews;
     TexelBuffer mSparseIndex;
     TexelBuffer mSparsePositions;
     TexelBuffer mSparseNormals;

@@ -372,6 +372,12 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
                  formatVersion(context->mProperties.apiVersion) + "; vkmorph needs 1.1";
         return nullptr;
     }
+    VkPhysicalDeviceMaintenance3Properties maintenance3{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+    VkPhysicalDeviceProperties2 properties2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2,
+                                            &maintenance3};
+    vkGetPhysicalDeviceProperties2(context->mPhysicalDevice, &properties2);
+    context->mMaxMemoryAllocationSize = maintenance3.maxMemoryAllocationSize;
     const std::optional<uint32_t> family = findQueueFamily(context->mPhysicalDevice, surface);
     if (!family) {
         *error = "device " + context->mGpu.name + " has no queue with graphics and compute" +

@@ -82,6 +82,9 @@ public:
     bool fillModeNonSolid() const { return mFillModeNonSolid; }
     bool timestamps() const { return mTimestamps; }
     VkSampleCountFlagBits maxColorDepthSamples() const { return mMaxSamples; }
+    // The largest single allocation the device allows (Vulkan 1.1
+    // VkPhysicalDeviceMaintenance3Properties::maxMemoryAllocationSize).
+    VkDeviceSize maxMemoryAllocationSize() const { return mMaxMemoryAllocationSize; }
 
     // The number of validation warnings and errors (of any message type) seen so far. Zero unless
     // ContextOptions::validation was set.
@@ -127,6 +130,7 @@ private:
     bool mTimestamps = false;
     bool mValidation = false;
     VkSampleCountFlagBits mMaxSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkDeviceSize mMaxMemoryAllocationSize = 0;
     std::shared_ptr<DebugState> mDebug = std::make_shared<DebugState>();
 };
 

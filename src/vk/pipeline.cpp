@@ -27,12 +27,36 @@ PipelineLayout createPipelineLayout(VkDevice device,
     return PipelineLayout(device, layout);
 }
 
-Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader) {
+SpecializationConstants& SpecializationConstants::set(uint32_t id, uint32_t value) {
+    for (size_t i = 0; i < mEntries.size(); ++i) {
+        if (mEntries[i].constantID == id) {
+            mValues[i] = value;
+            return *this;
+        }
+    }
+    mEntries.push_back(
+        {id, static_cast<uint32_t>(mValues.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+    mValues.push_back(value);
+    return *this;
+}
+
+const VkSpecializationInfo* SpecializationConstants::info() {
+    if (mEntries.empty()) {
+        return nullptr;
+    }
+    mInfo = {static_cast<uint32_t>(mEntries.size()), mEntries.data(),
+             mValues.size() * sizeof(uint32_t), mValues.data()};
+    return &mInfo;
+}
+
+Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader,
+                               const VkSpecializationInfo* specialization) {
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     info.stage.module = shader;
     info.stage.pName = "main";
+    info.stage.pSpecializationInfo = specialization;
     info.layout = layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
     MORPH_VK_CHECK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));

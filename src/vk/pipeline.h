@@ -29,7 +29,23 @@ inline PipelineLayout createPipelineLayout(VkDevice device, VkDescriptorSetLayou
                                 pushStages, pushSizeInBytes);
 }
 
-Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader);
+// Specialization constants of 32 bits each (uint, VkBool32 or float bits), by constant id:
+// the VkSpecializationInfo a pipeline stage takes. Copying is safe; info() points into *this.
+class SpecializationConstants {
+public:
+    SpecializationConstants& set(uint32_t id, uint32_t value);
+    // Null when no constant is set.
+    const VkSpecializationInfo* info();
+
+private:
+    std::vector<VkSpecializationMapEntry> mEntries;
+    std::vector<uint32_t> mValues;
+    VkSpecializationInfo mInfo{};
+};
+
+// `specialization` may be null (the constants' defaults).
+Pipeline createComputePipeline(VkDevice device, VkPipelineLayout layout, VkShaderModule shader,
+                               const VkSpecializationInfo* specialization = nullptr);
 
 // The fixed-function state vkmorph's draws vary; everything else is the same for all of them.
 struct GraphicsPipelineDesc {
