@@ -64,7 +64,8 @@ set(VKMORPH_SHADERS
     "morph_vert_shading|morph.vert|-DMORPH_SHADING_VIEWS -DMORPH_NO_VERTEX_STORES"
     "mesh_vert_shading|mesh.vert|-DMORPH_SHADING_VIEWS"
     "shading_frag|shading.frag|"
-    "morph_comp|morph.comp|")
+    "morph_comp|morph.comp|"
+    "device_copy_comp|device_copy.comp|")
 set(VKMORPH_SHADER_HEADERS)
 set(VKMORPH_SHADER_SPVS)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -194,6 +195,7 @@ vkmorph_library(morph_render
     src/render/material_resources.cpp
     src/render/morph_target_buffers.cpp
     src/render/morph_renderer.cpp
+    src/render/device_copy.cpp
     src/render/offscreen_target.cpp)
 add_dependencies(morph_render vkmorph_shaders)
 target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}

@@ -20,6 +20,13 @@
 //                      measured in the same run (app/stream_bandwidth.h).
 //   speedup_vs_seed    seed's median_ms / this median_ms for the same N, K, active and density;
 //                      null where seed was not run.
+//   device_fraction    effective_gbs / device_copy_gbs (vertex and compute; null elsewhere):
+//                      device_copy_gbs is the device's own roofline, measured in the same run by
+//                      render::measureDeviceCopy, a kernel that moves the bytes of the compute
+//                      morph at the largest N through the same views with no arithmetic.
+//   overhead_ms        wall_median_ms - the unmorphed path's wall_median_ms at the same N, K,
+//                      active and density: what the morph adds to a frame; null without an
+//                      unmorphed run.
 // cpu and seed blend the f32 deltas, and unmorphed reads none, so those three run once per
 // (N, K, active, density) with delta_format "f32"; vertex and compute run per format.
 #include <algorithm>
@@ -28,8 +35,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -43,6 +52,7 @@
 #include "io/atomic_file.h"
 #include "io/image_io.h"
 #include "io/plot.h"
+#include "render/device_copy.h"
 
 namespace morph::app {
 
@@ -243,6 +253,8 @@ struct Record {
     double effectiveGbs = 0.0;
     double bandwidthFraction = 0.0;
     std::optional<double> speedupVsSeed;
+    std::optional<double> deviceFraction;
+    std::optional<double> overheadMs;
 };
 
 struct Skipped {
@@ -366,6 +378,8 @@ struct BenchRun {
     std::vector<Skipped> skipped;
     std::vector<QuantizationNote> quantization;
     nlohmann::ordered_json input;  // bench FILE: what was measured
+    std::optional<render::DeviceCopyResult> deviceCopy;
+    std::string deviceCopyError;  // why there is none, where a GPU path ran
 };
 
 render::RendererOptions benchRendererOptions(const BenchCommand& command, MorphPath path) {
@@ -577,7 +591,8 @@ int runFile(BenchRun& run) {
     }
     BenchCommand asStored = run.command;
     asStored.deltaFormats = {instances.front()->deltaFormat};
-    BenchRun stored{asStored, run.context, run.bandwidthGbs, run.timestamps, {}, {}, {}, {}};
+    BenchRun stored{asStored, run.context, run.bandwidthGbs, run.timestamps, {}, {}, {}, {},
+                    {},       {}};
     const int exitCode = measureFile(stored, source.get());
     run.timestamps = stored.timestamps;
     run.records = std::move(stored.records);
@@ -726,6 +741,47 @@ int measureFile(BenchRun& run, MorphSource* source) {
     return kExitOk;
 }
 
+// The roofline: the device copy of the bytes of the GPU configuration at the largest N that
+// moves the most (compute's if it ran, else vertex's), with its active targets as dense terms.
+void measureRoofline(BenchRun& run) {
+    const Record* largest = nullptr;
+    for (const Record& r : run.records) {
+        if (r.path != MorphPath::Compute && r.path != MorphPath::Vertex) {
+            continue;
+        }
+        auto key = [](const Record& x) {
+            return std::make_tuple(x.vertices, x.path == MorphPath::Compute,
+                                   uint64_t{x.active} * storedDeltaBytes(x.format));
+        };
+        if (!largest || key(r) > key(*largest)) {
+            largest = &r;
+        }
+    }
+    if (!largest) {
+        return;
+    }
+    run.deviceCopy =
+        render::measureDeviceCopy(run.context, largest->vertices, largest->active, largest->format,
+                                  run.command.repeat, &run.deviceCopyError);
+}
+
+// device_fraction and overhead_ms, from the other records of the run.
+void fillFractions(BenchRun& run) {
+    for (Record& record : run.records) {
+        if (run.deviceCopy && run.deviceCopy->gigabytesPerSecond > 0.0 &&
+            (record.path == MorphPath::Compute || record.path == MorphPath::Vertex)) {
+            record.deviceFraction = record.effectiveGbs / run.deviceCopy->gigabytesPerSecond;
+        }
+        for (const Record& floor : run.records) {
+            if (floor.path == MorphPath::Unmorphed && floor.vertices == record.vertices &&
+                floor.targets == record.targets && floor.active == record.active &&
+                floor.density == record.density) {
+                record.overheadMs = record.wallMedianMs - floor.wallMedianMs;
+            }
+        }
+    }
+}
+
 void fillSpeedups(std::vector<Record>& records) {
     for (Record& record : records) {
         for (const Record& seed : records) {
@@ -753,9 +809,9 @@ std::string driverText(const vk::GpuInfo& gpu) {
 }
 
 const char* const kRecordKeys[] = {
-    "path",          "vertices",           "targets",        "active_targets", "density",
-    "delta_format",  "median_ms",          "p95_ms",         "wall_median_ms", "updates_per_s",
-    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed"};
+    "path",          "vertices",           "targets",         "active_targets",  "density",
+    "delta_format",  "median_ms",          "p95_ms",          "wall_median_ms",  "updates_per_s",
+    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed", "device_fraction", "overhead_ms"};
 
 // The definitions at the top of this file, carried in the JSON so a result file explains itself.
 nlohmann::ordered_json definitionsJson(bool timestamps) {
@@ -776,6 +832,17 @@ nlohmann::ordered_json definitionsJson(bool timestamps) {
         {"speedup_vs_seed",
          "seed's median_ms / this median_ms at the same vertices, targets, "
          "active_targets and density; null without a seed run"},
+        {"device_copy_gbs",
+         "the device's roofline, in the same run: a compute kernel that reads the neutral "
+         "vertices and the active deltas of the GPU configuration at the largest N through "
+         "the uniform texel buffers the compute morph reads, and writes the vertices into a "
+         "storage buffer, with no arithmetic (XOR of the raw words); its bytes / its median "
+         "dispatch time"},
+        {"device_fraction",
+         "effective_gbs / device_copy_gbs, for vertex and compute; null elsewhere"},
+        {"overhead_ms",
+         "wall_median_ms - the unmorphed path's wall_median_ms at the same vertices, "
+         "targets, active_targets and density; null without an unmorphed run"},
     };
 }
 
@@ -793,8 +860,12 @@ nlohmann::ordered_json recordJson(const Record& r) {
     j["updates_per_s"] = r.updatesPerS;
     j["effective_gbs"] = r.effectiveGbs;
     j["bandwidth_fraction"] = r.bandwidthFraction;
-    j["speedup_vs_seed"] =
-        r.speedupVsSeed ? nlohmann::ordered_json(*r.speedupVsSeed) : nlohmann::ordered_json();
+    auto orNull = [](const std::optional<double>& value) {
+        return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json();
+    };
+    j["speedup_vs_seed"] = orNull(r.speedupVsSeed);
+    j["device_fraction"] = orNull(r.deviceFraction);
+    j["overhead_ms"] = orNull(r.overheadMs);
     return j;
 }
 
@@ -807,6 +878,21 @@ std::string jsonText(const BenchRun& run, const TriadResult& triad) {
                                         std::to_string(kTriadPasses) + " passes"},
                          {"array_mib", triad.arrayBytes >> 20},
                          {"threads", triad.threads}};
+    if (run.deviceCopy) {
+        const render::DeviceCopyResult& copy = *run.deviceCopy;
+        root["device_copy_gbs"] = copy.gigabytesPerSecond;
+        root["device_copy"] = {{"vertices", copy.vertices},
+                               {"terms", copy.terms},
+                               {"delta_format", toString(copy.format)},
+                               {"bytes", copy.bytes},
+                               {"median_ms", copy.medianMs},
+                               {"timestamps", copy.timestamps}};
+    } else {
+        root["device_copy_gbs"] = nullptr;
+        if (!run.deviceCopyError.empty()) {
+            root["device_copy"] = {{"error", run.deviceCopyError}};
+        }
+    }
     root["timestamps"] = run.timestamps;
     root["size"] = std::to_string(run.command.width) + "x" + std::to_string(run.command.height);
     root["repeat"] = run.command.repeat;
@@ -855,7 +941,8 @@ std::string csvField(const std::string& text) {
 }
 
 // device and driver first on every row, so each row stands alone when files are concatenated;
-// then the JSON record keys in order; speedup_vs_seed is empty where JSON has null.
+// then the JSON record keys in order; speedup_vs_seed, device_fraction and overhead_ms are empty
+// where JSON has null.
 std::string csvText(const BenchRun& run) {
     std::string text = "device,driver";
     for (const char* key : kRecordKeys) {
@@ -871,9 +958,15 @@ std::string csvText(const BenchRun& run) {
                       toString(r.format), r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS,
                       r.effectiveGbs, r.bandwidthFraction);
         text += prefix + row;
-        if (r.speedupVsSeed) {
-            std::snprintf(row, sizeof(row), "%.9g", *r.speedupVsSeed);
-            text += row;
+        // Empty where JSON has null.
+        const std::optional<double>* optional[] = {&r.speedupVsSeed, &r.deviceFraction,
+                                                   &r.overheadMs};
+        for (size_t i = 0; i < std::size(optional); ++i) {
+            text += i == 0 ? "" : ",";
+            if (*optional[i]) {
+                std::snprintf(row, sizeof(row), "%.9g", **optional[i]);
+                text += row;
+            }
         }
         text += "\n";
     }
@@ -888,21 +981,39 @@ void printTable(const BenchRun& run, const TriadResult& triad) {
     std::printf("memory bandwidth: %.2f GB/s (STREAM triad, %u threads, 3 x %llu MiB)\n",
                 run.bandwidthGbs, triad.threads,
                 static_cast<unsigned long long>(triad.arrayBytes >> 20));
+    if (run.deviceCopy) {
+        std::printf(
+            "device copy: %.2f GB/s (%u vertices x %u %s terms through texel buffers, "
+            "%.3f ms)\n",
+            run.deviceCopy->gigabytesPerSecond, run.deviceCopy->vertices, run.deviceCopy->terms,
+            toString(run.deviceCopy->format), run.deviceCopy->medianMs);
+    } else if (!run.deviceCopyError.empty()) {
+        std::printf("device copy: not measured: %s\n", run.deviceCopyError.c_str());
+    }
     std::printf("median/p95: %s; cpu and seed: host blend time\n",
                 run.timestamps ? "GPU timestamps (compute: dispatch; vertex, unmorphed: draw)"
                                : "no GPU timestamps on this device: GPU paths use wall time");
-    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s\n", "path", "N", "K",
-                "active", "density", "format", "median_ms", "p95_ms", "wall_ms", "Mupdates/s",
-                "eff_GB/s", "%bw", "vs_seed");
+    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s %6s %9s\n", "path", "N",
+                "K", "active", "density", "format", "median_ms", "p95_ms", "wall_ms", "Mupdates/s",
+                "eff_GB/s", "%bw", "vs_seed", "%dev", "over_ms");
     for (const Record& r : run.records) {
         char speedup[32] = "-";
         if (r.speedupVsSeed) {
             std::snprintf(speedup, sizeof(speedup), "%.2fx", *r.speedupVsSeed);
         }
-        std::printf("%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s\n",
-                    render::toString(r.path), r.vertices, r.targets, r.active, r.density,
-                    toString(r.format), r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS / 1e6,
-                    r.effectiveGbs, 100.0 * r.bandwidthFraction, speedup);
+        char device[32] = "-";
+        if (r.deviceFraction) {
+            std::snprintf(device, sizeof(device), "%.1f%%", 100.0 * *r.deviceFraction);
+        }
+        char overhead[32] = "-";
+        if (r.overheadMs) {
+            std::snprintf(overhead, sizeof(overhead), "%.3f", *r.overheadMs);
+        }
+        std::printf(
+            "%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s %6s %9s\n",
+            render::toString(r.path), r.vertices, r.targets, r.active, r.density,
+            toString(r.format), r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS / 1e6,
+            r.effectiveGbs, 100.0 * r.bandwidthFraction, speedup, device, overhead);
     }
     for (const QuantizationNote& q : run.quantization) {
         std::printf(
@@ -1107,6 +1218,8 @@ int runBench(const DeviceOptions& device, const BenchCommand& command) {
     }
     if (exitCode == kExitOk) {
         fillSpeedups(run.records);
+        measureRoofline(run);
+        fillFractions(run);
         printTable(run, triad);
         if ((!command.jsonPath.empty() &&
              !io::writeFileAtomically(command.jsonPath, jsonText(run, triad), &error)) ||

@@ -124,39 +124,88 @@ std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
     return create(context, instances, options, error);
 }
 
+namespace {
+
+// Whether host-visible buffers come out of the device-local heap (lavapipe, integrated GPUs,
+// ReBAR): only then do they count against it.
+bool hostVisibleIsDeviceLocal(const vk::Context& context) {
+    const uint32_t type = context.findMemoryType(
+        ~0u, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+        VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    if (type == UINT32_MAX) {
+        return false;
+    }
+    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
+    return (memory.memoryHeaps[memory.memoryTypes[type].heapIndex].flags &
+            VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0;
+}
+
+// The renderer's buffers and images other than the delta stores.
+struct OtherBuffers {
+    uint64_t deviceBytes = 0;
+    uint64_t hostBytes = 0;  // host visible
+    // What they take of the device-local heap.
+    uint64_t heapBytes(bool hostIsDeviceLocal) const {
+        return deviceBytes + (hostIsDeviceLocal ? hostBytes : 0);
+    }
+};
+
+// One instance of `vertexCount` vertices with `extraValues` morphed extra floats and
+// `targetCount` targets: its active list, morphed output, the CPU paths' vertex buffer and the
+// extras' output (MorphRenderer::init).
+void addInstance(OtherBuffers& buffers, uint64_t vertexCount, uint64_t targetCount,
+                 uint64_t extraValues, bool blendsOnHost) {
+    const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
+    buffers.hostBytes +=
+        MorphTargetBuffers::kActiveEntryBytes * (MORPH_MAX_ACTIVE_TARGETS + 3 * targetCount + 1);
+    buffers.deviceBytes += vertexBytes;
+    buffers.hostBytes += blendsOnHost ? vertexBytes : 0;
+    (blendsOnHost ? buffers.hostBytes : buffers.deviceBytes) +=
+        std::max<uint64_t>(extraValues, 1) * sizeof(float);
+}
+
+// The offscreen target: colour and depth at `samples`, the resolve image, the read-back buffer
+// and the camera's uniform block.
+void addFrame(OtherBuffers& buffers, uint64_t width, uint64_t height, uint64_t samples) {
+    const uint64_t pixelBytes = width * height * 4;
+    buffers.deviceBytes += pixelBytes * (2 * samples + (samples > 1 ? 1 : 0));
+    buffers.hostBytes += pixelBytes + sizeof(CameraUniforms);
+}
+
+}  // namespace
+
 bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
                                       uint64_t targetCount, std::string* error) {
-    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    const StoreLimits limits = storeLimits(context);
+    // Every buffer of a one-instance renderer on the path that needs most (the CPU paths' extra
+    // vertex buffer), with dense position-only f32 targets, one 12-byte texel per vertex and
+    // target (what bench generates). Device memory first: it is the one limit that splitting
+    // the store cannot work around.
     const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
-    if (vertexBytes > limits.maxStorageBufferRange) {
+    OtherBuffers other;
+    other.deviceBytes += vertexBytes + vertexCount * 6 * sizeof(uint32_t);  // neutral, indices
+    addInstance(other, vertexCount, targetCount, 0, true);
+    addFrame(other, 64, 64, 1);
+    const uint64_t deltaBytes = vertexCount * targetCount * 12;
+    const uint64_t otherBytes = other.heapBytes(hostVisibleIsDeviceLocal(context));
+    if (limits.heapBytes > 0 && deltaBytes + otherBytes > limits.heapBytes) {
+        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
+                 " vertices need " + std::to_string(deltaBytes + otherBytes) +
+                 " bytes of device memory (" + std::to_string(deltaBytes) + " of deltas, " +
+                 std::to_string(otherBytes) +
+                 " of vertices, indices, per-instance outputs and the frame), more than the " +
+                 std::to_string(limits.heapBytes) + " bytes of " + context.gpu().name;
+        return false;
+    }
+    if (vertexBytes > limits.maxStorageBytes) {
         *error = std::to_string(vertexCount) + " vertices need " + std::to_string(vertexBytes) +
                  " bytes of vertex storage, more than the " +
-                 std::to_string(limits.maxStorageBufferRange) + "-byte storage-buffer range of " +
+                 std::to_string(limits.maxStorageBytes) + "-byte storage-buffer range of " +
                  context.gpu().name;
         return false;
     }
-    // Dense position-only f32 targets, one 12-byte texel per vertex and target (what bench
-    // generates); MorphTargetBuffers::create checks the real mesh's layout exactly.
-    const uint64_t texels = vertexCount * targetCount;
-    if (texels > limits.maxTexelBufferElements) {
-        *error = std::to_string(texels) + " texels of dense position deltas (" +
-                 std::to_string(vertexCount) + " vertices, " + std::to_string(targetCount) +
-                 " targets) exceed the " + std::to_string(limits.maxTexelBufferElements) +
-                 "-texel buffer limit of " + context.gpu().name;
-        return false;
-    }
-    // The deltas, the neutral, the morphed output and the CPU paths' vertex buffer, against the
-    // largest device-local heap: an allocation beyond it would fail mid-upload instead.
-    const uint64_t neededBytes = texels * 12 + 3 * vertexBytes;
-    const uint64_t heapBytes = vk::largestDeviceLocalHeap(context);
-    if (heapBytes > 0 && neededBytes > heapBytes) {
-        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
-                 " vertices need " + std::to_string(neededBytes) +
-                 " bytes of device memory, more than the " + std::to_string(heapBytes) +
-                 " bytes of " + context.gpu().name;
-        return false;
-    }
-    return true;
+    // MorphTargetBuffers::create splits the real mesh's store the same way.
+    return splitDenseSlots(context, vertexCount, targetCount, 0, 12, error).has_value();
 }
 
 bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
@@ -183,10 +232,10 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             *error = "a mesh has no triangles to draw";
             return false;
         }
-        // The compute path reads the neutral vertices and writes its output as storage
-        // buffers, and so does the vertex path's capture for read-back.
+        // The compute path writes its output as a storage buffer, and so does the vertex
+        // path's capture for read-back.
         const uint64_t vertexBytes = uint64_t{mesh->vertexCount()} * sizeof(Vertex);
-        const uint64_t maxRange = mContext.properties().limits.maxStorageBufferRange;
+        const uint64_t maxRange = storeLimits(mContext).maxStorageBytes;
         if (vertexBytes > maxRange) {
             *error = std::to_string(mesh->vertexCount()) + " vertices need " +
                      std::to_string(vertexBytes) + " bytes of vertex storage, more than the " +
@@ -206,6 +255,22 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         }
     }
 
+    // Every buffer besides the delta stores, counted before the first allocation; each store
+    // then checks its deltas with these and the stores before it against the heap.
+    OtherBuffers other;
+    std::vector<const MorphMesh*> distinctMeshes;
+    for (const MorphMesh* mesh : instances) {
+        if (std::find(distinctMeshes.begin(), distinctMeshes.end(), mesh) == distinctMeshes.end()) {
+            distinctMeshes.push_back(mesh);
+            other.deviceBytes += uint64_t{mesh->vertexCount()} * sizeof(Vertex) +
+                                 mesh->triangleIndices.size() * sizeof(uint32_t);
+        }
+        addInstance(other, mesh->vertexCount(), mesh->targetCount(),
+                    extraAttributeOffsets(*mesh).back(), blendsOnHost());
+    }
+    addFrame(other, mOptions.width, mOptions.height, mOptions.multisample ? 4 : 1);
+    uint64_t plannedBytes = other.heapBytes(hostVisibleIsDeviceLocal(mContext));
+
     for (const MorphMesh* mesh : instances) {
         size_t meshIndex = 0;
         while (meshIndex < mMeshes.size() && mMeshes[meshIndex].mesh != mesh) {
@@ -217,11 +282,12 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             // Only the GPU paths read deltas on the device; the others need the weights' side.
             const bool gpuMorph =
                 mOptions.path == MorphPath::Vertex || mOptions.path == MorphPath::Compute;
-            gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
-                                                     mOptions.targetStorage, error, gpuMorph);
+            gpu.targets = MorphTargetBuffers::create(
+                mContext, mCommands, *mesh, mOptions.targetStorage, error, gpuMorph, plannedBytes);
             if (!gpu.targets) {
                 return false;
             }
+            plannedBytes += gpu.targets->deltaBytes();
             if (mOptions.path == MorphPath::Cpu) {
                 gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
             }

@@ -275,7 +275,7 @@ DenseTexel denseTexelFormat(const vk::Context& context, DeltaFormat format) {
 
 std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     const vk::Context& context, vk::CommandRunner& commands, const MorphMesh& mesh,
-    TargetStorage storage, std::string* error, bool uploadDeltas) {
+    TargetStorage storage, std::string* error, bool uploadDeltas, uint64_t otherDeviceBytes) {
     MorphTargetBuffers result;
     const uint32_t vertexCount = mesh.vertexCount();
     const uint32_t targetCount = mesh.targetCount();
@@ -393,16 +393,19 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         (densePositionTexels + denseNormalTexels + sparseEntries + sparseNormalTexels) *
             texelBytes +
         (sparseIndexTexels + extras.values + extras.deltaValues) * 4;
-    const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
+    const uint64_t otherBytes =
+        otherDeviceBytes != 0 ? otherDeviceBytes : uint64_t{vertexCount} * sizeof(Vertex);
     if (!uploadDeltas) {
         result.mDeltaBytes = 0;
         densePositionSlots = denseNormalSlots = 0;
         sparseEntries = sparseNormalTexels = sparseIndexTexels = 0;
-    } else if (limits.heapBytes != 0 && result.mDeltaBytes + neutralBytes > limits.heapBytes) {
+    } else if (limits.heapBytes != 0 && result.mDeltaBytes + otherBytes > limits.heapBytes) {
         *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
-                 " vertices need " + std::to_string(result.mDeltaBytes + neutralBytes) +
-                 " bytes of device memory, more than the " + std::to_string(limits.heapBytes) +
-                 " bytes of " + context.gpu().name;
+                 " vertices need " + std::to_string(result.mDeltaBytes + otherBytes) +
+                 " bytes of device memory (" + std::to_string(result.mDeltaBytes) + " of deltas, " +
+                 std::to_string(otherBytes) +
+                 " of vertices, indices, per-instance outputs and the frame), more than the " +
+                 std::to_string(limits.heapBytes) + " bytes of " + context.gpu().name;
         return std::nullopt;
     }
 

@@ -89,7 +89,7 @@ struct StoreShape {
     uint32_t denseViews = 1;
     uint32_t slotsPerView = MORPH_SLOT_NONE;
     bool operator==(const StoreShape&) const = default;
-    // Sets the MORPH_SPEC_* constants of the store (ids 3 to 9).
+    // Sets the store's MORPH_SPEC_* constants (DELTA_FORMAT to SLOTS_PER_VIEW).
     void specialize(vk::SpecializationConstants& constants) const;
 };
 
@@ -101,11 +101,14 @@ public:
     // device's memory or the views the shaders have, or if an extra attribute is malformed
     // (components outside 1..4, arrays of the wrong size). With `uploadDeltas` false (paths that
     // morph on the CPU) only the weights' side and the extra table are set up: the same push
-    // constants, no delta memory.
+    // constants, no delta memory. `otherDeviceBytes`: what the caller's other buffers take of
+    // the same heap (the renderer counts them all before it allocates any); 0 counts the
+    // neutral vertices alone.
     static std::optional<MorphTargetBuffers> create(const vk::Context& context,
                                                     vk::CommandRunner& commands,
                                                     const MorphMesh& mesh, TargetStorage storage,
-                                                    std::string* error, bool uploadDeltas = true);
+                                                    std::string* error, bool uploadDeltas = true,
+                                                    uint64_t otherDeviceBytes = 0);
 
     // The descriptor bindings this scheme reads, for the stages given, and how many of each
     // descriptor type one set holds (for pool sizes).

@@ -1,8 +1,10 @@
 // `vkmorph bench` through the real binary with --validation: the contract of its outputs (JSON
 // keys, one record per configuration, CSV, plot), skipped configurations and bench FILE. Times
-// are checked to be positive and finite only: benchmarks are not tests, nothing here asserts a
-// speed. The triad runs on small arrays (VKMORPH_BENCH_TRIAD_MIB) to keep the tests quick.
+// are checked to be positive and finite, and the derived fields to follow from them exactly:
+// benchmarks are not tests, nothing here asserts a speed. The triad runs on small arrays
+// (VKMORPH_BENCH_TRIAD_MIB) to keep the tests quick.
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <tuple>
 
@@ -18,9 +20,9 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 const std::vector<std::string> kRecordKeys = {
-    "path",          "vertices",           "targets",        "active_targets", "density",
-    "delta_format",  "median_ms",          "p95_ms",         "wall_median_ms", "updates_per_s",
-    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed"};
+    "path",          "vertices",           "targets",         "active_targets",  "density",
+    "delta_format",  "median_ms",          "p95_ms",          "wall_median_ms",  "updates_per_s",
+    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed", "device_fraction", "overhead_ms"};
 
 class CliBenchTest : public CliGpuTest {
 protected:
@@ -56,6 +58,46 @@ protected:
             }
             EXPECT_GE(record["p95_ms"].get<double>(), record["median_ms"].get<double>());
         }
+    }
+
+    // device_fraction and overhead_ms as the record's own fields and the run's others give
+    // them: effective_gbs / device_copy_gbs on the GPU paths (null elsewhere), and wall_median_ms
+    // minus the unmorphed record's at the same vertices, targets, active targets and density
+    // (null without one). Returns how many records had an overhead.
+    static size_t expectDerivedFieldsRecomputed(const Json& root) {
+        size_t overheads = 0;
+        for (const Json& record : root["results"]) {
+            SCOPED_TRACE(record.dump());
+            const std::string path = record["path"].get<std::string>();
+            if (path == "vertex" || path == "compute") {
+                EXPECT_TRUE(root["device_copy_gbs"].is_number());
+                EXPECT_TRUE(record["device_fraction"].is_number());
+                EXPECT_DOUBLE_EQ(
+                    record["device_fraction"].get<double>(),
+                    record["effective_gbs"].get<double>() / root["device_copy_gbs"].get<double>());
+            } else {
+                EXPECT_TRUE(record["device_fraction"].is_null());
+            }
+            const Json* floor = nullptr;
+            for (const Json& other : root["results"]) {
+                if (other["path"] == "unmorphed" && other["vertices"] == record["vertices"] &&
+                    other["targets"] == record["targets"] &&
+                    other["active_targets"] == record["active_targets"] &&
+                    other["density"] == record["density"]) {
+                    floor = &other;
+                }
+            }
+            if (!floor) {
+                EXPECT_TRUE(record["overhead_ms"].is_null());
+                continue;
+            }
+            ++overheads;
+            EXPECT_TRUE(record["overhead_ms"].is_number());
+            EXPECT_DOUBLE_EQ(
+                record["overhead_ms"].get<double>(),
+                record["wall_median_ms"].get<double>() - (*floor)["wall_median_ms"].get<double>());
+        }
+        return overheads;
     }
 };
 
@@ -103,6 +145,17 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
     }
     EXPECT_EQ(seen, expected);
     EXPECT_EQ(root["results"].size(), expected.size());
+    EXPECT_EQ(expectDerivedFieldsRecomputed(root), expected.size());
+
+    // The roofline: the compute configuration at the largest N that moves the most bytes, N =
+    // 4000 with 5 f32 terms: 24 B of neutral and 24 B of output per vertex, 12 B per delta.
+    const Json& copy = root["device_copy"];
+    EXPECT_EQ(copy["vertices"], 4000);
+    EXPECT_EQ(copy["terms"], 5);
+    EXPECT_EQ(copy["delta_format"], "f32");
+    EXPECT_EQ(copy["bytes"], 4000 * (48 + 5 * 12));
+    EXPECT_DOUBLE_EQ(root["device_copy_gbs"].get<double>(),
+                     copy["bytes"].get<double>() / (copy["median_ms"].get<double>() * 1e6));
 
     const std::string csvText = readFile(csv);
     std::string header = "device,driver";
@@ -112,6 +165,24 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
     EXPECT_EQ(csvText.substr(0, csvText.find('\n')), header);
     EXPECT_EQ(static_cast<size_t>(std::count(csvText.begin(), csvText.end(), '\n')),
               expected.size() + 1);
+    // The new columns come last, as %.9g of the JSON values (empty where JSON has null).
+    size_t row = csvText.find('\n') + 1;
+    for (const Json& record : root["results"]) {
+        const std::string line = csvText.substr(row, csvText.find('\n', row) - row);
+        row = csvText.find('\n', row) + 1;
+        auto field = [](const Json& value) {
+            if (value.is_null()) {
+                return std::string();
+            }
+            char text[64];
+            std::snprintf(text, sizeof(text), "%.9g", value.get<double>());
+            return std::string(text);
+        };
+        EXPECT_EQ(line.substr(line.size() - (field(record["device_fraction"]).size() + 1 +
+                                             field(record["overhead_ms"]).size())),
+                  field(record["device_fraction"]) + "," + field(record["overhead_ms"]))
+            << line;
+    }
     const std::string png = readFile(plot);
     ASSERT_GE(png.size(), 8u);
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -125,6 +196,9 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const Json root = readJson(json);
     expectWellFormedRecords(root);
+    // No unmorphed run: no overhead; the roofline still measured for the vertex path.
+    EXPECT_EQ(expectDerivedFieldsRecomputed(root), 0u);
+    EXPECT_EQ(root["device_copy"]["terms"], 3);
     std::set<std::pair<int, int>> seen;
     for (const Json& record : root["results"]) {
         EXPECT_TRUE(record["speedup_vs_seed"].is_null()) << record.dump();
@@ -136,9 +210,10 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
 
 TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason) {
     const fs::path json = mDir / "bench.json";
-    // 1e6 vertices x 4096 targets: 4.1e9 position deltas, far beyond the texel-buffer limit of
-    // any device (2^27 texels on lavapipe); it must be skipped before the mesh is built, and the
-    // small one still runs.
+    // 1e6 vertices x 4096 targets: 4.1e9 position deltas, 49 GB, beyond the memory of any
+    // device this runs on (and the texel views the shaders have); it must be skipped before the
+    // mesh is built, for the one reason that cannot be worked around, memory, and the small one
+    // still runs.
     const RunResult r = bench({"--vertices", "1000,1e6", "--targets", "4096", "--active", "1",
                                "--paths", "vertex", "--repeat", "1", "--json", json.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -148,9 +223,11 @@ TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason
     EXPECT_EQ(root["results"][0]["vertices"], 1000);
     ASSERT_EQ(root["skipped"].size(), 1u);
     EXPECT_EQ(root["skipped"][0]["vertices"], 1000000);
-    EXPECT_NE(root["skipped"][0]["reason"].get<std::string>().find("texel buffer limit"),
-              std::string::npos)
-        << root["skipped"].dump();
+    const std::string reason = root["skipped"][0]["reason"].get<std::string>();
+    EXPECT_EQ(reason.rfind("4096 targets x 1000000 vertices need ", 0), 0u) << reason;
+    EXPECT_NE(reason.find(" bytes of device memory (49152000000 of deltas, "), std::string::npos)
+        << reason;
+    EXPECT_NE(reason.find("more than the "), std::string::npos) << reason;
     EXPECT_NE(r.out.find("skipped vertex N=1000000"), std::string::npos) << r.out;
 }
 
