@@ -421,6 +421,21 @@ size_t runsPerMesh(const BenchCommand& command) {
     return runs;
 }
 
+// Bytes per delta of the smallest store a GPU path of the run keeps on the device; 0 when no
+// path stores deltas there.
+uint32_t smallestDeviceStore(const BenchCommand& command) {
+    uint32_t smallest = 0;
+    for (MorphPath path : command.paths) {
+        for (DeltaFormat format : command.deltaFormats) {
+            if (!runsOnF32Only(path)) {
+                const uint32_t bytes = storedDeltaBytes(format);
+                smallest = smallest == 0 ? bytes : std::min(smallest, bytes);
+            }
+        }
+    }
+    return smallest;
+}
+
 std::string describeConfig(MorphPath path, uint32_t n, uint32_t k, double density,
                            DeltaFormat format) {
     char text[160];
@@ -462,9 +477,13 @@ void runGenerated(BenchRun& run) {
                 if (actives.empty()) {
                     continue;  // every --active value exceeds this K
                 }
-                // The renderer's own limits first: its reason names the device limit.
+                // The renderer's own limits first: its reason names the device limit. The
+                // smallest store the GPU paths will try (a larger one that does not fit is
+                // skipped when its renderer refuses it).
                 std::string reason;
-                if (!render::MorphRenderer::checkDeviceLimits(run.context, n, k, &reason)) {
+                if (!render::MorphRenderer::checkDeviceLimits(run.context, n, k,
+                                                              smallestDeviceStore(command),
+                                                              &reason)) {
                     skipAll(reason);
                     continue;
                 }

@@ -362,6 +362,8 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
     }
 
     mWeights.assign(mTargetCount, 0.0f);
+    mPrevious.assign(mTargetCount, 0.0f);
+    mTileList.resize(mTiles.size());
     mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
     mWorkers.reserve(mThreadCount - 1);
     for (unsigned worker = 1; worker < mThreadCount; ++worker) {
@@ -380,13 +382,53 @@ CpuMorph::~CpuMorph() {
     }
 }
 
+namespace {
+
+// `weights` zero-padded (or cut) to out.size(); returns how many are positive.
+uint32_t copyWeights(std::span<const float> weights, std::vector<float>& out) {
+    const size_t given = std::min(weights.size(), out.size());
+    std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given), out.begin());
+    std::fill(out.begin() + static_cast<std::ptrdiff_t>(given), out.end(), 0.0f);
+    return static_cast<uint32_t>(
+        std::count_if(out.begin(), out.end(), [](float w) { return w > 0.0f; }));
+}
+
+}  // namespace
+
 void CpuMorph::blend(std::span<const float> weights, Vertex* out) {
-    const size_t given = std::min<size_t>(weights.size(), mTargetCount);
-    std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given),
-              mWeights.begin());
-    std::fill(mWeights.begin() + static_cast<std::ptrdiff_t>(given), mWeights.end(), 0.0f);
-    mPositiveWeightCount = static_cast<uint32_t>(
-        std::count_if(mWeights.begin(), mWeights.end(), [](float w) { return w > 0.0f; }));
+    mPositiveWeightCount = copyWeights(weights, mWeights);
+    for (size_t t = 0; t < mTiles.size(); ++t) {
+        mTileList[t] = static_cast<uint32_t>(t);
+    }
+    mListedTiles = mTiles.size();
+    run(out);
+}
+
+void CpuMorph::blendOver(std::span<const float> weights, std::span<const float> previous,
+                         Vertex* out) {
+    mPositiveWeightCount = copyWeights(weights, mWeights);
+    const bool previousPositive = copyWeights(previous, mPrevious) > 0;
+    // A tile that no active target (now or before) moves holds neutral-derived values that
+    // depend on the weights only through whether some weight is positive, and only where its
+    // neutral has a -0.0 component (blendTile's + 0.0f): unless that changed, it is unchanged.
+    mListedTiles = 0;
+    for (size_t t = 0; t < mTiles.size(); ++t) {
+        const Tile& tile = mTiles[t];
+        bool moved = (tile.neutralPositionHasNegativeZero || tile.neutralNormalHasNegativeZero) &&
+                     previousPositive != (mPositiveWeightCount > 0);
+        for (uint32_t e = 0; e < tile.storedTargetCount && !moved; ++e) {
+            const uint32_t k = mTileTargets[tile.firstTarget + e].target;
+            moved = mWeights[k] != 0.0f || mPrevious[k] != 0.0f;
+        }
+        if (moved) {
+            mTileList[mListedTiles++] = static_cast<uint32_t>(t);
+        }
+    }
+    run(out);
+}
+
+void CpuMorph::run(Vertex* out) {
+    mNextTile.store(0, std::memory_order_relaxed);
     {
         // The mutex also publishes mWeights and mOut to the workers.
         std::lock_guard lock(mMutex);
@@ -419,15 +461,23 @@ void CpuMorph::workerLoop(unsigned worker) {
     }
 }
 
-// Static contiguous ranges: each thread streams its own part of the layout front to back, which
-// keeps the hardware prefetcher on one stream per core.
+// Each thread takes the next run of kTilesPerTake listed tiles (in increasing order) until none
+// is left: within a run it streams the layout front to back, which keeps the hardware
+// prefetcher on one stream per core, and a thread that the host deschedules (the 2-vCPU VM
+// this was measured on often loses its second core for milliseconds) leaves its share to the
+// other instead of holding up the frame. Static halves made a blend of a few tiles vary by 2x.
 void CpuMorph::blendTiles(unsigned worker) {
-    const size_t tileCount = mTiles.size();
-    const size_t begin = tileCount * worker / mThreadCount;
-    const size_t end = tileCount * (worker + 1) / mThreadCount;
+    constexpr size_t kTilesPerTake = 4;
     float* scratch = mScratch.get() + kScratchSkewFloats + worker * kScratchFloatsPerThread;
-    for (size_t t = begin; t < end; ++t) {
-        blendTile(mTiles[t], scratch);
+    for (;;) {
+        const size_t begin = mNextTile.fetch_add(kTilesPerTake, std::memory_order_relaxed);
+        if (begin >= mListedTiles) {
+            return;
+        }
+        const size_t end = std::min(begin + kTilesPerTake, mListedTiles);
+        for (size_t t = begin; t < end; ++t) {
+            blendTile(mTiles[mTileList[t]], scratch);
+        }
     }
 }
 

@@ -17,6 +17,7 @@
 // lanes run across vertices, never across one vertex's targets, so no sum is re-associated.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -52,6 +53,11 @@ public:
     // morphStaysFinite requires of every path): an infinite weight times a zero delta is NaN in
     // the reference, and this path skips zero deltas. Not reentrant: one blend at a time.
     void blend(std::span<const float> weights, Vertex* out);
+    // The same, where `out` holds the blend of `previous` (the weights of the last blend into
+    // it): tiles that no target with a nonzero weight in either moves hold what this blend
+    // would write there already, and are left alone. A frame of small shapes on a big mesh then
+    // costs the tiles they move, not N. The result is blend(weights, out)'s, bit for bit.
+    void blendOver(std::span<const float> weights, std::span<const float> previous, Vertex* out);
 
     // The bytes this blend must move for these weights: neutral read + the stored deltas of the
     // active (nonzero-weight) targets + output written. For benchmarks (effective bandwidth).
@@ -96,6 +102,7 @@ private:
     };
     using AlignedFloats = std::unique_ptr<float[], FloatsDeleter>;
 
+    void run(Vertex* out);
     void blendTiles(unsigned worker);
     void blendTile(const Tile& tile, float* scratch) const;
     void workerLoop(unsigned worker);
@@ -114,6 +121,10 @@ private:
     std::vector<float> mWeights;  // mTargetCount entries, zero-padded
     uint32_t mPositiveWeightCount = 0;
     Vertex* mOut = nullptr;
+    std::vector<uint32_t> mTileList;  // the tiles this blend writes, into mTiles
+    size_t mListedTiles = 0;
+    std::atomic<size_t> mNextTile{0};  // into mTileList: the next run of tiles to take
+    std::vector<float> mPrevious;      // blendOver's previous weights, zero-padded
 
     AlignedFloats mScratch;  // one tile's running sums per thread
 

@@ -175,23 +175,24 @@ void addFrame(OtherBuffers& buffers, uint64_t width, uint64_t height, uint64_t s
 }  // namespace
 
 bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
-                                      uint64_t targetCount, std::string* error) {
+                                      uint64_t targetCount, uint32_t deltaBytes,
+                                      std::string* error) {
     const StoreLimits limits = storeLimits(context);
     // Every buffer of a one-instance renderer on the path that needs most (the CPU paths' extra
-    // vertex buffer), with dense position-only f32 targets, one 12-byte texel per vertex and
-    // target (what bench generates). Device memory first: it is the one limit that splitting
-    // the store cannot work around.
+    // vertex buffer), with dense position-only targets, one texel per vertex and target (what
+    // bench generates). Device memory first: it is the one limit that splitting the store
+    // cannot work around.
     const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
     OtherBuffers other;
     other.deviceBytes += vertexBytes + vertexCount * 6 * sizeof(uint32_t);  // neutral, indices
     addInstance(other, vertexCount, targetCount, 0, true);
     addFrame(other, 64, 64, 1);
-    const uint64_t deltaBytes = vertexCount * targetCount * 12;
+    const uint64_t storeBytes = vertexCount * targetCount * deltaBytes;
     const uint64_t otherBytes = other.heapBytes(hostVisibleIsDeviceLocal(context));
-    if (limits.heapBytes > 0 && deltaBytes + otherBytes > limits.heapBytes) {
+    if (limits.heapBytes > 0 && storeBytes + otherBytes > limits.heapBytes) {
         *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
-                 " vertices need " + std::to_string(deltaBytes + otherBytes) +
-                 " bytes of device memory (" + std::to_string(deltaBytes) + " of deltas, " +
+                 " vertices need " + std::to_string(storeBytes + otherBytes) +
+                 " bytes of device memory (" + std::to_string(storeBytes) + " of deltas, " +
                  std::to_string(otherBytes) +
                  " of vertices, indices, per-instance outputs and the frame), more than the " +
                  std::to_string(limits.heapBytes) + " bytes of " + context.gpu().name;
@@ -205,7 +206,9 @@ bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t verte
         return false;
     }
     // MorphTargetBuffers::create splits the real mesh's store the same way.
-    return splitDenseSlots(context, vertexCount, targetCount, 0, 12, error).has_value();
+    return deltaBytes == 0 ||
+           splitDenseSlots(context, vertexCount, targetCount, 0, deltaBytes == 12 ? 12 : 8, error)
+               .has_value();
 }
 
 bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
@@ -324,6 +327,7 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
                                                 VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
                                                 VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                                             vk::MemoryKind::DeviceLocal);
+        instance.blendedWeights.assign(mesh->targetCount(), 0.0f);
         if (blendsOnHost()) {
             // TRANSFER_SRC: readBackMorph copies it back on the device.
             instance.cpuVertices = vk::createBuffer(
@@ -720,14 +724,23 @@ Image MorphRenderer::renderFrame(std::span<const float> weights, const glm::mat4
     return renderFrame(std::span<const InstanceFrame>(&frame, 1));
 }
 
-void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
-                                Vertex* out) const {
+void MorphRenderer::blendOnHost(InstanceGpu& instance, std::span<const float> weights) {
     const MeshGpu& mesh = mMeshes[instance.mesh];
     const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
+    Vertex* out = static_cast<Vertex*>(instance.cpuVertices.mapped());
     if (mOptions.path == MorphPath::Seed) {
         blendSeed(*mesh.mesh, weights.data(), count, out);
     } else {
-        mesh.cpuMorph->blend(weights, out);
+        // Only this instance's blends write its buffer, so it holds the last one's result.
+        if (instance.blended) {
+            mesh.cpuMorph->blendOver(weights, instance.blendedWeights, out);
+        } else {
+            mesh.cpuMorph->blend(weights, out);
+        }
+        std::fill(std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(count),
+                            instance.blendedWeights.begin()),
+                  instance.blendedWeights.end(), 0.0f);
+        instance.blended = true;
     }
     // The extra attributes through the reference itself (their cost is small beside the
     // positions'), into the buffer mesh.vert reads.
@@ -875,8 +888,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
         if (blendsOnHost()) {
             // The previous frame's fence was waited for, so nothing reads this buffer now.
             const auto start = std::chrono::steady_clock::now();
-            blendOnHost(instance, frames[i].weights,
-                        static_cast<Vertex*>(instance.cpuVertices.mapped()));
+            blendOnHost(mInstances[i], frames[i].weights);
             mLastTimings.hostMorphMs +=
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
@@ -1013,7 +1025,7 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
     if (blendsOnHost()) {
         // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
         // submitted work uses it now (every submission is waited for).
-        blendOnHost(instance, weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
+        blendOnHost(mInstances[instanceIndex], weights);
     }
     VkCommandBuffer cmd = mCommands.begin();
     if (blendsOnHost()) {

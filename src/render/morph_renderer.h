@@ -125,9 +125,11 @@ public:
 
     // Whether meshes of this size fit the device's limits and memory, checked from the sizes
     // alone so a caller (bench) can ask before it builds the mesh. Assumes dense position-only
-    // f32 targets; create() checks the real mesh's layout exactly, with the same wording.
+    // targets of `deltaBytes` per stored delta (core::storedDeltaBytes; 0 where no path stores
+    // deltas on the device); create() checks the real mesh's layout exactly, with the same
+    // wording.
     static bool checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
-                                  uint64_t targetCount, std::string* error);
+                                  uint64_t targetCount, uint32_t deltaBytes, std::string* error);
 
     // One frame: morph every instance, draw them all, and read back the resolved RGBA8 image.
     // frames.size() must equal the instance count.
@@ -184,6 +186,10 @@ private:
         vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
         vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu/Seed path writes per frame
         vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu/Seed paths)
+        // The Cpu path: the weights whose blend cpuVertices holds (K entries, sized at create),
+        // once it holds one, so a frame rewrites only the tiles that change (CpuMorph::blendOver).
+        std::vector<float> blendedWeights;
+        bool blended = false;
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
@@ -245,8 +251,7 @@ private:
     bool blendsOnHost() const {
         return mOptions.path == MorphPath::Cpu || mOptions.path == MorphPath::Seed;
     }
-    void blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
-                     Vertex* out) const;
+    void blendOnHost(InstanceGpu& instance, std::span<const float> weights);
     const MorphMesh& meshOf(const InstanceGpu& instance) const {
         return *mMeshes[instance.mesh].mesh;
     }

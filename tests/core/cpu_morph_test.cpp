@@ -347,6 +347,51 @@ TEST(CpuMorphTest, SparseTargetsMatchTheReferenceAndTheDenseFormBitForBit) {
     }
 }
 
+// blendOver leaves the tiles that no target active now or before moves: over a sequence of
+// frames into one buffer, each frame equals the reference bit for bit, also where a target
+// stops moving (its tiles go back to the neutral), where zero weights of both signs come and
+// go, and where the only change is whether some weight is positive (a tile whose neutral has a
+// -0.0 then changes although no target moves it).
+TEST(CpuMorphTest, BlendOverThePreviousFrameEqualsTheReferenceEveryFrame) {
+    std::mt19937 rng(77);
+    // Six regional targets, each over its own tile or two, of a mesh of eight tiles; -0.0
+    // neutral components in the tiles no target moves.
+    const uint32_t n = 8 * kTile - 5;
+    std::vector<TargetShape> shapes(6, TargetShape::PositionOnlyRegion);
+    shapes[1] = shapes[4] = TargetShape::Region;
+    MorphMesh mesh = randomMesh(n, shapes, {}, rng);
+    for (uint32_t k = 0; k < shapes.size(); ++k) {
+        const MorphMesh regional = randomMesh(n, std::vector<TargetShape>{shapes[k]},
+                                              {k * kTile, k * kTile + kTile + 9}, rng);
+        mesh.targets[k].deltas = regional.targets[0].deltas;
+    }
+    for (uint32_t i = 6 * kTile; i < n; i += 3) {
+        mesh.neutral[i].position.x = -0.0f;
+        mesh.neutral[i].normal.z = -0.0f;
+    }
+    CpuMorph morph(mesh, 2);
+    std::vector<Vertex> out(n);
+    std::vector<float> previous(mesh.targetCount(), 0.0f);
+    morph.blend(previous, out.data());
+    const std::vector<std::vector<float>> frames = {
+        {0.5f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f},  {0.0f, -0.7f, 0.0f, 0.0f, 0.0f, 0.0f},
+        {0.0f, -0.7f, 0.0f, 0.0f, 0.0f, 0.3f}, {0.2f, 0.0f, -0.0f, 0.9f, 0.0f, 0.0f},
+        {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f},  {0.0f, 0.0f, 0.0f, 0.0f, -0.4f, 0.0f},
+        {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f},  {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.8f},
+        {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, -0.8f}};
+    for (size_t f = 0; f < frames.size(); ++f) {
+        morph.blendOver(frames[f], previous, out.data());
+        EXPECT_EQ(countDifferences(out, reference(mesh, frames[f]), "frame " + std::to_string(f)),
+                  0u);
+        previous = frames[f];
+    }
+    // A target's weight of -0.0 or 0.0 moves nothing: the previous frame's values stay, which
+    // are the reference's.
+    const std::vector<float> zeros = {-0.0f, 0.0f, 0.0f, 0.0f, 0.0f, -0.8f};
+    morph.blendOver(zeros, previous, out.data());
+    EXPECT_EQ(countDifferences(out, reference(mesh, frames.back()), "zero weights"), 0u);
+}
+
 // The case the covered-vertex rule is for: a vertex listed by the only positive-weight target,
 // with a -0.0 neutral and a -0.0 delta, keeps -0.0 (-0 + -0); one that target does not list
 // turns +0.0.
