@@ -1,9 +1,10 @@
 cmake_minimum_required(VERSION 3.22)
 project(vkmorph VERSION 0.1.0 LANGUAGES CXX)
 
-# Layers, arrows pointing down only (see docs in README.md):
-#   app (vkmorph executable) -> morph_render -> morph_vk -> Vulkan
-#                            -> morph_io -> morph_core (GLM only)
+# Layers, arrows pointing down only (see docs in README.md); no two libraries need each other:
+#   morph_cli (vkmorph executable) -> morph_view, morph_bench -> morph_app
+#   morph_app -> morph_render -> morph_vk -> Vulkan
+#             -> morph_io -> morph_core (GLM only)
 # so core and io tests build and pass on a machine without Vulkan.
 
 set(CMAKE_CXX_STANDARD 20)
@@ -201,13 +202,12 @@ target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}
 target_link_libraries(morph_render PUBLIC morph_vk morph_core)
 
 vkmorph_library(morph_app
-    src/app/cli.cpp
+    src/app/exit_status.cpp
+    src/app/file_names.cpp
     src/app/morph_source.cpp
     src/app/obj_source.cpp
     src/app/scene_source.cpp
     src/app/gltf_source.cpp
-    src/app/source_options.cpp
-    src/app/view_options.cpp
     src/app/command_support.cpp
     src/app/animation_output.cpp
     src/app/progress.cpp
@@ -215,11 +215,22 @@ vkmorph_library(morph_app
     src/app/export_command.cpp
     src/app/plan_command.cpp
     src/app/info_command.cpp
-    src/app/diff_command.cpp
-    src/app/bench_command.cpp
-    src/app/stream_bandwidth.cpp)
-target_link_libraries(morph_app PUBLIC morph_render morph_io CLI11::CLI11
-    PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+    src/app/diff_command.cpp)
+target_link_libraries(morph_app PUBLIC morph_render morph_io PRIVATE Threads::Threads)
+
+# The bench: its sweeps, the STREAM measurement and its reports, over the app's input model and
+# the renderer.
+vkmorph_library(morph_bench
+    src/bench/bench_command.cpp
+    src/bench/bench_record.cpp
+    src/bench/measure.cpp
+    src/bench/generated_sweep.cpp
+    src/bench/file_bench.cpp
+    src/bench/json_report.cpp
+    src/bench/table_report.cpp
+    src/bench/plot_report.cpp
+    src/bench/stream_bandwidth.cpp)
+target_link_libraries(morph_bench PUBLIC morph_app PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 # `view`: GLFW and Dear ImGui from Debian (libglfw3-dev, libimgui-dev). The package ships
 # libimgui.a and the backends' headers; the GLFW and Vulkan backends themselves come as example
@@ -247,22 +258,29 @@ target_include_directories(morph_imgui_backends SYSTEM PUBLIC
     ${VKMORPH_IMGUI_INCLUDE} ${VKMORPH_IMGUI_INCLUDE}/backends)
 target_link_libraries(morph_imgui_backends PUBLIC ${VKMORPH_IMGUI_LIBRARY} glfw Vulkan::Vulkan)
 
-# The window's code is the app layer's (it uses the command helpers, and cli.cpp runs it), in a
-# library of its own so that only it sees the ImGui and GLFW headers. The two static libraries
-# refer to each other; CMake repeats them on the link line.
+# The window: `view` over the app's input model and command helpers, in a library of its own so
+# that only it sees the ImGui and GLFW headers.
 vkmorph_library(morph_view
-    src/app/view/view_command.cpp
     src/app/view/viewer.cpp
     src/app/view/presenter.cpp
     src/app/view/window.cpp
     src/app/view/orbit_camera.cpp
     src/app/view/view_script.cpp)
 target_link_libraries(morph_view PUBLIC morph_app PRIVATE morph_imgui_backends)
-target_link_libraries(morph_app PUBLIC morph_view)
 
-add_executable(vkmorph src/app/main.cpp)
+# The command line, the only user of CLI11: every command's options, parsed into the plain
+# structs that the app, view and bench run functions take.
+vkmorph_library(morph_cli
+    src/cli/command_line.cpp
+    src/cli/input_options.cpp
+    src/cli/command_options.cpp
+    src/cli/bench_options.cpp
+    src/cli/number_list.cpp)
+target_link_libraries(morph_cli PUBLIC morph_app morph_view morph_bench PRIVATE CLI11::CLI11)
+
+add_executable(vkmorph src/cli/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})
-target_link_libraries(vkmorph PRIVATE morph_app)
+target_link_libraries(vkmorph PRIVATE morph_cli)
 
 # The asset generators: their committed output lives in assets/ (see tools/make_assets.cpp and
 # tools/make_gltf_assets.cpp).

@@ -46,6 +46,15 @@ std::optional<uint64_t> frameNumberOf(const std::string& name) {
     return number;
 }
 
+// A y4m writer's step, its failure named by the option where the video goes to standard output
+// (a file's error names the file).
+bool y4mResult(const io::Y4mWriter& y4m, bool ok, std::string* error) {
+    if (!ok && y4m.toStandardOutput()) {
+        *error = "--y4m -: " + *error;
+    }
+    return ok;
+}
+
 }  // namespace
 
 FrameSpan frameSpan(const RenderCommand& command, uint32_t frameCount) {
@@ -136,7 +145,7 @@ AnimationOutputs::AnimationOutputs(const RenderCommand& command, const FrameSpan
 }
 
 bool AnimationOutputs::open(std::string* error) {
-    return (!mGif || mGif->open(error)) && (!mY4m || mY4m->open(error));
+    return (!mGif || mGif->open(error)) && (!mY4m || y4mResult(*mY4m, mY4m->open(error), error));
 }
 
 bool AnimationOutputs::addFrame(uint32_t frame, double time, Image image, std::string* error) {
@@ -148,7 +157,8 @@ bool AnimationOutputs::addFrame(uint32_t frame, double time, Image image, std::s
         std::snprintf(label, sizeof(label), "#%u %.2fs", frame, time);
         mLabels.push_back(label);
     }
-    if ((mGif && !mGif->addFrame(image, error)) || (mY4m && !mY4m->addFrame(image, error))) {
+    if ((mGif && !mGif->addFrame(image, error)) ||
+        (mY4m && !y4mResult(*mY4m, mY4m->addFrame(image, error), error))) {
         return false;
     }
     return !mCommand.writeFrames ||
@@ -164,7 +174,8 @@ bool AnimationOutputs::finish(std::string* error) {
                                        mCommand.pngCompression)) {
         return false;
     }
-    return (!mGif || mGif->finish(error)) && (!mY4m || mY4m->finish(error));
+    return (!mGif || mGif->finish(error)) &&
+           (!mY4m || y4mResult(*mY4m, mY4m->finish(error), error));
 }
 
 std::string AnimationOutputs::summary() const {

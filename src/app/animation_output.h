@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
 #include "app/morph_source.h"
+#include "app/render_command.h"
 #include "core/image.h"
 #include "io/gif_writer.h"
 #include "io/png_write_queue.h"

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/animation_output.h"
+#include "app/file_names.h"
 #include "app/progress.h"
 #include "core/morph.h"
 #include "io/atomic_file.h"
@@ -112,18 +113,44 @@ Image downscale(const Image& image, uint32_t factor) {
     return out;
 }
 
+std::unique_ptr<vk::Context> openContext(const DeviceOptions& device, vk::ContextOptions options,
+                                         int* exitCode) {
+    options.validation = device.validation;
+    options.gpuIndex = device.gpuIndex;
+    std::string error;
+    vk::ContextFailure failure;
+    std::unique_ptr<vk::Context> context =
+        options.createSurface ? vk::Context::createPresenting(options, &error, &failure)
+                              : vk::Context::createHeadless(options, &error, &failure);
+    if (context) {
+        return context;
+    }
+    *exitCode = kExitFailure;
+    switch (failure.kind) {
+        case vk::ContextFailure::Kind::ValidationLayerMissing:
+            error = std::string("--validation needs ") + vk::kValidationLayerName +
+                    ", which is not installed (Debian: apt-get install vulkan-validationlayers)";
+            break;
+        case vk::ContextFailure::Kind::DeviceIndexOutOfRange:
+            error = "--gpu " + std::to_string(device.gpuIndex) +
+                    " is out of range: " + std::to_string(failure.deviceCount) +
+                    " device(s) found (see --list-gpus)";
+            *exitCode = kExitUsage;
+            break;
+        case vk::ContextFailure::Kind::Other:
+            break;
+    }
+    printError(error);
+    return nullptr;
+}
+
 std::optional<Session> openSession(const DeviceOptions& device,
                                    std::span<const MorphMesh* const> instances,
                                    const render::RendererOptions& options, int* exitCode) {
     std::string error;
     Session session;
-    vk::ContextOptions contextOptions;
-    contextOptions.validation = device.validation;
-    contextOptions.gpuIndex = device.gpuIndex;
-    session.context = vk::Context::createHeadless(contextOptions, &error);
+    session.context = openContext(device, vk::ContextOptions{}, exitCode);
     if (!session.context) {
-        printError(error);
-        *exitCode = error.rfind("--gpu", 0) == 0 ? kExitUsage : kExitFailure;
         return std::nullopt;
     }
     session.renderer = render::MorphRenderer::create(*session.context, instances, options, &error);
@@ -200,11 +227,6 @@ int listGpus() {
                     gpu.deviceId);
     }
     return kExitOk;
-}
-
-bool isPngPath(const std::string& path) {
-    const std::string ext = fs::path(path).extension().string();
-    return ext == ".png" || ext == ".PNG";
 }
 
 // Prepares --out: a directory for animations (created), a .png file for stills.

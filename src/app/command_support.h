@@ -14,8 +14,10 @@
 
 #include <glm/mat4x4.hpp>
 
-#include "app/commands.h"
+#include "app/device_options.h"
+#include "app/exit_status.h"
 #include "app/morph_source.h"
+#include "app/render_command.h"
 #include "core/image.h"
 #include "core/mesh.h"
 #include "render/morph_renderer.h"
@@ -32,6 +34,12 @@ struct Session {
     std::unique_ptr<render::MorphRenderer> renderer;
 };
 
+// Creates the Vulkan context with the device options (headless, or for a window where `options`
+// sets createSurface); on failure prints the error, worded with the option that caused it, and
+// sets *exitCode: kExitUsage for a --gpu index out of range, kExitFailure otherwise.
+std::unique_ptr<vk::Context> openContext(const DeviceOptions& device, vk::ContextOptions options,
+                                         int* exitCode);
+
 // Creates the device and the renderer; prints the error and sets *exitCode on failure.
 std::optional<Session> openSession(const DeviceOptions& device,
                                    std::span<const MorphMesh* const> instances,
@@ -46,12 +54,6 @@ int closeSession(std::optional<Session>& session, int exitCode);
 // The verdict of closeSession for a run that owned its device some other way (`view`): call it
 // once the Context is destroyed.
 int validationVerdict(const vk::Context::DebugState& log, int exitCode);
-
-bool isPngPath(const std::string& path);
-
-// --size "WxH" with both sides in 1..maxSide; false with *error naming the option otherwise.
-bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
-               std::string* error);
 
 // Prepares --out: a directory for animations (created), a .png file for stills. Prints the
 // error and returns false when --out does not fit.

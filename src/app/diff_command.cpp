@@ -1,49 +1,14 @@
 // `vkmorph diff`: the image comparison of the project's golden tests (io::judgeImages), for a
 // user's own screenshot tests: render with `vkmorph render`, compare with a stored PNG.
+#include "app/diff_command.h"
+
 #include <cmath>
 #include <cstdio>
 
-#include <CLI/CLI.hpp>
-
-#include "app/command_support.h"
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "io/image_io.h"
 
 namespace morph::app {
-
-void DiffCommand::addOptions(CLI::App* command) {
-    command->add_option("expected", expectedPath, "The reference image")
-        ->required()
-        ->type_name("EXPECTED.png");
-    command->add_option("actual", actualPath, "The image to check")
-        ->required()
-        ->type_name("ACTUAL.png");
-    command
-        ->add_option("--tolerance", tolerance,
-                     "A pixel differs when some channel (R, G, B or A) differs by more than N")
-        ->check(CLI::Range(0u, 255u))
-        ->type_name("N")
-        ->capture_default_str();
-    command
-        ->add_option("--max-fraction", maxFraction,
-                     "Pass while at most this fraction of the pixels differ (0.005 = 0.5 %)")
-        ->check(CLI::Range(0.0, 1.0))
-        ->type_name("F")
-        ->capture_default_str();
-    command
-        ->add_option("--out", out,
-                     "Write a heat map of the differences: grey within tolerance, red to "
-                     "yellow to white beyond it")
-        ->type_name("DIFF.png");
-}
-
-bool DiffCommand::finish(std::string* error) {
-    if (!out.empty() && !isPngPath(out)) {
-        *error = "--out " + out + ": diff writes its heat map as PNG; name it .png";
-        return false;
-    }
-    return true;
-}
 
 int runDiff(const DiffCommand& command) {
     std::string error;

@@ -1,16 +1,16 @@
 // `vkmorph export`: the pose at one time, morphed by the chosen path on the device and read back,
 // then carried to world space and written as OBJ (one `o` group per instance where the input
 // names its instances, as glTF does).
-#include <cstdio>
-#include <filesystem>
+#include "app/export_command.h"
 
-#include <CLI/CLI.hpp>
+#include <cstdio>
+
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
 
 #include "app/command_support.h"
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "core/morph.h"
 #include "io/obj_writer.h"
 
@@ -71,27 +71,8 @@ io::ObjGroup objGroup(const std::string& name, const MorphMesh& mesh,
 
 }  // namespace
 
-void ExportCommand::addOptions(CLI::App* command) {
-    source.add(command, SourceOptions::Timing::TimeOnly);
-    addPathOption(command, mPathText, "Which morph path computes the result");
-    command->add_option("--out", out, "Output mesh")->required()->type_name("MESH.obj");
-}
-
-bool ExportCommand::finish(std::string* error) {
-    if (!source.finish(error)) {
-        return false;
-    }
-    path = *render::parseMorphPath(mPathText);
-    const std::string ext = std::filesystem::path(out).extension().string();
-    if (ext != ".obj" && ext != ".OBJ") {
-        *error = "--out " + out + ": export writes an OBJ mesh; name it .obj";
-        return false;
-    }
-    return true;
-}
-
 int runExport(const DeviceOptions& device, const ExportCommand& command) {
-    const SourceArgs& args = command.source.args;
+    const SourceArgs& args = command.source;
     if (!args.time && !args.weights) {
         printError("export " + args.path + " needs --time T or --weights w1,.. (the pose)");
         return kExitUsage;
@@ -119,7 +100,10 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
         std::optional<render::MorphedMesh> morphed =
             session->renderer->readBackMorphed(frame.weights[i], &error, i);
         if (!morphed) {
-            printError(error);
+            // The vertex path reads back what its shader stored, which the device may not allow;
+            // the compute path reads its output buffer on any device.
+            printError(error +
+                       (command.path == render::MorphPath::Vertex ? "; use --path compute" : ""));
             return kExitFailure;
         }
         attributes.push_back(exportedAttributes(*source->instances()[i], morphed->extras));

@@ -6,7 +6,7 @@
 #include <charconv>
 #include <cstdio>
 
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "app/morph_source.h"
 #include "core/asset.h"
 #include "io/gltf_loader.h"
@@ -109,6 +109,7 @@ public:
             mInstances.push_back(&meshOf(item));
             const AssetNode& node = mAsset.nodes[item.node];
             const AssetMesh& mesh = mAsset.meshes[item.mesh];
+            mMeshLabels.push_back(meshLabel(mesh, item.mesh));
             mInstanceNames.push_back(sanitizedName(node.name, "node" + std::to_string(item.node)) +
                                      "." +
                                      sanitizedName(mesh.name, "mesh" + std::to_string(item.mesh)) +
@@ -280,8 +281,7 @@ bool checkCamera(const Asset& asset, const SourceArgs& args, std::span<const Cam
     return true;
 }
 
-// Loads the asset and evaluates the pose once, which checks the scene, the animation and
-// --weights against every mesh.
+// Loads the asset and evaluates the pose once, which checks the scene and the animation.
 std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation) {
     std::string error;
     std::optional<Asset> asset = io::loadGltf(args.path, &error, args.limits.gltf);
@@ -295,7 +295,6 @@ std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation
     AssetPose pose;
     pose.scene = args.gltfScene;
     pose.loop = args.loop;
-    pose.weightsOverride = args.weights;
     if (withAnimation && !resolveAnimation(*asset, args.path, args.animation, &pose.animation)) {
         return nullptr;
     }

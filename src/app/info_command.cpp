@@ -1,6 +1,8 @@
 // `vkmorph info`: what an input holds (any kind): every drawn instance by name, the world bounds
 // of the pose at --time T (default the start), and with --time the weights and origin of every
 // instance at that time.
+#include "app/info_command.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <limits>
@@ -8,9 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "core/delta_format.h"
 #include "core/messages.h"
 #include "core/morph.h"
@@ -106,16 +106,8 @@ void printMaterials(const MorphMesh& mesh) {
 
 }  // namespace
 
-void InfoCommand::addOptions(CLI::App* command) {
-    source.add(command, SourceOptions::Timing::TimeOnly);
-}
-
-bool InfoCommand::finish(std::string* error) {
-    return source.finish(error);
-}
-
 int runInfo(const InfoCommand& command) {
-    const SourceArgs& args = command.source.args;
+    const SourceArgs& args = command.source;
     const std::unique_ptr<MorphSource> source = openSource(args);
     if (!source) {
         return kExitUsage;

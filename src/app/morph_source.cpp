@@ -10,8 +10,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "core/cpu_morph.h"
+#include "core/messages.h"
 #include "core/morph.h"
 #include "core/timing.h"
 
@@ -361,14 +362,28 @@ Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> tim
 
 namespace {
 
-// --weights must give exactly one weight per target: a miscount is almost always a mistake.
-bool checkWeightCount(size_t weightCount, uint32_t targetCount) {
-    if (weightCount == targetCount) {
-        return true;
+// --weights must give exactly one weight per target of every morphed mesh: a miscount is almost
+// always a mistake. A mesh without targets takes none. Where the input names its meshes (glTF),
+// the message names the first that does not match, in draw order.
+bool checkWeightCounts(const MorphSource& source, size_t weightCount) {
+    const std::span<const MorphMesh* const> instances = source.instances();
+    const std::vector<std::string>& labels = source.meshLabels();
+    for (size_t i = 0; i < instances.size(); ++i) {
+        const uint32_t targetCount = instances[i]->targetCount();
+        if (targetCount == 0 || weightCount == targetCount) {
+            continue;
+        }
+        if (i < labels.size()) {
+            printError(source.path() + ": --weights has " + std::to_string(weightCount) +
+                       " values but mesh " + labels[i] + " has " +
+                       plural(targetCount, "target", "targets"));
+        } else {
+            printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
+                       std::to_string(targetCount) + " target(s)");
+        }
+        return false;
     }
-    printError("--weights has " + std::to_string(weightCount) + " value(s) but there are " +
-               std::to_string(targetCount) + " target(s)");
-    return false;
+    return true;
 }
 
 // An option given that the kind has no use for: a usage error that names the kind and says
@@ -441,13 +456,12 @@ std::unique_ptr<MorphSource> openSource(const SourceArgs& args) {
                    " has none" + (kind == InputKind::Obj ? " (give each pose with --target)" : ""));
         return nullptr;
     }
-    // --weights gives one weight per target of every morphed mesh (frameAt hands them out); a
-    // glTF asset has already been checked the same way by evaluateAsset.
-    for (const MorphMesh* mesh : instances) {
-        if (args.weights && mesh->targetCount() > 0 &&
-            !checkWeightCount(args.weights->size(), mesh->targetCount())) {
+    // --weights gives one weight per target of every morphed mesh; frameAt hands them out.
+    if (args.weights) {
+        if (!checkWeightCounts(*source, args.weights->size())) {
             return nullptr;
         }
+        source->setWeightsOverride(args.weights);
     }
     if (args.frameCount && !source->animated()) {
         printError(args.path + ": --frames needs an animation, and the " + describe(kind) +

@@ -49,6 +49,9 @@ std::string kindFoundNote(const std::string& path);
 // "x.obj (read by content as a scene file: the content is JSON): not valid JSON: ...".
 std::string withKindFound(const std::string& path, const std::string& error);
 
+// Beyond this a render is a soak test, not an animation; it keeps a typo from running for days.
+inline constexpr uint32_t kMaxFrames = 100000;
+
 // What the command line says about the input and its timing, for every command alike. Which of
 // these apply depends on the kind (see openSource); the command decides between --time and
 // --frames.
@@ -127,6 +130,14 @@ public:
 
     // --up: every frame's models are turned by upAxisRotation (core/camera.h).
     void setUpAxis(UpAxis up) { mUpRotation = upAxisRotation(up); }
+    // --weights: every morphed instance takes these weights at every frame, above whatever the
+    // input says (openSource checked them against every morphed mesh).
+    void setWeightsOverride(std::optional<std::vector<float>> weights) {
+        mWeightsOverride = std::move(weights);
+    }
+    // Per instance, how messages name its mesh where the input names meshes (glTF: 'face', or
+    // the mesh's index); empty for the kinds that have one anonymous mesh.
+    const std::vector<std::string>& meshLabels() const { return mMeshLabels; }
 
     // Every instance's weights and model matrix at time t, with --weights and --up applied.
     FrameInput frameAt(double t) const;
@@ -169,6 +180,7 @@ protected:
 
     std::vector<const MorphMesh*> mInstances;
     std::vector<std::string> mInstanceNames;
+    std::vector<std::string> mMeshLabels;
     std::vector<std::string> mTargetNames;
     std::vector<std::string> mAnimationNames;
     int mAnimationIndex = -1;
@@ -176,7 +188,6 @@ protected:
     double mDuration = 0.0;
     bool mLoop = false;
     std::optional<double> mFrameRate;
-    std::optional<std::vector<float>> mWeightsOverride;
     glm::mat4 mUpRotation{1.0f};
 
 private:
@@ -189,6 +200,7 @@ private:
     InputKind mKind;
     std::string mPath;
     std::vector<std::shared_ptr<const MorphMagnitudes>> mMagnitudes;  // per instance
+    std::optional<std::vector<float>> mWeightsOverride;
 };
 
 // Loads the input named by args.path, detected by content, and checks every option against the

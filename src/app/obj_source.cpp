@@ -5,7 +5,7 @@
 // 557; the formulas are in docs/FORMULAS.md). --ping-pong mirrors f to 0 -> 1 -> 0.
 #include <cstdio>
 
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "app/morph_source.h"
 #include "core/timing.h"
 #include "io/obj_loader.h"
@@ -27,7 +27,6 @@ public:
         mTargetNames = args.targetPaths;
         mDuration = mMesh.targetCount() > 0 ? mPeriodSeconds : 0.0;
         mLoop = true;
-        mWeightsOverride = args.weights;
         finishInstances();
     }
 

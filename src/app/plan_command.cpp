@@ -2,16 +2,16 @@
 // orientation of the first drawn instance, its blend value f (target 0's weight), every target's
 // weight w0..wK-1, speed and stretch. Scenes carry their keyframe state (eased fraction, the
 // path's analytic velocity, squash and stretch); other inputs are read off the model matrix.
-#include <cstdio>
-#include <filesystem>
+#include "app/plan_command.h"
 
-#include <CLI/CLI.hpp>
+#include <cstdio>
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>
 
 #include "app/command_support.h"
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "io/image_io.h"
 #include "io/plot.h"
 
@@ -178,31 +178,8 @@ Image plotPlan(const std::vector<PlanRow>& rows) {
 
 }  // namespace
 
-void PlanCommand::addOptions(CLI::App* command) {
-    source.add(command, SourceOptions::Timing::FramesOnly);
-    command->add_option("--format", mFormatText, "Output format")
-        ->check(CLI::IsMember({"csv", "json"}))
-        ->capture_default_str();
-    command
-        ->add_option("--plot", plotPath,
-                     "Also draw position, speed, f, stretch and every target's weight against time")
-        ->type_name("FILE.png");
-}
-
-bool PlanCommand::finish(std::string* error) {
-    if (!source.finish(error)) {
-        return false;
-    }
-    format = mFormatText == "json" ? PlanFormat::Json : PlanFormat::Csv;
-    if (!plotPath.empty() && std::filesystem::path(plotPath).extension() != ".png") {
-        *error = "--plot " + plotPath + ": the plot is written as PNG; name it .png";
-        return false;
-    }
-    return true;
-}
-
 int runPlan(const PlanCommand& command) {
-    const SourceArgs& args = command.source.args;
+    const SourceArgs& args = command.source;
     const std::unique_ptr<MorphSource> source = openSource(args);
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;

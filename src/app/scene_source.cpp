@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "app/commands.h"
+#include "app/exit_status.h"
 #include "app/morph_source.h"
 #include "core/scene.h"
 #include "io/scene_loader.h"
@@ -16,8 +16,7 @@ namespace {
 
 class SceneSource final : public MorphSource {
 public:
-    SceneSource(const std::string& path, io::SceneFile scene, std::unique_ptr<MorphSource> body,
-                std::optional<std::vector<float>> weightsOverride)
+    SceneSource(const std::string& path, io::SceneFile scene, std::unique_ptr<MorphSource> body)
         : MorphSource(InputKind::Scene, path), mScene(std::move(scene)), mBody(std::move(body)) {
         const std::span<const MorphMesh* const> bodyInstances = mBody->instances();
         mInstances.assign(bodyInstances.begin(), bodyInstances.end());
@@ -32,7 +31,6 @@ public:
         mDuration = animation.duration;
         mLoop = animation.loop;
         mFrameRate = animation.frameRate;
-        mWeightsOverride = std::move(weightsOverride);
         finishInstances();
     }
 
@@ -125,8 +123,7 @@ std::unique_ptr<MorphSource> openSceneSource(const SourceArgs& args) {
             return nullptr;
         }
     }
-    return std::make_unique<SceneSource>(args.path, std::move(*scene), std::move(body),
-                                         args.weights);
+    return std::make_unique<SceneSource>(args.path, std::move(*scene), std::move(body));
 }
 
 }  // namespace morph::app

@@ -16,8 +16,6 @@
 //   no node the direct descendant of more than one node, no cycles). The loader validates that
 //   once, with every child, mesh, scene-root and channel index (io/gltf/nodes.cpp,
 //   io/gltf/animation.cpp, each with its validator code); the walk here asserts it.
-// - The --weights override and the weight-count checks apply to the nodes the walk reaches, so a
-//   mesh used only by another scene cannot make this one fail.
 #include "core/asset.h"
 
 #include <algorithm>
@@ -97,10 +95,6 @@ glm::dmat4 localMatrix(const AssetNode& node, const NodePose& pose) {
            glm::scale(identity, pose.scale);
 }
 
-std::string meshLabel(const AssetMesh& mesh, int index) {
-    return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
-}
-
 void applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
                     std::vector<NodePose>& nodes) {
     const AssetAnimation& animation = asset.animations[static_cast<size_t>(animationIndex)];
@@ -154,50 +148,42 @@ void applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pos
     }
 }
 
-// Spec, "Morph Targets": node.weights override mesh.weights; with neither, every weight is 0. The
-// override (--weights) and an animation sit above both.
-bool nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose, const AssetPose& request,
-                 std::vector<float>& weights, std::string* error) {
+// Spec, "Morph Targets": node.weights override mesh.weights; with neither, every weight is 0. An
+// animation sits above both.
+void nodeWeights(const Asset& asset, int nodeIndex, const NodePose& pose,
+                 std::vector<float>& weights) {
     const AssetNode& node = asset.nodes[static_cast<size_t>(nodeIndex)];
     const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
     const size_t targetCount = mesh.targetCount;
-    const std::string label = meshLabel(mesh, node.mesh);
-    const std::string targets = plural(targetCount, "target", "targets");
     if (targetCount == 0) {
-        // Nothing to weigh: the override addresses morphed nodes only.
         weights.clear();
-        return true;
-    }
-    if (request.weightsOverride) {
-        if (request.weightsOverride->size() != targetCount) {
-            return fail(error, "--weights has " + std::to_string(request.weightsOverride->size()) +
-                                   " values but mesh " + label + " has " + targets);
-        }
-        weights = *request.weightsOverride;
-        return true;
+        return;
     }
     if (pose.hasAnimatedWeights) {
         // Sized by applyAnimation: the loader matched the sampler to this mesh.
         weights = pose.animatedWeights;
-        return true;
+        return;
     }
     // The loader checked both weight arrays against the target count (NODE_WEIGHTS_INVALID,
     // MESH_INVALID_WEIGHTS_COUNT).
     if (!node.weights.empty()) {
         assert(node.weights.size() == targetCount);
         weights = node.weights;
-        return true;
+        return;
     }
     if (!mesh.weights.empty()) {
         assert(mesh.weights.size() == targetCount);
         weights = mesh.weights;
-        return true;
+        return;
     }
     weights.assign(targetCount, 0.0f);
-    return true;
 }
 
 }  // namespace
+
+std::string meshLabel(const AssetMesh& mesh, int index) {
+    return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
+}
 
 double AssetAnimation::startTime() const {
     bool any = false;
@@ -349,9 +335,9 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
     std::vector<char> visited(asset.nodes.size(), 0);
     std::vector<DrawItem> items;
     std::vector<float> weights;
-    // Emits the node's primitives and pushes its frame; false (with *error) on a bad override.
-    // The loader guarantees strict trees with valid indices: a node reached twice is a bug.
-    const auto enter = [&](int index, const glm::dmat4& parentWorld) -> bool {
+    // Emits the node's primitives and pushes its frame. The loader guarantees strict trees with
+    // valid indices: a node reached twice is a bug.
+    const auto enter = [&](int index, const glm::dmat4& parentWorld) {
         assert(index >= 0 && static_cast<size_t>(index) < asset.nodes.size());
         const size_t slot = static_cast<size_t>(index);
         assert(!visited[slot]);
@@ -360,9 +346,7 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
         const glm::dmat4 world = parentWorld * localMatrix(node, nodes[slot]);
         if (node.mesh != -1) {
             assert(node.mesh >= 0 && static_cast<size_t>(node.mesh) < asset.meshes.size());
-            if (!nodeWeights(asset, index, nodes[slot], pose, weights, error)) {
-                return false;
-            }
+            nodeWeights(asset, index, nodes[slot], weights);
             const AssetMesh& mesh = asset.meshes[static_cast<size_t>(node.mesh)];
             for (size_t p = 0; p < mesh.primitives.size(); ++p) {
                 items.push_back({index, node.mesh, static_cast<int>(p), world, weights});
@@ -372,14 +356,11 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
             cameras->push_back({index, node.camera, world});
         }
         stack.push_back({index, world, 0});
-        return true;
     };
 
     const std::vector<int>& roots = asset.scenes[static_cast<size_t>(sceneIndex)];
     for (const int root : roots) {
-        if (!enter(root, glm::dmat4(1.0))) {
-            return std::nullopt;
-        }
+        enter(root, glm::dmat4(1.0));
         while (!stack.empty()) {
             Frame& top = stack.back();
             const std::vector<int>& children = asset.nodes[static_cast<size_t>(top.node)].children;
@@ -390,9 +371,7 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
             const int child = children[top.nextChild++];
             // Copy the world matrix: enter() may grow the stack and move `top`.
             const glm::dmat4 parentWorld = top.world;
-            if (!enter(child, parentWorld)) {
-                return std::nullopt;
-            }
+            enter(child, parentWorld);
         }
     }
     return items;

@@ -130,15 +130,17 @@ struct AssetPose {
     int animation = -1;  // -1: none
     double time = 0.0;   // seconds
     bool loop = false;   // wrap time by the animation's duration instead of clamping
-    std::optional<std::vector<float>> weightsOverride;  // --weights: every morphed node
 };
 
+// How messages name a mesh: its name in quotes ('face'), or its index where it has none.
+std::string meshLabel(const AssetMesh& mesh, int index);
+
 // Applies the animation at pose.time to the node TRS / weights, then walks the scene.
-// Weight precedence: override > animation > node.weights > mesh.weights > 0.
-// Fails (nullopt + *error) for what the command line chooses: an out-of-range scene or
-// animation, or an override whose length differs from a mesh's target count. The asset must be
-// as the loader validates it (strict trees, every index in range, samplers matched to their
-// channels, weight arrays matched to their meshes); that is asserted, not re-checked.
+// Weight precedence: animation > node.weights > mesh.weights > 0 (a caller's override of every
+// weight applies to the items it gets back).
+// Fails (nullopt + *error) for what the caller chooses: an out-of-range scene or animation. The
+// asset must be as the loader validates it (strict trees, every index in range, samplers matched
+// to their channels, weight arrays matched to their meshes); that is asserted, not re-checked.
 // With `cameras`, also lists the scene's camera nodes in the same order.
 std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const AssetPose& pose,
                                                    std::string* error,

@@ -219,20 +219,30 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
     : mVertexCount(mesh.vertexCount()), mTargetCount(mesh.targetCount()) {
     mThreadCount =
         threadCount != 0 ? threadCount : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<EntryRange> denseFromSparse;
+    const size_t streamFloats = planTiles(mesh, &denseFromSparse);
+    // The padding vertices of the last tile stay zero: they are summed like the others (so the
+    // kernels keep fixed trip counts) and never written out. So do the unlisted vertices of a
+    // sparse target's blocks.
+    mStream.reset(allocateFloats(streamFloats));
+    fillStream(mesh, denseFromSparse);
 
+    mWeights.assign(mTargetCount, 0.0f);
+    mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
+    mWorkers.reserve(mThreadCount - 1);
+    for (unsigned worker = 1; worker < mThreadCount; ++worker) {
+        mWorkers.emplace_back([this, worker] { workerLoop(worker); });
+    }
+}
+
+size_t CpuMorph::planTiles(const MorphMesh& mesh, std::vector<EntryRange>* denseFromSparse) {
     const uint32_t tileCount =
         static_cast<uint32_t>((size_t{mVertexCount} + kTileVertices - 1) / kTileVertices);
     mTiles.resize(tileCount);
     mStoredDeltaBytes.assign(mTargetCount, 0);
     // Per sparse target, its first entry at or after the current tile (the tiles go up in
-    // vertex order, as the entries do); and per stored dense block of a sparse target, the
-    // range of its entries that the second pass scatters.
+    // vertex order, as the entries do).
     std::vector<size_t> nextEntry(mTargetCount, 0);
-    struct EntryRange {
-        size_t first;
-        size_t count;
-    };
-    std::vector<EntryRange> denseFromSparse;
     size_t streamFloats = 0;
     for (uint32_t t = 0; t < tileCount; ++t) {
         Tile& tile = mTiles[t];
@@ -289,7 +299,7 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
             // eighth of the tile the block is the cheaper of the two.
             if (count * 8 >= tile.vertexCount) {
                 mTileTargets.push_back({k, hasPosition, hasNormal, false, 0, 0});
-                denseFromSparse.push_back({first, count});
+                denseFromSparse->push_back({first, count});
                 const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
                 blocks += stored;
                 mStoredDeltaBytes[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
@@ -307,11 +317,10 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
         tile.storedTargetCount = static_cast<uint32_t>(mTileTargets.size()) - tile.firstTarget;
         streamFloats += blocks * kBlockFloats;
     }
+    return streamFloats;
+}
 
-    // The padding vertices of the last tile stay zero: they are summed like the others (so the
-    // kernels keep fixed trip counts) and never written out. So do the unlisted vertices of a
-    // sparse target's blocks.
-    mStream.reset(allocateFloats(streamFloats));
+void CpuMorph::fillStream(const MorphMesh& mesh, std::span<const EntryRange> denseFromSparse) {
     size_t nextDenseFromSparse = 0;
     for (const Tile& tile : mTiles) {
         const Vertex* neutral = mesh.neutral.data() + tile.firstVertex;
@@ -359,13 +368,6 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
                 block += kBlockFloats;
             }
         }
-    }
-
-    mWeights.assign(mTargetCount, 0.0f);
-    mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
-    mWorkers.reserve(mThreadCount - 1);
-    for (unsigned worker = 1; worker < mThreadCount; ++worker) {
-        mWorkers.emplace_back([this, worker] { workerLoop(worker); });
     }
 }
 

@@ -96,6 +96,16 @@ private:
     };
     using AlignedFloats = std::unique_ptr<float[], FloatsDeleter>;
 
+    // A sparse target's entries that a dense block of one tile holds.
+    struct EntryRange {
+        size_t first;
+        size_t count;
+    };
+    // The construction's two passes: which blocks and entries each tile stores (returns the
+    // stream's size in floats; per dense block of a sparse target, the entries it scatters),
+    // then the stream itself, neutral blocks first in every tile.
+    size_t planTiles(const MorphMesh& mesh, std::vector<EntryRange>* denseFromSparse);
+    void fillStream(const MorphMesh& mesh, std::span<const EntryRange> denseFromSparse);
     void blendTiles(unsigned worker);
     void blendTile(const Tile& tile, float* scratch) const;
     void workerLoop(unsigned worker);

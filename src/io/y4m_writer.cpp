@@ -105,7 +105,7 @@ bool Y4mWriter::write(const std::string& bytes, std::string* error) {
         return mFile->append(bytes, error);
     }
     if (!writeToDescriptor(STDOUT_FILENO, bytes)) {
-        *error = std::string("--y4m -: cannot write to standard output: ") + std::strerror(errno);
+        *error = std::string("cannot write to standard output: ") + std::strerror(errno);
         return false;
     }
     return true;

@@ -45,16 +45,12 @@ const char* toString(MorphPath path) {
             return "compute";
         case MorphPath::Cpu:
             return "cpu";
-        case MorphPath::Seed:
-            return "seed";
-        case MorphPath::Unmorphed:
-            return "unmorphed";
     }
     return "?";
 }
 
 std::optional<MorphPath> parseMorphPath(std::string_view name) {
-    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
+    for (MorphPath path : kMorphPaths) {
         if (name == toString(path)) {
             return path;
         }
@@ -206,14 +202,13 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             MeshGpu gpu;
             gpu.mesh = mesh;
             // Only the GPU paths read deltas on the device; the others need the weights' side.
-            const bool gpuMorph =
-                mOptions.path == MorphPath::Vertex || mOptions.path == MorphPath::Compute;
+            const bool gpuMorph = morphsInVertexShader() || morphsInCompute();
             gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
                                                      mOptions.targetStorage, error, gpuMorph);
             if (!gpu.targets) {
                 return false;
             }
-            if (mOptions.path == MorphPath::Cpu) {
+            if (blendsOnHost() && mOptions.hostBlend == nullptr) {
                 gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
             }
             gpu.neutral = vk::createBufferWithData(
@@ -393,12 +388,12 @@ void MorphRenderer::createPipelines() {
     const VkDevice device = mContext.device();
     const uint32_t needed = neededPipelineVariants();
     const bool shadingView = mOptions.shading != Shading::Lit;
-    if (mOptions.path == MorphPath::Vertex && shadingView) {
+    if (morphsInVertexShader() && shadingView) {
         // A view, not a measurement: no delta streams, so one binary serves every mesh. A
         // view ignores materials (MaterialResources drew them classic): both sides, no blend.
         mMorphPipelines[0][kBothSides] =
             createShadingPipeline(vk::spirvOf(morph_vert_shading_spv), false);
-    } else if (mOptions.path == MorphPath::Vertex) {
+    } else if (morphsInVertexShader()) {
         // Delta streams need the capture-capable binaries (the streams variants are built from
         // them) and one attribute format for every mesh drawn.
         uint32_t maxTargets = 0;
@@ -440,7 +435,7 @@ void MorphRenderer::createPipelines() {
             }
         }
     }
-    if (mOptions.path == MorphPath::Compute) {
+    if (morphsInCompute()) {
         vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
         mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
     }
@@ -599,8 +594,8 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
                                 Vertex* out) const {
     const MeshGpu& mesh = mMeshes[instance.mesh];
     const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
-    if (mOptions.path == MorphPath::Seed) {
-        blendSeed(*mesh.mesh, weights.data(), count, out);
+    if (mOptions.hostBlend != nullptr) {
+        mOptions.hostBlend(*mesh.mesh, weights.data(), count, out);
     } else {
         mesh.cpuMorph->blend(weights, out);
     }
@@ -629,20 +624,18 @@ void MorphRenderer::warmPipelines() {
                                 &instance.set, 0, nullptr);
         pushAll(cmd, pushConstants(instance, {}, glm::mat4(1.0f)));
         vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-        const size_t streamVariants =
-            mOptions.path == MorphPath::Vertex ? mMaxStreamVariant + 1 : 1;
+        const size_t streamVariants = morphsInVertexShader() ? mMaxStreamVariant + 1 : 1;
         for (size_t streamVariant = 0; streamVariant < streamVariants; ++streamVariant) {
             VkBuffer buffers[1 + 8];
             VkDeviceSize offsets[1 + 8] = {};
-            buffers[0] = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                         : blendsOnHost()                    ? instance.cpuVertices.get()
-                                                             : mesh.neutral.get();
-            uint32_t streams =
-                mOptions.path == MorphPath::Vertex ? kStreamVariants[streamVariant] : 0;
+            buffers[0] = morphsInCompute() ? instance.morphed.get()
+                         : blendsOnHost()  ? instance.cpuVertices.get()
+                                           : mesh.neutral.get();
+            uint32_t streams = morphsInVertexShader() ? kStreamVariants[streamVariant] : 0;
             for (uint32_t j = 0; j < streams; ++j) {
                 buffers[1 + j] = mesh.targets->densePositions();
             }
-            if (mOptions.path != MorphPath::Vertex && mOptions.shading != Shading::Lit) {
+            if (!morphsInVertexShader() && mOptions.shading != Shading::Lit) {
                 buffers[1] = mesh.neutral.get();  // the shading views' neutral stream
                 streams = 1;
             }
@@ -669,12 +662,12 @@ size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<cons
                             &instance.set, 0, nullptr);
     pushAll(cmd, mLastPush[i]);
     size_t streamVariant = 0;
-    if (mOptions.path == MorphPath::Vertex) {
+    if (morphsInVertexShader()) {
         streamVariant = bindMorphVertexBuffers(cmd, instance, weights);
     } else {
-        const VkBuffer vertexBuffer = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                                      : blendsOnHost() ? instance.cpuVertices.get()
-                                                       : mesh.neutral.get();
+        const VkBuffer vertexBuffer = morphsInCompute() ? instance.morphed.get()
+                                      : blendsOnHost()  ? instance.cpuVertices.get()
+                                                        : mesh.neutral.get();
         // The shading views' mesh.vert also reads the neutral vertices, for the displacement.
         const VkBuffer buffers[] = {vertexBuffer, mesh.neutral.get()};
         const VkDeviceSize offsets[] = {0, 0};
@@ -692,7 +685,7 @@ void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool m
         variant = mirrored ? kCullClockwiseFront : kCullCounterClockwiseFront;
     }
     variant += draw.blend ? size_t{kBlendOffset} : 0;
-    const VkPipeline pipeline = mOptions.path == MorphPath::Vertex
+    const VkPipeline pipeline = morphsInVertexShader()
                                     ? mMorphPipelines[streamVariant][variant].get()
                                     : mMeshPipelines[variant].get();
     assert(pipeline != VK_NULL_HANDLE);
@@ -732,7 +725,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     VkCommandBuffer cmd = mCommands.begin();
     mTimestamps.reset(cmd);
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
-    if (mOptions.path == MorphPath::Compute) {
+    if (morphsInCompute()) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
             // The vertices are read as vertex attributes, the extras by mesh.vert's loads.
@@ -795,7 +788,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mCommands.submitAndWait();
     double ms[kFrameTimestampCount];
     if (mTimestamps.readMilliseconds(ms)) {
-        if (mOptions.path == MorphPath::Compute) {
+        if (morphsInCompute()) {
             mLastTimings.gpuMorphMs = ms[kMorphDone] - ms[kFrameStart];
         }
         mLastTimings.gpuDrawMs = ms[kDrawDone] - ms[kMorphDone];
@@ -837,14 +830,15 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
     MorphedMesh result;
     result.vertices.resize(vertexCount);
     result.extras.resize(mMeshes[instance.mesh].targets->extraValueCount());
-    if (mOptions.path == MorphPath::Unmorphed) {
-        *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
+    if (!mOptions.morph) {
+        *error =
+            "this renderer draws the neutral mesh without a morph, so there is none to read back";
         return std::nullopt;
     }
-    if (mOptions.path == MorphPath::Vertex && !mContext.vertexPipelineStores()) {
+    if (morphsInVertexShader() && !mContext.vertexPipelineStores()) {
         *error = "device " + mContext.gpu().name +
                  " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
-                 "morph needs; use --path compute";
+                 "morph needs";
         return std::nullopt;
     }
 
@@ -866,7 +860,7 @@ std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float>
                           instance.cpuVertices, host);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
                           instance.extras, hostExtras);
-    } else if (mOptions.path == MorphPath::Compute) {
+    } else if (morphsInCompute()) {
         recordComputeMorph(cmd, instance, push);
         copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
                           instance.morphed, host);

@@ -3,9 +3,9 @@
 //   Vertex  - the vertex shader adds the weighted deltas (morph.vert)
 //   Compute - a compute shader writes morphed vertices that a plain vertex shader draws
 //   Cpu     - morph::CpuMorph (bit-exact with blendMorphTargets) every frame, then drawn
-// and two that only `vkmorph bench` uses, as its baseline and its floor:
-//   Seed      - morph::blendSeed, the lecture's scalar loop, on the CPU, uploaded, then drawn
-//   Unmorphed - the neutral mesh drawn with no morph at all
+// A caller that measures (`vkmorph bench`) may give the Cpu path another host blend with the same
+// contract (RendererOptions::hostBlend), or draw the neutral mesh with no morph at all
+// (RendererOptions::morph), the floor every path adds to.
 #pragma once
 
 #include <array>
@@ -23,6 +23,7 @@
 #include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "render/draw_options.h"
 #include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
 #include "render/offscreen_target.h"
@@ -34,36 +35,20 @@
 
 namespace morph::render {
 
-enum class MorphPath { Vertex, Compute, Cpu, Seed, Unmorphed };
-
-const char* toString(MorphPath path);
-// The user-facing paths of render and export only (vertex, compute, cpu); bench parses its own.
-std::optional<MorphPath> parseMorphPath(std::string_view name);
-
-// What the fragment stage shows: the lit picture (mesh.frag), or one quantity as colour
-// (shading.frag): the world-space normal as 0.5 + 0.5 n; the triangle edges; TEXCOORD_0 as
-// fract(uv) in R, G with a checker in B (flat grey without one); the displacement
-// |p_morphed - p_neutral| through a black-to-yellow colour map, 0 at black and
-// RendererOptions::displacementScale at the top. The same on every path.
-enum class Shading { Lit, Normals, Wireframe, Uv, Weights };
-
-const char* toString(Shading shading);
-std::optional<Shading> parseShading(std::string_view name);
-inline constexpr Shading kShadings[] = {Shading::Lit, Shading::Normals, Shading::Wireframe,
-                                        Shading::Uv, Shading::Weights};
-
 // What the last renderFrame cost, as the host and the device measured it. The GPU times come
 // from timestamp queries and are nullopt where the queue has no timestamps.
 struct FrameTimings {
-    double hostMorphMs = 0.0;  // the CPU blend (Cpu, Seed); zero on the other paths
+    double hostMorphMs = 0.0;  // the host blend (Cpu); zero on the other paths
     // The compute dispatches (Compute only): from the frame's start to the end of the morph.
     std::optional<double> gpuMorphMs;
     // The render pass: every draw, and on the Vertex path the morph that runs inside it.
     std::optional<double> gpuDrawMs;
 };
 
-// The clear colour, RGBA in [0, 1] as stored in the UNORM image: a dark slate, opaque.
-inline constexpr std::array<float, 4> kDefaultBackground = {0.11f, 0.12f, 0.15f, 1.0f};
+// A host blend with blendMorphTargets's contract (core/morph.h): out = neutral + sum_k w_k d_k
+// for the first weightCount targets, every vertex.
+using HostBlendFunction = void (*)(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                                   Vertex* out);
 
 struct RendererOptions {
     uint32_t width = 512;
@@ -84,10 +69,14 @@ struct RendererOptions {
     // Draw what the meshes' materials say (render/material_resources.h); false draws every mesh
     // in the classic single colour with both sides lit, as a mesh without materials is drawn.
     bool materials = true;
+    // The Cpu path's per-frame blend: nullptr is CpuMorph (bit-exact with blendMorphTargets). A
+    // caller that measures another host blend passes it here (bench's seed: morph::blendSeed),
+    // and its vertices are uploaded and drawn as CpuMorph's are.
+    HostBlendFunction hostBlend = nullptr;
+    // false draws the neutral mesh with no morph on any path, the weights ignored: the floor a
+    // morph adds to. Such a renderer has no morph to read back.
+    bool morph = true;
 };
-
-// Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
-inline constexpr uint32_t kMaxImageSide = 4096;
 
 // One drawn object per frame: which instance (see MorphRenderer::create), its weights (index k =
 // target k; fewer than K means zero for the rest) and its object -> world transform.
@@ -180,8 +169,8 @@ private:
         size_t mesh = 0;
         vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
         vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
-        vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu/Seed path writes per frame
-        vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu/Seed paths)
+        vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu path writes per frame
+        vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu path)
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
@@ -238,9 +227,13 @@ private:
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
                            VkAccessFlags writerAccess, const vk::Buffer& source,
                            const vk::Buffer& destination);
-    bool blendsOnHost() const {
-        return mOptions.path == MorphPath::Cpu || mOptions.path == MorphPath::Seed;
+    // Where this renderer morphs: in the vertex shader, in a compute pass, or on the host; none
+    // of them when it draws without a morph (RendererOptions::morph).
+    bool morphsInVertexShader() const {
+        return mOptions.morph && mOptions.path == MorphPath::Vertex;
     }
+    bool morphsInCompute() const { return mOptions.morph && mOptions.path == MorphPath::Compute; }
+    bool blendsOnHost() const { return mOptions.morph && mOptions.path == MorphPath::Cpu; }
     void blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
                      Vertex* out) const;
     const MorphMesh& meshOf(const InstanceGpu& instance) const {

@@ -12,7 +12,7 @@ namespace morph::vk {
 
 namespace {
 
-constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+constexpr const char* kValidationLayer = kValidationLayerName;
 // Vulkan 1.1 is enough for everything vkmorph does and is what lavapipe, every desktop driver
 // and MoltenVK offer; the shaders are compiled for --target-env vulkan1.1 to match.
 constexpr uint32_t kApiVersion = VK_API_VERSION_1_1;
@@ -128,7 +128,7 @@ VkResult createInstance(bool validation, Context::DebugState* debug, VkInstance*
     }
     if (validation) {
         if (!hasLayer(kValidationLayer)) {
-            *error = std::string("--validation needs ") + kValidationLayer +
+            *error = std::string("validation needs ") + kValidationLayer +
                      ", which is not installed (Debian: apt-get install vulkan-validationlayers)";
             return VK_ERROR_LAYER_NOT_PRESENT;
         }
@@ -294,61 +294,84 @@ std::optional<std::vector<GpuInfo>> Context::listGpus(std::string* error) {
     return gpus;
 }
 
-std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options,
-                                                 std::string* error) {
+std::unique_ptr<Context> Context::createHeadless(const ContextOptions& options, std::string* error,
+                                                 ContextFailure* failure) {
     ContextOptions headless = options;
     headless.instanceExtensions.clear();
     headless.createSurface = nullptr;
-    return create(headless, error);
+    return create(headless, error, failure);
 }
 
 std::unique_ptr<Context> Context::createPresenting(const ContextOptions& options,
-                                                   std::string* error) {
-    return create(options, error);
+                                                   std::string* error, ContextFailure* failure) {
+    return create(options, error, failure);
 }
 
-std::unique_ptr<Context> Context::create(const ContextOptions& options, std::string* error) {
+std::unique_ptr<Context> Context::create(const ContextOptions& options, std::string* error,
+                                         ContextFailure* failure) {
+    ContextFailure ignored;
+    failure = failure != nullptr ? failure : &ignored;
+    *failure = {};
     std::unique_ptr<Context> context(new Context());
-    context->mDebug->print = options.printValidationMessages;
-    context->mValidation = options.validation;
-    if (createInstance(options.validation, context->mDebug.get(), &context->mInstance, error,
-                       options.instanceExtensions) != VK_SUCCESS) {
-        context->mInstance = VK_NULL_HANDLE;
+    VkPhysicalDeviceFeatures enabled{};
+    if (!context->createInstanceObjects(options, error, failure) ||
+        !context->chooseDevice(options, error, failure) || !context->readDevice(&enabled, error) ||
+        !context->createDevice(enabled, error)) {
         return nullptr;
+    }
+    return context;
+}
+
+bool Context::createInstanceObjects(const ContextOptions& options, std::string* error,
+                                    ContextFailure* failure) {
+    mDebug->print = options.printValidationMessages;
+    mValidation = options.validation;
+    const VkResult instanceResult = createInstance(options.validation, mDebug.get(), &mInstance,
+                                                   error, options.instanceExtensions);
+    if (instanceResult != VK_SUCCESS) {
+        mInstance = VK_NULL_HANDLE;
+        if (instanceResult == VK_ERROR_LAYER_NOT_PRESENT && options.validation) {
+            failure->kind = ContextFailure::Kind::ValidationLayerMissing;
+        }
+        return false;
     }
     if (options.validation) {
         auto createMessenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(context->mInstance, "vkCreateDebugUtilsMessengerEXT"));
-        const VkDebugUtilsMessengerCreateInfoEXT info = messengerInfo(context->mDebug.get());
-        if (!createMessenger || createMessenger(context->mInstance, &info, nullptr,
-                                                &context->mMessenger) != VK_SUCCESS) {
+            vkGetInstanceProcAddr(mInstance, "vkCreateDebugUtilsMessengerEXT"));
+        const VkDebugUtilsMessengerCreateInfoEXT info = messengerInfo(mDebug.get());
+        if (!createMessenger ||
+            createMessenger(mInstance, &info, nullptr, &mMessenger) != VK_SUCCESS) {
             *error = "cannot create the validation messenger (VK_EXT_debug_utils)";
-            return nullptr;
+            return false;
         }
     }
-
     if (options.createSurface) {
-        const VkResult created = options.createSurface(context->mInstance, &context->mSurface);
+        const VkResult created = options.createSurface(mInstance, &mSurface);
         if (created != VK_SUCCESS) {
-            context->mSurface = VK_NULL_HANDLE;
+            mSurface = VK_NULL_HANDLE;
             *error = std::string("cannot create a Vulkan surface for the window (") +
                      toString(created) + ")";
-            return nullptr;
+            return false;
         }
     }
-    const VkSurfaceKHR surface = context->mSurface;
-    const std::vector<VkPhysicalDevice> devices = enumerateDevices(context->mInstance);
+    return true;
+}
+
+bool Context::chooseDevice(const ContextOptions& options, std::string* error,
+                           ContextFailure* failure) {
+    const std::vector<VkPhysicalDevice> devices = enumerateDevices(mInstance);
     if (devices.empty()) {
         *error = kNoDeviceHint;
-        return nullptr;
+        return false;
     }
     uint32_t chosen = 0;
     if (options.gpuIndex >= 0) {
         if (static_cast<size_t>(options.gpuIndex) >= devices.size()) {
-            *error = "--gpu " + std::to_string(options.gpuIndex) +
-                     " is out of range: " + std::to_string(devices.size()) +
-                     " device(s) found (see --list-gpus)";
-            return nullptr;
+            failure->kind = ContextFailure::Kind::DeviceIndexOutOfRange;
+            failure->deviceCount = static_cast<uint32_t>(devices.size());
+            *error = "device index " + std::to_string(options.gpuIndex) +
+                     " is out of range: " + std::to_string(devices.size()) + " device(s) found";
+            return false;
         }
         chosen = static_cast<uint32_t>(options.gpuIndex);
     } else {
@@ -357,32 +380,35 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
             VkPhysicalDeviceProperties properties;
             vkGetPhysicalDeviceProperties(devices[i], &properties);
             const int rank = typeRank(properties.deviceType);
-            if (rank < bestRank && findQueueFamily(devices[i], surface)) {
+            if (rank < bestRank && findQueueFamily(devices[i], mSurface)) {
                 bestRank = rank;
                 chosen = i;
             }
         }
     }
-    context->mPhysicalDevice = devices[chosen];
-    context->mGpu = describe(devices[chosen], chosen);
-    vkGetPhysicalDeviceProperties(context->mPhysicalDevice, &context->mProperties);
-    vkGetPhysicalDeviceMemoryProperties(context->mPhysicalDevice, &context->mMemoryProperties);
-    if (context->mProperties.apiVersion < kApiVersion) {
-        *error = "device " + context->mGpu.name + " supports Vulkan " +
-                 formatVersion(context->mProperties.apiVersion) + "; vkmorph needs 1.1";
-        return nullptr;
+    mPhysicalDevice = devices[chosen];
+    mGpu = describe(devices[chosen], chosen);
+    return true;
+}
+
+bool Context::readDevice(VkPhysicalDeviceFeatures* enabled, std::string* error) {
+    vkGetPhysicalDeviceProperties(mPhysicalDevice, &mProperties);
+    vkGetPhysicalDeviceMemoryProperties(mPhysicalDevice, &mMemoryProperties);
+    if (mProperties.apiVersion < kApiVersion) {
+        *error = "device " + mGpu.name + " supports Vulkan " +
+                 formatVersion(mProperties.apiVersion) + "; vkmorph needs 1.1";
+        return false;
     }
-    const std::optional<uint32_t> family = findQueueFamily(context->mPhysicalDevice, surface);
+    const std::optional<uint32_t> family = findQueueFamily(mPhysicalDevice, mSurface);
     if (!family) {
-        *error = "device " + context->mGpu.name + " has no queue with graphics and compute" +
-                 (surface != VK_NULL_HANDLE ? " that presents to the window" : "");
-        return nullptr;
+        *error = "device " + mGpu.name + " has no queue with graphics and compute" +
+                 (mSurface != VK_NULL_HANDLE ? " that presents to the window" : "");
+        return false;
     }
-    context->mQueueFamily = *family;
+    mQueueFamily = *family;
 
     VkPhysicalDeviceFeatures available;
-    vkGetPhysicalDeviceFeatures(context->mPhysicalDevice, &available);
-    VkPhysicalDeviceFeatures enabled{};
+    vkGetPhysicalDeviceFeatures(mPhysicalDevice, &available);
     // Needed only by `export --path vertex`, which captures what the vertex shader computed
     // with a storage-buffer write from the vertex stage; rendering works without it.
     // VKMORPH_FAULT=no-vertex-stores: behave as a device without the feature (not enabled
@@ -390,34 +416,35 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
     if (fault::hideVertexPipelineStores()) {
         available.vertexPipelineStoresAndAtomics = VK_FALSE;
     }
-    enabled.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
-    context->mVertexPipelineStores = available.vertexPipelineStoresAndAtomics == VK_TRUE;
+    enabled->vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
+    mVertexPipelineStores = available.vertexPipelineStoresAndAtomics == VK_TRUE;
     // Needed only by the wireframe shading view (polygonMode LINE).
-    enabled.fillModeNonSolid = available.fillModeNonSolid;
-    context->mFillModeNonSolid = available.fillModeNonSolid == VK_TRUE;
+    enabled->fillModeNonSolid = available.fillModeNonSolid;
+    mFillModeNonSolid = available.fillModeNonSolid == VK_TRUE;
 
     uint32_t familyCount = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(context->mPhysicalDevice, &familyCount, nullptr);
+    vkGetPhysicalDeviceQueueFamilyProperties(mPhysicalDevice, &familyCount, nullptr);
     std::vector<VkQueueFamilyProperties> families(familyCount);
-    vkGetPhysicalDeviceQueueFamilyProperties(context->mPhysicalDevice, &familyCount,
-                                             families.data());
-    context->mTimestamps = families[*family].timestampValidBits > 0 &&
-                           context->mProperties.limits.timestampPeriod > 0.0f;
+    vkGetPhysicalDeviceQueueFamilyProperties(mPhysicalDevice, &familyCount, families.data());
+    mTimestamps =
+        families[*family].timestampValidBits > 0 && mProperties.limits.timestampPeriod > 0.0f;
 
-    const VkSampleCountFlags sampleCounts =
-        context->mProperties.limits.framebufferColorSampleCounts &
-        context->mProperties.limits.framebufferDepthSampleCounts;
+    const VkSampleCountFlags sampleCounts = mProperties.limits.framebufferColorSampleCounts &
+                                            mProperties.limits.framebufferDepthSampleCounts;
     for (VkSampleCountFlagBits bits : {VK_SAMPLE_COUNT_8_BIT, VK_SAMPLE_COUNT_4_BIT,
                                        VK_SAMPLE_COUNT_2_BIT, VK_SAMPLE_COUNT_1_BIT}) {
         if (sampleCounts & bits) {
-            context->mMaxSamples = bits;
+            mMaxSamples = bits;
             break;
         }
     }
+    return true;
+}
 
+bool Context::createDevice(const VkPhysicalDeviceFeatures& enabled, std::string* error) {
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queueInfo{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    queueInfo.queueFamilyIndex = *family;
+    queueInfo.queueFamilyIndex = mQueueFamily;
     queueInfo.queueCount = 1;
     queueInfo.pQueuePriorities = &priority;
     VkDeviceCreateInfo deviceInfo{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
@@ -426,54 +453,52 @@ std::unique_ptr<Context> Context::create(const ContextOptions& options, std::str
     deviceInfo.pEnabledFeatures = &enabled;
     // A portability driver (MoltenVK) requires its subset extension to be enabled.
     uint32_t extensionCount = 0;
-    VkResult listed = vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr,
-                                                           &extensionCount, nullptr);
+    VkResult listed =
+        vkEnumerateDeviceExtensionProperties(mPhysicalDevice, nullptr, &extensionCount, nullptr);
     std::vector<VkExtensionProperties> extensions(extensionCount);
     if (listed == VK_SUCCESS) {
-        listed = vkEnumerateDeviceExtensionProperties(context->mPhysicalDevice, nullptr,
-                                                      &extensionCount, extensions.data());
+        listed = vkEnumerateDeviceExtensionProperties(mPhysicalDevice, nullptr, &extensionCount,
+                                                      extensions.data());
     }
     // VK_INCOMPLETE (the list grew between the calls) still gives a usable prefix; an error
     // gives nothing trustworthy, so stop with a message instead of guessing at extensions.
     if (listed < 0) {
-        *error = "cannot list the device extensions of " + context->mGpu.name + " (" +
-                 toString(listed) + ")";
-        return nullptr;
+        *error =
+            "cannot list the device extensions of " + mGpu.name + " (" + toString(listed) + ")";
+        return false;
     }
     extensions.resize(extensionCount);
     std::vector<const char*> deviceExtensions;
     if (hasDeviceExtension(extensions, "VK_KHR_portability_subset")) {
         deviceExtensions.push_back("VK_KHR_portability_subset");
     }
-    if (surface != VK_NULL_HANDLE) {
+    if (mSurface != VK_NULL_HANDLE) {
         if (!hasDeviceExtension(extensions, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
-            *error = "device " + context->mGpu.name + " lacks " + VK_KHR_SWAPCHAIN_EXTENSION_NAME +
+            *error = "device " + mGpu.name + " lacks " + VK_KHR_SWAPCHAIN_EXTENSION_NAME +
                      ", which the window needs";
-            return nullptr;
+            return false;
         }
         deviceExtensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     }
     deviceInfo.enabledExtensionCount = static_cast<uint32_t>(deviceExtensions.size());
     deviceInfo.ppEnabledExtensionNames = deviceExtensions.data();
-    const VkResult result =
-        vkCreateDevice(context->mPhysicalDevice, &deviceInfo, nullptr, &context->mDevice);
+    const VkResult result = vkCreateDevice(mPhysicalDevice, &deviceInfo, nullptr, &mDevice);
     if (result != VK_SUCCESS) {
-        context->mDevice = VK_NULL_HANDLE;
-        *error = "cannot create a logical device on " + context->mGpu.name + " (" +
-                 toString(result) + ")";
-        return nullptr;
+        mDevice = VK_NULL_HANDLE;
+        *error = "cannot create a logical device on " + mGpu.name + " (" + toString(result) + ")";
+        return false;
     }
-    vkGetDeviceQueue(context->mDevice, *family, 0, &context->mQueue);
+    vkGetDeviceQueue(mDevice, mQueueFamily, 0, &mQueue);
     if (fault::leakOneBuffer()) {
         VkBufferCreateInfo leakInfo{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
         leakInfo.size = 256;
         leakInfo.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
         VkBuffer leaked = VK_NULL_HANDLE;
         withoutLeakRecording(
-            [&] { MORPH_VK_CHECK(vkCreateBuffer(context->mDevice, &leakInfo, nullptr, &leaked)); });
+            [&] { MORPH_VK_CHECK(vkCreateBuffer(mDevice, &leakInfo, nullptr, &leaked)); });
         (void)leaked;  // never destroyed, on purpose
     }
-    return context;
+    return true;
 }
 
 Context::~Context() {

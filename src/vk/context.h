@@ -19,7 +19,7 @@ struct ContextOptions {
     // Enables VK_LAYER_KHRONOS_validation with synchronization validation; every message is
     // printed to stderr and counted (see Context::validationMessageCount).
     bool validation = false;
-    // Index into the list printed by --list-gpus; -1 picks the first device, preferring a
+    // Index into the device list (listGpus); -1 picks the first device, preferring a
     // discrete GPU, then integrated, then virtual, then CPU.
     int gpuIndex = -1;
     // Print validation messages to stderr (tests keep this on; it is what makes them readable).
@@ -31,6 +31,17 @@ struct ContextOptions {
     // instance. Empty for every headless command.
     std::vector<std::string> instanceExtensions;
     std::function<VkResult(VkInstance, VkSurfaceKHR*)> createSurface;
+};
+
+// The layer --validation loads.
+inline constexpr const char* kValidationLayerName = "VK_LAYER_KHRONOS_validation";
+
+// Why creating a Context failed, for a caller that words the failure in its own terms (a command
+// line names the option that asked for it); Other where *error says all there is.
+struct ContextFailure {
+    enum class Kind { Other, ValidationLayerMissing, DeviceIndexOutOfRange };
+    Kind kind = Kind::Other;
+    uint32_t deviceCount = 0;  // DeviceIndexOutOfRange: the devices found
 };
 
 struct GpuInfo {
@@ -52,12 +63,15 @@ std::string formatVersion(uint32_t version);
 class Context {
 public:
     // On failure returns nullptr and sets *error to one line (no Vulkan loader, no device, the
-    // validation layer requested but not installed, --gpu out of range, ...).
+    // validation layer requested but not installed, a device index out of range, ...) and, where
+    // given, *failure to the kind of failure.
     static std::unique_ptr<Context> createHeadless(const ContextOptions& options,
-                                                   std::string* error);
+                                                   std::string* error,
+                                                   ContextFailure* failure = nullptr);
     // The same with the window options of ContextOptions in effect (createSurface set).
     static std::unique_ptr<Context> createPresenting(const ContextOptions& options,
-                                                     std::string* error);
+                                                     std::string* error,
+                                                     ContextFailure* failure = nullptr);
 
     // Lists the devices without creating one.
     static std::optional<std::vector<GpuInfo>> listGpus(std::string* error);
@@ -110,7 +124,15 @@ public:
 
 private:
     Context() = default;
-    static std::unique_ptr<Context> create(const ContextOptions& options, std::string* error);
+    static std::unique_ptr<Context> create(const ContextOptions& options, std::string* error,
+                                           ContextFailure* failure);
+    // The steps of create, in order: the instance (with its messenger and the window's surface),
+    // the physical device, what it offers (and which features to enable), the logical device.
+    bool createInstanceObjects(const ContextOptions& options, std::string* error,
+                               ContextFailure* failure);
+    bool chooseDevice(const ContextOptions& options, std::string* error, ContextFailure* failure);
+    bool readDevice(VkPhysicalDeviceFeatures* enabled, std::string* error);
+    bool createDevice(const VkPhysicalDeviceFeatures& enabled, std::string* error);
 
     VkInstance mInstance = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT mMessenger = VK_NULL_HANDLE;

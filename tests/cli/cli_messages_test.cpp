@@ -270,5 +270,32 @@ TEST_F(CliTest, planCarriesEveryTargetsWeightAfterF) {
     EXPECT_EQ(json.out.find("\"w3\""), std::string::npos);
 }
 
+// --weights is one rule for every input kind: the same count check (one weight per target of
+// every morphed mesh; glTF names the mesh) and the same override of every instance's weights.
+TEST_F(CliTest, weightsOverrideIsCheckedAndAppliedAlikeForEveryKind) {
+    const std::string obj = asset("blob_neutral.obj");
+    const std::string cube = asset("blob_cube.obj");
+    const std::string scene = asset("default.json");                // 3 targets
+    const std::string gltf = asset("gltf/weights_animation.gltf");  // mesh 'animated_grid', 3
+    expectOneErrorLine(run({"info", obj, "--target", cube, "--weights", "1,2"}),
+                       "vkmorph: error: --weights has 2 value(s) but there are 1 target(s)");
+    expectOneErrorLine(run({"info", scene, "--weights", "0.5"}),
+                       "vkmorph: error: --weights has 1 value(s) but there are 3 target(s)");
+    expectOneErrorLine(run({"info", gltf, "--weights", "0.5,0.5,0.5,0.5"}),
+                       "weights_animation.gltf: --weights has 4 values but mesh 'animated_grid' "
+                       "has 3 targets");
+    const std::vector<std::pair<std::vector<std::string>, std::string>> applied = {
+        {{"info", obj, "--target", cube, "--weights", "0.5", "--time", "0.3"}, "[0.5]"},
+        {{"info", scene, "--weights", "0.125,0.25,0.75", "--time", "1"}, "[0.125,0.25,0.75]"},
+        {{"info", gltf, "--weights", "0.25,0.5,0.75", "--time", "0.5"}, "[0.25,0.5,0.75]"},
+    };
+    for (const auto& [args, weights] : applied) {
+        SCOPED_TRACE(args[1]);
+        const RunResult r = run(args);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_NE(r.out.find(": weights " + weights + ", origin"), std::string::npos) << r.out;
+    }
+}
+
 }  // namespace
 }  // namespace morph::test

@@ -463,27 +463,6 @@ TEST(AssetEvaluate, weightPrecedence) {
     expectValues(still[2].weights, {0.3f, 0.4f});
 }
 
-TEST(AssetEvaluate, weightsOverrideBeatsEverything) {
-    const Asset asset = makeWeightAsset();
-    AssetPose pose;
-    pose.animation = 0;
-    pose.time = 0.25;
-    pose.weightsOverride = std::vector<float>{0.7f, 0.8f};
-    const std::vector<DrawItem> items = evaluate(asset, pose);
-    ASSERT_EQ(items.size(), 5u);
-    for (size_t i = 0; i < 4; ++i) {
-        expectValues(items[i].weights, {0.7f, 0.8f});
-    }
-    EXPECT_TRUE(items[4].weights.empty());  // a mesh without targets is not checked or weighed
-}
-
-TEST(AssetEvaluate, weightsOverrideSizeMismatchFails) {
-    AssetPose pose;
-    pose.weightsOverride = std::vector<float>{0.7f, 0.8f, 0.9f};
-    EXPECT_EQ(evaluateError(makeWeightAsset(), pose),
-              "--weights has 3 values but mesh 'face' has 2 targets");
-}
-
 // A translation x(t) = t - 1 on t in [1, 3].
 Asset makeMovingAsset() {
     Asset asset;
@@ -722,11 +701,13 @@ TEST(AssetFinite, nodeTransformsTimesPositions) {
 TEST(AssetFinite, overriddenWeightsOverflowPositions) {
     Asset asset = finiteTestAsset();
     std::string error;
-    AssetPose pose;
-    pose.weightsOverride = std::vector<float>{3e38f};
-    // Positions: 0 + 3e38 * 1 is above FLT_MAX / 2.
-    const std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, pose, &error);
+    std::optional<std::vector<DrawItem>> items = evaluateAsset(asset, {}, &error);
     ASSERT_TRUE(items) << error;
+    // An override of every weight, as a caller applies it to the items (the command line's
+    // --weights). Positions: 0 + 3e38 * 1 is above FLT_MAX / 2.
+    for (DrawItem& item : *items) {
+        item.weights.assign(item.weights.size(), 3e38f);
+    }
     EXPECT_FALSE(itemsStayFinite(asset, *items, &error));
     EXPECT_NE(error.find("vertex 0: the morphed position reaches 3e+38"), std::string::npos)
         << error;

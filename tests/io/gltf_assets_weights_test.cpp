@@ -253,20 +253,6 @@ TEST(GltfAssets, nodeWeightsOverrideMeshWeightsAndTransformsCompose) {
     expectVec3(glm::vec3(transformPoint(w0, {0, 0, 0})), {-4.0, 0.0, -3.0}, 1e-6, "n0 o");
     expectVec3(glm::vec3(transformPoint(w0, {0, 0, 1})), {-4.0, -2.0, -3.0}, 1e-6, "n0 z");
     expectVec3(glm::vec3(transformPoint(w0, {0, 1, 0})), {-4.0, 0.0, -1.0}, 1e-6, "n0 y");
-
-    // The --weights override beats both, and must match the target count.
-    AssetPose pose;
-    pose.weightsOverride = std::vector<float>{0.5f, 0.125f};
-    std::optional<std::vector<DrawItem>> overridden = evaluateAsset(*asset, pose, &error);
-    ASSERT_TRUE(overridden.has_value()) << error;
-    ASSERT_EQ(overridden->size(), 2u);
-    for (const DrawItem& item : *overridden) {
-        expectWeights(item.weights, {0.5, 0.125}, 0.0, "override");
-    }
-    pose.weightsOverride = std::vector<float>{0.5f};
-    error.clear();
-    EXPECT_FALSE(evaluateAsset(*asset, pose, &error).has_value());
-    EXPECT_FALSE(error.empty());
 }
 
 // ---------------------------------------------------------------------------------------------

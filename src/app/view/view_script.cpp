@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/commands.h"
+#include "app/morph_source.h"
 
 namespace morph::app::view {
 

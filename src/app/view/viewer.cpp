@@ -15,9 +15,9 @@
 #include <imgui_impl_vulkan.h>
 
 #include "app/command_support.h"
-#include "app/commands.h"
 #include "app/view/orbit_camera.h"
 #include "app/view/presenter.h"
+#include "app/view/view_command.h"
 #include "app/view/view_script.h"
 #include "app/view/window.h"
 #include "core/easing.h"
@@ -68,7 +68,7 @@ public:
     Viewer(const DeviceOptions& device, const ViewCommand& command)
         : mDevice(device),
           mCommand(command),
-          mArgs(command.source.args),
+          mArgs(command.source),
           mPath(command.path),
           mShowPanel(command.showPanel) {
         mShadingOptions.shading = command.view.shading;
@@ -182,17 +182,13 @@ bool Viewer::open(int* exitCode) {
     }
     mImgui = std::make_unique<ImguiSession>(mWindow->handle());
     vk::ContextOptions options;
-    options.validation = mDevice.validation;
-    options.gpuIndex = mDevice.gpuIndex;
     options.instanceExtensions = mWindow->requiredInstanceExtensions();
     const Window* window = mWindow.get();
     options.createSurface = [window](VkInstance instance, VkSurfaceKHR* surface) {
         return window->createSurface(instance, surface);
     };
-    mContext = vk::Context::createPresenting(options, &error);
+    mContext = openContext(mDevice, options, exitCode);
     if (!mContext) {
-        printError(error);
-        *exitCode = error.rfind("--gpu", 0) == 0 ? kExitUsage : kExitFailure;
         return false;
     }
     VkExtent2D size = mWindow->framebufferSize();

@@ -1,4 +1,4 @@
-#include "app/stream_bandwidth.h"
+#include "bench/stream_bandwidth.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace morph::app {
+namespace morph::bench {
 
 namespace {
 
@@ -99,4 +99,4 @@ uint64_t availableHostMemoryBytes() {
     return static_cast<uint64_t>(pages) * static_cast<uint64_t>(pageSize);
 }
 
-}  // namespace morph::app
+}  // namespace morph::bench

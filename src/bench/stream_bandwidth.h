@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace morph::app {
+namespace morph::bench {
 
 struct TriadResult {
     double gigabytesPerSecond = 0.0;  // best pass: 3 arrays x bytes / time, in 1e9 B/s
@@ -26,4 +26,4 @@ uint64_t defaultTriadArrayBytes();
 // The host memory available now (sysconf's available pages), or 0 where it cannot be told.
 uint64_t availableHostMemoryBytes();
 
-}  // namespace morph::app
+}  // namespace morph::bench

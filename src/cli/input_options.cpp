@@ -1,42 +1,58 @@
-// `render`'s and `view`'s view options: where the camera is, which way is up, and what the
-// background is. Only parsing and range checks live here; core/camera.h places the camera.
-#include <charconv>
+// The options every command shares: the input and its timing (SourceOptions), and for the
+// commands that draw, the view (ViewOptions), the morph path and --no-materials. Only parsing and
+// range checks live here; app::openSource checks the options against the input's kind, and
+// core/camera.h places the camera.
+#include <array>
 #include <cmath>
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
 
-#include "app/commands.h"
+#include "cli/command_options.h"
+#include "cli/number_list.h"
+#include "io/input_limits.h"
 
-namespace morph::app {
+namespace morph::cli {
 
 namespace {
 
-// Finite numbers separated by `separator`, `minCount`..`maxCount` of them; *error names the
-// option and quotes the text otherwise.
+// A comma-separated list of finite floats within +-kMaxAbsWeight, e.g. "0.5,0.25,1".
+std::optional<std::vector<float>> parseWeights(std::string_view text, std::string* error) {
+    std::vector<float> weights;
+    char bound[32];
+    std::snprintf(bound, sizeof(bound), "%g", static_cast<double>(io::kMaxAbsWeight));
+    for (std::string_view item : splitList(text)) {
+        const std::optional<float> value = parseNumber<float>(item);
+        if (!value) {
+            *error = "--weights '" + std::string(text) + "': '" + std::string(item) +
+                     "' is not a number";
+            return std::nullopt;
+        }
+        if (!std::isfinite(*value) || std::abs(*value) > io::kMaxAbsWeight) {
+            *error = "--weights '" + std::string(text) + "': '" + std::string(item) +
+                     "' is outside [-" + bound + ", " + bound + "]";
+            return std::nullopt;
+        }
+        weights.push_back(*value);
+    }
+    return weights;
+}
+
+// Finite numbers separated by commas, `minCount`..`maxCount` of them; *error names the option
+// and quotes the text otherwise.
 std::optional<std::vector<double>> parseNumbers(std::string_view text, const std::string& option,
                                                 size_t minCount, size_t maxCount,
                                                 const char* expected, std::string* error) {
     std::vector<double> values;
     const std::string quoted = option + " '" + std::string(text) + "'";
-    size_t start = 0;
-    while (true) {
-        const size_t comma = text.find(',', start);
-        const std::string_view item =
-            text.substr(start, comma == std::string_view::npos ? text.npos : comma - start);
-        double value = 0.0;
-        const char* end = item.data() + item.size();
-        const auto [ptr, ec] = std::from_chars(item.data(), end, value);
-        if (item.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
+    for (std::string_view item : splitList(text)) {
+        const std::optional<double> value = parseNumber<double>(item);
+        if (!value || !std::isfinite(*value)) {
             *error = quoted + ": '" + std::string(item) + "' is not a finite number (expected " +
                      expected + ")";
             return std::nullopt;
         }
-        values.push_back(value);
-        if (comma == std::string_view::npos) {
-            break;
-        }
-        start = comma + 1;
+        values.push_back(*value);
     }
     if (values.size() < minCount || values.size() > maxCount) {
         *error = quoted + ": expected " + expected;
@@ -55,6 +71,82 @@ std::string formatted(double value) {
 }
 
 }  // namespace
+
+void SourceOptions::add(CLI::App* command, app::SourceArgs* args, Timing timing, Input input) {
+    mArgs = args;
+    command
+        ->add_option("input", args->path,
+                     "The input, detected by content: a neutral OBJ mesh (its poses given with "
+                     "--target), a scene file (JSON, docs/SCENES.md), or a glTF 2.0 asset "
+                     "(.gltf or .glb)")
+        ->required(input == Input::Required)
+        ->type_name("NEUTRAL.obj|SCENE.json|FILE.gltf|FILE.glb");
+    command
+        ->add_option("--target", args->targetPaths,
+                     "OBJ input: a morph target pose with the neutral's vertex order; repeat for "
+                     "more (none: the mesh as it is)")
+        ->type_name("POSE.obj")
+        ->take_all();
+    command->add_option("--scene", args->gltfScene, "glTF input: scene N (default: the asset's)")
+        ->check(CLI::Range(0, 1 << 20))
+        ->type_name("N");
+    command
+        ->add_option("--animation", args->animation,
+                     "glTF input: the animation by index or name (default: the first)")
+        ->type_name("N|NAME");
+    command->add_flag("--loop", args->loop,
+                      "glTF input: wrap time by the animation's duration instead of clamping");
+    mWeights = command
+                   ->add_option("--weights", mWeightsText,
+                                "One weight per target, e.g. 0.5,0.25, for every drawn mesh and "
+                                "every frame (overrides the input's own weights)")
+                   ->type_name("w1,w2,..");
+    command->add_flag("--ping-pong", args->pingPong,
+                      "OBJ input: animate 0 -> 1 -> 0 instead of 0 -> 1 (a seamless loop)");
+    mPeriod = command
+                  ->add_option("--period", mPeriodSeconds,
+                               "OBJ input: the period of the pose sequence in seconds (default 2)")
+                  ->check(CLI::Range(1e-3, 1e6))
+                  ->type_name("SECONDS");
+    if (timing != Timing::FramesOnly) {
+        mTimeOption = command->add_option("--time", mTime, "The pose at time T seconds")
+                          ->check(CLI::Range(-1e9, 1e9))
+                          ->type_name("T");
+    }
+    if (timing != Timing::TimeOnly) {
+        mFrames = command
+                      ->add_option("--frames", mFrameCount,
+                                   "N frames over the input's time range: one period of an OBJ "
+                                   "sequence, a scene's duration, a glTF animation")
+                      ->check(CLI::Range(1u, app::kMaxFrames))
+                      ->type_name("N");
+        if (timing == Timing::FramesOnly) {
+            mFrames->required();
+        }
+    }
+    if (mTimeOption != nullptr && mFrames != nullptr) {
+        mTimeOption->excludes(mFrames);
+    }
+}
+
+bool SourceOptions::finish(std::string* error) {
+    if (mWeights->count() > 0) {
+        mArgs->weights = parseWeights(mWeightsText, error);
+        if (!mArgs->weights) {
+            return false;
+        }
+    }
+    if (mPeriod->count() > 0) {
+        mArgs->periodSeconds = mPeriodSeconds;
+    }
+    if (mTimeOption != nullptr && mTimeOption->count() > 0) {
+        mArgs->time = mTime;
+    }
+    if (mFrames != nullptr && mFrames->count() > 0) {
+        mArgs->frameCount = mFrameCount;
+    }
+    return true;
+}
 
 void ViewOptions::add(CLI::App* command) {
     command
@@ -107,7 +199,9 @@ void ViewOptions::add(CLI::App* command) {
         ->capture_default_str();
 }
 
-bool ViewOptions::finish(SourceArgs& source, std::string* error) {
+bool ViewOptions::finish(app::SourceArgs& source, app::ViewSettings* settings, std::string* error) {
+    app::ViewArgs& view = settings->view;
+    std::array<float, 4>& background = settings->background;
     source.up = mUpText == "z"    ? UpAxis::PositiveZ
                 : mUpText == "-z" ? UpAxis::NegativeZ
                 : mUpText == "-y" ? UpAxis::NegativeY
@@ -195,7 +289,7 @@ bool ViewOptions::finish(SourceArgs& source, std::string* error) {
         }
         background[3] = values->size() == 4 ? static_cast<float>((*values)[3]) : 1.0f;
     }
-    shading = *render::parseShading(mShadingText);
+    settings->shading = *render::parseShading(mShadingText);
     if (mGltfCameraOption->count() > 0) {
         if (mGltfCamera < 0) {
             *error =
@@ -207,4 +301,19 @@ bool ViewOptions::finish(SourceArgs& source, std::string* error) {
     return true;
 }
 
-}  // namespace morph::app
+void addPathOption(CLI::App* command, std::string& pathText, const std::string& help) {
+    using render::MorphPath;
+    command->add_option("--path", pathText, help)
+        ->check(
+            CLI::IsMember({render::toString(MorphPath::Vertex),
+                           render::toString(MorphPath::Compute), render::toString(MorphPath::Cpu)}))
+        ->capture_default_str();
+}
+
+void addNoMaterialsOption(CLI::App* command, bool& noMaterials) {
+    command->add_flag("--no-materials", noMaterials,
+                      "Ignore the files' materials: draw every mesh in the classic single colour, "
+                      "both sides lit");
+}
+
+}  // namespace morph::cli

@@ -1,6 +1,6 @@
 // vkmorph: the executable is only the command line; everything else lives in the libraries.
-#include "app/cli.h"
+#include "cli/command_line.h"
 
 int main(int argc, char** argv) {
-    return morph::app::runCli(argc, argv);
+    return morph::cli::runCli(argc, argv);
 }

@@ -1,0 +1,19 @@
+// How `render` and `view` show their input: the camera (core/camera.h places it), the
+// background and the shading view.
+#pragma once
+
+#include <array>
+
+#include "app/morph_source.h"
+#include "render/draw_options.h"
+
+namespace morph::app {
+
+struct ViewSettings {
+    ViewArgs view;
+    // The image's background, R, G, B, A in [0, 1] as written to the PNG (0.5 -> 128).
+    std::array<float, 4> background = render::kDefaultBackground;
+    render::Shading shading = render::Shading::Lit;
+};
+
+}  // namespace morph::app
