@@ -194,7 +194,10 @@ target_link_libraries(morph_vk PUBLIC Vulkan::Vulkan)
 vkmorph_library(morph_render
     src/render/material_resources.cpp
     src/render/morph_target_buffers.cpp
+    src/render/draw_options.cpp
     src/render/morph_renderer.cpp
+    src/render/morph_renderer_pipelines.cpp
+    src/render/morph_renderer_readback.cpp
     src/render/offscreen_target.cpp)
 add_dependencies(morph_render vkmorph_shaders)
 target_include_directories(morph_render PRIVATE ${VKMORPH_GENERATED_DIR}

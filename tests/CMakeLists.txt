@@ -91,6 +91,12 @@ vkmorph_test(io_tests
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})
 
+# The source tree's own rules (tools/check_layout.sh): CLI11 only under src/cli, no src file over
+# 700 lines, no option name in a message below the app. Reads the tree, runs anywhere.
+add_test(NAME layout.sourceRules
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_layout.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(layout.sourceRules PROPERTIES LABELS core TIMEOUT 30)
+
 add_subdirectory(gpu)
 add_subdirectory(cli)
 add_subdirectory(corpus)

@@ -25,9 +25,10 @@ fi
 config="{Checks: '-*,readability-function-size', CheckOptions: [{key: readability-function-size.LineThreshold, value: $threshold}]}"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
-# Every translation unit under src/, and the headers under src/ that they include.
+# Every translation unit under src/, and the headers under src/ that they include (run-clang-tidy
+# colours its output; the colour codes are stripped).
 "$runner" -quiet -j "$(nproc)" -p "$build" -config="$config" -header-filter="^$root/src/" \
-    "^$root/src/" >"$log" 2>/dev/null || true
+    "^$root/src/" 2>/dev/null | sed 's/\x1b\[[0-9;]*m//g' >"$log" || true
 # "file:line:col: warning: function 'name' exceeds ..." then a note "N lines including ...".
 over="$(awk '
     /warning: function .* exceeds recommended size\/complexity thresholds/ {

@@ -12,7 +12,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "app/command_support.h"
+#include "app/device_options.h"
+#include "app/exit_status.h"
 #include "cli/command_options.h"
 #include "core/messages.h"
 #include "io/input_limits.h"
@@ -144,7 +145,7 @@ void addProgramOptions(CLI::App& app, ProgramOptions& program) {
 // One command: its options, the CLI11 subcommand they are declared on, and how it runs once
 // its options are finished.
 struct Command {
-    CLI::App* app = nullptr;
+    CLI::App* subcommand = nullptr;
     app::SourceArgs* source = nullptr;  // null for diff, which reads no input
     std::function<bool(std::string*)> finish;
     std::function<int(const app::DeviceOptions&)> run;
@@ -162,10 +163,10 @@ struct Commands {
 };
 
 template <typename Options, typename Run>
-Command declare(CLI::App* app, Options& options, Run run) {
-    options.add(app);
+Command declare(CLI::App* subcommand, Options& options, Run run) {
+    options.add(subcommand);
     Command command;
-    command.app = app;
+    command.subcommand = subcommand;
     command.finish = [&options](std::string* error) { return options.finish(error); };
     command.run = [&options, run](const app::DeviceOptions& device) {
         return run(device, options.command);
@@ -299,7 +300,7 @@ int runCommandLine(int argc, char** argv) {
     }
     // Each parsed command finishes its own options (numbers, sizes, names), then runs.
     for (const Command& command : commands) {
-        if (command.app->parsed()) {
+        if (command.subcommand->parsed()) {
             std::string error;
             if (!command.finish(&error)) {
                 app::printError(error);

@@ -190,6 +190,33 @@ bool layOutExtras(const MorphMesh& mesh, ExtraStore* store, std::string* error) 
 
 }  // namespace
 
+// What create() decides about a mesh before it allocates anything, and its steps share.
+struct MorphTargetBuffers::Plan {
+    const MorphMesh& mesh;
+    TexelEncoding encoding;
+    bool uploadDeltas = true;
+    bool snorm = false;
+    uint32_t unmorphed = 0;  // the planted bug's vertices (setUnmorphedVerticesForTests)
+    uint32_t densePositionSlots = 0;
+    uint32_t denseNormalSlots = 0;
+    uint64_t sparseEntries = 0;
+    bool sparseNormals = false;
+    ExtraStore extras;
+    // Texels of each part; zero where nothing is uploaded.
+    uint64_t densePositionTexels = 0;
+    uint64_t denseNormalTexels = 0;
+    uint64_t sparseIndexTexels = 0;
+    uint64_t sparseNormalTexels = 0;
+
+    // The entries a target moves (position or normal): what a sparse target stores. Entry e is
+    // vertex e of a dense target, or the e-th listed vertex of a target held sparse, whose
+    // entries are read as they are: no densified copy, no scan over the unlisted vertices.
+    bool moves(const MorphTarget& target, size_t e) const {
+        return target.vertexOf(e) >= unmorphed &&
+               !(isZero(target.deltas[e].position) && isZero(target.deltas[e].normal));
+    }
+};
+
 std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     const vk::Context& context, vk::CommandRunner& commands, const MorphMesh& mesh,
     TargetStorage storage, std::string* error, bool uploadDeltas) {
@@ -198,197 +225,233 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
     const uint32_t targetCount = mesh.targetCount();
     result.mTargetCount = targetCount;
     result.mVertexCount = vertexCount;
-    const uint32_t unmorphed = std::min(gUnmorphedVerticesForTests.load(), vertexCount);
-    // The entries a target moves (position or normal): what a sparse target stores. Entry e is
-    // vertex e of a dense target, or the e-th listed vertex of a target held sparse, whose
-    // entries are read as they are: no densified copy, no scan over the unlisted vertices.
-    auto moves = [&](const MorphTarget& target, size_t e) {
-        return target.vertexOf(e) >= unmorphed &&
-               !(isZero(target.deltas[e].position) && isZero(target.deltas[e].normal));
-    };
+    Plan plan{mesh, encodingFor(context, mesh.deltaFormat)};
+    plan.uploadDeltas = uploadDeltas;
+    plan.snorm = mesh.deltaFormat == DeltaFormat::Snorm16;
+    plan.unmorphed = std::min(gUnmorphedVerticesForTests.load(), vertexCount);
     for (const MorphTarget& target : mesh.targets) {
         if (!targetShapeIsValid(target, vertexCount, error)) {
             return std::nullopt;
         }
     }
-
     // Decide each target's storage and count what it needs, before allocating anything.
-    const TexelEncoding encoding = encodingFor(context, mesh.deltaFormat);
-    const bool snorm = mesh.deltaFormat == DeltaFormat::Snorm16;
-    if (snorm && uploadDeltas && !checkInt16Codes(mesh, error)) {
+    if ((plan.snorm && uploadDeltas && !checkInt16Codes(mesh, error)) ||
+        !result.planStorage(plan, storage, error) ||
+        !result.checkDeviceFits(context, plan, error)) {
         return std::nullopt;
     }
-    uint32_t densePositionSlots = 0;
-    uint32_t denseNormalSlots = 0;
-    uint64_t sparseEntries = 0;
-    bool sparseNormals = false;
-    result.mSlots.resize(targetCount);
+    result.uploadDense(context, commands, plan);
+    result.uploadSparse(context, commands, plan);
+    result.uploadExtras(context, commands, plan);
+
+    result.mFlags |= static_cast<uint32_t>(mesh.deltaFormat) << MORPH_FLAG_FORMAT_SHIFT;
+    // Pushed weights need slot k == target k and one weight for positions and normals alike.
+    result.mPushable = targetCount <= kMaxPushedWeights && !plan.snorm;
     for (uint32_t k = 0; k < targetCount; ++k) {
+        result.mPushable = result.mPushable && result.mSlots[k].position == k;
+    }
+    for (uint32_t k = 0; k < std::min(targetCount, kMaxPushedWeights); ++k) {
+        if (result.mSlots[k].normal != MORPH_SLOT_NONE) {
+            result.mPushedNormalMask |= 1u << k;
+        }
+    }
+    return result;
+}
+
+bool MorphTargetBuffers::planStorage(Plan& plan, TargetStorage storage, std::string* error) {
+    const MorphMesh& mesh = plan.mesh;
+    mSlots.resize(mTargetCount);
+    for (uint32_t k = 0; k < mTargetCount; ++k) {
         const MorphTarget& target = mesh.targets[k];
         uint64_t moved = 0;
         bool movesPositions = false;
         bool movesNormals = false;
         for (size_t e = 0; e < target.deltas.size(); ++e) {
-            if (moves(target, e)) {
+            if (plan.moves(target, e)) {
                 ++moved;
                 movesPositions = movesPositions || !isZero(target.deltas[e].position);
                 movesNormals = movesNormals || !isZero(target.deltas[e].normal);
             }
         }
-        Slots& slots = result.mSlots[k];
-        slots.positionScale = snorm ? target.positionScale : 1.0f;
-        slots.normalScale = snorm ? target.normalScale : 1.0f;
+        Slots& slots = mSlots[k];
+        slots.positionScale = plan.snorm ? target.positionScale : 1.0f;
+        slots.normalScale = plan.snorm ? target.normalScale : 1.0f;
         if (moved == 0) {
             continue;  // a target that moves nothing stores nothing and is never visited
         }
         const bool sparse =
             storage == TargetStorage::Sparse ||
             (storage == TargetStorage::Auto &&
-             static_cast<double>(moved) <= kSparseDensity * static_cast<double>(vertexCount));
+             static_cast<double>(moved) <= kSparseDensity * static_cast<double>(mVertexCount));
         if (sparse) {
             slots.position = MORPH_SLOT_SPARSE;
             slots.normal = movesNormals ? MORPH_SLOT_SPARSE : MORPH_SLOT_NONE;
-            sparseEntries += moved;
-            sparseNormals = sparseNormals || movesNormals;
+            plan.sparseEntries += moved;
+            plan.sparseNormals = plan.sparseNormals || movesNormals;
             continue;
         }
-        slots.position = movesPositions || !movesNormals ? densePositionSlots++ : MORPH_SLOT_NONE;
-        slots.normal = movesNormals ? denseNormalSlots++ : MORPH_SLOT_NONE;
+        slots.position =
+            movesPositions || !movesNormals ? plan.densePositionSlots++ : MORPH_SLOT_NONE;
+        slots.normal = movesNormals ? plan.denseNormalSlots++ : MORPH_SLOT_NONE;
     }
-    ExtraStore extras;
-    if (!layOutExtras(mesh, &extras, error)) {
-        return std::nullopt;
+    if (!layOutExtras(mesh, &plan.extras, error)) {
+        return false;
     }
-    result.mExtraValueCount = extras.values;
-    result.mMovesExtras = extras.movesExtras;
+    mExtraValueCount = plan.extras.values;
+    mMovesExtras = plan.extras.movesExtras;
     // Targets are named by 16-bit slots in the active list and by a 32-bit index the sparse
     // cursor compares with its end marker; the paths that morph on the CPU need neither.
-    if (uploadDeltas && targetCount >= MORPH_SLOT_SPARSE) {
-        *error = "a mesh has " + std::to_string(targetCount) + " morph targets, more than the " +
+    if (plan.uploadDeltas && mTargetCount >= MORPH_SLOT_SPARSE) {
+        *error = "a mesh has " + std::to_string(mTargetCount) + " morph targets, more than the " +
                  std::to_string(MORPH_SLOT_SPARSE - 1) +
                  " the GPU paths can name (16-bit slots in the active list)";
-        return std::nullopt;
+        return false;
     }
+    return true;
+}
 
-    const uint64_t texelBytes = uint64_t{encoding.words} * 4;
-    uint64_t densePositionTexels = uint64_t{densePositionSlots} * vertexCount;
-    uint64_t denseNormalTexels = uint64_t{denseNormalSlots} * vertexCount;
-    uint64_t sparseIndexTexels = sparseEntries == 0 ? 0 : vertexCount + 1 + sparseEntries;
-    uint64_t sparseNormalTexels = sparseNormals ? sparseEntries : 0;
+bool MorphTargetBuffers::checkDeviceFits(const vk::Context& context, Plan& plan,
+                                         std::string* error) {
+    const uint32_t vertexCount = mVertexCount;
+    const ExtraStore& extras = plan.extras;
+    const uint64_t texelBytes = uint64_t{plan.encoding.words} * 4;
+    plan.densePositionTexels = uint64_t{plan.densePositionSlots} * vertexCount;
+    plan.denseNormalTexels = uint64_t{plan.denseNormalSlots} * vertexCount;
+    plan.sparseIndexTexels = plan.sparseEntries == 0 ? 0 : vertexCount + 1 + plan.sparseEntries;
+    plan.sparseNormalTexels = plan.sparseNormals ? plan.sparseEntries : 0;
     // Capped at 2^31 - 1: the shaders address texels with a signed int.
     const uint64_t maxTexels =
         std::min<uint64_t>(context.properties().limits.maxTexelBufferElements, uint64_t{INT32_MAX});
     const struct {
         const char* what;
         uint64_t texels;
-    } views[] = {{"dense position deltas", densePositionTexels},
-                 {"dense normal deltas", denseNormalTexels},
-                 {"sparse delta entries", sparseIndexTexels},
+    } views[] = {{"dense position deltas", plan.densePositionTexels},
+                 {"dense normal deltas", plan.denseNormalTexels},
+                 {"sparse delta entries", plan.sparseIndexTexels},
                  {"extra attribute values", extras.values},
                  {"extra attribute deltas", extras.deltaValues},
                  {"extra attribute table entries", extras.table.size()}};
     for (const auto& view : views) {
-        if (uploadDeltas && view.texels > maxTexels) {
+        if (plan.uploadDeltas && view.texels > maxTexels) {
             *error = std::to_string(view.texels) + " texels of " + view.what + " (" +
-                     std::to_string(vertexCount) + " vertices, " + std::to_string(targetCount) +
+                     std::to_string(vertexCount) + " vertices, " + std::to_string(mTargetCount) +
                      " targets) exceed the " + std::to_string(maxTexels) +
                      "-texel buffer limit of " + context.gpu().name;
-            return std::nullopt;
+            return false;
         }
     }
-    result.mDeltaBytes =
-        (densePositionTexels + denseNormalTexels + sparseEntries + sparseNormalTexels) *
-            texelBytes +
-        (sparseIndexTexels + extras.values + extras.deltaValues) * 4;
+    mDeltaBytes = (plan.densePositionTexels + plan.denseNormalTexels + plan.sparseEntries +
+                   plan.sparseNormalTexels) *
+                      texelBytes +
+                  (plan.sparseIndexTexels + extras.values + extras.deltaValues) * 4;
     const uint64_t neutralBytes = uint64_t{vertexCount} * sizeof(Vertex);
     const VkDeviceSize heapBytes = vk::largestDeviceLocalHeap(context);
-    if (!uploadDeltas) {
-        result.mDeltaBytes = 0;
-        densePositionTexels = denseNormalTexels = sparseEntries = sparseNormalTexels = 0;
-        sparseIndexTexels = 0;
-    } else if (heapBytes != 0 && result.mDeltaBytes + neutralBytes > heapBytes) {
-        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
-                 " vertices need " + std::to_string(result.mDeltaBytes + neutralBytes) +
+    if (!plan.uploadDeltas) {
+        mDeltaBytes = 0;
+        plan.densePositionTexels = plan.denseNormalTexels = plan.sparseEntries = 0;
+        plan.sparseNormalTexels = plan.sparseIndexTexels = 0;
+    } else if (heapBytes != 0 && mDeltaBytes + neutralBytes > heapBytes) {
+        *error = std::to_string(mTargetCount) + " targets x " + std::to_string(vertexCount) +
+                 " vertices need " + std::to_string(mDeltaBytes + neutralBytes) +
                  " bytes of device memory, more than the " + std::to_string(heapBytes) +
                  " bytes of " + context.gpu().name;
-        return std::nullopt;
+        return false;
     }
+    return true;
+}
 
-    // Pack and upload. Empty parts get one zero texel: every binding needs a valid view.
-    const VkDevice device = context.device();
-    auto upload = [&](std::vector<uint32_t>& words, VkFormat format, uint32_t texelWords,
-                      VkBufferUsageFlags extraUsage = 0) {
-        if (words.empty()) {
-            words.assign(texelWords, 0u);
+// Empty parts get one zero texel: every binding needs a valid view.
+MorphTargetBuffers::TexelBuffer MorphTargetBuffers::upload(const vk::Context& context,
+                                                           vk::CommandRunner& commands,
+                                                           std::vector<uint32_t>& words,
+                                                           VkFormat format, uint32_t texelWords,
+                                                           VkBufferUsageFlags extraUsage) {
+    if (words.empty()) {
+        words.assign(texelWords, 0u);
+    }
+    TexelBuffer texels;
+    texels.buffer = vk::createBufferWithData(context, commands,
+                                             VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | extraUsage,
+                                             words.data(), words.size() * sizeof(uint32_t));
+    texels.view = vk::createBufferView(context.device(), texels.buffer, format);
+    std::vector<uint32_t>().swap(words);  // one packed copy in host memory at a time
+    return texels;
+}
+
+// One attribute's dense slots, target-major; the planted unmorphed vertices stay zero.
+std::vector<uint32_t> MorphTargetBuffers::packDense(const Plan& plan, uint64_t texels,
+                                                    uint32_t Slots::*slotOf,
+                                                    glm::vec3 VertexDelta::*delta,
+                                                    float MorphTarget::*scale) const {
+    const uint32_t words = plan.encoding.words;
+    std::vector<uint32_t> packed(texels * words);
+    for (uint32_t k = 0; k < mTargetCount; ++k) {
+        const uint32_t slot = mSlots[k].*slotOf;
+        if (!plan.uploadDeltas || slot >= MORPH_SLOT_SPARSE) {
+            continue;
         }
-        TexelBuffer texels;
-        texels.buffer = vk::createBufferWithData(
-            context, commands, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT | extraUsage, words.data(),
-            words.size() * sizeof(uint32_t));
-        texels.view = vk::createBufferView(device, texels.buffer, format);
-        std::vector<uint32_t>().swap(words);  // one packed copy in host memory at a time
-        return texels;
-    };
+        const MorphTarget& target = plan.mesh.targets[k];
+        uint32_t* out = packed.data() + uint64_t{slot} * mVertexCount * words;
+        // The packed words start zero, which decodes to +0.0 in every format: what a sparse
+        // target's unlisted vertices hold.
+        for (size_t e = 0; e < target.deltas.size(); ++e) {
+            const uint32_t v = target.vertexOf(e);
+            if (v >= plan.unmorphed) {
+                plan.encoding.encode(target.deltas[e].*delta, target.*scale,
+                                     out + uint64_t{v} * words);
+            }
+        }
+    }
+    return packed;
+}
+
+void MorphTargetBuffers::uploadDense(const vk::Context& context, vk::CommandRunner& commands,
+                                     const Plan& plan) {
+    const TexelEncoding& encoding = plan.encoding;
     const uint32_t words = encoding.words;
-    // One attribute's dense slots, target-major; the planted unmorphed vertices stay zero.
-    auto packDense = [&](uint64_t texels, uint32_t Slots::*slotOf, glm::vec3 VertexDelta::*delta,
-                         float MorphTarget::*scale) {
-        std::vector<uint32_t> packed(texels * words);
-        for (uint32_t k = 0; k < targetCount; ++k) {
-            const uint32_t slot = result.mSlots[k].*slotOf;
-            if (!uploadDeltas || slot >= MORPH_SLOT_SPARSE) {
-                continue;
-            }
-            const MorphTarget& target = mesh.targets[k];
-            uint32_t* out = packed.data() + uint64_t{slot} * vertexCount * words;
-            // The packed words start zero, which decodes to +0.0 in every format: what a sparse
-            // target's unlisted vertices hold.
-            for (size_t e = 0; e < target.deltas.size(); ++e) {
-                const uint32_t v = target.vertexOf(e);
-                if (v >= unmorphed) {
-                    encoding.encode(target.deltas[e].*delta, target.*scale,
-                                    out + uint64_t{v} * words);
-                }
-            }
-        }
-        return packed;
-    };
-    std::vector<uint32_t> packed = packDense(densePositionTexels, &Slots::position,
+    std::vector<uint32_t> packed = packDense(plan, plan.densePositionTexels, &Slots::position,
                                              &VertexDelta::position, &MorphTarget::positionScale);
     // Also a vertex buffer: the vertex path's delta streams read it as attributes.
-    result.mDensePositions =
-        upload(packed, encoding.format, words, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+    mDensePositions = upload(context, commands, packed, encoding.format, words,
+                             VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     const VkFormat streamFormats[] = {VK_FORMAT_R32G32B32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                       VK_FORMAT_R16G16B16A16_SSCALED};
-    const VkFormat streamFormat = streamFormats[static_cast<int>(mesh.deltaFormat)];
+    const VkFormat streamFormat = streamFormats[static_cast<int>(plan.mesh.deltaFormat)];
     VkFormatProperties streamProperties;
     vkGetPhysicalDeviceFormatProperties(context.physicalDevice(), streamFormat, &streamProperties);
     if (streamProperties.bufferFeatures & VK_FORMAT_FEATURE_VERTEX_BUFFER_BIT) {
-        result.mStreamFormat = streamFormat;
-        result.mStreamStride = words * 4;
+        mStreamFormat = streamFormat;
+        mStreamStride = words * 4;
     }
-    packed = packDense(denseNormalTexels, &Slots::normal, &VertexDelta::normal,
+    packed = packDense(plan, plan.denseNormalTexels, &Slots::normal, &VertexDelta::normal,
                        &MorphTarget::normalScale);
-    result.mDenseNormals = upload(packed, encoding.format, words);
+    mDenseNormals = upload(context, commands, packed, encoding.format, words);
+}
 
-    // Sparse entries, vertex by vertex, targets in increasing order within a vertex.
+// Sparse entries, vertex by vertex, targets in increasing order within a vertex.
+void MorphTargetBuffers::uploadSparse(const vk::Context& context, vk::CommandRunner& commands,
+                                      const Plan& plan) {
+    const MorphMesh& mesh = plan.mesh;
+    const TexelEncoding& encoding = plan.encoding;
+    const uint32_t words = encoding.words;
+    const uint32_t vertexCount = mVertexCount;
     std::vector<uint32_t> index;
     std::vector<uint32_t> positions;
     std::vector<uint32_t> normals;
-    if (sparseEntries != 0 && uploadDeltas) {
-        index.reserve(sparseIndexTexels);
-        positions.resize(sparseEntries * words);
-        normals.resize(sparseNormalTexels * words);
+    if (plan.sparseEntries != 0 && plan.uploadDeltas) {
+        index.reserve(plan.sparseIndexTexels);
+        positions.resize(plan.sparseEntries * words);
+        normals.resize(plan.sparseNormalTexels * words);
         index.resize(vertexCount + 1);
         // The targets stored sparse, each with a cursor: its next entry (a dense target's
         // entry is its vertex; a sparse one's cursor walks its list as v goes up).
         std::vector<uint32_t> sparseTargets;
-        for (uint32_t k = 0; k < targetCount; ++k) {
-            if (result.mSlots[k].position == MORPH_SLOT_SPARSE) {
+        for (uint32_t k = 0; k < mTargetCount; ++k) {
+            if (mSlots[k].position == MORPH_SLOT_SPARSE) {
                 sparseTargets.push_back(k);
             }
         }
-        std::vector<size_t> cursors(targetCount, 0);
+        std::vector<size_t> cursors(mTargetCount, 0);
         uint64_t entry = 0;
         for (uint32_t v = 0; v < vertexCount; ++v) {
             index[v] = static_cast<uint32_t>(entry);
@@ -403,13 +466,13 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
                     }
                     e = cursor++;
                 }
-                if (!moves(target, e)) {
+                if (!plan.moves(target, e)) {
                     continue;
                 }
                 index.push_back(k);
                 encoding.encode(target.deltas[e].position, target.positionScale,
                                 positions.data() + entry * words);
-                if (sparseNormals) {
+                if (plan.sparseNormals) {
                     encoding.encode(target.deltas[e].normal, target.normalScale,
                                     normals.data() + entry * words);
                 }
@@ -417,18 +480,23 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
             }
         }
         index[vertexCount] = static_cast<uint32_t>(entry);
-        result.mFlags |= MORPH_FLAG_SPARSE;
+        mFlags |= MORPH_FLAG_SPARSE;
     }
-    result.mSparseIndex = upload(index, VK_FORMAT_R32_UINT, 1);
-    result.mSparsePositions = upload(positions, encoding.format, words);
-    result.mSparseNormals = upload(normals, encoding.format, words);
+    mSparseIndex = upload(context, commands, index, VK_FORMAT_R32_UINT, 1);
+    mSparsePositions = upload(context, commands, positions, encoding.format, words);
+    mSparseNormals = upload(context, commands, normals, encoding.format, words);
+}
 
-    // The extra attributes: the table always (the CPU paths' mesh.vert reads it to find
-    // TEXCOORD_0 and COLOR_0), the values only where the device morphs.
-    result.mExtraTable = upload(extras.table, VK_FORMAT_R32_UINT, 1);
+// The extra attributes: the table always (the CPU paths' mesh.vert reads it to find TEXCOORD_0
+// and COLOR_0), the values only where the device morphs.
+void MorphTargetBuffers::uploadExtras(const vk::Context& context, vk::CommandRunner& commands,
+                                      Plan& plan) {
+    const MorphMesh& mesh = plan.mesh;
+    ExtraStore& extras = plan.extras;
+    mExtraTable = upload(context, commands, extras.table, VK_FORMAT_R32_UINT, 1);
     std::vector<uint32_t> extraNeutral;
     std::vector<uint32_t> extraDeltas;
-    if (uploadDeltas) {
+    if (plan.uploadDeltas) {
         extraNeutral.resize(extras.values);
         extraDeltas.resize(extras.deltaValues);
         size_t neutralAt = 0;
@@ -440,7 +508,7 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
         // Target-major within the attribute, as the table's block offsets were assigned.
         size_t deltaAt = 0;
         for (const ExtraAttribute& attribute : mesh.extras) {
-            for (uint32_t k = 0; k < targetCount; ++k) {
+            for (uint32_t k = 0; k < mTargetCount; ++k) {
                 if (k < attribute.targetDeltas.size() && !attribute.targetDeltas[k].empty()) {
                     std::memcpy(extraDeltas.data() + deltaAt, attribute.targetDeltas[k].data(),
                                 attribute.targetDeltas[k].size() * sizeof(float));
@@ -449,24 +517,11 @@ std::optional<MorphTargetBuffers> MorphTargetBuffers::create(
             }
         }
     }
-    result.mExtraNeutral = upload(extraNeutral, VK_FORMAT_R32_UINT, 1);
-    result.mExtraDeltas = upload(extraDeltas, VK_FORMAT_R32_UINT, 1);
+    mExtraNeutral = upload(context, commands, extraNeutral, VK_FORMAT_R32_UINT, 1);
+    mExtraDeltas = upload(context, commands, extraDeltas, VK_FORMAT_R32_UINT, 1);
     if (extras.values != 0) {
-        result.mFlags |= MORPH_FLAG_EXTRAS;
+        mFlags |= MORPH_FLAG_EXTRAS;
     }
-
-    result.mFlags |= static_cast<uint32_t>(mesh.deltaFormat) << MORPH_FLAG_FORMAT_SHIFT;
-    // Pushed weights need slot k == target k and one weight for positions and normals alike.
-    result.mPushable = targetCount <= kMaxPushedWeights && !snorm;
-    for (uint32_t k = 0; k < targetCount; ++k) {
-        result.mPushable = result.mPushable && result.mSlots[k].position == k;
-    }
-    for (uint32_t k = 0; k < std::min(targetCount, kMaxPushedWeights); ++k) {
-        if (result.mSlots[k].normal != MORPH_SLOT_NONE) {
-            result.mPushedNormalMask |= 1u << k;
-        }
-    }
-    return result;
 }
 
 void MorphTargetBuffers::appendLayoutBindings(VkShaderStageFlags stages,

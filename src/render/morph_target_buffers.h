@@ -131,6 +131,23 @@ private:
         vk::BufferView view;
     };
 
+    // create()'s steps over one plan (morph_target_buffers.cpp), in order: each target's
+    // storage and the extra attributes' layout; the device's limits and memory against what
+    // that needs (before anything is allocated); then the dense deltas, the sparse entries and
+    // the extra attributes, packed and uploaded.
+    struct Plan;
+    bool planStorage(Plan& plan, TargetStorage storage, std::string* error);
+    bool checkDeviceFits(const vk::Context& context, Plan& plan, std::string* error);
+    void uploadDense(const vk::Context& context, vk::CommandRunner& commands, const Plan& plan);
+    void uploadSparse(const vk::Context& context, vk::CommandRunner& commands, const Plan& plan);
+    void uploadExtras(const vk::Context& context, vk::CommandRunner& commands, Plan& plan);
+    std::vector<uint32_t> packDense(const Plan& plan, uint64_t texels, uint32_t Slots::*slotOf,
+                                    glm::vec3 VertexDelta::*delta, float MorphTarget::*scale) const;
+    // Uploads `words` (then freed) as a texel buffer with its view.
+    static TexelBuffer upload(const vk::Context& context, vk::CommandRunner& commands,
+                              std::vector<uint32_t>& words, VkFormat format, uint32_t texelWords,
+                              VkBufferUsageFlags extraUsage = 0);
+
     uint32_t mTargetCount = 0;
     uint32_t mVertexCount = 0;
     std::vector<Slots> mSlots;
