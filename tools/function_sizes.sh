@@ -5,13 +5,15 @@
 # generated shader headers must exist), so it is not part of ctest: about 2 minutes on two cores.
 #
 #   bash tools/function_sizes.sh [BUILD_DIR]      default build/
+#   VKMORPH_FUNCTION_LINES=100 VKMORPH_FUNCTION_FILES=src/app/ bash tools/function_sizes.sh
+#                                                 another limit, or only the files under a path
 #
 # Prints each function over the limit with its size, and exits 1 if there is any.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
-threshold=150
+threshold="${VKMORPH_FUNCTION_LINES:-150}"
 if [[ ! -f "$build/compile_commands.json" ]]; then
     echo "function_sizes: error: $build/compile_commands.json is missing (configure and build first)" >&2
     exit 2
@@ -28,7 +30,7 @@ trap 'rm -f "$log"' EXIT
 # Every translation unit under src/, and the headers under src/ that they include (run-clang-tidy
 # colours its output; the colour codes are stripped).
 "$runner" -quiet -j "$(nproc)" -p "$build" -config="$config" -header-filter="^$root/src/" \
-    "^$root/src/" 2>/dev/null | sed 's/\x1b\[[0-9;]*m//g' >"$log" || true
+    "^$root/${VKMORPH_FUNCTION_FILES:-src/}" 2>/dev/null | sed 's/\x1b\[[0-9;]*m//g' >"$log" || true
 # "file:line:col: warning: function 'name' exceeds ..." then a note "N lines including ...".
 over="$(awk '
     /warning: function .* exceeds recommended size\/complexity thresholds/ {
