@@ -2,7 +2,8 @@
 # The function-size rule: no function under src/ over 150 lines, as clang-tidy's
 # readability-function-size counts them (LineThreshold 150: the lines of the body, blank lines
 # and comments included). Reads compile_commands.json of a configured and built tree (the
-# generated shader headers must exist), so it is not part of ctest: about 2 minutes on two cores.
+# generated shader headers must exist), so it is not part of ctest: 8 to 11 minutes on two busy
+# cores.
 #
 #   bash tools/function_sizes.sh [BUILD_DIR]      default build/
 #   VKMORPH_FUNCTION_LINES=100 VKMORPH_FUNCTION_FILES=src/app/ bash tools/function_sizes.sh
