@@ -433,6 +433,47 @@ void CpuMorph::blendTiles(unsigned worker) {
     }
 }
 
+// A vertex that every positive-weight target covers (all of them blocks, or lists that hold
+// it) skips no +0.0 term: its sum starts at the neutral itself. That can only differ from
+// neutral + 0.0f where the neutral has a -0.0, and the lists' vertices are the only
+// candidates, so only those are looked at.
+void CpuMorph::restoreCoveredNeutrals(std::span<const TileTarget> entries, float* sums,
+                                      const float* neutral, uint32_t positiveBlocks,
+                                      uint32_t positiveLists, bool TileTarget::*has) const {
+    if (positiveLists == 0 || mPositiveWeightCount != positiveBlocks + positiveLists) {
+        return;
+    }
+    auto positiveList = [&](const TileTarget& entry) {
+        return entry.listed && entry.*has && mWeights[entry.target] > 0.0f;
+    };
+    auto holds = [&](const TileTarget& list, uint32_t vertex) {
+        const SparseEntry* begin = mSparseEntries.data() + list.firstEntry;
+        const SparseEntry* end = begin + list.entryCount;
+        const SparseEntry* it = std::lower_bound(
+            begin, end, vertex, [](const SparseEntry& e, uint32_t v) { return e.vertex < v; });
+        return it != end && it->vertex == vertex;
+    };
+    const TileTarget* first = nullptr;
+    for (const TileTarget& entry : entries) {
+        if (positiveList(entry)) {
+            first = &entry;
+            break;
+        }
+    }
+    for (uint32_t s = 0; s < first->entryCount; ++s) {
+        const uint32_t i = mSparseEntries[first->firstEntry + s].vertex;
+        bool covered = true;
+        for (const TileTarget& entry : entries) {
+            covered = covered && (&entry == first || !positiveList(entry) || holds(entry, i));
+        }
+        if (covered) {
+            for (size_t c = 0; c < 3; ++c) {
+                sums[c * kTileVertices + i] = neutral[c * kTileVertices + i];
+            }
+        }
+    }
+}
+
 void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     const std::span<const TileTarget> entries(mTileTargets.data() + tile.firstTarget,
                                               tile.storedTargetCount);
@@ -478,55 +519,15 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     float* positionSum = scratch;
     float* normalSum = scratch + kBlockFloats;
 
-    // A vertex that every positive-weight target covers (all of them blocks, or lists that hold
-    // it) skips no +0.0 term: its sum starts at the neutral itself. That can only differ from
-    // neutral + 0.0f where the neutral has a -0.0, and the lists' vertices are the only
-    // candidates, so only those are looked at.
-    auto restoreCoveredNeutrals = [&](float* sums, const float* neutral, uint32_t positiveBlocks,
-                                      uint32_t positiveLists, bool TileTarget::*has) {
-        if (positiveLists == 0 || mPositiveWeightCount != positiveBlocks + positiveLists) {
-            return;
-        }
-        auto positiveList = [&](const TileTarget& entry) {
-            return entry.listed && entry.*has && mWeights[entry.target] > 0.0f;
-        };
-        auto holds = [&](const TileTarget& list, uint32_t vertex) {
-            const SparseEntry* begin = mSparseEntries.data() + list.firstEntry;
-            const SparseEntry* end = begin + list.entryCount;
-            const SparseEntry* it = std::lower_bound(
-                begin, end, vertex, [](const SparseEntry& e, uint32_t v) { return e.vertex < v; });
-            return it != end && it->vertex == vertex;
-        };
-        const TileTarget* first = nullptr;
-        for (const TileTarget& entry : entries) {
-            if (positiveList(entry)) {
-                first = &entry;
-                break;
-            }
-        }
-        for (uint32_t s = 0; s < first->entryCount; ++s) {
-            const uint32_t i = mSparseEntries[first->firstEntry + s].vertex;
-            bool covered = true;
-            for (const TileTarget& entry : entries) {
-                covered = covered && (&entry == first || !positiveList(entry) || holds(entry, i));
-            }
-            if (covered) {
-                for (size_t c = 0; c < 3; ++c) {
-                    sums[c * kTileVertices + i] = neutral[c * kTileVertices + i];
-                }
-            }
-        }
-    };
-
     startSums(positionSum, neutralPosition, positionsSkipPositiveZero);
     if (positionsSkipPositiveZero && tile.neutralPositionHasNegativeZero) {
-        restoreCoveredNeutrals(positionSum, neutralPosition, positivePositionBlocks,
+        restoreCoveredNeutrals(entries, positionSum, neutralPosition, positivePositionBlocks,
                                positivePositionLists, &TileTarget::hasPosition);
     }
     if (sumNormals) {
         startSums(normalSum, neutralNormal, normalsSkipPositiveZero);
         if (normalsSkipPositiveZero && tile.neutralNormalHasNegativeZero) {
-            restoreCoveredNeutrals(normalSum, neutralNormal, positiveNormalBlocks,
+            restoreCoveredNeutrals(entries, normalSum, neutralNormal, positiveNormalBlocks,
                                    positiveNormalLists, &TileTarget::hasNormal);
         }
     }

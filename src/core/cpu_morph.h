@@ -108,6 +108,11 @@ private:
     void fillStream(const MorphMesh& mesh, std::span<const EntryRange> denseFromSparse);
     void blendTiles(unsigned worker);
     void blendTile(const Tile& tile, float* scratch) const;
+    // blendTile's rare case: where the neutral has a -0.0 and every positive-weight target covers
+    // a vertex, its sum starts at the neutral itself, not at neutral + 0.0f.
+    void restoreCoveredNeutrals(std::span<const TileTarget> entries, float* sums,
+                                const float* neutral, uint32_t positiveBlocks,
+                                uint32_t positiveLists, bool TileTarget::*has) const;
     void workerLoop(unsigned worker);
 
     uint32_t mVertexCount = 0;
