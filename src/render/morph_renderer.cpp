@@ -10,18 +10,6 @@
 #include <glm/matrix.hpp>
 
 #include "core/morph.h"
-#include "shaders/mesh_frag.h"
-#include "shaders/mesh_vert.h"
-#include "shaders/mesh_vert_shading.h"
-#include "shaders/morph_comp.h"
-#include "shaders/morph_vert.h"
-#include "shaders/morph_vert_no_stores.h"
-#include "shaders/morph_vert_shading.h"
-#include "shaders/morph_vert_streams1.h"
-#include "shaders/morph_vert_streams2.h"
-#include "shaders/morph_vert_streams4.h"
-#include "shaders/morph_vert_streams8.h"
-#include "shaders/shading_frag.h"
 #include "vk/check.h"
 #include "vk/descriptor_writer.h"
 #include "vk/pipeline.h"
@@ -36,56 +24,6 @@ constexpr VkShaderStageFlags kPushStages =
 enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
 }  // namespace
-
-const char* toString(MorphPath path) {
-    switch (path) {
-        case MorphPath::Vertex:
-            return "vertex";
-        case MorphPath::Compute:
-            return "compute";
-        case MorphPath::Cpu:
-            return "cpu";
-        case MorphPath::Seed:
-            return "seed";
-        case MorphPath::Unmorphed:
-            return "unmorphed";
-    }
-    return "?";
-}
-
-std::optional<MorphPath> parseMorphPath(std::string_view name) {
-    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
-        if (name == toString(path)) {
-            return path;
-        }
-    }
-    return std::nullopt;
-}
-
-const char* toString(Shading shading) {
-    switch (shading) {
-        case Shading::Lit:
-            return "lit";
-        case Shading::Normals:
-            return "normals";
-        case Shading::Wireframe:
-            return "wireframe";
-        case Shading::Uv:
-            return "uv";
-        case Shading::Weights:
-            return "weights";
-    }
-    return "?";
-}
-
-std::optional<Shading> parseShading(std::string_view name) {
-    for (Shading shading : kShadings) {
-        if (name == toString(shading)) {
-            return shading;
-        }
-    }
-    return std::nullopt;
-}
 
 MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& options)
     : mContext(context), mOptions(options), mCommands(context) {}
@@ -206,14 +144,13 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
             MeshGpu gpu;
             gpu.mesh = mesh;
             // Only the GPU paths read deltas on the device; the others need the weights' side.
-            const bool gpuMorph =
-                mOptions.path == MorphPath::Vertex || mOptions.path == MorphPath::Compute;
+            const bool gpuMorph = morphsInVertexShader() || morphsInCompute();
             gpu.targets = MorphTargetBuffers::create(mContext, mCommands, *mesh,
                                                      mOptions.targetStorage, error, gpuMorph);
             if (!gpu.targets) {
                 return false;
             }
-            if (mOptions.path == MorphPath::Cpu) {
+            if (blendsOnHost() && mOptions.hostBlend == nullptr) {
                 gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
             }
             gpu.neutral = vk::createBufferWithData(
@@ -350,172 +287,6 @@ void MorphRenderer::createDescriptors() {
         vk::createPipelineLayout(device, setLayouts, kPushStages, sizeof(MorphPushConstants));
 }
 
-vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
-    vk::GraphicsPipelineDesc desc;
-    desc.bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-    desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
-    desc.samples = mTarget.samples();
-    desc.layout = mPipelineLayout.get();
-    desc.renderPass = mTarget.renderPass();
-    return desc;
-}
-
-void MorphRenderer::applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc) {
-    const size_t faces = variant % kBlendOffset;
-    desc.alphaBlend = variant >= kBlendOffset;
-    desc.cullMode = faces == kBothSides ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
-    // The projection keeps the picture upright in Vulkan's Y-down framebuffer, so a triangle
-    // counter-clockwise seen from its front (glTF's front) stays counter-clockwise on screen,
-    // unless the instance's transform mirrors it (negative determinant, glTF §3.7.4).
-    desc.frontFace =
-        faces == kCullClockwiseFront ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE;
-}
-
-uint32_t MorphRenderer::neededPipelineVariants() const {
-    uint32_t needed = 0;
-    for (size_t m = 0; m < mMeshes.size(); ++m) {
-        for (const MaterialDraw& draw : mMaterials.draws(m)) {
-            const size_t blend = draw.blend ? size_t{kBlendOffset} : 0;
-            if (draw.cullBack) {
-                // Whether an instance mirrors is known per frame, so both windings are ready.
-                needed |= 1u << (kCullCounterClockwiseFront + blend);
-                needed |= 1u << (kCullClockwiseFront + blend);
-            } else {
-                needed |= 1u << (kBothSides + blend);
-            }
-        }
-    }
-    return needed;
-}
-
-void MorphRenderer::createPipelines() {
-    const VkDevice device = mContext.device();
-    const uint32_t needed = neededPipelineVariants();
-    const bool shadingView = mOptions.shading != Shading::Lit;
-    if (mOptions.path == MorphPath::Vertex && shadingView) {
-        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
-        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
-        mMorphPipelines[0][kBothSides] =
-            createShadingPipeline(vk::spirvOf(morph_vert_shading_spv), false);
-    } else if (mOptions.path == MorphPath::Vertex) {
-        // Delta streams need the capture-capable binaries (the streams variants are built from
-        // them) and one attribute format for every mesh drawn.
-        uint32_t maxTargets = 0;
-        bool sameFormat = true;
-        for (const MeshGpu& mesh : mMeshes) {
-            maxTargets = std::max(maxTargets, mesh.targets->targetCount());
-            sameFormat = sameFormat && mesh.targets->streamFormat() != VK_FORMAT_UNDEFINED &&
-                         mesh.targets->streamFormat() == mMeshes[0].targets->streamFormat() &&
-                         mesh.targets->streamStride() == mMeshes[0].targets->streamStride();
-        }
-        if (mContext.vertexPipelineStores() && sameFormat) {
-            mStreamFormat = mMeshes[0].targets->streamFormat();
-            mStreamStride = mMeshes[0].targets->streamStride();
-            while (mMaxStreamVariant + 1 < kStreamVariantCount &&
-                   kStreamVariants[mMaxStreamVariant + 1] <= maxTargets) {
-                ++mMaxStreamVariant;
-            }
-        }
-        for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
-            for (size_t p = 0; p < kPipelineVariantCount; ++p) {
-                if ((needed >> p) & 1u) {
-                    mMorphPipelines[variant][p] = createMorphPipeline(variant, false, p);
-                }
-            }
-        }
-    } else if (shadingView) {
-        mMeshPipelines[kBothSides] =
-            createShadingPipeline(vk::spirvOf(mesh_vert_shading_spv), true);
-    } else {
-        vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
-        vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-        for (size_t p = 0; p < kPipelineVariantCount; ++p) {
-            if ((needed >> p) & 1u) {
-                vk::GraphicsPipelineDesc desc = vertexInputDesc();
-                desc.vertexShader = vertex.get();
-                desc.fragmentShader = fragment.get();
-                applyPipelineVariant(p, desc);
-                mMeshPipelines[p] = vk::createGraphicsPipeline(device, desc);
-            }
-        }
-    }
-    if (mOptions.path == MorphPath::Compute) {
-        vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
-        mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
-    }
-}
-
-vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture,
-                                                size_t pipelineVariant) const {
-    const VkDevice device = mContext.device();
-    const uint32_t streams = kStreamVariants[streamVariant];
-    // One binary draws and captures where the device allows vertex-stage stores, so the
-    // read-back tests test the drawn code; the capture only switches the store on.
-    const std::span<const uint32_t> spirv[] = {
-        mContext.vertexPipelineStores() ? vk::spirvOf(morph_vert_spv)
-                                        : vk::spirvOf(morph_vert_no_stores_spv),
-        vk::spirvOf(morph_vert_streams1_spv), vk::spirvOf(morph_vert_streams2_spv),
-        vk::spirvOf(morph_vert_streams4_spv), vk::spirvOf(morph_vert_streams8_spv)};
-    static_assert(std::size(spirv) == kStreamVariantCount);
-    vk::ShaderModule vertex = vk::createShaderModule(device, spirv[streamVariant]);
-    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-
-    vk::GraphicsPipelineDesc desc = vertexInputDesc();
-    desc.vertexShader = vertex.get();
-    desc.fragmentShader = fragment.get();
-    for (uint32_t j = 0; j < streams; ++j) {
-        desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
-        desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
-    }
-    applyPipelineVariant(pipelineVariant, desc);
-    const VkBool32 captureOn = VK_TRUE;
-    const VkSpecializationMapEntry entry{MORPH_SPEC_CAPTURE, 0, sizeof(captureOn)};
-    const VkSpecializationInfo specialization{1, &entry, sizeof(captureOn), &captureOn};
-    if (capture) {
-        desc.vertexSpecialization = &specialization;
-        desc.fragmentShader = VK_NULL_HANDLE;
-        desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-        desc.rasterizerDiscard = true;
-    }
-    return vk::createGraphicsPipeline(device, desc);
-}
-
-vk::Pipeline MorphRenderer::createShadingPipeline(std::span<const uint32_t> vertexSpirv,
-                                                  bool neutralStream) const {
-    const VkDevice device = mContext.device();
-    vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
-    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
-    vk::GraphicsPipelineDesc desc = vertexInputDesc();
-    desc.vertexShader = vertex.get();
-    desc.fragmentShader = fragment.get();
-    if (neutralStream) {
-        desc.bindings.push_back({1, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX});
-        desc.attributes.push_back({2, 1, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)});
-    }
-    // polygonMode LINE rather than edges from barycentrics in the fragment shader: the latter
-    // needs every triangle's corners apart (no shared indexed vertices) or the
-    // fragment-shader-barycentric extension, while LINE draws the same indexed mesh, on every
-    // path, with the device's own line rasterization.
-    if (mOptions.shading == Shading::Wireframe) {
-        desc.polygonMode = VK_POLYGON_MODE_LINE;
-    }
-    struct {
-        uint32_t shading;
-        float displacementScale;
-    } constants{static_cast<uint32_t>(mOptions.shading), mOptions.displacementScale};
-    static_assert(static_cast<uint32_t>(Shading::Normals) == MORPH_SHADING_NORMALS &&
-                  static_cast<uint32_t>(Shading::Wireframe) == MORPH_SHADING_WIREFRAME &&
-                  static_cast<uint32_t>(Shading::Uv) == MORPH_SHADING_UV &&
-                  static_cast<uint32_t>(Shading::Weights) == MORPH_SHADING_WEIGHTS);
-    const VkSpecializationMapEntry entries[] = {
-        {MORPH_SPEC_SHADING, 0, sizeof(uint32_t)},
-        {MORPH_SPEC_DISPLACEMENT_SCALE, sizeof(uint32_t), sizeof(float)}};
-    const VkSpecializationInfo specialization{2, entries, sizeof(constants), &constants};
-    desc.fragmentSpecialization = &specialization;
-    return vk::createGraphicsPipeline(device, desc);
-}
-
 size_t MorphRenderer::bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,
                                              std::span<const float> weights) const {
     const MeshGpu& mesh = mMeshes[instance.mesh];
@@ -599,8 +370,8 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
                                 Vertex* out) const {
     const MeshGpu& mesh = mMeshes[instance.mesh];
     const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
-    if (mOptions.path == MorphPath::Seed) {
-        blendSeed(*mesh.mesh, weights.data(), count, out);
+    if (mOptions.hostBlend != nullptr) {
+        mOptions.hostBlend(*mesh.mesh, weights.data(), count, out);
     } else {
         mesh.cpuMorph->blend(weights, out);
     }
@@ -610,58 +381,6 @@ void MorphRenderer::blendOnHost(const InstanceGpu& instance, std::span<const flo
                          static_cast<float*>(instance.extras.mapped()));
 }
 
-void MorphRenderer::warmPipelines() {
-    // llvmpipe (lavapipe) compiles a fragment shader for the sampler state it is first drawn
-    // with, at that draw: one triangle per pipeline and material run now keeps those compiles
-    // out of the frames, whichever stream variant a later frame's weights pick. The next
-    // frame clears what these draws leave.
-    VkCommandBuffer cmd = mCommands.begin();
-    beginRenderPass(cmd);
-    VkPipeline bound = VK_NULL_HANDLE;
-    for (size_t m = 0; m < mMeshes.size(); ++m) {
-        const MeshGpu& mesh = mMeshes[m];
-        size_t instanceIndex = 0;
-        while (mInstances[instanceIndex].mesh != m) {
-            ++instanceIndex;
-        }
-        const InstanceGpu& instance = mInstances[instanceIndex];
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &instance.set, 0, nullptr);
-        pushAll(cmd, pushConstants(instance, {}, glm::mat4(1.0f)));
-        vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-        const size_t streamVariants =
-            mOptions.path == MorphPath::Vertex ? mMaxStreamVariant + 1 : 1;
-        for (size_t streamVariant = 0; streamVariant < streamVariants; ++streamVariant) {
-            VkBuffer buffers[1 + 8];
-            VkDeviceSize offsets[1 + 8] = {};
-            buffers[0] = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                         : blendsOnHost()                    ? instance.cpuVertices.get()
-                                                             : mesh.neutral.get();
-            uint32_t streams =
-                mOptions.path == MorphPath::Vertex ? kStreamVariants[streamVariant] : 0;
-            for (uint32_t j = 0; j < streams; ++j) {
-                buffers[1 + j] = mesh.targets->densePositions();
-            }
-            if (mOptions.path != MorphPath::Vertex && mOptions.shading != Shading::Lit) {
-                buffers[1] = mesh.neutral.get();  // the shading views' neutral stream
-                streams = 1;
-            }
-            vkCmdBindVertexBuffers(cmd, 0, 1 + streams, buffers, offsets);
-            for (const MaterialDraw& draw : mMaterials.draws(m)) {
-                for (const bool mirrored : {false, true}) {
-                    if (!mirrored || draw.cullBack) {
-                        MaterialDraw first = draw;
-                        first.indexCount = 3;
-                        recordDraw(cmd, streamVariant, mirrored, first, bound);
-                    }
-                }
-            }
-        }
-    }
-    vkCmdEndRenderPass(cmd);
-    mCommands.submitAndWait();
-}
-
 size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights) {
     const InstanceGpu& instance = mInstances[i];
     const MeshGpu& mesh = mMeshes[instance.mesh];
@@ -669,12 +388,12 @@ size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<cons
                             &instance.set, 0, nullptr);
     pushAll(cmd, mLastPush[i]);
     size_t streamVariant = 0;
-    if (mOptions.path == MorphPath::Vertex) {
+    if (morphsInVertexShader()) {
         streamVariant = bindMorphVertexBuffers(cmd, instance, weights);
     } else {
-        const VkBuffer vertexBuffer = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                                      : blendsOnHost() ? instance.cpuVertices.get()
-                                                       : mesh.neutral.get();
+        const VkBuffer vertexBuffer = morphsInCompute() ? instance.morphed.get()
+                                      : blendsOnHost()  ? instance.cpuVertices.get()
+                                                        : mesh.neutral.get();
         // The shading views' mesh.vert also reads the neutral vertices, for the displacement.
         const VkBuffer buffers[] = {vertexBuffer, mesh.neutral.get()};
         const VkDeviceSize offsets[] = {0, 0};
@@ -692,7 +411,7 @@ void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool m
         variant = mirrored ? kCullClockwiseFront : kCullCounterClockwiseFront;
     }
     variant += draw.blend ? size_t{kBlendOffset} : 0;
-    const VkPipeline pipeline = mOptions.path == MorphPath::Vertex
+    const VkPipeline pipeline = morphsInVertexShader()
                                     ? mMorphPipelines[streamVariant][variant].get()
                                     : mMeshPipelines[variant].get();
     assert(pipeline != VK_NULL_HANDLE);
@@ -732,7 +451,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     VkCommandBuffer cmd = mCommands.begin();
     mTimestamps.reset(cmd);
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
-    if (mOptions.path == MorphPath::Compute) {
+    if (morphsInCompute()) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], mLastPush[i]);
             // The vertices are read as vertex attributes, the extras by mesh.vert's loads.
@@ -795,7 +514,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mCommands.submitAndWait();
     double ms[kFrameTimestampCount];
     if (mTimestamps.readMilliseconds(ms)) {
-        if (mOptions.path == MorphPath::Compute) {
+        if (morphsInCompute()) {
             mLastTimings.gpuMorphMs = ms[kMorphDone] - ms[kFrameStart];
         }
         mLastTimings.gpuDrawMs = ms[kDrawDone] - ms[kMorphDone];
@@ -803,111 +522,6 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
 
     mTarget.readback(image);
     unmixBackground(image, mOptions.background);
-}
-
-void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                                      VkAccessFlags writerAccess, const vk::Buffer& source,
-                                      const vk::Buffer& destination) {
-    vk::pipelineBarrier(cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                        vk::bufferBarrier(source.get(), writerAccess, VK_ACCESS_TRANSFER_READ_BIT));
-    const VkBufferCopy region{0, 0, source.sizeInBytes()};
-    vkCmdCopyBuffer(cmd, source.get(), destination.get(), 1, &region);
-    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-                        vk::bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT,
-                                          VK_ACCESS_HOST_READ_BIT));
-}
-
-std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
-                                                                std::string* error,
-                                                                size_t instance) {
-    std::optional<MorphedMesh> morphed = readBackMorphed(weights, error, instance);
-    if (!morphed) {
-        return std::nullopt;
-    }
-    return std::move(morphed->vertices);
-}
-
-std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float> weights,
-                                                          std::string* error,
-                                                          size_t instanceIndex) {
-    assert(instanceIndex < mInstances.size());
-    const InstanceGpu& instance = mInstances[instanceIndex];
-    const MorphMesh& mesh = meshOf(instance);
-    const uint32_t vertexCount = mesh.vertexCount();
-    MorphedMesh result;
-    result.vertices.resize(vertexCount);
-    result.extras.resize(mMeshes[instance.mesh].targets->extraValueCount());
-    if (mOptions.path == MorphPath::Unmorphed) {
-        *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
-        return std::nullopt;
-    }
-    if (mOptions.path == MorphPath::Vertex && !mContext.vertexPipelineStores()) {
-        *error = "device " + mContext.gpu().name +
-                 " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
-                 "morph needs; use --path compute";
-        return std::nullopt;
-    }
-
-    vk::Buffer host =
-        vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                         vk::MemoryKind::HostVisible);
-    vk::Buffer hostExtras =
-        vk::createBuffer(mContext, instance.extras.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                         vk::MemoryKind::HostVisible);
-    const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
-    if (blendsOnHost()) {
-        // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
-        // submitted work uses it now (every submission is waited for).
-        blendOnHost(instance, weights, static_cast<Vertex*>(instance.cpuVertices.mapped()));
-    }
-    VkCommandBuffer cmd = mCommands.begin();
-    if (blendsOnHost()) {
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
-                          instance.cpuVertices, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
-                          instance.extras, hostExtras);
-    } else if (mOptions.path == MorphPath::Compute) {
-        recordComputeMorph(cmd, instance, push);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.morphed, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.extras, hostExtras);
-    } else {
-        // Earlier readers of the output (a read-back copy) finish before the vertex shader
-        // stores into it.
-        const VkBufferMemoryBarrier outputs[] = {
-            vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_ACCESS_SHADER_WRITE_BIT),
-            vk::bufferBarrier(instance.extras.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_ACCESS_SHADER_WRITE_BIT)};
-        vk::pipelineBarrier(cmd,
-                            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, outputs);
-        beginRenderPass(cmd);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &instance.set, 0, nullptr);
-        pushAll(cmd, push);
-        const size_t variant = bindMorphVertexBuffers(cmd, instance, weights);
-        if (!mCapturePipelines[variant]) {
-            mCapturePipelines[variant] = createMorphPipeline(variant, true);
-        }
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mCapturePipelines[variant].get());
-        // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
-        // every vertex is captured, also those that no triangle references.
-        vkCmdDraw(cmd, vertexCount, 1, 0, 0);
-        vkCmdEndRenderPass(cmd);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.morphed, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.extras, hostExtras);
-    }
-    mCommands.submitAndWait();
-    std::memcpy(result.vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
-    if (!result.extras.empty()) {  // memcpy's pointers must be valid even for zero bytes
-        std::memcpy(result.extras.data(), hostExtras.mapped(),
-                    result.extras.size() * sizeof(float));
-    }
-    return result;
 }
 
 }  // namespace morph::render
