@@ -103,8 +103,23 @@ private:
     using AlignedFloats = std::unique_ptr<float[], FloatsDeleter>;
 
     void run(Vertex* out);
+    // A sparse target's entries that a dense block of one tile holds.
+    struct EntryRange {
+        size_t first;
+        size_t count;
+    };
+    // The construction's two passes: which blocks and entries each tile stores (returns the
+    // stream's size in floats; per dense block of a sparse target, the entries it scatters),
+    // then the stream itself, neutral blocks first in every tile.
+    size_t planTiles(const MorphMesh& mesh, std::vector<EntryRange>* denseFromSparse);
+    void fillStream(const MorphMesh& mesh, std::span<const EntryRange> denseFromSparse);
     void blendTiles(unsigned worker);
     void blendTile(const Tile& tile, float* scratch) const;
+    // blendTile's rare case: where the neutral has a -0.0 and every positive-weight target covers
+    // a vertex, its sum starts at the neutral itself, not at neutral + 0.0f.
+    void restoreCoveredNeutrals(std::span<const TileTarget> entries, float* sums,
+                                const float* neutral, uint32_t positiveBlocks,
+                                uint32_t positiveLists, bool TileTarget::*has) const;
     void workerLoop(unsigned worker);
 
     uint32_t mVertexCount = 0;

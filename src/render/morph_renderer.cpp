@@ -10,18 +10,6 @@
 #include <glm/matrix.hpp>
 
 #include "core/morph.h"
-#include "shaders/mesh_frag.h"
-#include "shaders/mesh_vert.h"
-#include "shaders/mesh_vert_shading.h"
-#include "shaders/morph_comp.h"
-#include "shaders/morph_vert.h"
-#include "shaders/morph_vert_no_stores.h"
-#include "shaders/morph_vert_shading.h"
-#include "shaders/morph_vert_streams1.h"
-#include "shaders/morph_vert_streams2.h"
-#include "shaders/morph_vert_streams4.h"
-#include "shaders/morph_vert_streams8.h"
-#include "shaders/shading_frag.h"
 #include "vk/check.h"
 #include "vk/descriptor_writer.h"
 #include "vk/pipeline.h"
@@ -35,66 +23,7 @@ constexpr VkShaderStageFlags kPushStages =
 // The timestamps of a frame, in the order they are written.
 enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimestampCount };
 
-// morph.comp reads the neutral vertices as RGB32 texels where the device offers them as
-// uniform texel buffers (optional in Vulkan), else one word per texel.
-uint32_t neutralTexelWords(const vk::Context& context) {
-    VkFormatProperties properties;
-    vkGetPhysicalDeviceFormatProperties(context.physicalDevice(), VK_FORMAT_R32G32B32_UINT,
-                                        &properties);
-    return properties.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT ? 3 : 1;
-}
-
 }  // namespace
-
-const char* toString(MorphPath path) {
-    switch (path) {
-        case MorphPath::Vertex:
-            return "vertex";
-        case MorphPath::Compute:
-            return "compute";
-        case MorphPath::Cpu:
-            return "cpu";
-        case MorphPath::Seed:
-            return "seed";
-        case MorphPath::Unmorphed:
-            return "unmorphed";
-    }
-    return "?";
-}
-
-std::optional<MorphPath> parseMorphPath(std::string_view name) {
-    for (MorphPath path : {MorphPath::Vertex, MorphPath::Compute, MorphPath::Cpu}) {
-        if (name == toString(path)) {
-            return path;
-        }
-    }
-    return std::nullopt;
-}
-
-const char* toString(Shading shading) {
-    switch (shading) {
-        case Shading::Lit:
-            return "lit";
-        case Shading::Normals:
-            return "normals";
-        case Shading::Wireframe:
-            return "wireframe";
-        case Shading::Uv:
-            return "uv";
-        case Shading::Weights:
-            return "weights";
-    }
-    return "?";
-}
-
-std::optional<Shading> parseShading(std::string_view name) {
-    for (Shading shading : kShadings) {
-        if (name == toString(shading)) {
-            return shading;
-        }
-    }
-    return std::nullopt;
-}
 
 MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& options)
     : mContext(context), mOptions(options), mCommands(context) {}
@@ -124,56 +53,6 @@ std::unique_ptr<MorphRenderer> MorphRenderer::create(const vk::Context& context,
     return create(context, instances, options, error);
 }
 
-namespace {
-
-// Whether host-visible buffers come out of the device-local heap (lavapipe, integrated GPUs,
-// ReBAR): only then do they count against it.
-bool hostVisibleIsDeviceLocal(const vk::Context& context) {
-    const uint32_t type = context.findMemoryType(
-        ~0u, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-        VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
-    if (type == UINT32_MAX) {
-        return false;
-    }
-    const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties();
-    return (memory.memoryHeaps[memory.memoryTypes[type].heapIndex].flags &
-            VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0;
-}
-
-// The renderer's buffers and images other than the delta stores.
-struct OtherBuffers {
-    uint64_t deviceBytes = 0;
-    uint64_t hostBytes = 0;  // host visible
-    // What they take of the device-local heap.
-    uint64_t heapBytes(bool hostIsDeviceLocal) const {
-        return deviceBytes + (hostIsDeviceLocal ? hostBytes : 0);
-    }
-};
-
-// One instance of `vertexCount` vertices with `extraValues` morphed extra floats and
-// `targetCount` targets: its active list, morphed output, the CPU paths' vertex buffer and the
-// extras' output (MorphRenderer::init).
-void addInstance(OtherBuffers& buffers, uint64_t vertexCount, uint64_t targetCount,
-                 uint64_t extraValues, bool blendsOnHost) {
-    const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
-    buffers.hostBytes +=
-        MorphTargetBuffers::kActiveEntryBytes * (MORPH_MAX_ACTIVE_TARGETS + 3 * targetCount + 1);
-    buffers.deviceBytes += vertexBytes;
-    buffers.hostBytes += blendsOnHost ? vertexBytes : 0;
-    (blendsOnHost ? buffers.hostBytes : buffers.deviceBytes) +=
-        std::max<uint64_t>(extraValues, 1) * sizeof(float);
-}
-
-// The offscreen target: colour and depth at `samples`, the resolve image, the read-back buffer
-// and the camera's uniform block.
-void addFrame(OtherBuffers& buffers, uint64_t width, uint64_t height, uint64_t samples) {
-    const uint64_t pixelBytes = width * height * 4;
-    buffers.deviceBytes += pixelBytes * (2 * samples + (samples > 1 ? 1 : 0));
-    buffers.hostBytes += pixelBytes + sizeof(CameraUniforms);
-}
-
-}  // namespace
-
 bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
                                       uint64_t targetCount, uint32_t deltaBytes,
                                       std::string* error) {
@@ -183,19 +62,15 @@ bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t verte
     // bench generates). Device memory first: it is the one limit that splitting the store
     // cannot work around.
     const uint64_t vertexBytes = vertexCount * sizeof(Vertex);
-    OtherBuffers other;
-    other.deviceBytes += vertexBytes + vertexCount * 6 * sizeof(uint32_t);  // neutral, indices
-    addInstance(other, vertexCount, targetCount, 0, true);
-    addFrame(other, 64, 64, 1);
+    DeviceMemoryBudget other;
+    other.addMesh(vertexCount, vertexCount * 6);
+    other.addInstance(vertexCount, targetCount, 0, true);
+    other.addFrame(64, 64, 1);
     const uint64_t storeBytes = vertexCount * targetCount * deltaBytes;
-    const uint64_t otherBytes = other.heapBytes(hostVisibleIsDeviceLocal(context));
+    const uint64_t otherBytes = other.heapBytes(context);
     if (limits.heapBytes > 0 && storeBytes + otherBytes > limits.heapBytes) {
-        *error = std::to_string(targetCount) + " targets x " + std::to_string(vertexCount) +
-                 " vertices need " + std::to_string(storeBytes + otherBytes) +
-                 " bytes of device memory (" + std::to_string(storeBytes) + " of deltas, " +
-                 std::to_string(otherBytes) +
-                 " of vertices, indices, per-instance outputs and the frame), more than the " +
-                 std::to_string(limits.heapBytes) + " bytes of " + context.gpu().name;
+        *error = deviceMemoryMessage(context, targetCount, vertexCount, storeBytes, otherBytes,
+                                     limits.heapBytes);
         return false;
     }
     if (vertexBytes > limits.maxStorageBytes) {
@@ -212,6 +87,58 @@ bool MorphRenderer::checkDeviceLimits(const vk::Context& context, uint64_t verte
 }
 
 bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::string* error) {
+    if (!checkCanDraw(instances, error)) {
+        return false;
+    }
+    // Every buffer besides the delta stores, counted before the first allocation; each store
+    // then checks its deltas with these and the stores before it against the heap.
+    uint64_t plannedBytes = otherDeviceBytes(instances);
+    for (const MorphMesh* mesh : instances) {
+        size_t meshIndex = 0;
+        while (meshIndex < mMeshes.size() && mMeshes[meshIndex].mesh != mesh) {
+            ++meshIndex;
+        }
+        if (meshIndex == mMeshes.size() && !createMesh(*mesh, plannedBytes, error)) {
+            return false;
+        }
+        createInstance(*mesh, meshIndex);
+    }
+    std::vector<const MorphMesh*> distinct;
+    for (const MeshGpu& mesh : mMeshes) {
+        distinct.push_back(mesh.mesh);
+    }
+    std::optional<MaterialResources> materials =
+        MaterialResources::create(mContext, mCommands, distinct,
+                                  mOptions.materials && mOptions.shading == Shading::Lit, error);
+    if (!materials) {
+        return false;
+    }
+    mMaterials = std::move(*materials);
+    size_t blendDraws = 0;
+    for (const InstanceGpu& instance : mInstances) {
+        blendDraws += mMaterials.blendDrawCount(instance.mesh);
+    }
+    mBlendDraws.reserve(blendDraws);
+    mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                               vk::MemoryKind::HostVisible);
+    mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
+    createDescriptors();
+    createPipelines();
+    mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
+    // Frame the first instance's every pose; callers with several instances set their own.
+    const MorphMesh& first = *instances.front();
+    const glm::vec3 center = morphBounds(first).center();
+    setCamera(
+        frameSphere(center, morphRadius(first, center),
+                    static_cast<float>(mOptions.width) / static_cast<float>(mOptions.height)));
+    // After the camera: the warm-up draws read its uniform block (valgrind saw lavapipe's
+    // rasterizer branch on the uninitialised block when they ran before it).
+    warmPipelines();
+    return true;
+}
+
+bool MorphRenderer::checkCanDraw(std::span<const MorphMesh* const> instances,
+                                 std::string* error) const {
     const uint32_t maxSide =
         std::min(kMaxImageSide, mContext.properties().limits.maxImageDimension2D);
     if (mOptions.width == 0 || mOptions.height == 0 || mOptions.width > maxSide ||
@@ -258,125 +185,90 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
         }
     }
 
-    // Every buffer besides the delta stores, counted before the first allocation; each store
-    // then checks its deltas with these and the stores before it against the heap.
-    OtherBuffers other;
+    return true;
+}
+
+uint64_t MorphRenderer::otherDeviceBytes(std::span<const MorphMesh* const> instances) const {
+    DeviceMemoryBudget other;
     std::vector<const MorphMesh*> distinctMeshes;
     for (const MorphMesh* mesh : instances) {
         if (std::find(distinctMeshes.begin(), distinctMeshes.end(), mesh) == distinctMeshes.end()) {
             distinctMeshes.push_back(mesh);
-            other.deviceBytes += uint64_t{mesh->vertexCount()} * sizeof(Vertex) +
-                                 mesh->triangleIndices.size() * sizeof(uint32_t);
+            other.addMesh(mesh->vertexCount(), mesh->triangleIndices.size());
         }
-        addInstance(other, mesh->vertexCount(), mesh->targetCount(),
-                    extraAttributeOffsets(*mesh).back(), blendsOnHost());
+        other.addInstance(mesh->vertexCount(), mesh->targetCount(),
+                          extraAttributeOffsets(*mesh).back(), blendsOnHost());
     }
-    addFrame(other, mOptions.width, mOptions.height, mOptions.multisample ? 4 : 1);
-    uint64_t plannedBytes = other.heapBytes(hostVisibleIsDeviceLocal(mContext));
+    other.addFrame(mOptions.width, mOptions.height, mOptions.multisample ? 4 : 1);
+    return other.heapBytes(mContext);
+}
 
-    for (const MorphMesh* mesh : instances) {
-        size_t meshIndex = 0;
-        while (meshIndex < mMeshes.size() && mMeshes[meshIndex].mesh != mesh) {
-            ++meshIndex;
-        }
-        if (meshIndex == mMeshes.size()) {
-            MeshGpu gpu;
-            gpu.mesh = mesh;
-            // Only the GPU paths read deltas on the device; the others need the weights' side.
-            const bool gpuMorph =
-                mOptions.path == MorphPath::Vertex || mOptions.path == MorphPath::Compute;
-            gpu.targets = MorphTargetBuffers::create(
-                mContext, mCommands, *mesh, mOptions.targetStorage, error, gpuMorph, plannedBytes);
-            if (!gpu.targets) {
-                return false;
-            }
-            plannedBytes += gpu.targets->deltaBytes();
-            if (mOptions.path == MorphPath::Cpu) {
-                gpu.cpuMorph = std::make_unique<CpuMorph>(*mesh);
-            }
-            gpu.neutral = vk::createBufferWithData(
-                mContext, mCommands,
-                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
-                mesh->neutral.data(), uint64_t{mesh->vertexCount()} * sizeof(Vertex));
-            static_assert(sizeof(Vertex) == MORPH_FLOATS_PER_VERTEX * sizeof(float));
-            gpu.neutralView = vk::createBufferView(
-                mContext.device(), gpu.neutral,
-                neutralTexelWords(mContext) == 3 ? VK_FORMAT_R32G32B32_UINT : VK_FORMAT_R32_UINT);
-            const StoreShape shape = gpu.targets->shape();
-            gpu.shape = 0;
-            while (gpu.shape < mShapes.size() && !(mShapes[gpu.shape].shape == shape)) {
-                ++gpu.shape;
-            }
-            if (gpu.shape == mShapes.size()) {
-                mShapes.emplace_back().shape = shape;
-            }
-            mShapes[gpu.shape].maxTargets =
-                std::max(mShapes[gpu.shape].maxTargets, mesh->targetCount());
-            gpu.indices = vk::createBufferWithData(
-                mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, mesh->triangleIndices.data(),
-                mesh->triangleIndices.size() * sizeof(uint32_t));
-            gpu.center = morphBounds(*mesh).center();
-            mMeshes.push_back(std::move(gpu));
-        }
-        const VkDeviceSize vertexBytes = VkDeviceSize{mesh->vertexCount()} * sizeof(Vertex);
-        InstanceGpu instance;
-        instance.mesh = meshIndex;
-        instance.weights = mMeshes[meshIndex].targets->createWeightBuffer(mContext);
-        instance.morphed = vk::createBuffer(mContext, vertexBytes,
-                                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
-                                                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
-                                                VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                            vk::MemoryKind::DeviceLocal);
-        instance.blendedWeights.assign(mesh->targetCount(), 0.0f);
-        if (blendsOnHost()) {
-            // TRANSFER_SRC: readBackMorph copies it back on the device.
-            instance.cpuVertices = vk::createBuffer(
-                mContext, vertexBytes,
-                VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                vk::MemoryKind::HostVisible);
-        }
-        // The morphed extra attributes: written by the compute pass or the vertex capture on
-        // the device, by the host on the CPU paths; read by mesh.vert. At least one float, as a
-        // binding cannot be empty.
-        const uint64_t extraValues = mMeshes[meshIndex].targets->extraValueCount();
-        instance.extras = vk::createBuffer(
-            mContext, std::max<uint64_t>(extraValues, 1) * sizeof(float),
-            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-            blendsOnHost() ? vk::MemoryKind::HostVisible : vk::MemoryKind::DeviceLocal);
-        mInstances.push_back(std::move(instance));
-    }
-    std::vector<const MorphMesh*> distinct;
-    for (const MeshGpu& mesh : mMeshes) {
-        distinct.push_back(mesh.mesh);
-    }
-    std::optional<MaterialResources> materials =
-        MaterialResources::create(mContext, mCommands, distinct,
-                                  mOptions.materials && mOptions.shading == Shading::Lit, error);
-    if (!materials) {
+bool MorphRenderer::createMesh(const MorphMesh& mesh, uint64_t& plannedBytes, std::string* error) {
+    MeshGpu gpu;
+    gpu.mesh = &mesh;
+    // Only the GPU paths read deltas on the device; the others need the weights' side.
+    const bool gpuMorph = morphsInVertexShader() || morphsInCompute();
+    gpu.targets = MorphTargetBuffers::create(mContext, mCommands, mesh, mOptions.targetStorage,
+                                             error, gpuMorph, plannedBytes);
+    if (!gpu.targets) {
         return false;
     }
-    mMaterials = std::move(*materials);
-    size_t blendDraws = 0;
-    for (const InstanceGpu& instance : mInstances) {
-        blendDraws += mMaterials.blendDrawCount(instance.mesh);
+    plannedBytes += gpu.targets->deltaBytes();
+    if (blendsOnHost() && mOptions.hostBlend == nullptr) {
+        gpu.cpuMorph = std::make_unique<CpuMorph>(mesh);
     }
-    mBlendDraws.reserve(blendDraws);
-    mCamera = vk::createBuffer(mContext, sizeof(CameraUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                               vk::MemoryKind::HostVisible);
-    mTarget = OffscreenTarget(mContext, mOptions.width, mOptions.height, mOptions.multisample);
-    createDescriptors();
-    createPipelines();
-    mTimestamps = vk::TimestampQueries(mContext, kFrameTimestampCount);
-    // Frame the first instance's every pose; callers with several instances set their own.
-    const MorphMesh& first = *instances.front();
-    const glm::vec3 center = morphBounds(first).center();
-    setCamera(
-        frameSphere(center, morphRadius(first, center),
-                    static_cast<float>(mOptions.width) / static_cast<float>(mOptions.height)));
-    // After the camera: the warm-up draws read its uniform block (valgrind saw lavapipe's
-    // rasterizer branch on the uninitialised block when they ran before it).
-    warmPipelines();
+    gpu.neutral = vk::createBufferWithData(
+        mContext, mCommands,
+        VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT,
+        mesh.neutral.data(), uint64_t{mesh.vertexCount()} * sizeof(Vertex));
+    static_assert(sizeof(Vertex) == MORPH_FLOATS_PER_VERTEX * sizeof(float));
+    gpu.neutralView = vk::createBufferView(
+        mContext.device(), gpu.neutral,
+        neutralTexelWords(mContext) == 3 ? VK_FORMAT_R32G32B32_UINT : VK_FORMAT_R32_UINT);
+    const StoreShape shape = gpu.targets->shape();
+    gpu.shape = 0;
+    while (gpu.shape < mShapes.size() && !(mShapes[gpu.shape].shape == shape)) {
+        ++gpu.shape;
+    }
+    if (gpu.shape == mShapes.size()) {
+        mShapes.emplace_back().shape = shape;
+    }
+    mShapes[gpu.shape].maxTargets = std::max(mShapes[gpu.shape].maxTargets, mesh.targetCount());
+    gpu.indices = vk::createBufferWithData(mContext, mCommands, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                           mesh.triangleIndices.data(),
+                                           mesh.triangleIndices.size() * sizeof(uint32_t));
+    gpu.center = morphBounds(mesh).center();
+    mMeshes.push_back(std::move(gpu));
     return true;
+}
+
+void MorphRenderer::createInstance(const MorphMesh& mesh, size_t meshIndex) {
+    const VkDeviceSize vertexBytes = VkDeviceSize{mesh.vertexCount()} * sizeof(Vertex);
+    InstanceGpu instance;
+    instance.mesh = meshIndex;
+    instance.weights = mMeshes[meshIndex].targets->createWeightBuffer(mContext);
+    instance.morphed =
+        vk::createBuffer(mContext, vertexBytes,
+                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT |
+                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                         vk::MemoryKind::DeviceLocal);
+    instance.blendedWeights.assign(mesh.targetCount(), 0.0f);
+    if (blendsOnHost()) {
+        // TRANSFER_SRC: readBackMorph copies it back on the device.
+        instance.cpuVertices =
+            vk::createBuffer(mContext, vertexBytes,
+                             VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                             vk::MemoryKind::HostVisible);
+    }
+    // The morphed extra attributes: written by the compute pass or the vertex capture on
+    // the device, by the host on the CPU paths; read by mesh.vert. At least one float, as a
+    // binding cannot be empty.
+    const uint64_t extraValues = mMeshes[meshIndex].targets->extraValueCount();
+    instance.extras = vk::createBuffer(
+        mContext, std::max<uint64_t>(extraValues, 1) * sizeof(float),
+        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+        blendsOnHost() ? vk::MemoryKind::HostVisible : vk::MemoryKind::DeviceLocal);
+    mInstances.push_back(std::move(instance));
 }
 
 void MorphRenderer::createDescriptors() {
@@ -441,199 +333,6 @@ void MorphRenderer::createDescriptors() {
     const VkDescriptorSetLayout setLayouts[] = {setLayout, mMaterials.setLayout()};
     mPipelineLayout =
         vk::createPipelineLayout(device, setLayouts, kPushStages, sizeof(MorphPushConstants));
-}
-
-vk::GraphicsPipelineDesc MorphRenderer::vertexInputDesc() const {
-    vk::GraphicsPipelineDesc desc;
-    desc.bindings = {{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-    desc.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)}};
-    desc.samples = mTarget.samples();
-    desc.layout = mPipelineLayout.get();
-    desc.renderPass = mTarget.renderPass();
-    return desc;
-}
-
-void MorphRenderer::applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc) {
-    const size_t faces = variant % kBlendOffset;
-    desc.alphaBlend = variant >= kBlendOffset;
-    desc.cullMode = faces == kBothSides ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT;
-    // The projection keeps the picture upright in Vulkan's Y-down framebuffer, so a triangle
-    // counter-clockwise seen from its front (glTF's front) stays counter-clockwise on screen,
-    // unless the instance's transform mirrors it (negative determinant, glTF §3.7.4).
-    desc.frontFace =
-        faces == kCullClockwiseFront ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE;
-}
-
-uint32_t MorphRenderer::neededPipelineVariants() const {
-    uint32_t needed = 0;
-    for (size_t m = 0; m < mMeshes.size(); ++m) {
-        for (const MaterialDraw& draw : mMaterials.draws(m)) {
-            const size_t blend = draw.blend ? size_t{kBlendOffset} : 0;
-            if (draw.cullBack) {
-                // Whether an instance mirrors is known per frame, so both windings are ready.
-                needed |= 1u << (kCullCounterClockwiseFront + blend);
-                needed |= 1u << (kCullClockwiseFront + blend);
-            } else {
-                needed |= 1u << (kBothSides + blend);
-            }
-        }
-    }
-    return needed;
-}
-
-void MorphRenderer::createPipelines() {
-    if (mOptions.path == MorphPath::Vertex && mOptions.shading == Shading::Lit) {
-        // Delta streams need the capture-capable binaries (the streams variants are built from
-        // them) and one attribute format for every mesh drawn.
-        uint32_t maxTargets = 0;
-        bool sameFormat = true;
-        for (const MeshGpu& mesh : mMeshes) {
-            maxTargets = std::max(maxTargets, mesh.targets->targetCount());
-            sameFormat = sameFormat && mesh.targets->streamFormat() != VK_FORMAT_UNDEFINED &&
-                         mesh.targets->streamFormat() == mMeshes[0].targets->streamFormat() &&
-                         mesh.targets->streamStride() == mMeshes[0].targets->streamStride();
-        }
-        if (mContext.vertexPipelineStores() && sameFormat) {
-            mStreamFormat = mMeshes[0].targets->streamFormat();
-            mStreamStride = mMeshes[0].targets->streamStride();
-            while (mMaxStreamVariant + 1 < kStreamVariantCount &&
-                   kStreamVariants[mMaxStreamVariant + 1] <= maxTargets) {
-                ++mMaxStreamVariant;
-            }
-        }
-    }
-    const uint32_t needed = neededPipelineVariants();
-    for (size_t shape = 0; shape < mShapes.size(); ++shape) {
-        createShapePipelines(shape, needed);
-    }
-}
-
-void MorphRenderer::createShapePipelines(size_t shapeIndex, uint32_t needed) {
-    const VkDevice device = mContext.device();
-    ShapePipelines& shape = mShapes[shapeIndex];
-    const bool shadingView = mOptions.shading != Shading::Lit;
-    vk::SpecializationConstants constants;
-    shape.shape.specialize(constants);
-    if (mOptions.path == MorphPath::Vertex && shadingView) {
-        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
-        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
-        shape.morph[0][kBothSides] =
-            createShadingPipeline(shapeIndex, vk::spirvOf(morph_vert_shading_spv), false);
-    } else if (mOptions.path == MorphPath::Vertex) {
-        for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
-            for (size_t p = 0; p < kPipelineVariantCount; ++p) {
-                if ((needed >> p) & 1u) {
-                    shape.morph[variant][p] = createMorphPipeline(shapeIndex, variant, false, p);
-                }
-            }
-        }
-    } else if (shadingView) {
-        shape.mesh[kBothSides] =
-            createShadingPipeline(shapeIndex, vk::spirvOf(mesh_vert_shading_spv), true);
-    } else {
-        vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
-        vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-        for (size_t p = 0; p < kPipelineVariantCount; ++p) {
-            if ((needed >> p) & 1u) {
-                vk::GraphicsPipelineDesc desc = vertexInputDesc();
-                desc.vertexShader = vertex.get();
-                desc.vertexSpecialization = constants.info();
-                desc.fragmentShader = fragment.get();
-                applyPipelineVariant(p, desc);
-                shape.mesh[p] = vk::createGraphicsPipeline(device, desc);
-            }
-        }
-    }
-    if (mOptions.path == MorphPath::Compute) {
-        // One pipeline per count of straight-line leading terms that this shape's meshes can
-        // fill (MORPH_SPEC_LEADING_TERMS).
-        while (shape.maxComputeVariant + 1 < kStreamVariantCount &&
-               kStreamVariants[shape.maxComputeVariant + 1] <= shape.maxTargets) {
-            ++shape.maxComputeVariant;
-        }
-        vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
-        for (size_t variant = 0; variant <= shape.maxComputeVariant; ++variant) {
-            constants.set(MORPH_SPEC_LEADING_TERMS, kStreamVariants[variant])
-                .set(MORPH_SPEC_NEUTRAL_TEXEL_WORDS, neutralTexelWords(mContext));
-            shape.compute[variant] = vk::createComputePipeline(device, mPipelineLayout.get(),
-                                                               compute.get(), constants.info());
-        }
-    }
-}
-
-vk::Pipeline MorphRenderer::createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
-                                                size_t pipelineVariant) const {
-    const VkDevice device = mContext.device();
-    const uint32_t streams = kStreamVariants[streamVariant];
-    // One binary draws and captures where the device allows vertex-stage stores, so the
-    // read-back tests test the drawn code; the capture only switches the store on.
-    const std::span<const uint32_t> spirv[] = {
-        mContext.vertexPipelineStores() ? vk::spirvOf(morph_vert_spv)
-                                        : vk::spirvOf(morph_vert_no_stores_spv),
-        vk::spirvOf(morph_vert_streams1_spv), vk::spirvOf(morph_vert_streams2_spv),
-        vk::spirvOf(morph_vert_streams4_spv), vk::spirvOf(morph_vert_streams8_spv)};
-    static_assert(std::size(spirv) == kStreamVariantCount);
-    vk::ShaderModule vertex = vk::createShaderModule(device, spirv[streamVariant]);
-    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
-
-    vk::GraphicsPipelineDesc desc = vertexInputDesc();
-    desc.vertexShader = vertex.get();
-    desc.fragmentShader = fragment.get();
-    for (uint32_t j = 0; j < streams; ++j) {
-        desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
-        desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
-    }
-    applyPipelineVariant(pipelineVariant, desc);
-    vk::SpecializationConstants constants;
-    mShapes[shape].shape.specialize(constants);
-    constants.set(MORPH_SPEC_CAPTURE, capture ? VK_TRUE : VK_FALSE);
-    desc.vertexSpecialization = constants.info();
-    if (capture) {
-        desc.fragmentShader = VK_NULL_HANDLE;
-        desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-        desc.rasterizerDiscard = true;
-    }
-    return vk::createGraphicsPipeline(device, desc);
-}
-
-vk::Pipeline MorphRenderer::createShadingPipeline(size_t shape,
-                                                  std::span<const uint32_t> vertexSpirv,
-                                                  bool neutralStream) const {
-    const VkDevice device = mContext.device();
-    vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
-    vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
-    vk::GraphicsPipelineDesc desc = vertexInputDesc();
-    desc.vertexShader = vertex.get();
-    vk::SpecializationConstants vertexConstants;
-    mShapes[shape].shape.specialize(vertexConstants);
-    desc.vertexSpecialization = vertexConstants.info();
-    desc.fragmentShader = fragment.get();
-    if (neutralStream) {
-        desc.bindings.push_back({1, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX});
-        desc.attributes.push_back({2, 1, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)});
-    }
-    // polygonMode LINE rather than edges from barycentrics in the fragment shader: the latter
-    // needs every triangle's corners apart (no shared indexed vertices) or the
-    // fragment-shader-barycentric extension, while LINE draws the same indexed mesh, on every
-    // path, with the device's own line rasterization.
-    if (mOptions.shading == Shading::Wireframe) {
-        desc.polygonMode = VK_POLYGON_MODE_LINE;
-    }
-    struct {
-        uint32_t shading;
-        float displacementScale;
-    } constants{static_cast<uint32_t>(mOptions.shading), mOptions.displacementScale};
-    static_assert(static_cast<uint32_t>(Shading::Normals) == MORPH_SHADING_NORMALS &&
-                  static_cast<uint32_t>(Shading::Wireframe) == MORPH_SHADING_WIREFRAME &&
-                  static_cast<uint32_t>(Shading::Uv) == MORPH_SHADING_UV &&
-                  static_cast<uint32_t>(Shading::Weights) == MORPH_SHADING_WEIGHTS);
-    const VkSpecializationMapEntry entries[] = {
-        {MORPH_SPEC_SHADING, 0, sizeof(uint32_t)},
-        {MORPH_SPEC_DISPLACEMENT_SCALE, sizeof(uint32_t), sizeof(float)}};
-    const VkSpecializationInfo specialization{2, entries, sizeof(constants), &constants};
-    desc.fragmentSpecialization = &specialization;
-    return vk::createGraphicsPipeline(device, desc);
 }
 
 size_t MorphRenderer::bindMorphVertexBuffers(VkCommandBuffer cmd, const InstanceGpu& instance,
@@ -728,8 +427,8 @@ void MorphRenderer::blendOnHost(InstanceGpu& instance, std::span<const float> we
     const MeshGpu& mesh = mMeshes[instance.mesh];
     const size_t count = std::min<size_t>(weights.size(), mesh.mesh->targetCount());
     Vertex* out = static_cast<Vertex*>(instance.cpuVertices.mapped());
-    if (mOptions.path == MorphPath::Seed) {
-        blendSeed(*mesh.mesh, weights.data(), count, out);
+    if (mOptions.hostBlend != nullptr) {
+        mOptions.hostBlend(*mesh.mesh, weights.data(), count, out);
     } else {
         // Only this instance's blends write its buffer, so it holds the last one's result.
         if (instance.blended) {
@@ -748,87 +447,6 @@ void MorphRenderer::blendOnHost(InstanceGpu& instance, std::span<const float> we
                          static_cast<float*>(instance.extras.mapped()));
 }
 
-void MorphRenderer::warmPipelines() {
-    // llvmpipe (lavapipe) compiles a fragment shader for the sampler state it is first drawn
-    // with, at that draw: one triangle per pipeline and material run now keeps those compiles
-    // out of the frames, whichever stream variant a later frame's weights pick. The next
-    // frame clears what these draws leave.
-    VkCommandBuffer cmd = mCommands.begin();
-    // llvmpipe compiles a compute pipeline at its first dispatch: one empty dispatch of each
-    // (vertexCount 0, so no invocation writes) keeps that out of the frames too.
-    for (size_t m = 0; m < mMeshes.size() && mOptions.path == MorphPath::Compute; ++m) {
-        size_t instanceIndex = 0;
-        while (mInstances[instanceIndex].mesh != m) {
-            ++instanceIndex;
-        }
-        const ShapePipelines& shape = mShapes[mMeshes[m].shape];
-        MorphPushConstants push = pushConstants(mInstances[instanceIndex], {}, glm::mat4(1.0f));
-        push.vertexCount = 0;
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, mPipelineLayout.get(), 0, 1,
-                                &mInstances[instanceIndex].set, 0, nullptr);
-        pushAll(cmd, push);
-        for (size_t variant = 0; variant <= shape.maxComputeVariant; ++variant) {
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, shape.compute[variant].get());
-            vkCmdDispatch(cmd, 1, 1, 1);
-        }
-    }
-    if (mOptions.path == MorphPath::Compute) {
-        // Synchronization validation counts the empty dispatches as writes of the outputs that
-        // the warm-up draws read.
-        VkMemoryBarrier written{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-        written.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-        written.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_SHADER_READ_BIT;
-        vkCmdPipelineBarrier(
-            cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-            VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, 0, 1,
-            &written, 0, nullptr, 0, nullptr);
-    }
-    beginRenderPass(cmd);
-    VkPipeline bound = VK_NULL_HANDLE;
-    for (size_t m = 0; m < mMeshes.size(); ++m) {
-        const MeshGpu& mesh = mMeshes[m];
-        size_t instanceIndex = 0;
-        while (mInstances[instanceIndex].mesh != m) {
-            ++instanceIndex;
-        }
-        const InstanceGpu& instance = mInstances[instanceIndex];
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &instance.set, 0, nullptr);
-        pushAll(cmd, pushConstants(instance, {}, glm::mat4(1.0f)));
-        vkCmdBindIndexBuffer(cmd, mesh.indices.get(), 0, VK_INDEX_TYPE_UINT32);
-        const size_t streamVariants =
-            mOptions.path == MorphPath::Vertex ? mMaxStreamVariant + 1 : 1;
-        for (size_t streamVariant = 0; streamVariant < streamVariants; ++streamVariant) {
-            VkBuffer buffers[1 + 8];
-            VkDeviceSize offsets[1 + 8] = {};
-            buffers[0] = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                         : blendsOnHost()                    ? instance.cpuVertices.get()
-                                                             : mesh.neutral.get();
-            uint32_t streams =
-                mOptions.path == MorphPath::Vertex ? kStreamVariants[streamVariant] : 0;
-            for (uint32_t j = 0; j < streams; ++j) {
-                buffers[1 + j] = mesh.neutral.get();  // any buffer: one triangle of the first
-            }
-            if (mOptions.path != MorphPath::Vertex && mOptions.shading != Shading::Lit) {
-                buffers[1] = mesh.neutral.get();  // the shading views' neutral stream
-                streams = 1;
-            }
-            vkCmdBindVertexBuffers(cmd, 0, 1 + streams, buffers, offsets);
-            for (const MaterialDraw& draw : mMaterials.draws(m)) {
-                for (const bool mirrored : {false, true}) {
-                    if (!mirrored || draw.cullBack) {
-                        MaterialDraw first = draw;
-                        first.indexCount = 3;
-                        recordDraw(cmd, mesh.shape, streamVariant, mirrored, first, bound);
-                    }
-                }
-            }
-        }
-    }
-    vkCmdEndRenderPass(cmd);
-    mCommands.submitAndWait();
-}
-
 size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights) {
     const InstanceGpu& instance = mInstances[i];
     const MeshGpu& mesh = mMeshes[instance.mesh];
@@ -836,12 +454,12 @@ size_t MorphRenderer::bindInstance(VkCommandBuffer cmd, size_t i, std::span<cons
                             &instance.set, 0, nullptr);
     pushAll(cmd, mLastPush[i]);
     size_t streamVariant = 0;
-    if (mOptions.path == MorphPath::Vertex) {
+    if (morphsInVertexShader()) {
         streamVariant = bindMorphVertexBuffers(cmd, instance, weights);
     } else {
-        const VkBuffer vertexBuffer = mOptions.path == MorphPath::Compute ? instance.morphed.get()
-                                      : blendsOnHost() ? instance.cpuVertices.get()
-                                                       : mesh.neutral.get();
+        const VkBuffer vertexBuffer = morphsInCompute() ? instance.morphed.get()
+                                      : blendsOnHost()  ? instance.cpuVertices.get()
+                                                        : mesh.neutral.get();
         // The shading views' mesh.vert also reads the neutral vertices, for the displacement.
         const VkBuffer buffers[] = {vertexBuffer, mesh.neutral.get()};
         const VkDeviceSize offsets[] = {0, 0};
@@ -859,7 +477,7 @@ void MorphRenderer::recordDraw(VkCommandBuffer cmd, size_t shape, size_t streamV
         variant = mirrored ? kCullClockwiseFront : kCullCounterClockwiseFront;
     }
     variant += draw.blend ? size_t{kBlendOffset} : 0;
-    const VkPipeline pipeline = mOptions.path == MorphPath::Vertex
+    const VkPipeline pipeline = morphsInVertexShader()
                                     ? mShapes[shape].morph[streamVariant][variant].get()
                                     : mShapes[shape].mesh[variant].get();
     assert(pipeline != VK_NULL_HANDLE);
@@ -898,7 +516,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     VkCommandBuffer cmd = mCommands.begin();
     mTimestamps.reset(cmd);
     mTimestamps.write(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, kFrameStart);
-    if (mOptions.path == MorphPath::Compute) {
+    if (morphsInCompute()) {
         for (size_t i = 0; i < mInstances.size(); ++i) {
             recordComputeMorph(cmd, mInstances[i], frames[i].weights, mLastPush[i]);
             // The vertices are read as vertex attributes, the extras by mesh.vert's loads.
@@ -962,7 +580,7 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
     mCommands.submitAndWait();
     double ms[kFrameTimestampCount];
     if (mTimestamps.readMilliseconds(ms)) {
-        if (mOptions.path == MorphPath::Compute) {
+        if (morphsInCompute()) {
             mLastTimings.gpuMorphMs = ms[kMorphDone] - ms[kFrameStart];
         }
         mLastTimings.gpuDrawMs = ms[kDrawDone] - ms[kMorphDone];
@@ -970,113 +588,6 @@ void MorphRenderer::renderFrame(std::span<const InstanceFrame> frames, Image& im
 
     mTarget.readback(image);
     unmixBackground(image, mOptions.background);
-}
-
-void MorphRenderer::copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
-                                      VkAccessFlags writerAccess, const vk::Buffer& source,
-                                      const vk::Buffer& destination) {
-    vk::pipelineBarrier(cmd, writerStage, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                        vk::bufferBarrier(source.get(), writerAccess, VK_ACCESS_TRANSFER_READ_BIT));
-    const VkBufferCopy region{0, 0, source.sizeInBytes()};
-    vkCmdCopyBuffer(cmd, source.get(), destination.get(), 1, &region);
-    vk::pipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-                        vk::bufferBarrier(destination.get(), VK_ACCESS_TRANSFER_WRITE_BIT,
-                                          VK_ACCESS_HOST_READ_BIT));
-}
-
-std::optional<std::vector<Vertex>> MorphRenderer::readBackMorph(std::span<const float> weights,
-                                                                std::string* error,
-                                                                size_t instance) {
-    std::optional<MorphedMesh> morphed = readBackMorphed(weights, error, instance);
-    if (!morphed) {
-        return std::nullopt;
-    }
-    return std::move(morphed->vertices);
-}
-
-std::optional<MorphedMesh> MorphRenderer::readBackMorphed(std::span<const float> weights,
-                                                          std::string* error,
-                                                          size_t instanceIndex) {
-    assert(instanceIndex < mInstances.size());
-    const InstanceGpu& instance = mInstances[instanceIndex];
-    const MorphMesh& mesh = meshOf(instance);
-    const uint32_t vertexCount = mesh.vertexCount();
-    MorphedMesh result;
-    result.vertices.resize(vertexCount);
-    result.extras.resize(mMeshes[instance.mesh].targets->extraValueCount());
-    if (mOptions.path == MorphPath::Unmorphed) {
-        *error = "the unmorphed path draws the neutral mesh and has no morph to read back";
-        return std::nullopt;
-    }
-    if (mOptions.path == MorphPath::Vertex && !mContext.vertexPipelineStores()) {
-        *error = "device " + mContext.gpu().name +
-                 " lacks vertexPipelineStoresAndAtomics, which reading back the vertex-shader "
-                 "morph needs; use --path compute";
-        return std::nullopt;
-    }
-
-    vk::Buffer host =
-        vk::createBuffer(mContext, instance.morphed.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                         vk::MemoryKind::HostVisible);
-    vk::Buffer hostExtras =
-        vk::createBuffer(mContext, instance.extras.sizeInBytes(), VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                         vk::MemoryKind::HostVisible);
-    const MorphPushConstants push = pushConstants(instance, weights, glm::mat4(1.0f));
-    if (blendsOnHost()) {
-        // The CPU path's frame writes this buffer on the host and the vertex stage reads it; no
-        // submitted work uses it now (every submission is waited for).
-        blendOnHost(mInstances[instanceIndex], weights);
-    }
-    VkCommandBuffer cmd = mCommands.begin();
-    if (blendsOnHost()) {
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
-                          instance.cpuVertices, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_WRITE_BIT,
-                          instance.extras, hostExtras);
-    } else if (mOptions.path == MorphPath::Compute) {
-        recordComputeMorph(cmd, instance, weights, push);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.morphed, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.extras, hostExtras);
-    } else {
-        // Earlier readers of the output (a read-back copy) finish before the vertex shader
-        // stores into it.
-        const VkBufferMemoryBarrier outputs[] = {
-            vk::bufferBarrier(instance.morphed.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_ACCESS_SHADER_WRITE_BIT),
-            vk::bufferBarrier(instance.extras.get(), VK_ACCESS_SHADER_WRITE_BIT,
-                              VK_ACCESS_SHADER_WRITE_BIT)};
-        vk::pipelineBarrier(cmd,
-                            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_VERTEX_SHADER_BIT,
-                            VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, outputs);
-        beginRenderPass(cmd);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, mPipelineLayout.get(), 0, 1,
-                                &instance.set, 0, nullptr);
-        pushAll(cmd, push);
-        const size_t variant = bindMorphVertexBuffers(cmd, instance, weights);
-        ShapePipelines& shape = mShapes[mMeshes[instance.mesh].shape];
-        if (!shape.capture[variant]) {
-            shape.capture[variant] =
-                createMorphPipeline(mMeshes[instance.mesh].shape, variant, true);
-        }
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shape.capture[variant].get());
-        // Non-indexed points: gl_VertexIndex runs over 0..vertexCount-1 exactly once each, so
-        // every vertex is captured, also those that no triangle references.
-        vkCmdDraw(cmd, vertexCount, 1, 0, 0);
-        vkCmdEndRenderPass(cmd);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.morphed, host);
-        copyMorphedToHost(cmd, VK_PIPELINE_STAGE_VERTEX_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                          instance.extras, hostExtras);
-    }
-    mCommands.submitAndWait();
-    std::memcpy(result.vertices.data(), host.mapped(), size_t{vertexCount} * sizeof(Vertex));
-    if (!result.extras.empty()) {  // memcpy's pointers must be valid even for zero bytes
-        std::memcpy(result.extras.data(), hostExtras.mapped(),
-                    result.extras.size() * sizeof(float));
-    }
-    return result;
 }
 
 }  // namespace morph::render

@@ -26,6 +26,7 @@
 
 #include "core/mesh.h"
 #include "render/gpu_layout.h"
+#include "render/store_limits.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/descriptor_writer.h"
@@ -42,33 +43,6 @@ enum class TargetStorage { Auto, Dense, Sparse };
 // with the per-vertex list heads that all sparse targets share.
 inline constexpr double kSparseDensity = 0.25;
 
-// The device limits the store and the renderer's buffers are sized against, in one place.
-struct StoreLimits {
-    uint64_t maxTexels = 0;        // maxTexelBufferElements, at most 2^31 - 1 (shaders use int)
-    uint64_t maxBufferBytes = 0;   // maxMemoryAllocationSize: one buffer is one allocation
-    uint64_t maxStorageBytes = 0;  // maxStorageBufferRange
-    uint64_t heapBytes = 0;        // the largest device-local heap; 0 where the device has none
-};
-StoreLimits storeLimits(const vk::Context& context);
-// Tests lower the limits to exercise the split and the refusals at small sizes: every nonzero
-// field replaces the device's value (when smaller) until it is reset with StoreLimits{}.
-void setStoreLimitsForTests(const StoreLimits& limits);
-
-// How the dense slots are split into texel views: slot s lives in view s / slotsPerView. Every
-// view but the last holds slotsPerView slots; each is one buffer of at most maxBufferBytes and
-// at most maxTexels texels.
-struct DenseSplit {
-    uint32_t slotsPerView = 1;
-    uint32_t positionViews = 1;
-    uint32_t normalViews = 1;
-};
-// The split for `positionSlots` and `normalSlots` dense slots of `vertexCount` texels of
-// `texelBytes`, or nullopt (and *error names the limit and the device) where it needs more than
-// MORPH_MAX_DENSE_VIEWS views of a kind, or one slot exceeds a view.
-std::optional<DenseSplit> splitDenseSlots(const vk::Context& context, uint64_t vertexCount,
-                                          uint64_t positionSlots, uint64_t normalSlots,
-                                          uint32_t texelBytes, std::string* error);
-
 // The texel format a dense delta of `format` is stored in, and its 32-bit words: RGB32_UINT (3)
 // for f32 (RGBA32_UINT, 4, where the device lacks RGB32 texel buffers), RG32_UINT (2) for the
 // 16-bit formats. morph_targets.glsl's decodeDelta reads them back.
@@ -77,6 +51,9 @@ struct DenseTexel {
     uint32_t words = 3;
 };
 DenseTexel denseTexelFormat(const vk::Context& context, DeltaFormat format);
+// morph.comp reads the neutral vertices as RGB32 texels where the device offers them as
+// uniform texel buffers (optional in Vulkan), else one word per texel: 3 or 1.
+uint32_t neutralTexelWords(const vk::Context& context);
 
 // What the shaders are specialized for (layout.h, MORPH_SPEC_*): pipelines are built per shape,
 // so a mesh's draws run only the code its store needs.
@@ -188,6 +165,24 @@ private:
         vk::Buffer buffer;
         vk::BufferView view;
     };
+
+    // create()'s steps over one plan (morph_target_buffers.cpp), in order: each target's
+    // storage and the extra attributes' layout; the device's limits and memory against what
+    // that needs (before anything is allocated); then the dense deltas, the sparse entries and
+    // the extra attributes, packed and uploaded.
+    struct Plan;
+    bool planStorage(Plan& plan, TargetStorage storage, std::string* error);
+    bool checkDeviceFits(const vk::Context& context, Plan& plan, std::string* error);
+    void uploadDense(const vk::Context& context, vk::CommandRunner& commands, const Plan& plan);
+    void uploadSparse(const vk::Context& context, vk::CommandRunner& commands, const Plan& plan);
+    void uploadExtras(const vk::Context& context, vk::CommandRunner& commands, Plan& plan);
+    std::vector<uint32_t> packDense(const Plan& plan, uint32_t firstSlot, uint32_t endSlot,
+                                    uint32_t Slots::*slotOf, glm::vec3 VertexDelta::*delta,
+                                    float MorphTarget::*scale) const;
+    // Uploads `words` (then freed) as a texel buffer with its view.
+    static TexelBuffer upload(const vk::Context& context, vk::CommandRunner& commands,
+                              std::vector<uint32_t>& words, VkFormat format, uint32_t texelWords,
+                              VkBufferUsageFlags extraUsage = 0);
 
     uint32_t mTargetCount = 0;
     uint32_t mVertexCount = 0;
