@@ -4,7 +4,7 @@
 // sum and product is `precise` and written in the C++ reference's order, so nothing is fused
 // or reassociated.
 //
-// The vertex's influences are render::SkinBuffers' texel buffer: per vertex and JOINTS_n set,
+// The vertex's influences are render::SkinInfluenceBuffer's texel buffer: per vertex and JOINTS_n set,
 // one RGBA32UI texel of joint indices, then one of the weights' float bits. The joint matrices
 // of the instance, one mat4 each, are a storage buffer written per frame.
 #include "layout.h"
@@ -14,12 +14,15 @@ layout(std430, set = 0, binding = MORPH_BINDING_JOINTS) readonly buffer JointBlo
     mat4 jointMatrices[];
 };
 
+layout(constant_id = MORPH_SPEC_SKIN_SETS) const uint kSkinSets = 0u;
+
+// A constant false for a mesh without a skin, so the compiler drops every skinning branch.
 bool isSkinned() {
-    return (pc.flags & MORPH_FLAG_SKINNED) != 0u;
+    return kSkinSets != 0u && (pc.flags & MORPH_FLAG_SKINNED) != 0u;
 }
 
 mat4 skinMatrix(uint v) {
-    uint sets = (pc.flags >> MORPH_FLAG_SKIN_SETS_SHIFT) & MORPH_FLAG_SKIN_SETS_MASK;
+    uint sets = kSkinSets;
     // The loader checked every weighted joint against the skin; the clamp keeps a read in the
     // buffer whatever the data.
     uint lastJoint = uint(jointMatrices.length()) - 1u;

@@ -219,20 +219,32 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
     : mVertexCount(mesh.vertexCount()), mTargetCount(mesh.targetCount()) {
     mThreadCount =
         threadCount != 0 ? threadCount : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<EntryRange> denseFromSparse;
+    const size_t streamFloats = planTiles(mesh, &denseFromSparse);
+    // The padding vertices of the last tile stay zero: they are summed like the others (so the
+    // kernels keep fixed trip counts) and never written out. So do the unlisted vertices of a
+    // sparse target's blocks.
+    mStream.reset(allocateFloats(streamFloats));
+    fillStream(mesh, denseFromSparse);
 
+    mWeights.assign(mTargetCount, 0.0f);
+    mPrevious.assign(mTargetCount, 0.0f);
+    mTileList.resize(mTiles.size());
+    mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
+    mWorkers.reserve(mThreadCount - 1);
+    for (unsigned worker = 1; worker < mThreadCount; ++worker) {
+        mWorkers.emplace_back([this, worker] { workerLoop(worker); });
+    }
+}
+
+size_t CpuMorph::planTiles(const MorphMesh& mesh, std::vector<EntryRange>* denseFromSparse) {
     const uint32_t tileCount =
         static_cast<uint32_t>((size_t{mVertexCount} + kTileVertices - 1) / kTileVertices);
     mTiles.resize(tileCount);
     mStoredDeltaBytes.assign(mTargetCount, 0);
     // Per sparse target, its first entry at or after the current tile (the tiles go up in
-    // vertex order, as the entries do); and per stored dense block of a sparse target, the
-    // range of its entries that the second pass scatters.
+    // vertex order, as the entries do).
     std::vector<size_t> nextEntry(mTargetCount, 0);
-    struct EntryRange {
-        size_t first;
-        size_t count;
-    };
-    std::vector<EntryRange> denseFromSparse;
     size_t streamFloats = 0;
     for (uint32_t t = 0; t < tileCount; ++t) {
         Tile& tile = mTiles[t];
@@ -289,7 +301,7 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
             // eighth of the tile the block is the cheaper of the two.
             if (count * 8 >= tile.vertexCount) {
                 mTileTargets.push_back({k, hasPosition, hasNormal, false, 0, 0});
-                denseFromSparse.push_back({first, count});
+                denseFromSparse->push_back({first, count});
                 const unsigned stored = unsigned{hasPosition} + unsigned{hasNormal};
                 blocks += stored;
                 mStoredDeltaBytes[k] += uint64_t{stored} * tile.vertexCount * sizeof(glm::vec3);
@@ -307,11 +319,10 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
         tile.storedTargetCount = static_cast<uint32_t>(mTileTargets.size()) - tile.firstTarget;
         streamFloats += blocks * kBlockFloats;
     }
+    return streamFloats;
+}
 
-    // The padding vertices of the last tile stay zero: they are summed like the others (so the
-    // kernels keep fixed trip counts) and never written out. So do the unlisted vertices of a
-    // sparse target's blocks.
-    mStream.reset(allocateFloats(streamFloats));
+void CpuMorph::fillStream(const MorphMesh& mesh, std::span<const EntryRange> denseFromSparse) {
     size_t nextDenseFromSparse = 0;
     for (const Tile& tile : mTiles) {
         const Vertex* neutral = mesh.neutral.data() + tile.firstVertex;
@@ -360,13 +371,6 @@ CpuMorph::CpuMorph(const MorphMesh& mesh, unsigned threadCount)
             }
         }
     }
-
-    mWeights.assign(mTargetCount, 0.0f);
-    mScratch.reset(allocateFloats(mThreadCount * kScratchFloatsPerThread + kPageFloats));
-    mWorkers.reserve(mThreadCount - 1);
-    for (unsigned worker = 1; worker < mThreadCount; ++worker) {
-        mWorkers.emplace_back([this, worker] { workerLoop(worker); });
-    }
 }
 
 CpuMorph::~CpuMorph() {
@@ -380,13 +384,53 @@ CpuMorph::~CpuMorph() {
     }
 }
 
+namespace {
+
+// `weights` zero-padded (or cut) to out.size(); returns how many are positive.
+uint32_t copyWeights(std::span<const float> weights, std::vector<float>& out) {
+    const size_t given = std::min(weights.size(), out.size());
+    std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given), out.begin());
+    std::fill(out.begin() + static_cast<std::ptrdiff_t>(given), out.end(), 0.0f);
+    return static_cast<uint32_t>(
+        std::count_if(out.begin(), out.end(), [](float w) { return w > 0.0f; }));
+}
+
+}  // namespace
+
 void CpuMorph::blend(std::span<const float> weights, Vertex* out) {
-    const size_t given = std::min<size_t>(weights.size(), mTargetCount);
-    std::copy(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(given),
-              mWeights.begin());
-    std::fill(mWeights.begin() + static_cast<std::ptrdiff_t>(given), mWeights.end(), 0.0f);
-    mPositiveWeightCount = static_cast<uint32_t>(
-        std::count_if(mWeights.begin(), mWeights.end(), [](float w) { return w > 0.0f; }));
+    mPositiveWeightCount = copyWeights(weights, mWeights);
+    for (size_t t = 0; t < mTiles.size(); ++t) {
+        mTileList[t] = static_cast<uint32_t>(t);
+    }
+    mListedTiles = mTiles.size();
+    run(out);
+}
+
+void CpuMorph::blendOver(std::span<const float> weights, std::span<const float> previous,
+                         Vertex* out) {
+    mPositiveWeightCount = copyWeights(weights, mWeights);
+    const bool previousPositive = copyWeights(previous, mPrevious) > 0;
+    // A tile that no active target (now or before) moves holds neutral-derived values that
+    // depend on the weights only through whether some weight is positive, and only where its
+    // neutral has a -0.0 component (blendTile's + 0.0f): unless that changed, it is unchanged.
+    mListedTiles = 0;
+    for (size_t t = 0; t < mTiles.size(); ++t) {
+        const Tile& tile = mTiles[t];
+        bool moved = (tile.neutralPositionHasNegativeZero || tile.neutralNormalHasNegativeZero) &&
+                     previousPositive != (mPositiveWeightCount > 0);
+        for (uint32_t e = 0; e < tile.storedTargetCount && !moved; ++e) {
+            const uint32_t k = mTileTargets[tile.firstTarget + e].target;
+            moved = mWeights[k] != 0.0f || mPrevious[k] != 0.0f;
+        }
+        if (moved) {
+            mTileList[mListedTiles++] = static_cast<uint32_t>(t);
+        }
+    }
+    run(out);
+}
+
+void CpuMorph::run(Vertex* out) {
+    mNextTile.store(0, std::memory_order_relaxed);
     {
         // The mutex also publishes mWeights and mOut to the workers.
         std::lock_guard lock(mMutex);
@@ -419,15 +463,64 @@ void CpuMorph::workerLoop(unsigned worker) {
     }
 }
 
-// Static contiguous ranges: each thread streams its own part of the layout front to back, which
-// keeps the hardware prefetcher on one stream per core.
+// Each thread takes the next run of kTilesPerTake listed tiles (in increasing order) until none
+// is left: within a run it streams the layout front to back, which keeps the hardware
+// prefetcher on one stream per core, and a thread that the host deschedules (the 2-vCPU VM
+// this was measured on often loses its second core for milliseconds) leaves its share to the
+// other instead of holding up the frame. Static halves made a blend of a few tiles vary by 2x.
 void CpuMorph::blendTiles(unsigned worker) {
-    const size_t tileCount = mTiles.size();
-    const size_t begin = tileCount * worker / mThreadCount;
-    const size_t end = tileCount * (worker + 1) / mThreadCount;
+    constexpr size_t kTilesPerTake = 4;
     float* scratch = mScratch.get() + kScratchSkewFloats + worker * kScratchFloatsPerThread;
-    for (size_t t = begin; t < end; ++t) {
-        blendTile(mTiles[t], scratch);
+    for (;;) {
+        const size_t begin = mNextTile.fetch_add(kTilesPerTake, std::memory_order_relaxed);
+        if (begin >= mListedTiles) {
+            return;
+        }
+        const size_t end = std::min(begin + kTilesPerTake, mListedTiles);
+        for (size_t t = begin; t < end; ++t) {
+            blendTile(mTiles[mTileList[t]], scratch);
+        }
+    }
+}
+
+// A vertex that every positive-weight target covers (all of them blocks, or lists that hold
+// it) skips no +0.0 term: its sum starts at the neutral itself. That can only differ from
+// neutral + 0.0f where the neutral has a -0.0, and the lists' vertices are the only
+// candidates, so only those are looked at.
+void CpuMorph::restoreCoveredNeutrals(std::span<const TileTarget> entries, float* sums,
+                                      const float* neutral, uint32_t positiveBlocks,
+                                      uint32_t positiveLists, bool TileTarget::*has) const {
+    if (positiveLists == 0 || mPositiveWeightCount != positiveBlocks + positiveLists) {
+        return;
+    }
+    auto positiveList = [&](const TileTarget& entry) {
+        return entry.listed && entry.*has && mWeights[entry.target] > 0.0f;
+    };
+    auto holds = [&](const TileTarget& list, uint32_t vertex) {
+        const SparseEntry* begin = mSparseEntries.data() + list.firstEntry;
+        const SparseEntry* end = begin + list.entryCount;
+        const SparseEntry* it = std::lower_bound(
+            begin, end, vertex, [](const SparseEntry& e, uint32_t v) { return e.vertex < v; });
+        return it != end && it->vertex == vertex;
+    };
+    const TileTarget* first = nullptr;
+    for (const TileTarget& entry : entries) {
+        if (positiveList(entry)) {
+            first = &entry;
+            break;
+        }
+    }
+    for (uint32_t s = 0; s < first->entryCount; ++s) {
+        const uint32_t i = mSparseEntries[first->firstEntry + s].vertex;
+        bool covered = true;
+        for (const TileTarget& entry : entries) {
+            covered = covered && (&entry == first || !positiveList(entry) || holds(entry, i));
+        }
+        if (covered) {
+            for (size_t c = 0; c < 3; ++c) {
+                sums[c * kTileVertices + i] = neutral[c * kTileVertices + i];
+            }
+        }
     }
 }
 
@@ -476,55 +569,15 @@ void CpuMorph::blendTile(const Tile& tile, float* scratch) const {
     float* positionSum = scratch;
     float* normalSum = scratch + kBlockFloats;
 
-    // A vertex that every positive-weight target covers (all of them blocks, or lists that hold
-    // it) skips no +0.0 term: its sum starts at the neutral itself. That can only differ from
-    // neutral + 0.0f where the neutral has a -0.0, and the lists' vertices are the only
-    // candidates, so only those are looked at.
-    auto restoreCoveredNeutrals = [&](float* sums, const float* neutral, uint32_t positiveBlocks,
-                                      uint32_t positiveLists, bool TileTarget::*has) {
-        if (positiveLists == 0 || mPositiveWeightCount != positiveBlocks + positiveLists) {
-            return;
-        }
-        auto positiveList = [&](const TileTarget& entry) {
-            return entry.listed && entry.*has && mWeights[entry.target] > 0.0f;
-        };
-        auto holds = [&](const TileTarget& list, uint32_t vertex) {
-            const SparseEntry* begin = mSparseEntries.data() + list.firstEntry;
-            const SparseEntry* end = begin + list.entryCount;
-            const SparseEntry* it = std::lower_bound(
-                begin, end, vertex, [](const SparseEntry& e, uint32_t v) { return e.vertex < v; });
-            return it != end && it->vertex == vertex;
-        };
-        const TileTarget* first = nullptr;
-        for (const TileTarget& entry : entries) {
-            if (positiveList(entry)) {
-                first = &entry;
-                break;
-            }
-        }
-        for (uint32_t s = 0; s < first->entryCount; ++s) {
-            const uint32_t i = mSparseEntries[first->firstEntry + s].vertex;
-            bool covered = true;
-            for (const TileTarget& entry : entries) {
-                covered = covered && (&entry == first || !positiveList(entry) || holds(entry, i));
-            }
-            if (covered) {
-                for (size_t c = 0; c < 3; ++c) {
-                    sums[c * kTileVertices + i] = neutral[c * kTileVertices + i];
-                }
-            }
-        }
-    };
-
     startSums(positionSum, neutralPosition, positionsSkipPositiveZero);
     if (positionsSkipPositiveZero && tile.neutralPositionHasNegativeZero) {
-        restoreCoveredNeutrals(positionSum, neutralPosition, positivePositionBlocks,
+        restoreCoveredNeutrals(entries, positionSum, neutralPosition, positivePositionBlocks,
                                positivePositionLists, &TileTarget::hasPosition);
     }
     if (sumNormals) {
         startSums(normalSum, neutralNormal, normalsSkipPositiveZero);
         if (normalsSkipPositiveZero && tile.neutralNormalHasNegativeZero) {
-            restoreCoveredNeutrals(normalSum, neutralNormal, positiveNormalBlocks,
+            restoreCoveredNeutrals(entries, normalSum, neutralNormal, positiveNormalBlocks,
                                    positiveNormalLists, &TileTarget::hasNormal);
         }
     }

@@ -81,14 +81,25 @@ glm::vec3 skinTangent(const glm::mat4& s, const glm::vec3& t) {
 
 void skinVertices(const SkinInfluences& skin, std::span<const glm::mat4> jointMatrices,
                   std::span<Vertex> vertices) {
-    if (skin.empty()) {
-        return;
+    skinVertices(skin, jointMatrices, vertices, vertices);
+}
+
+void skinVertices(const SkinInfluences& skin, std::span<const glm::mat4> jointMatrices,
+                  std::span<const Vertex> morphed, std::span<Vertex> out) {
+    assert(morphed.size() == out.size());
+    size_t count = 0;
+    if (!skin.empty()) {
+        count = std::min(out.size(), skin.weights.size() / skin.influencesPerVertex);
     }
-    const size_t count = std::min(vertices.size(), skin.weights.size() / skin.influencesPerVertex);
     for (size_t v = 0; v < count; ++v) {
         const glm::mat4 s = skinMatrix(skin, static_cast<uint32_t>(v), jointMatrices);
-        vertices[v].position = skinPosition(s, vertices[v].position);
-        vertices[v].normal = skinNormal(s, vertices[v].normal);
+        const Vertex vertex = morphed[v];  // read before the write: the two may be one array
+        out[v].position = skinPosition(s, vertex.position);
+        out[v].normal = skinNormal(s, vertex.normal);
+    }
+    if (morphed.data() != out.data()) {
+        std::copy(morphed.begin() + static_cast<std::ptrdiff_t>(count), morphed.end(),
+                  out.begin() + static_cast<std::ptrdiff_t>(count));
     }
 }
 

@@ -47,6 +47,10 @@ glm::vec3 skinTangent(const glm::mat4& skin, const glm::vec3& t);
 // Pure and allocation-free.
 void skinVertices(const SkinInfluences& skin, std::span<const glm::mat4> jointMatrices,
                   std::span<Vertex> vertices);
+// The same from `morphed` into `out` (of the same size; they may be the same array), so that a
+// caller keeps the morph apart from the skinned result. Without a skin, copies.
+void skinVertices(const SkinInfluences& skin, std::span<const glm::mat4> jointMatrices,
+                  std::span<const Vertex> morphed, std::span<Vertex> out);
 
 // Skins the morphed TANGENT among the extra attributes (laid out at extraAttributeOffsets, as
 // blendExtraAttributes writes them), xyz by skinTangent, w kept; the other attributes are not

@@ -3,9 +3,9 @@
 //   Vertex  - the vertex shader adds the weighted deltas (morph.vert)
 //   Compute - a compute shader writes morphed vertices that a plain vertex shader draws
 //   Cpu     - morph::CpuMorph (bit-exact with blendMorphTargets) every frame, then drawn
-// and two that only `vkmorph bench` uses, as its baseline and its floor:
-//   Seed      - morph::blendSeed, the lecture's scalar loop, on the CPU, uploaded, then drawn
-//   Unmorphed - the neutral mesh drawn with no morph at all
+// A caller that measures (`vkmorph bench`) may give the Cpu path another host blend with the same
+// contract (RendererOptions::hostBlend), or draw the neutral mesh with no morph at all
+// (RendererOptions::morph), the floor every path adds to.
 #pragma once
 
 #include <array>
@@ -23,6 +23,7 @@
 #include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "render/draw_options.h"
 #include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
 #include "render/offscreen_target.h"
@@ -35,36 +36,20 @@
 
 namespace morph::render {
 
-enum class MorphPath { Vertex, Compute, Cpu, Seed, Unmorphed };
-
-const char* toString(MorphPath path);
-// The user-facing paths of render and export only (vertex, compute, cpu); bench parses its own.
-std::optional<MorphPath> parseMorphPath(std::string_view name);
-
-// What the fragment stage shows: the lit picture (mesh.frag), or one quantity as colour
-// (shading.frag): the world-space normal as 0.5 + 0.5 n; the triangle edges; TEXCOORD_0 as
-// fract(uv) in R, G with a checker in B (flat grey without one); the displacement
-// |p_morphed - p_neutral| through a black-to-yellow colour map, 0 at black and
-// RendererOptions::displacementScale at the top. The same on every path.
-enum class Shading { Lit, Normals, Wireframe, Uv, Weights };
-
-const char* toString(Shading shading);
-std::optional<Shading> parseShading(std::string_view name);
-inline constexpr Shading kShadings[] = {Shading::Lit, Shading::Normals, Shading::Wireframe,
-                                        Shading::Uv, Shading::Weights};
-
 // What the last renderFrame cost, as the host and the device measured it. The GPU times come
 // from timestamp queries and are nullopt where the queue has no timestamps.
 struct FrameTimings {
-    double hostMorphMs = 0.0;  // the CPU blend (Cpu, Seed); zero on the other paths
+    double hostMorphMs = 0.0;  // the host blend (Cpu); zero on the other paths
     // The compute dispatches (Compute only): from the frame's start to the end of the morph.
     std::optional<double> gpuMorphMs;
     // The render pass: every draw, and on the Vertex path the morph that runs inside it.
     std::optional<double> gpuDrawMs;
 };
 
-// The clear colour, RGBA in [0, 1] as stored in the UNORM image: a dark slate, opaque.
-inline constexpr std::array<float, 4> kDefaultBackground = {0.11f, 0.12f, 0.15f, 1.0f};
+// A host blend with blendMorphTargets's contract (core/morph.h): out = neutral + sum_k w_k d_k
+// for the first weightCount targets, every vertex.
+using HostBlendFunction = void (*)(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                                   Vertex* out);
 
 struct RendererOptions {
     uint32_t width = 512;
@@ -85,10 +70,14 @@ struct RendererOptions {
     // Draw what the meshes' materials say (render/material_resources.h); false draws every mesh
     // in the classic single colour with both sides lit, as a mesh without materials is drawn.
     bool materials = true;
+    // The Cpu path's per-frame blend: nullptr is CpuMorph (bit-exact with blendMorphTargets). A
+    // caller that measures another host blend passes it here (bench's seed: morph::blendSeed),
+    // and its vertices are uploaded and drawn as CpuMorph's are.
+    HostBlendFunction hostBlend = nullptr;
+    // false draws the neutral mesh with no morph on any path, the weights ignored: the floor a
+    // morph adds to. Such a renderer has no morph to read back.
+    bool morph = true;
 };
-
-// Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
-inline constexpr uint32_t kMaxImageSide = 4096;
 
 // One drawn object per frame: which instance (see MorphRenderer::create), its weights (index k =
 // target k; fewer than K means zero for the rest) and its object -> world transform. For an
@@ -131,9 +120,12 @@ public:
 
     // Whether meshes of this size fit the device's limits and memory, checked from the sizes
     // alone so a caller (bench) can ask before it builds the mesh. Assumes dense position-only
-    // f32 targets; create() checks the real mesh's layout exactly, with the same wording.
+    // targets of `deltaBytes` per stored delta (core::storedDeltaBytes; 0 where no path stores
+    // deltas on the device); create() checks the real mesh's layout exactly, with the same
+    // wording. `jointCount` > 0: the mesh is skinned by that many joints, 4 influences a vertex.
     static bool checkDeviceLimits(const vk::Context& context, uint64_t vertexCount,
-                                  uint64_t targetCount, std::string* error);
+                                  uint64_t targetCount, uint32_t deltaBytes, std::string* error,
+                                  uint64_t jointCount = 0);
 
     // One frame: morph every instance, draw them all, and read back the resolved RGBA8 image.
     // frames.size() must equal the instance count.
@@ -149,8 +141,8 @@ public:
     // shader computed (the drawing binary with its capture constant on), the compute path reads
     // its output buffer, the CPU path blends into the vertex buffer it draws from and copies
     // that buffer back on the device. Fails if the vertex path's capture needs a feature the
-    // device lacks.
-    // A skinned instance is skinned by `joints` (one per joint of its skin) after the morph.
+    // device lacks. A skinned instance is skinned by `joints` (one per joint of its skin) after
+    // the morph.
     std::optional<std::vector<Vertex>> readBackMorph(std::span<const float> weights,
                                                      std::string* error, size_t instance = 0,
                                                      std::span<const glm::mat4> joints = {});
@@ -178,7 +170,9 @@ private:
     // Uploaded once per distinct mesh.
     struct MeshGpu {
         const MorphMesh* mesh = nullptr;
-        vk::Buffer neutral;  // vertex buffer (vertex path) and storage buffer (compute input)
+        vk::Buffer neutral;          // vertex buffer (vertex path), texel buffer (compute input)
+        vk::BufferView neutralView;  // 12-byte texels, two per vertex (morph.comp)
+        size_t shape = 0;            // into mShapes: the pipelines built for its store
         vk::Buffer indices;
         std::optional<MorphTargetBuffers> targets;
         std::unique_ptr<CpuMorph> cpuMorph;  // the Cpu path's per-frame blend
@@ -188,12 +182,19 @@ private:
     // Per drawn instance: what differs between two draws of one mesh within a frame.
     struct InstanceGpu {
         size_t mesh = 0;
-        vk::Buffer weights;        // host visible; read when K > kMaxPushedWeights
-        vk::Buffer morphed;        // compute output / vertex capture; vertex buffer of mesh.vert
-        vk::Buffer cpuVertices;    // host-visible vertex buffer the Cpu/Seed path writes per frame
-        vk::Buffer extras;         // morphed extra attributes (host visible on the Cpu/Seed paths)
+        vk::Buffer weights;      // host visible; read when K > kMaxPushedWeights
+        vk::Buffer morphed;      // compute output / vertex capture; vertex buffer of mesh.vert
+        vk::Buffer cpuVertices;  // host-visible vertex buffer the Cpu path writes per frame
+        vk::Buffer extras;       // morphed extra attributes (host visible on the Cpu path)
+        // The Cpu path: the weights whose blend cpuVertices holds (K entries, sized at create),
+        // once it holds one, so a frame rewrites only the tiles that change (CpuMorph::blendOver).
+        std::vector<float> blendedWeights;
+        bool blended = false;
         JointMatrixBuffer joints;  // this frame's joint matrices where a skin moves it
         bool skinned = false;
+        // The Cpu path of a skinned instance: the morph before the skin, which blendOver diffs
+        // against (cpuVertices then holds the skinned vertices, rewritten every frame).
+        std::vector<Vertex> unskinned;
         VkDescriptorSet set = VK_NULL_HANDLE;  // freed with the pool
     };
 
@@ -217,6 +218,15 @@ private:
     MorphRenderer(const vk::Context& context, const RendererOptions& options);
     bool init(std::span<const MorphMesh* const> instances, std::span<const uint32_t> jointCounts,
               std::string* error);
+    // init's steps: the options and meshes against the device's limits; what every buffer but
+    // the delta stores takes of the device-local heap; a distinct mesh's buffers (its delta
+    // store checked against plannedBytes, which it then adds to); one instance's buffers.
+    bool checkCanDraw(std::span<const MorphMesh* const> instances,
+                      std::span<const uint32_t> jointCounts, std::string* error) const;
+    uint64_t otherDeviceBytes(std::span<const MorphMesh* const> instances,
+                              std::span<const uint32_t> jointCounts) const;
+    bool createMesh(const MorphMesh& mesh, uint64_t& plannedBytes, std::string* error);
+    void createInstance(const MorphMesh& mesh, size_t meshIndex, uint32_t jointCount);
     void createDescriptors();
     void createPipelines();
     void warmPipelines();
@@ -224,10 +234,11 @@ private:
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     // A shading view's pipeline (shading.frag): `vertexSpirv` is a *_shading vertex shader;
     // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition).
-    vk::Pipeline createShadingPipeline(std::span<const uint32_t> vertexSpirv,
+    vk::Pipeline createShadingPipeline(size_t shape, std::span<const uint32_t> vertexSpirv,
                                        bool neutralStream) const;
-    vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
+    vk::Pipeline createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
+    void createShapePipelines(size_t shape, uint32_t needed);
     // Sets the culling and blending state of `variant` on a desc.
     static void applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc);
     // Which variants the meshes' runs use, as a bit mask.
@@ -235,8 +246,9 @@ private:
     // Binds instance i's set 0, push constants and vertex and index buffers; returns the
     // vertex path's stream variant (0 on the other paths).
     size_t bindInstance(VkCommandBuffer cmd, size_t i, std::span<const float> weights);
-    // Records one material run of instance i, binding its pipeline and set 1 as needed.
-    void recordDraw(VkCommandBuffer cmd, size_t streamVariant, bool mirrored,
+    // Records one material run of a mesh of store shape `shape`, binding its pipeline and set 1
+    // as needed.
+    void recordDraw(VkCommandBuffer cmd, size_t shape, size_t streamVariant, bool mirrored,
                     const MaterialDraw& draw, VkPipeline& bound);
     // Binds the vertex path's vertex buffers for one instance (the neutral vertices, then one
     // stream per leading dense term) and returns the stream variant they fit.
@@ -245,19 +257,27 @@ private:
     MorphPushConstants pushConstants(const InstanceGpu& instance, std::span<const float> weights,
                                      const glm::mat4& model) const;
     void recordComputeMorph(VkCommandBuffer cmd, const InstanceGpu& instance,
-                            const MorphPushConstants& push);
+                            std::span<const float> weights, const MorphPushConstants& push);
     void pushAll(VkCommandBuffer cmd, const MorphPushConstants& push);
     void beginRenderPass(VkCommandBuffer cmd);
     void copyMorphedToHost(VkCommandBuffer cmd, VkPipelineStageFlags writerStage,
                            VkAccessFlags writerAccess, const vk::Buffer& source,
                            const vk::Buffer& destination);
-    bool blendsOnHost() const {
-        return mOptions.path == MorphPath::Cpu || mOptions.path == MorphPath::Seed;
+    // Where this renderer morphs: in the vertex shader, in a compute pass, or on the host; none
+    // of them when it draws without a morph (RendererOptions::morph).
+    bool morphsInVertexShader() const {
+        return mOptions.morph && mOptions.path == MorphPath::Vertex;
     }
-    void blendOnHost(const InstanceGpu& instance, std::span<const float> weights,
-                     std::span<const glm::mat4> joints, Vertex* out) const;
+    bool morphsInCompute() const { return mOptions.morph && mOptions.path == MorphPath::Compute; }
+    bool blendsOnHost() const { return mOptions.morph && mOptions.path == MorphPath::Cpu; }
+    // Blends into the instance's cpuVertices (and extras), which only these blends write, and
+    // skins the result by `joints` where a skin moves the instance.
+    void blendOnHost(InstanceGpu& instance, std::span<const float> weights,
+                     std::span<const glm::mat4> joints);
     // Writes a skinned instance's joint matrices for the next submission.
     void writeJoints(const InstanceGpu& instance, std::span<const glm::mat4> joints) const;
+    // Sets every specialization constant of pipeline shape `shape` (the store's and the skin's).
+    void specializeShape(size_t shape, vk::SpecializationConstants& constants) const;
     const MorphMesh& meshOf(const InstanceGpu& instance) const {
         return *mMeshes[instance.mesh].mesh;
     }
@@ -282,19 +302,28 @@ private:
     // The vertex path's pipelines, one per delta-stream count of kStreamVariants (morph.vert):
     // a draw uses the largest that its leading dense terms fill. Drawing ones are built at
     // create() for every count the meshes can use; capture ones (morph.vert with its capture
-    // constant on, rasterizer discard, for read-back) on first use.
+    // constant on, rasterizer discard, for read-back) on first use. The compute path likewise
+    // has one pipeline per count of straight-line leading terms (morph.comp).
     static constexpr uint32_t kStreamVariants[] = {0, 1, 2, 4, 8};
     static constexpr size_t kStreamVariantCount = std::size(kStreamVariants);
-    // Indexed [stream variant][pipeline variant]; only the variants the runs need are built.
-    std::array<std::array<vk::Pipeline, kPipelineVariantCount>, kStreamVariantCount>
-        mMorphPipelines;
-    std::array<vk::Pipeline, kStreamVariantCount> mCapturePipelines;
+    // Every pipeline is built per store shape (MorphTargetBuffers::shape) and skin set count,
+    // the specialization its meshes' shaders need; meshes of one shape share them.
+    struct ShapePipelines {
+        StoreShape shape;
+        uint32_t skinSets = 0;    // MORPH_SPEC_SKIN_SETS: the meshes' JOINTS_n sets
+        uint32_t maxTargets = 0;  // over the meshes of this shape
+        // Indexed [stream variant][pipeline variant]; only the variants the runs need are built.
+        std::array<std::array<vk::Pipeline, kPipelineVariantCount>, kStreamVariantCount> morph;
+        std::array<vk::Pipeline, kStreamVariantCount> capture;
+        // mesh.vert + mesh.frag, by pipeline variant.
+        std::array<vk::Pipeline, kPipelineVariantCount> mesh;
+        std::array<vk::Pipeline, kStreamVariantCount> compute;  // by leading-term variant
+        size_t maxComputeVariant = 0;
+    };
+    std::vector<ShapePipelines> mShapes;
     size_t mMaxStreamVariant = 0;  // index into kStreamVariants
     VkFormat mStreamFormat = VK_FORMAT_UNDEFINED;
     uint32_t mStreamStride = 0;
-    // mesh.vert + mesh.frag, by pipeline variant.
-    std::array<vk::Pipeline, kPipelineVariantCount> mMeshPipelines;
-    vk::Pipeline mComputePipeline;     // morph.comp
     vk::TimestampQueries mTimestamps;  // frame start, morph done, render pass done
 };
 

@@ -9,22 +9,21 @@ namespace morph::render {
 
 bool checkSkinLimits(const vk::Context& context, const MorphMesh& mesh, uint64_t jointCount,
                      std::string* error) {
-    const VkPhysicalDeviceLimits& limits = context.properties().limits;
+    const StoreLimits limits = storeLimits(context);
     const uint64_t sets = mesh.skin.influencesPerVertex / 4;
     const uint64_t texels = 2 * sets * mesh.vertexCount();
-    if (texels > limits.maxTexelBufferElements) {
+    if (texels > limits.maxTexels) {
         *error = std::to_string(mesh.vertexCount()) + " skinned vertices of " +
                  std::to_string(mesh.skin.influencesPerVertex) + " influences need " +
                  std::to_string(texels) + " texels, more than the " +
-                 std::to_string(limits.maxTexelBufferElements) + "-texel buffer limit of " +
-                 context.gpu().name;
+                 std::to_string(limits.maxTexels) + "-texel buffer limit of " + context.gpu().name;
         return false;
     }
     const uint64_t matrixBytes = jointCount * sizeof(glm::mat4);
-    if (matrixBytes > limits.maxStorageBufferRange) {
+    if (matrixBytes > limits.maxStorageBytes) {
         *error = std::to_string(jointCount) + " joints need " + std::to_string(matrixBytes) +
                  " bytes of joint matrices, more than the " +
-                 std::to_string(limits.maxStorageBufferRange) + "-byte storage-buffer range of " +
+                 std::to_string(limits.maxStorageBytes) + "-byte storage-buffer range of " +
                  context.gpu().name;
         return false;
     }
@@ -100,12 +99,7 @@ void writeSkinDescriptors(vk::DescriptorWriter& writer, VkDescriptorSet set,
 }
 
 uint32_t skinFlags(const SkinInfluenceBuffer& influences, bool skinned) {
-    if (!skinned || influences.setCount == 0) {
-        return 0;
-    }
-    // The loader reads two sets at most (io/input_limits.h, kMaxSkinInfluences).
-    assert(influences.setCount <= MORPH_FLAG_SKIN_SETS_MASK);
-    return MORPH_FLAG_SKINNED | (influences.setCount << MORPH_FLAG_SKIN_SETS_SHIFT);
+    return skinned && influences.setCount > 0 ? MORPH_FLAG_SKINNED : 0;
 }
 
 }  // namespace morph::render

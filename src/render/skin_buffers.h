@@ -15,6 +15,7 @@
 
 #include "core/mesh.h"
 #include "render/gpu_layout.h"
+#include "render/store_limits.h"
 #include "vk/buffer.h"
 #include "vk/commands.h"
 #include "vk/descriptor_writer.h"
@@ -22,8 +23,8 @@
 namespace morph::render {
 
 // Whether the device can hold the mesh's influences and `jointCount` joint matrices: the texel
-// buffer against maxTexelBufferElements, the matrices against maxStorageBufferRange. On failure
-// says why in one line naming the device.
+// buffer against maxTexelBufferElements, the matrices against maxStorageBufferRange (as
+// storeLimits gives them). On failure says why in one line naming the device.
 bool checkSkinLimits(const vk::Context& context, const MorphMesh& mesh, uint64_t jointCount,
                      std::string* error);
 
@@ -55,7 +56,8 @@ void appendSkinLayoutBindings(VkShaderStageFlags stages,
 void writeSkinDescriptors(vk::DescriptorWriter& writer, VkDescriptorSet set,
                           const SkinInfluenceBuffer& influences, const JointMatrixBuffer& joints);
 
-// MORPH_FLAG_SKINNED with the set count, for an instance a skin moves; 0 otherwise.
+// MORPH_FLAG_SKINNED for an instance a skin moves, 0 otherwise. The set count travels as the
+// pipeline's MORPH_SPEC_SKIN_SETS (setCount), so a mesh without a skin runs no skinning code.
 uint32_t skinFlags(const SkinInfluenceBuffer& influences, bool skinned);
 
 }  // namespace morph::render
