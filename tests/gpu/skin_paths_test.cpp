@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "core/asset.h"
+#include "core/bench_mesh.h"
 #include "core/camera.h"
 #include "core/morph.h"
 #include "core/skin.h"
@@ -136,6 +137,50 @@ TEST_P(SkinPathTest, readBackEqualsBlendThenSkin) {
     if (path == MorphPath::Cpu) {
         // The CPU path is CpuMorph (bit-exact with blendMorphTargets) and then skinVertices.
         EXPECT_EQ(exact, compared);
+    }
+}
+
+// Joints move vertices that no weight moves: a mesh of three CpuMorph tiles whose one target
+// moves a band of a fifth of it, read back frame after frame with the weight held, then
+// changed, then zero, while the joints turn every frame. Every vertex is skinned every frame
+// from its morph, never from the last frame's skinned result (the CPU path diffs its morph
+// against the last one, CpuMorph::blendOver, and must keep that apart from the skinned output).
+TEST_P(SkinPathTest, jointsMoveEveryVertexWhileTheWeightsStay) {
+    MorphMesh mesh = makeBenchMesh({9000, 1, 0.2, 7});
+    constexpr uint32_t kJoints = 6;
+    skinBenchMesh(mesh, kJoints);
+    const uint32_t jointCounts[] = {kJoints};
+    const MorphMesh* instances[] = {&mesh};
+    render::RendererOptions options;
+    options.width = options.height = 16;
+    options.path = GetParam();
+    std::string error;
+    auto renderer =
+        render::MorphRenderer::create(*mContext, instances, options, &error, jointCounts);
+    ASSERT_TRUE(renderer) << error;
+    const float frameWeights[] = {0.8f, 0.8f, 0.8f, 0.3f, 0.0f, 0.0f};
+    for (uint32_t f = 0; f < std::size(frameWeights); ++f) {
+        SCOPED_TRACE("frame " + std::to_string(f));
+        const std::vector<glm::mat4> joints = benchJointMatrices(kJoints, f);
+        auto morphed = renderer->readBackMorph({&frameWeights[f], 1}, &error, 0, joints);
+        ASSERT_TRUE(morphed) << error;
+        std::vector<Vertex> expected(mesh.vertexCount());
+        blendMorphTargets(mesh, &frameWeights[f], 1, expected.data());
+        skinVertices(mesh.skin, joints, expected);
+        ASSERT_EQ(morphed->size(), expected.size());
+        size_t wrong = 0;
+        for (size_t v = 0; v < expected.size(); ++v) {
+            const Vertex& a = (*morphed)[v];
+            const Vertex& e = expected[v];
+            bool close = true;
+            for (int c = 0; c < 3; ++c) {
+                close = close && std::abs(a.position[c] - e.position[c]) <= kTolerance &&
+                        std::abs(a.normal[c] - e.normal[c]) <= kTolerance;
+            }
+            const bool exact = std::memcmp(&a, &e, sizeof(Vertex)) == 0;
+            wrong += (GetParam() == MorphPath::Cpu ? exact : close) ? 0 : 1;
+        }
+        EXPECT_EQ(wrong, 0u);
     }
 }
 
