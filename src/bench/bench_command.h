@@ -1,6 +1,6 @@
 // `vkmorph bench`: per-frame times of every morph path over a sweep of generated meshes (N
-// vertices, K targets, active targets, delta density, delta format), or over an input FILE's
-// frames; bench/bench_record.h defines every reported number.
+// vertices, K targets, active targets, delta density, delta format, skin joints), or over an
+// input FILE's frames; bench/bench_record.h defines every reported number.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +35,8 @@ inline constexpr uint32_t kWarmupFrames = 3;
 // The generated sweep's bounds (core/bench_mesh.h has the smallest N).
 inline constexpr uint32_t kMaxBenchVertices = 1000000000;
 inline constexpr uint32_t kMaxBenchTargets = 4096;
+// --joints: at most what one glTF skin may have (io::GltfLimits::maxSkinJoints).
+inline constexpr uint32_t kMaxBenchJoints = 65536;
 
 struct BenchCommand {
     app::SourceArgs source;  // path empty: the generated sweep
@@ -42,6 +44,9 @@ struct BenchCommand {
     std::vector<uint32_t> targetCounts;
     std::vector<uint32_t> activeCounts;  // empty: all K
     std::vector<double> densities;
+    // --joints: each generated mesh skinned by J joints, 4 influences per vertex, after the
+    // morph (0: no skin); empty: no skin.
+    std::vector<uint32_t> jointCounts;
     std::vector<DeltaFormat> deltaFormats;
     bool deltaFormatsGiven = false;  // --delta-format was given (else FILE: the file's format)
     std::vector<BenchPath> paths;

@@ -21,23 +21,38 @@ std::vector<RecordField> recordFields(const Record& r) {
         {"speedup_vs_seed", r.speedupVsSeed},
         {"device_fraction", r.deviceFraction},
         {"overhead_ms", r.overheadMs},
+        {"joints", r.joints},
+        {"skin_ms", r.skinMs},
     };
 }
 
 std::string describeConfig(BenchPath path, uint32_t n, uint32_t k, double density,
-                           DeltaFormat format) {
+                           DeltaFormat format, uint32_t joints) {
     char text[160];
     std::snprintf(text, sizeof(text), "%s N=%u K=%u density=%g %s", toString(path), n, k, density,
                   toString(format));
-    return text;
+    std::string described = text;
+    if (joints > 0) {
+        described += " joints=" + std::to_string(joints);
+    }
+    return described;
 }
+
+namespace {
+
+// The same generated configuration but for the path and format: N, K, active and density.
+bool sameMesh(const Record& a, const Record& b) {
+    return a.vertices == b.vertices && a.targets == b.targets && a.active == b.active &&
+           a.density == b.density;
+}
+
+}  // namespace
 
 void fillSpeedups(std::vector<Record>& records) {
     for (Record& record : records) {
         for (const Record& seed : records) {
-            if (seed.path == BenchPath::Seed && seed.vertices == record.vertices &&
-                seed.targets == record.targets && seed.active == record.active &&
-                seed.density == record.density && record.medianMs > 0.0) {
+            if (seed.path == BenchPath::Seed && sameMesh(seed, record) &&
+                seed.joints == record.joints && record.medianMs > 0.0) {
                 record.speedupVsSeed = seed.medianMs / record.medianMs;
             }
         }
@@ -52,10 +67,13 @@ void fillFractions(BenchResults& results) {
             record.deviceFraction = record.effectiveGbs / copyGbs;
         }
         for (const Record& floor : results.records) {
-            if (floor.path == BenchPath::Unmorphed && floor.vertices == record.vertices &&
-                floor.targets == record.targets && floor.active == record.active &&
-                floor.density == record.density) {
+            if (floor.path == BenchPath::Unmorphed && sameMesh(floor, record) &&
+                floor.joints == record.joints) {
                 record.overheadMs = record.wallMedianMs - floor.wallMedianMs;
+            }
+            if (record.joints > 0 && floor.joints == 0 && floor.path == record.path &&
+                floor.format == record.format && sameMesh(floor, record)) {
+                record.skinMs = record.medianMs - floor.medianMs;
             }
         }
     }

@@ -24,8 +24,14 @@
 //                      render::measureDeviceCopy, a kernel that moves the bytes of the compute
 //                      morph at the largest N through the same views with no arithmetic.
 //   overhead_ms        wall_median_ms - the unmorphed path's wall_median_ms at the same N, K,
-//                      active and density: what the morph adds to a frame; null without an
-//                      unmorphed run.
+//                      active, density and joints: what the morph adds to a frame; null without
+//                      an unmorphed run.
+//   joints             the joints that skin every vertex after the morph (--joints, 4
+//                      influences a vertex; bench FILE: the largest skin's); 0 without a skin.
+//   skin_ms            median_ms - the same path's median_ms in the same format at the same N,
+//                      K, active and density without a skin (joints 0): what skinning adds to
+//                      the path's morph; null for joints 0 or without such a run.
+// Records compare (speedup_vs_seed, overhead_ms) only with records of the same joints.
 // cpu and seed blend the f32 deltas, and unmorphed reads none, so those three run once per
 // (N, K, active, density) with delta_format "f32"; vertex and compute run per format.
 #pragma once
@@ -64,6 +70,8 @@ struct Record {
     std::optional<double> speedupVsSeed;
     std::optional<double> deviceFraction;
     std::optional<double> overheadMs;
+    uint32_t joints = 0;
+    std::optional<double> skinMs;
 };
 
 // A record's value under one key: text, a count, a number, or a number that may be missing
@@ -86,6 +94,7 @@ struct Skipped {
     double density = 1.0;
     DeltaFormat format = DeltaFormat::F32;
     std::string reason;
+    uint32_t joints = 0;
 };
 
 // What storing the deltas in 16 bits costs in accuracy, per quantized mesh.
@@ -125,14 +134,17 @@ struct BenchResults {
     std::string deviceCopyError;
 };
 
-// "vertex N=1000 K=8 density=0.5 f16": a configuration, for the progress line and the table.
+// "vertex N=1000 K=8 density=0.5 f16" (and " joints=J" where a skin moves it): a
+// configuration, for the progress line and the table.
 std::string describeConfig(BenchPath path, uint32_t n, uint32_t k, double density,
-                           DeltaFormat format);
+                           DeltaFormat format, uint32_t joints = 0);
 
-// speedup_vs_seed of every record that has a seed record at the same N, K, active and density.
+// speedup_vs_seed of every record that has a seed record at the same N, K, active, density and
+// joints.
 void fillSpeedups(std::vector<Record>& records);
-// device_fraction (against results.deviceCopy) and overhead_ms (against the unmorphed record at
-// the same N, K, active and density) of every record.
+// device_fraction (against results.deviceCopy), overhead_ms (against the unmorphed record at
+// the same N, K, active, density and joints) and skin_ms (against the same path and format at
+// joints 0) of every record.
 void fillFractions(BenchResults& results);
 
 }  // namespace morph::bench

@@ -114,7 +114,7 @@ std::vector<std::vector<render::InstanceFrame>> instanceFrames(
     for (const app::FrameInput& input : inputs) {
         std::vector<render::InstanceFrame> perInstance;
         for (size_t i = 0; i < input.models.size(); ++i) {
-            perInstance.push_back({input.weights[i], input.models[i]});
+            perInstance.push_back({input.weights[i], input.models[i], input.jointsOf(i)});
         }
         frames.push_back(std::move(perInstance));
     }
@@ -129,6 +129,10 @@ void measureFormat(BenchRun& run, Progress& progress, const app::MorphSource& so
     const DrawnMeshes meshes = meshesInFormat(run, source.instances(), shape, format);
     const FrameWork work = averageWork(meshes.drawn, inputs, format);
     const std::vector<std::vector<render::InstanceFrame>> frames = instanceFrames(inputs);
+    // The largest skin's joints (0 without one): the records' `joints`.
+    const std::vector<uint32_t>& jointCounts = source.instanceJointCounts();
+    const uint32_t joints =
+        jointCounts.empty() ? 0 : *std::max_element(jointCounts.begin(), jointCounts.end());
     for (BenchPath path : command.paths) {
         if (!pathRunsInFormat(command, path, format)) {
             continue;
@@ -136,7 +140,7 @@ void measureFormat(BenchRun& run, Progress& progress, const app::MorphSource& so
         progress.step(std::string(toString(path)) + " " + toString(format));
         const auto skip = [&](const std::string& reason) {
             run.results.skipped.push_back(
-                {path, shape.vertices, shape.targets, shape.density, format, reason});
+                {path, shape.vertices, shape.targets, shape.density, format, reason, joints});
         };
         if (!meshes.representable) {
             skip(meshes.error);
@@ -144,7 +148,8 @@ void measureFormat(BenchRun& run, Progress& progress, const app::MorphSource& so
         }
         std::string createError;
         std::unique_ptr<render::MorphRenderer> renderer = render::MorphRenderer::create(
-            run.context, meshes.drawn, benchRendererOptions(command, path), &createError);
+            run.context, meshes.drawn, benchRendererOptions(command, path), &createError,
+            jointCounts);
         if (!renderer) {
             skip(createError);
             continue;
@@ -157,6 +162,7 @@ void measureFormat(BenchRun& run, Progress& progress, const app::MorphSource& so
         record.targets = shape.targets;
         record.active = work.maxActive;
         record.density = shape.density;
+        record.joints = joints;
         run.results.records.push_back(record);
     }
 }

@@ -1,5 +1,7 @@
-// bench without FILE: generated grid meshes (core/bench_mesh.h) swept over every N, K, density
-// and delta format asked for, each measured on every path at every active-target count.
+// bench without FILE: generated grid meshes (core/bench_mesh.h) swept over every N, K, density,
+// joint count and delta format asked for, each measured on every path at every active-target
+// count.
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -19,7 +21,13 @@ struct SweepMesh {
     uint32_t n = 0;
     uint32_t k = 0;
     double density = 1.0;
+    uint32_t joints = 0;  // 0: no skin
 };
+
+// --joints, or one run without a skin.
+std::vector<uint32_t> jointList(const BenchCommand& command) {
+    return command.jointCounts.empty() ? std::vector<uint32_t>{0} : command.jointCounts;
+}
 
 // Weights per active-target count, in --active order: the first `active` targets move, each
 // frame a little differently; the rest stay at zero (the renderer's active list skips them, seed
@@ -61,16 +69,19 @@ WeightSets weightSets(std::span<const uint32_t> actives, uint32_t k) {
 // names the device limit), then the host memory the mesh and, for a 16-bit format, its quantized
 // copy need together.
 std::string whyNotMeasurable(const BenchRun& run, const BenchMeshSpec& spec,
-                             std::span<const DeltaFormat> formats) {
+                             std::span<const DeltaFormat> formats, uint32_t maxJoints) {
     std::string reason;
     // The smallest store the GPU paths will try: a larger one that does not fit is skipped
     // when its renderer refuses it.
     if (!render::MorphRenderer::checkDeviceLimits(run.context, spec.vertices, spec.targets,
-                                                  smallestDeviceStore(run.command), &reason)) {
+                                                  smallestDeviceStore(run.command), &reason,
+                                                  maxJoints)) {
         return reason;
     }
-    const uint64_t hostBytes =
-        benchMeshBytes(spec) * (formats.size() > 1 || formats[0] != DeltaFormat::F32 ? 2 : 1);
+    // A skinned copy adds its influences: 4 joints (uint16) and 4 weights (float) a vertex.
+    const uint64_t skinBytes = maxJoints > 0 ? uint64_t{spec.vertices} * 4 * (2 + 4) : 0;
+    const uint64_t hostBytes = (benchMeshBytes(spec) + skinBytes) *
+                               (formats.size() > 1 || formats[0] != DeltaFormat::F32 ? 2 : 1);
     const uint64_t available = availableHostMemoryBytes();
     if (available > 0 && hostBytes > available / 10 * 8) {
         return "the generated mesh needs " + std::to_string(hostBytes >> 20) +
@@ -86,31 +97,41 @@ void skipMesh(BenchRun& run, Progress& progress, const SweepMesh& mesh,
     for (DeltaFormat format : formats) {
         for (BenchPath path : run.command.paths) {
             if (pathRunsInFormat(run.command, path, format)) {
-                run.results.skipped.push_back({path, mesh.n, mesh.k, mesh.density, format, reason});
-                progress.step(describeConfig(path, mesh.n, mesh.k, mesh.density, format));
+                run.results.skipped.push_back(
+                    {path, mesh.n, mesh.k, mesh.density, format, reason, mesh.joints});
+                progress.step(
+                    describeConfig(path, mesh.n, mesh.k, mesh.density, format, mesh.joints));
             }
         }
     }
 }
 
+// The joint matrices of each distinct frame, in step with the weight sets (none without a skin).
+using JointFrames = std::vector<std::vector<glm::mat4>>;
+
 // One path on one mesh in one format, at every active-target count.
 void measurePath(BenchRun& run, Progress& progress, const SweepMesh& config, const MorphMesh& mesh,
                  const MeshTraffic& traffic, BenchPath path, DeltaFormat format,
-                 const WeightSets& sets) {
-    progress.step(describeConfig(path, config.n, config.k, config.density, format));
+                 const WeightSets& sets, const JointFrames& jointFrames) {
+    progress.step(describeConfig(path, config.n, config.k, config.density, format, config.joints));
     std::string error;
+    const MorphMesh* const drawn[] = {&mesh};
+    const uint32_t jointCounts[] = {config.joints};
     std::unique_ptr<render::MorphRenderer> renderer = render::MorphRenderer::create(
-        run.context, mesh, benchRendererOptions(run.command, path), &error);
+        run.context, drawn, benchRendererOptions(run.command, path), &error, jointCounts);
     if (!renderer) {
-        run.results.skipped.push_back({path, config.n, config.k, config.density, format, error});
+        run.results.skipped.push_back(
+            {path, config.n, config.k, config.density, format, error, config.joints});
         return;
     }
     run.results.timestamps = run.results.timestamps && renderer->hasTimestamps();
     const MeshTraffic* const trafficOf[] = {&traffic};
     for (const auto& [active, weights] : sets) {
         std::vector<std::vector<render::InstanceFrame>> frames;
-        for (const std::vector<float>& w : weights) {
-            frames.push_back({render::InstanceFrame{w, glm::mat4(1.0f)}});
+        for (size_t f = 0; f < weights.size(); ++f) {
+            const std::span<const glm::mat4> joints =
+                jointFrames.empty() ? std::span<const glm::mat4>() : jointFrames[f];
+            frames.push_back({render::InstanceFrame{weights[f], glm::mat4(1.0f), joints}});
         }
         const Timings timings = measure(*renderer, path, frames, run.command.repeat);
         // Every set has `active` nonzero weights, so one stands for all.
@@ -121,6 +142,7 @@ void measurePath(BenchRun& run, Progress& progress, const SweepMesh& config, con
         record.targets = config.k;
         record.active = active;
         record.density = config.density;
+        record.joints = config.joints;
         run.results.records.push_back(record);
     }
 }
@@ -128,7 +150,8 @@ void measurePath(BenchRun& run, Progress& progress, const SweepMesh& config, con
 // The mesh in one format (quantized from the f32 base where it is another), on every path that
 // runs in that format.
 void measureFormat(BenchRun& run, Progress& progress, const SweepMesh& config,
-                   const MorphMesh& base, DeltaFormat format, const WeightSets& sets) {
+                   const MorphMesh& base, DeltaFormat format, const WeightSets& sets,
+                   const JointFrames& jointFrames, bool noteQuantization) {
     MorphMesh quantized;
     const MorphMesh* mesh = &base;
     if (format != DeltaFormat::F32) {
@@ -138,22 +161,44 @@ void measureFormat(BenchRun& run, Progress& progress, const SweepMesh& config,
             for (BenchPath path : run.command.paths) {
                 if (pathRunsInFormat(run.command, path, format)) {
                     run.results.skipped.push_back(
-                        {path, config.n, config.k, config.density, format, error});
+                        {path, config.n, config.k, config.density, format, error, config.joints});
                 }
             }
             return;
         }
-        const double maxError = maxPositionDeltaError(base, quantized);
-        const float diagonal = boundsDiagonal(base);
-        run.results.quantization.push_back({config.n, config.k, config.density, format, maxError,
-                                            diagonal > 0.0f ? maxError / diagonal : 0.0});
+        if (noteQuantization) {  // a skin changes no delta: once per mesh is enough
+            const double maxError = maxPositionDeltaError(base, quantized);
+            const float diagonal = boundsDiagonal(base);
+            run.results.quantization.push_back({config.n, config.k, config.density, format,
+                                                maxError,
+                                                diagonal > 0.0f ? maxError / diagonal : 0.0});
+        }
         mesh = &quantized;
     }
     const MeshTraffic traffic = meshTraffic(*mesh);
     for (BenchPath path : run.command.paths) {
         if (pathRunsInFormat(run.command, path, format)) {
-            measurePath(run, progress, config, *mesh, traffic, path, format, sets);
+            measurePath(run, progress, config, *mesh, traffic, path, format, sets, jointFrames);
         }
+    }
+}
+
+// The mesh skinned by config.joints (as it is for 0), in every format.
+void measureSkinned(BenchRun& run, Progress& progress, const SweepMesh& config,
+                    const MorphMesh& unskinned, std::span<const DeltaFormat> formats,
+                    const WeightSets& sets, bool noteQuantization) {
+    MorphMesh skinned;
+    JointFrames jointFrames;
+    if (config.joints > 0) {
+        skinned = unskinned;
+        skinBenchMesh(skinned, config.joints);
+        for (uint32_t f = 0; f < kDistinctFrames; ++f) {
+            jointFrames.push_back(benchJointMatrices(config.joints, f));
+        }
+    }
+    const MorphMesh& base = config.joints > 0 ? skinned : unskinned;
+    for (DeltaFormat format : formats) {
+        measureFormat(run, progress, config, base, format, sets, jointFrames, noteQuantization);
     }
 }
 
@@ -161,8 +206,10 @@ void measureFormat(BenchRun& run, Progress& progress, const SweepMesh& config,
 
 void runGenerated(BenchRun& run) {
     const BenchCommand& command = run.command;
+    const std::vector<uint32_t> joints = jointList(command);
+    const uint32_t maxJoints = *std::max_element(joints.begin(), joints.end());
     Progress progress(command.vertexCounts.size() * command.targetCounts.size() *
-                          command.densities.size() * runsPerMesh(command),
+                          command.densities.size() * joints.size() * runsPerMesh(command),
                       command);
     const std::vector<DeltaFormat> formats = meshFormats(command);
     for (uint32_t n : command.vertexCounts) {
@@ -172,17 +219,19 @@ void runGenerated(BenchRun& run) {
                 if (actives.empty()) {
                     continue;  // every --active value exceeds this K
                 }
-                const SweepMesh config{n, k, density};
                 const BenchMeshSpec spec{n, k, density, 0x5EEDull + n * 31ull + k};
-                if (const std::string reason = whyNotMeasurable(run, spec, formats);
+                if (const std::string reason = whyNotMeasurable(run, spec, formats, maxJoints);
                     !reason.empty()) {
-                    skipMesh(run, progress, config, formats, reason);
+                    for (uint32_t j : joints) {
+                        skipMesh(run, progress, SweepMesh{n, k, density, j}, formats, reason);
+                    }
                     continue;
                 }
-                const MorphMesh base = makeBenchMesh(spec);
+                const MorphMesh unskinned = makeBenchMesh(spec);
                 const WeightSets sets = weightSets(actives, k);
-                for (DeltaFormat format : formats) {
-                    measureFormat(run, progress, config, base, format, sets);
+                for (uint32_t j : joints) {
+                    measureSkinned(run, progress, SweepMesh{n, k, density, j}, unskinned, formats,
+                                   sets, j == joints.front());
                 }
             }
         }

@@ -28,7 +28,7 @@ Json definitionsJson(bool timestamps) {
         {"bandwidth_fraction", "effective_gbs / bandwidth_gbs (STREAM triad, same run)"},
         {"speedup_vs_seed",
          "seed's median_ms / this median_ms at the same vertices, targets, "
-         "active_targets and density; null without a seed run"},
+         "active_targets, density and joints; null without a seed run"},
         {"device_copy_gbs",
          "the device's roofline, in the same run: a compute kernel that reads the neutral "
          "vertices and the active deltas of the GPU configuration at the largest N through "
@@ -39,7 +39,14 @@ Json definitionsJson(bool timestamps) {
          "effective_gbs / device_copy_gbs, for vertex and compute; null elsewhere"},
         {"overhead_ms",
          "wall_median_ms - the unmorphed path's wall_median_ms at the same vertices, "
-         "targets, active_targets and density; null without an unmorphed run"},
+         "targets, active_targets, density and joints; null without an unmorphed run"},
+        {"joints",
+         "the joints that skin every vertex after the morph (--joints, 4 influences per "
+         "vertex; bench FILE: the largest skin's joint count); 0: no skin"},
+        {"skin_ms",
+         "median_ms - the same path's median_ms in the same delta_format at the same vertices, "
+         "targets, active_targets and density with joints 0: what skinning adds; null for "
+         "joints 0 or without such a run"},
     };
 }
 
@@ -77,7 +84,20 @@ Json inputJson(const BenchInput& input) {
             std::vector<float> values(&m[0][0], &m[0][0] + 16);
             models.push_back(values);
         }
-        frames.push_back({{"time", frame.time}, {"weights", weights}, {"models", models}});
+        Json entry = {{"time", frame.time}, {"weights", weights}, {"models", models}};
+        if (!frame.skinJoints.empty()) {
+            // Each skin's joint matrices (column-major, 16 each): what moves a skinned instance.
+            Json skins = Json::array();
+            for (const std::vector<glm::mat4>& joints : frame.skinJoints) {
+                Json matrices = Json::array();
+                for (const glm::mat4& m : joints) {
+                    matrices.push_back(std::vector<float>(&m[0][0], &m[0][0] + 16));
+                }
+                skins.push_back(std::move(matrices));
+            }
+            entry["joints"] = std::move(skins);
+        }
+        frames.push_back(std::move(entry));
     }
     j["frames"] = frames;
     return j;
@@ -129,7 +149,8 @@ std::string jsonText(const BenchResults& results) {
                            {"targets", s.targets},
                            {"density", s.density},
                            {"delta_format", toString(s.format)},
-                           {"reason", s.reason}});
+                           {"reason", s.reason},
+                           {"joints", s.joints}});
     }
     root["skipped"] = skipped;
     Json quantization = Json::array();

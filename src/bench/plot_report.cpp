@@ -31,9 +31,12 @@ Image plotImage(const BenchResults& results) {
     std::map<PanelKey, std::map<std::string, std::vector<double>>> panels;
     std::vector<std::string> seriesOrder;
     for (const Record& r : results.records) {
-        const std::string label = runsOnF32Only(r.path)
-                                      ? toString(r.path)
-                                      : std::string(toString(r.path)) + " " + toString(r.format);
+        std::string label = runsOnF32Only(r.path)
+                                ? toString(r.path)
+                                : std::string(toString(r.path)) + " " + toString(r.format);
+        if (r.joints > 0) {
+            label += " J" + std::to_string(r.joints);
+        }
         if (std::find(seriesOrder.begin(), seriesOrder.end(), label) == seriesOrder.end()) {
             seriesOrder.push_back(label);
         }

@@ -72,9 +72,9 @@ void printTable(const BenchResults& results) {
     std::printf("median/p95: %s; cpu and seed: host blend time\n",
                 results.timestamps ? "GPU timestamps (compute: dispatch; vertex, unmorphed: draw)"
                                    : "no GPU timestamps on this device: GPU paths use wall time");
-    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s %6s %9s\n", "path", "N",
-                "K", "active", "density", "format", "median_ms", "p95_ms", "wall_ms", "Mupdates/s",
-                "eff_GB/s", "%bw", "vs_seed", "%dev", "over_ms");
+    std::printf("%-9s %9s %5s %6s %7s %-7s %10s %10s %10s %10s %8s %6s %8s %6s %9s %6s %8s\n",
+                "path", "N", "K", "active", "density", "format", "median_ms", "p95_ms", "wall_ms",
+                "Mupdates/s", "eff_GB/s", "%bw", "vs_seed", "%dev", "over_ms", "joints", "skin_ms");
     for (const Record& r : results.records) {
         char speedup[32] = "-";
         if (r.speedupVsSeed) {
@@ -88,11 +88,16 @@ void printTable(const BenchResults& results) {
         if (r.overheadMs) {
             std::snprintf(overhead, sizeof(overhead), "%.3f", *r.overheadMs);
         }
+        char skin[32] = "-";
+        if (r.skinMs) {
+            std::snprintf(skin, sizeof(skin), "%.4f", *r.skinMs);
+        }
         std::printf(
-            "%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s %6s %9s\n",
+            "%-9s %9u %5u %6u %7.3g %-7s %10.4f %10.4f %10.4f %10.2f %8.2f %5.1f%% %8s %6s "
+            "%9s %6u %8s\n",
             toString(r.path), r.vertices, r.targets, r.active, r.density, toString(r.format),
             r.medianMs, r.p95Ms, r.wallMedianMs, r.updatesPerS / 1e6, r.effectiveGbs,
-            100.0 * r.bandwidthFraction, speedup, device, overhead);
+            100.0 * r.bandwidthFraction, speedup, device, overhead, r.joints, skin);
     }
     for (const QuantizationNote& q : results.quantization) {
         std::printf(
@@ -101,9 +106,10 @@ void printTable(const BenchResults& results) {
             toString(q.format), q.vertices, q.targets, q.maxError, q.relativeToDiagonal);
     }
     for (const Skipped& s : results.skipped) {
-        std::printf("skipped %s: %s\n",
-                    describeConfig(s.path, s.vertices, s.targets, s.density, s.format).c_str(),
-                    s.reason.c_str());
+        std::printf(
+            "skipped %s: %s\n",
+            describeConfig(s.path, s.vertices, s.targets, s.density, s.format, s.joints).c_str(),
+            s.reason.c_str());
     }
 }
 

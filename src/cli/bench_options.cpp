@@ -1,5 +1,5 @@
-// `bench`'s options: the sweep of generated meshes (N, K, active targets, density, delta
-// format), the paths, the frames, and the report files.
+// `bench`'s options: the sweep of generated meshes (N, K, active targets, density, skin joints,
+// delta format), the paths, the frames, and the report files.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -118,6 +118,11 @@ void BenchOptions::add(CLI::App* cli) {
                                "contiguous band, in (0, 1]")
                    ->type_name("D,..")
                    ->capture_default_str();
+    mJoints = cli->add_option("--joints", mJointsText,
+                              "Generated meshes: skin each by J joints, 4 influences per vertex, "
+                              "applied after the morph (0: no skin; default: none); skin_ms "
+                              "reports what a skin adds against 0")
+                  ->type_name("J,..");
     mDeltaFormat =
         cli->add_option("--delta-format", mDeltaFormatText,
                         "How vertex and compute store the deltas: f32, f16, snorm16 (cpu, seed and "
@@ -160,6 +165,8 @@ bool BenchOptions::finish(std::string* error) {
                      error) ||
         (mActive->count() > 0 && !parseCounts("--active", mActiveText, 1, bench::kMaxBenchTargets,
                                               &c.activeCounts, error)) ||
+        (mJoints->count() > 0 &&
+         !parseCounts("--joints", mJointsText, 0, bench::kMaxBenchJoints, &c.jointCounts, error)) ||
         !parseDensities(mDensityText, &c.densities, error) ||
         !parseFormats(mDeltaFormatText, &c.deltaFormats, error) ||
         !parsePaths(mPathsText, &c.paths, error) ||
@@ -178,7 +185,7 @@ bool BenchOptions::finish(std::string* error) {
 bool BenchOptions::checkInputAgainstSweep(std::string* error) const {
     const app::SourceArgs& args = command.source;
     if (!args.path.empty()) {
-        for (const CLI::Option* option : {mVertices, mTargets, mActive, mDensity}) {
+        for (const CLI::Option* option : {mVertices, mTargets, mActive, mDensity, mJoints}) {
             if (option->count() > 0) {
                 *error = option->get_name() +
                          " sets up the generated meshes; bench FILE measures the file's own";

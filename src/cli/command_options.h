@@ -183,6 +183,7 @@ private:
     std::string mTargetsText = "1,8,64";
     std::string mActiveText;
     std::string mDensityText = "1";
+    std::string mJointsText;
     std::string mDeltaFormatText = "f32";
     std::string mPathsText = "seed,cpu,vertex,compute,unmorphed";
     std::string mSizeText = "64x64";
@@ -190,6 +191,7 @@ private:
     CLI::Option* mTargets = nullptr;
     CLI::Option* mActive = nullptr;
     CLI::Option* mDensity = nullptr;
+    CLI::Option* mJoints = nullptr;
     CLI::Option* mDeltaFormat = nullptr;
 };
 

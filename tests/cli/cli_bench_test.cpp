@@ -19,10 +19,23 @@ namespace {
 // Ordered: the test checks the record keys in their documented order.
 using Json = nlohmann::ordered_json;
 
-const std::vector<std::string> kRecordKeys = {
-    "path",          "vertices",           "targets",         "active_targets",  "density",
-    "delta_format",  "median_ms",          "p95_ms",          "wall_median_ms",  "updates_per_s",
-    "effective_gbs", "bandwidth_fraction", "speedup_vs_seed", "device_fraction", "overhead_ms"};
+const std::vector<std::string> kRecordKeys = {"path",
+                                              "vertices",
+                                              "targets",
+                                              "active_targets",
+                                              "density",
+                                              "delta_format",
+                                              "median_ms",
+                                              "p95_ms",
+                                              "wall_median_ms",
+                                              "updates_per_s",
+                                              "effective_gbs",
+                                              "bandwidth_fraction",
+                                              "speedup_vs_seed",
+                                              "device_fraction",
+                                              "overhead_ms",
+                                              "joints",
+                                              "skin_ms"};
 
 class CliBenchTest : public CliGpuTest {
 protected:
@@ -83,7 +96,7 @@ protected:
                 if (other["path"] == "unmorphed" && other["vertices"] == record["vertices"] &&
                     other["targets"] == record["targets"] &&
                     other["active_targets"] == record["active_targets"] &&
-                    other["density"] == record["density"]) {
+                    other["density"] == record["density"] && other["joints"] == record["joints"]) {
                     floor = &other;
                 }
             }
@@ -165,7 +178,7 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
     EXPECT_EQ(csvText.substr(0, csvText.find('\n')), header);
     EXPECT_EQ(static_cast<size_t>(std::count(csvText.begin(), csvText.end(), '\n')),
               expected.size() + 1);
-    // The new columns come last, as %.9g of the JSON values (empty where JSON has null).
+    // The newer columns come last, as %.9g of the JSON values (empty where JSON has null).
     size_t row = csvText.find('\n') + 1;
     for (const Json& record : root["results"]) {
         const std::string line = csvText.substr(row, csvText.find('\n', row) - row);
@@ -178,10 +191,12 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
             std::snprintf(text, sizeof(text), "%.9g", value.get<double>());
             return std::string(text);
         };
-        EXPECT_EQ(line.substr(line.size() - (field(record["device_fraction"]).size() + 1 +
-                                             field(record["overhead_ms"]).size())),
-                  field(record["device_fraction"]) + "," + field(record["overhead_ms"]))
-            << line;
+        const std::string tail = field(record["device_fraction"]) + "," +
+                                 field(record["overhead_ms"]) + "," + field(record["joints"]) +
+                                 "," + field(record["skin_ms"]);
+        EXPECT_EQ(record["joints"], 0);
+        EXPECT_TRUE(record["skin_ms"].is_null());
+        EXPECT_EQ(line.substr(line.size() - tail.size()), tail) << line;
     }
     const std::string png = readFile(plot);
     ASSERT_GE(png.size(), 8u);
@@ -206,6 +221,56 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
         seen.insert({record["targets"].get<int>(), record["active_targets"].get<int>()});
     }
     EXPECT_EQ(seen, (std::set<std::pair<int, int>>{{2, 1}, {4, 1}, {4, 3}}));
+}
+
+// --joints: each mesh once per joint count, skinned after the morph; joints is reported per
+// record, speedups compare like with like, and skin_ms is the same path's median_ms less its
+// median_ms without a skin.
+TEST_F(CliBenchTest, jointsMeasureEveryPathSkinnedAndReportWhatTheSkinAdds) {
+    const fs::path json = mDir / "bench.json";
+    const RunResult r = bench({"--vertices", "1000", "--targets", "2", "--joints", "0,8", "--paths",
+                               "seed,cpu,compute", "--repeat", "2", "--json", json.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Json root = readJson(json);
+    expectWellFormedRecords(root);
+    EXPECT_NE(r.out.find("joints"), std::string::npos) << r.out;
+    std::set<std::pair<std::string, int>> seen;
+    for (const Json& record : root["results"]) {
+        SCOPED_TRACE(record.dump());
+        const std::string path = record["path"].get<std::string>();
+        const int joints = record["joints"].get<int>();
+        seen.insert({path, joints});
+        const Json* plain = nullptr;
+        const Json* seed = nullptr;
+        for (const Json& other : root["results"]) {
+            plain = other["path"] == path && other["joints"] == 0 ? &other : plain;
+            seed = other["path"] == "seed" && other["joints"] == joints ? &other : seed;
+        }
+        ASSERT_TRUE(plain && seed);
+        EXPECT_DOUBLE_EQ(record["speedup_vs_seed"].get<double>(),
+                         (*seed)["median_ms"].get<double>() / record["median_ms"].get<double>());
+        if (joints == 0) {
+            EXPECT_TRUE(record["skin_ms"].is_null());
+        } else {
+            ASSERT_TRUE(record["skin_ms"].is_number());
+            EXPECT_DOUBLE_EQ(
+                record["skin_ms"].get<double>(),
+                record["median_ms"].get<double>() - (*plain)["median_ms"].get<double>());
+        }
+    }
+    EXPECT_EQ(
+        seen,
+        (std::set<std::pair<std::string, int>>{
+            {"seed", 0}, {"seed", 8}, {"cpu", 0}, {"cpu", 8}, {"compute", 0}, {"compute", 8}}));
+
+    // --joints shapes the generated meshes only, and no more than a skin may have.
+    const RunResult file = bench({asset("blob_neutral.obj"), "--joints", "4"});
+    EXPECT_EQ(file.exitCode, 2);
+    EXPECT_NE(file.err.find("--joints sets up the generated meshes"), std::string::npos)
+        << file.err;
+    const RunResult many = bench({"--joints", "65537"});
+    EXPECT_EQ(many.exitCode, 2);
+    EXPECT_NE(many.err.find("--joints '65537'"), std::string::npos) << many.err;
 }
 
 TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason) {
@@ -258,6 +323,21 @@ TEST_F(CliBenchTest, benchFileMeasuresAnObjPoseSetAndAGltfAsset) {
     expectWellFormedRecords(gltfRoot);
     EXPECT_EQ(gltfRoot["results"].size(), 2u);
     EXPECT_EQ(gltfRoot["input"]["frames"][0]["time"], 0.5);
+    EXPECT_EQ(gltfRoot["results"][0]["joints"], 0);
+
+    // A skinned file: its records carry the skin's joint count, its frames the joint matrices.
+    const fs::path skinJson = mDir / "skin.json";
+    const RunResult skinned =
+        bench({(fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "skinned_morph.gltf").string(),
+               "--time", "1", "--repeat", "1", "--paths", "cpu", "--json", skinJson.string()});
+    ASSERT_EQ(skinned.exitCode, 0) << skinned.err;
+    const Json skinRoot = readJson(skinJson);
+    expectWellFormedRecords(skinRoot);
+    ASSERT_EQ(skinRoot["results"].size(), 1u);
+    const Json& skins = skinRoot["input"]["frames"][0]["joints"];
+    ASSERT_TRUE(skins.is_array() && !skins.empty());
+    EXPECT_EQ(skinRoot["results"][0]["joints"], skins[0].size());
+    EXPECT_EQ(skins[0][0].size(), 16u);
 }
 
 }  // namespace
