@@ -99,6 +99,23 @@ TEST(SkinReference, normalsFollowTheInverseTransposeAndTangentsTheMatrix) {
     expectVec3(skinNormal(glm::mat4(0.0f), {0.0f, 1.0f, 0.0f}), {0.0f, 1.0f, 0.0f});
 }
 
+// Skinning from one array into another (the CPU path keeps its morph apart from what it draws):
+// the morph is left as it was, and vertices past the skin's count are copied unmoved. J0
+// translates by (1, 0, 0): (1, 2, 3) -> (2, 2, 3); the second vertex has no influences.
+TEST(SkinReference, skinningIntoAnotherArrayLeavesTheMorphAsItWas) {
+    const std::vector<Vertex> morphed = {{{1.0f, 2.0f, 3.0f}, {0.0f, 0.0f, 1.0f}},
+                                         {{4.0f, 5.0f, 6.0f}, {0.0f, 1.0f, 0.0f}}};
+    const std::vector<glm::mat4> joints = {
+        glm::translate(glm::mat4(1.0f), glm::vec3(1.0f, 0.0f, 0.0f))};
+    std::vector<Vertex> out(2);
+    skinVertices(influences({0, 0, 0, 0}, {1.0f, 0.0f, 0.0f, 0.0f}), joints, morphed, out);
+    expectVec3(out[0].position, {2.0f, 2.0f, 3.0f});
+    expectVec3(out[0].normal, {0.0f, 0.0f, 1.0f});
+    expectVec3(out[1].position, {4.0f, 5.0f, 6.0f});
+    expectVec3(out[1].normal, {0.0f, 1.0f, 0.0f});
+    expectVec3(morphed[0].position, {1.0f, 2.0f, 3.0f});
+}
+
 // Eight influences (JOINTS_0 and JOINTS_1) with weights 1/8 each on joints that translate by
 // (k, 0, 0), k = 0..7: the vertex moves by the mean, 3.5. A zero weight's joint is never read,
 // even one past the joint list (index 40 below, with eight matrices).
