@@ -31,6 +31,7 @@ vkmorph_setup_main() {
         libglfw3-dev libimgui-dev xvfb xauth
         libgif-dev  # --gif output
         zlib1g-dev  # PNG output (deflate)
+        patch  # tools/mutate.sh and its check, mutations.patchesApply
     )
     if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
         echo "vkmorph setup: error: dpkg-query/apt-get not found; this script expects Debian 12" >&2
