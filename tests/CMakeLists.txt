@@ -46,3 +46,10 @@ add_subdirectory(gpu)
 add_subdirectory(cli)
 add_subdirectory(corpus)
 add_subdirectory(valgrind)
+
+# Every tests/mutations/*.patch has its header, changes the files it names, applies to the tree
+# exactly as tools/mutate.sh applies it (no fuzz), and names tests that exist in this build: a
+# patch whose code moved fails here, in the suite, rather than in the next mutation run.
+add_test(NAME mutations.patchesApply
+    COMMAND ${VKMORPH_BASH} ${CMAKE_SOURCE_DIR}/tools/mutate.sh --check ${CMAKE_BINARY_DIR})
+set_tests_properties(mutations.patchesApply PROPERTIES LABELS mutations TIMEOUT 60)

@@ -50,6 +50,11 @@ apply() {  # apply DIR PATCH [patch options]: applies PATCH to DIR as a mutation
 
 if [[ "${1:-}" == --check ]]; then
     build="${2:-}"
+    listed=""
+    if [[ -n "$build" ]]; then
+        # Every test name once (ctest -N is slow to start); each pattern is matched against it.
+        listed="$(ctest --test-dir "$build" -N | sed -n 's/^ *Test *#[0-9]*: //p')"
+    fi
     bad=0
     count=0
     for patch in "$root"/tests/mutations/*.patch; do
@@ -58,14 +63,14 @@ if [[ "${1:-}" == --check ]]; then
         problem=""
         tests="$(header tests "$patch")"
         files="$(header files "$patch")"
+        changed="$(changed_files "$patch")"
         if [[ -z "$(header bug "$patch")" || -z "$tests" || -z "$files" ]]; then
             problem="the header needs '# bug:', '# tests:' and '# files:' lines"
-        elif [[ "$files" != "$(changed_files "$patch")" ]]; then
-            problem="'# files: $files' but the diff changes: $(changed_files "$patch")"
+        elif [[ "$files" != "$changed" ]]; then
+            problem="'# files: $files' but the diff changes: $changed"
         elif ! output="$(apply "$root" "$patch" --dry-run 2>&1)"; then
             problem="does not apply to the working tree: $(echo "$output" | paste -sd ' ' -)"
-        elif [[ -n "$build" ]] &&
-            ! grep -q '^ *Test *#' <<<"$(ctest --test-dir "$build" -N -R "$tests")"; then
+        elif [[ -n "$build" ]] && ! grep -qE -- "$tests" <<<"$listed"; then
             problem="'# tests: $tests' names no test in $build"
         fi
         if [[ -n "$problem" ]]; then
