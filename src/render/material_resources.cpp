@@ -46,8 +46,8 @@ MaterialUniforms uniformsOf(const Material& material) {
     return uniforms;
 }
 
-bool usesMaterials(const MorphMesh& mesh, bool useMaterials) {
-    return useMaterials && !mesh.materials.empty();
+bool usesMaterials(const MorphMesh& mesh, MaterialUse use) {
+    return use != MaterialUse::Off && !mesh.materials.empty();
 }
 
 }  // namespace
@@ -55,15 +55,14 @@ bool usesMaterials(const MorphMesh& mesh, bool useMaterials) {
 std::optional<MaterialResources> MaterialResources::create(const vk::Context& context,
                                                            vk::CommandRunner& commands,
                                                            std::span<const MorphMesh* const> meshes,
-                                                           bool useMaterials, std::string* error) {
+                                                           MaterialUse use, std::string* error) {
     const VkDevice device = context.device();
     const uint32_t maxSide = context.properties().limits.maxImageDimension2D;
     size_t materialCount = 1;  // the classic set comes first
     for (const MorphMesh* mesh : meshes) {
-        if (!usesMaterials(*mesh, useMaterials)) {
+        if (!usesMaterials(*mesh, use)) {
             continue;
         }
-        materialCount += mesh->materials.size();
         for (const MaterialRange& range : mesh->materialRanges) {
             if (range.material >= mesh->materials.size() ||
                 uint64_t{range.firstIndex} + range.indexCount > mesh->triangleIndices.size()) {
@@ -71,6 +70,10 @@ std::optional<MaterialResources> MaterialResources::create(const vk::Context& co
                 return std::nullopt;
             }
         }
+        if (use != MaterialUse::Full) {
+            continue;  // the sides only: no set or texture of its own
+        }
+        materialCount += mesh->materials.size();
         for (const Material& material : mesh->materials) {
             if (!material.baseColorTexture || !material.baseColorTexture->image) {
                 continue;
@@ -155,9 +158,17 @@ std::optional<MaterialResources> MaterialResources::create(const vk::Context& co
 
     for (const MorphMesh* mesh : meshes) {
         std::vector<MaterialDraw>& draws = result.mDraws.emplace_back();
-        if (!usesMaterials(*mesh, useMaterials)) {
+        if (!usesMaterials(*mesh, use)) {
             draws.push_back(
                 {0, static_cast<uint32_t>(mesh->triangleIndices.size()), classicSet, false, false});
+            continue;
+        }
+        if (use == MaterialUse::SidesOnly) {
+            for (const MaterialRange& range : mesh->materialRanges) {
+                const bool cullBack = !mesh->materials[range.material].doubleSided;
+                draws.push_back({range.firstIndex, range.indexCount, classicSet, false, cullBack});
+                result.mAnyCulled = result.mAnyCulled || cullBack;
+            }
             continue;
         }
         std::vector<VkDescriptorSet> sets;

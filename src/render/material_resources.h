@@ -28,16 +28,24 @@ struct MaterialDraw {
     bool cullBack = false;  // single-sided: back faces culled
 };
 
+// What the renderer takes from the meshes' materials.
+enum class MaterialUse {
+    Off,        // every mesh classic, both sides drawn (--no-materials)
+    SidesOnly,  // the shading views: the classic set, but each material's culling, so a view
+                // shows the faces the lit picture shows (glTF 3.9.5, doubleSided)
+    Full,       // every material: factors, texture, alpha mode and culling
+};
+
 class MaterialResources {
 public:
     MaterialResources() = default;
-    // `meshes` are the distinct meshes the renderer draws, in its order. With `useMaterials`
-    // false every mesh draws in the classic look, as if it had no materials. Fails with one
-    // line for a texture the device cannot hold or an image whose pixels do not match its size.
+    // `meshes` are the distinct meshes the renderer draws, in its order; a mesh without
+    // materials draws classic, both sides, whatever `use` says. Fails with one line for a
+    // texture the device cannot hold or an image whose pixels do not match its size.
     static std::optional<MaterialResources> create(const vk::Context& context,
                                                    vk::CommandRunner& commands,
                                                    std::span<const MorphMesh* const> meshes,
-                                                   bool useMaterials, std::string* error);
+                                                   MaterialUse use, std::string* error);
 
     VkDescriptorSetLayout setLayout() const { return mSetLayout.get(); }
     // The runs of distinct mesh `mesh`, covering its index buffer in order.

@@ -256,9 +256,12 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     for (const MeshGpu& mesh : mMeshes) {
         distinct.push_back(mesh.mesh);
     }
+    // A shading view replaces the colour, not the surface: it culls as the lit picture does.
+    const MaterialUse use = !mOptions.materials                ? MaterialUse::Off
+                            : mOptions.shading == Shading::Lit ? MaterialUse::Full
+                                                               : MaterialUse::SidesOnly;
     std::optional<MaterialResources> materials =
-        MaterialResources::create(mContext, mCommands, distinct,
-                                  mOptions.materials && mOptions.shading == Shading::Lit, error);
+        MaterialResources::create(mContext, mCommands, distinct, use, error);
     if (!materials) {
         return false;
     }
@@ -393,11 +396,19 @@ void MorphRenderer::createPipelines() {
     const VkDevice device = mContext.device();
     const uint32_t needed = neededPipelineVariants();
     const bool shadingView = mOptions.shading != Shading::Lit;
-    if (mOptions.path == MorphPath::Vertex && shadingView) {
-        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
-        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
-        mMorphPipelines[0][kBothSides] =
-            createShadingPipeline(vk::spirvOf(morph_vert_shading_spv), false);
+    if (shadingView) {
+        // A view, not a measurement: on the vertex path no delta streams, so one binary serves
+        // every mesh. A view takes only the materials' culling (MaterialUse::SidesOnly), never
+        // their blending.
+        const bool vertexPath = mOptions.path == MorphPath::Vertex;
+        const std::span<const uint32_t> spirv =
+            vertexPath ? vk::spirvOf(morph_vert_shading_spv) : vk::spirvOf(mesh_vert_shading_spv);
+        for (size_t p = 0; p < kPipelineVariantCount; ++p) {
+            if ((needed >> p) & 1u) {
+                (vertexPath ? mMorphPipelines[0][p] : mMeshPipelines[p]) =
+                    createShadingPipeline(spirv, !vertexPath, p);
+            }
+        }
     } else if (mOptions.path == MorphPath::Vertex) {
         // Delta streams need the capture-capable binaries (the streams variants are built from
         // them) and one attribute format for every mesh drawn.
@@ -424,9 +435,6 @@ void MorphRenderer::createPipelines() {
                 }
             }
         }
-    } else if (shadingView) {
-        mMeshPipelines[kBothSides] =
-            createShadingPipeline(vk::spirvOf(mesh_vert_shading_spv), true);
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
@@ -482,7 +490,8 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
 }
 
 vk::Pipeline MorphRenderer::createShadingPipeline(std::span<const uint32_t> vertexSpirv,
-                                                  bool neutralStream) const {
+                                                  bool neutralStream,
+                                                  size_t pipelineVariant) const {
     const VkDevice device = mContext.device();
     vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
     vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
@@ -500,6 +509,7 @@ vk::Pipeline MorphRenderer::createShadingPipeline(std::span<const uint32_t> vert
     if (mOptions.shading == Shading::Wireframe) {
         desc.polygonMode = VK_POLYGON_MODE_LINE;
     }
+    applyPipelineVariant(pipelineVariant, desc);
     struct {
         uint32_t shading;
         float displacementScale;

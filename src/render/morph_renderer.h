@@ -44,7 +44,9 @@ std::optional<MorphPath> parseMorphPath(std::string_view name);
 // (shading.frag): the world-space normal as 0.5 + 0.5 n; the triangle edges; TEXCOORD_0 as
 // fract(uv) in R, G with a checker in B (flat grey without one); the displacement
 // |p_morphed - p_neutral| through a black-to-yellow colour map, 0 at black and
-// RendererOptions::displacementScale at the top. The same on every path.
+// RendererOptions::displacementScale at the top. The same on every path. Every view culls as
+// the lit picture does: a single-sided material's back faces are not drawn (with materials off,
+// both sides are).
 enum class Shading { Lit, Normals, Wireframe, Uv, Weights };
 
 const char* toString(Shading shading);
@@ -210,9 +212,10 @@ private:
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     // A shading view's pipeline (shading.frag): `vertexSpirv` is a *_shading vertex shader;
-    // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition).
-    vk::Pipeline createShadingPipeline(std::span<const uint32_t> vertexSpirv,
-                                       bool neutralStream) const;
+    // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition);
+    // `pipelineVariant` says which faces it culls (never blended).
+    vk::Pipeline createShadingPipeline(std::span<const uint32_t> vertexSpirv, bool neutralStream,
+                                       size_t pipelineVariant) const;
     vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
     // Sets the culling and blending state of `variant` on a desc.

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <glm/ext/matrix_transform.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "core/camera.h"
 #include "gpu/gpu_test_support.h"
@@ -225,6 +226,126 @@ TEST_P(ShadingTest, wireframeDrawsEdgesWithBackgroundBetween) {
     EXPECT_GT(between, inside / 5) << between << " of " << inside;
     EXPECT_EQ(other, 0u);
 }
+
+// A sheet in z = 0 split at x = 0 into two quads, with TEXCOORD_0 = 0.5 + 0.45 (x, y) and one
+// target that folds the right quad over the left one: a rotation by -160 degrees about the y
+// axis carries (x, y, 0) to (x cos 160, y, x sin 160) and the normal +Z to (-sin 20, 0,
+// -cos 20). At weight 1 the folded quad lies in front of the left one (up to 0.34 nearer the
+// camera) and shows the camera its back, as a morph that folds a surface over itself does.
+// One material over both quads, single-sided unless `doubleSided`; `leftOnly` leaves the
+// folded quad's triangles out, for the picture a culled fold must give.
+MorphMesh foldingSheet(bool doubleSided, bool leftOnly = false) {
+    MorphMesh mesh;
+    MorphTarget fold;
+    ExtraAttribute texcoord;
+    texcoord.semantic = "TEXCOORD_0";
+    texcoord.components = 2;
+    texcoord.targetDeltas.resize(1);
+    const float c = std::cos(glm::radians(160.0f));
+    const float s = std::sin(glm::radians(160.0f));
+    for (const float x0 : {-1.0f, 0.0f}) {
+        for (const glm::vec2 corner :
+             {glm::vec2(0, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(0, 1)}) {
+            const float x = x0 + corner.x;
+            const float y = corner.y;
+            mesh.neutral.push_back({{x, y, 0.0f}, {0.0f, 0.0f, 1.0f}});
+            const bool folds = x0 == 0.0f;
+            fold.deltas.push_back(folds ? VertexDelta{{x * c - x, 0.0f, x * s},
+                                                      {-std::sin(glm::radians(20.0f)), 0.0f,
+                                                       -std::cos(glm::radians(20.0f)) - 1.0f}}
+                                        : VertexDelta{glm::vec3(0.0f), glm::vec3(0.0f)});
+            texcoord.neutral.insert(texcoord.neutral.end(), {0.5f + 0.45f * x, 0.5f + 0.45f * y});
+            texcoord.targetDeltas[0].insert(texcoord.targetDeltas[0].end(), {0.0f, 0.0f});
+        }
+    }
+    for (uint32_t quad = 0; quad < (leftOnly ? 1u : 2u); ++quad) {
+        for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) {
+            mesh.triangleIndices.push_back(4 * quad + i);
+        }
+        mesh.faceSizes.push_back(4);
+        for (uint32_t i = 0; i < 4; ++i) {
+            mesh.faceIndices.push_back(4 * quad + i);
+        }
+    }
+    mesh.targets = {fold};
+    mesh.extras.push_back(texcoord);
+    Material material;
+    material.doubleSided = doubleSided;
+    mesh.materials = {material};
+    mesh.materialRanges = {{0, static_cast<uint32_t>(mesh.triangleIndices.size()), 0}};
+    return mesh;
+}
+
+class ShadingCullingTest : public ShadingTest {
+protected:
+    Image foldedPicture(const MorphMesh& mesh, Shading shading, bool materials) {
+        render::RendererOptions options;
+        options.width = kSize;
+        options.height = kSize;
+        options.path = GetParam();
+        options.multisample = false;
+        options.shading = shading;
+        options.displacementScale = 2.0f;
+        options.materials = materials;
+        std::string error;
+        auto renderer = render::MorphRenderer::create(*mContext, mesh, options, &error);
+        EXPECT_TRUE(renderer) << error;
+        if (!renderer) {
+            return {};
+        }
+        renderer->setCamera(frontCamera());
+        const float folded[] = {1.0f};
+        return renderer->renderFrame(folded, glm::mat4(1.0f));
+    }
+};
+
+// Every view draws the faces the lit picture draws: a single-sided material's back faces are
+// culled, so the folded quad leaves exactly the picture of the left quad alone, and the pixel
+// at (-0.5, 0) shows the left quad's front. Double-sided, or with --no-materials, the folded
+// quad's back is drawn in front of it instead.
+TEST_P(ShadingCullingTest, everyViewCullsTheBackOfASingleSidedFold) {
+    const MorphMesh single = foldingSheet(false);
+    const MorphMesh both = foldingSheet(true);
+    const MorphMesh leftOnly = foldingSheet(false, true);
+    const Camera camera = frontCamera();
+    for (const Shading shading : render::kShadings) {
+        SCOPED_TRACE(render::toString(shading));
+        const Image culled = foldedPicture(single, shading, true);
+        const Image reference = foldedPicture(leftOnly, shading, true);
+        const Image drawn = foldedPicture(both, shading, true);
+        const Image unculled = foldedPicture(single, shading, false);
+        ASSERT_FALSE(culled.empty());
+        EXPECT_EQ(culled.rgba, reference.rgba) << "the folded quad's back face was drawn";
+        EXPECT_NE(drawn.rgba, reference.rgba) << "double-sided: the folded quad's back is drawn";
+        EXPECT_NE(unculled.rgba, reference.rgba) << "materials off: both sides are drawn";
+        const glm::u8vec4 front = pixelAt(culled, camera, -0.5f, 0.0f);
+        const glm::u8vec4 back = pixelAt(unculled, camera, -0.5f, 0.0f);
+        if (shading == Shading::Normals) {
+            // The left quad's +Z, and the folded quad's (-sin 20, 0, -cos 20).
+            expectColor(front, {0.5f, 0.5f, 1.0f});
+            const float sx = 0.5f - 0.5f * std::sin(glm::radians(20.0f));
+            const float sz = 0.5f - 0.5f * std::cos(glm::radians(20.0f));
+            expectColor(back, {sx, 0.5f, sz});
+            expectColor(pixelAt(drawn, camera, -0.5f, 0.0f), {sx, 0.5f, sz});
+        } else if (shading == Shading::Uv) {
+            // u = 0.5 + 0.45 x: 0.275 on the left quad; over 0.5 on the folded right one.
+            EXPECT_LE(std::abs(int{front.r} - int{unorm(0.275f)}), 5) << int{front.r};
+            EXPECT_GT(back.r, unorm(0.5f)) << int{back.r};
+        } else if (shading == Shading::Weights) {
+            // The left quad does not move; the folded one moved about 1 where this ray meets it.
+            expectColor(front, glm::vec3(0.0f), 0);
+            EXPECT_GT(int{back.r} + back.g + back.b, 150);
+        }
+    }
+}
+
+// Culling is pipeline state: the vertex path's morph pipelines and the mesh pipelines that
+// compute and cpu share.
+INSTANTIATE_TEST_SUITE_P(BothPipelineKinds, ShadingCullingTest,
+                         ::testing::Values(MorphPath::Vertex, MorphPath::Compute),
+                         [](const ::testing::TestParamInfo<MorphPath>& param) {
+                             return std::string(render::toString(param.param));
+                         });
 
 INSTANTIATE_TEST_SUITE_P(AllPaths, ShadingTest,
                          ::testing::Values(MorphPath::Cpu, MorphPath::Vertex, MorphPath::Compute),
