@@ -37,8 +37,8 @@ vkmorph_test(io_tests
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
         io/gltf_materials_test.cpp io/texture_image_test.cpp io/obj_materials_test.cpp
         io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
-        io/gltf_quantized_test.cpp
-    LIBS morph_io GIF::GIF LABELS io)
+        io/gltf_quantized_test.cpp io/writer_decode_test.cpp
+    LIBS morph_io GIF::GIF ZLIB::ZLIB LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})
 

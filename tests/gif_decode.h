@@ -1,9 +1,12 @@
 // A GIF read back with giflib, as a player sees it: the logical screen's size, each frame's
-// pixels through its palette, its delay, and whether the NETSCAPE2.0 extension loops forever.
+// pixels through its palette, the palette itself (local or global) and whether it was the frame's
+// own, its delay and transparent index, and whether the NETSCAPE2.0 extension loops forever.
 #pragma once
 
 #include <gif_lib.h>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,7 +21,10 @@ struct DecodedGif {
     int width = 0;
     int height = 0;
     std::vector<Image> frames;
-    std::vector<int> delays;  // centiseconds
+    std::vector<int> delays;              // centiseconds
+    std::vector<int> transparentIndices;  // per frame: -1 for none
+    std::vector<std::vector<std::array<uint8_t, 3>>> palettes;
+    std::vector<bool> localPalettes;  // per frame: whether it carried its own colour table
     bool loopsForever = false;
 };
 
@@ -38,6 +44,7 @@ inline DecodedGif decodeGif(const std::filesystem::path& path) {
         GraphicsControlBlock control{};
         if (DGifSavedExtensionToGCB(gif, i, &control) == GIF_OK) {
             out.delays.push_back(control.DelayTime);
+            out.transparentIndices.push_back(control.TransparentColor);
         }
         for (int e = 0; e + 1 < saved.ExtensionBlockCount; ++e) {
             const ExtensionBlock& block = saved.ExtensionBlocks[e];
@@ -50,6 +57,16 @@ inline DecodedGif decodeGif(const std::filesystem::path& path) {
         }
         const ColorMapObject* map =
             saved.ImageDesc.ColorMap != nullptr ? saved.ImageDesc.ColorMap : gif->SColorMap;
+        out.localPalettes.push_back(saved.ImageDesc.ColorMap != nullptr);
+        EXPECT_NE(map, nullptr) << path << ": frame " << i << " has no colour table";
+        if (map == nullptr) {
+            break;
+        }
+        std::vector<std::array<uint8_t, 3>> palette;
+        for (int c = 0; c < map->ColorCount; ++c) {
+            palette.push_back({map->Colors[c].Red, map->Colors[c].Green, map->Colors[c].Blue});
+        }
+        out.palettes.push_back(std::move(palette));
         Image frame;
         frame.width = static_cast<uint32_t>(saved.ImageDesc.Width);
         frame.height = static_cast<uint32_t>(saved.ImageDesc.Height);
