@@ -1,9 +1,12 @@
 // `vkmorph bench` through the real binary with --validation: the contract of its outputs (JSON
-// keys, one record per configuration, CSV, plot), skipped configurations and bench FILE. Times
-// are checked to be positive and finite only: benchmarks are not tests, nothing here asserts a
-// speed. The triad runs on small arrays (VKMORPH_BENCH_TRIAD_MIB) to keep the tests quick.
+// keys, one record per configuration, CSV, plot), skipped configurations and bench FILE. No
+// speed is asserted (benchmarks are not tests), but every derived figure is recomputed from the
+// record's own fields by the formulas docs/USAGE.md states ("Benchmarks"), and the CSV is parsed
+// back and compared with the JSON field by field. The triad runs on small arrays
+// (VKMORPH_BENCH_TRIAD_MIB) to keep the tests quick.
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -22,12 +25,55 @@ const std::vector<std::string> kRecordKeys = {
     "delta_format",  "median_ms",          "p95_ms",         "wall_median_ms", "updates_per_s",
     "effective_gbs", "bandwidth_fraction", "speedup_vs_seed"};
 
+// The triad's array size the tests ask for.
+constexpr int kTriadMib = 16;
+
+std::vector<std::string> keysOf(const Json& object) {
+    std::vector<std::string> keys;
+    for (const auto& item : object.items()) {
+        keys.push_back(item.key());
+    }
+    return keys;
+}
+
+// |actual - expected| within `relative` of |expected|.
+void expectRelativelyNear(double actual, double expected, double relative,
+                          const std::string& what) {
+    EXPECT_LE(std::fabs(actual - expected), relative * std::fabs(expected))
+        << what << ": " << actual << " against " << expected;
+}
+
+// Bytes per stored position delta (core::storedDeltaBytes): 12 for f32, 8 for f16 and snorm16.
+double storedDeltaBytes(const std::string& format) {
+    return format == "f32" ? 12.0 : 8.0;
+}
+
+// One CSV line split into fields (RFC 4180: a quoted field may hold commas and doubled quotes).
+std::vector<std::string> csvFields(const std::string& line) {
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+            fields.back() += '"';
+            ++i;
+        } else if (c == '"') {
+            quoted = !quoted;
+        } else if (c == ',' && !quoted) {
+            fields.emplace_back();
+        } else {
+            fields.back() += c;
+        }
+    }
+    return fields;
+}
+
 class CliBenchTest : public CliGpuTest {
 protected:
     RunResult bench(const std::vector<std::string>& args) {
         std::vector<std::string> all = {"--validation", "bench"};
         all.insert(all.end(), args.begin(), args.end());
-        return runWithEnv({"VKMORPH_BENCH_TRIAD_MIB=16"}, all);
+        return runWithEnv({"VKMORPH_BENCH_TRIAD_MIB=" + std::to_string(kTriadMib)}, all);
     }
 
     static Json readJson(const fs::path& path) {
@@ -43,11 +89,7 @@ protected:
         EXPECT_GT(root["bandwidth_gbs"].get<double>(), 0.0);
         ASSERT_TRUE(root["results"].is_array());
         for (const Json& record : root["results"]) {
-            std::vector<std::string> keys;
-            for (const auto& item : record.items()) {
-                keys.push_back(item.key());
-            }
-            EXPECT_EQ(keys, kRecordKeys);
+            EXPECT_EQ(keysOf(record), kRecordKeys);
             for (const char* time : {"median_ms", "p95_ms", "wall_median_ms", "updates_per_s",
                                      "effective_gbs", "bandwidth_fraction"}) {
                 ASSERT_TRUE(record[time].is_number()) << time << " in " << record.dump();
@@ -55,6 +97,130 @@ protected:
                 EXPECT_TRUE(std::isfinite(value) && value > 0.0) << time << " in " << record.dump();
             }
             EXPECT_GE(record["p95_ms"].get<double>(), record["median_ms"].get<double>());
+        }
+    }
+
+    // The derived figures against their definitions (docs/USAGE.md, "Benchmarks"), from the
+    // record's own fields; `generated` for the sweep's grids, whose every target moves exactly
+    // ceil(density N) vertices (position deltas only, never zero), so the bytes are known:
+    //   updates_per_s      = N K_active / median
+    //   effective_gbs      = (24 N + K_active ceil(d N) B + 24 N) / median / 1e9, B = 12 f32, 8
+    //                        f16 / snorm16
+    //   bandwidth_fraction = effective_gbs / bandwidth_gbs
+    //   speedup_vs_seed    = seed's median / median at the same N, K, K_active and d; null
+    //                        without that seed record.
+    // JSON keeps doubles to the last bit, so only the order of the operations may differ.
+    static void expectFiguresFollowTheirFormulas(const Json& root, bool generated) {
+        const double bandwidth = root["bandwidth_gbs"].get<double>();
+        for (const Json& record : root["results"]) {
+            SCOPED_TRACE(record.dump());
+            const double n = record["vertices"].get<double>();
+            const double active = record["active_targets"].get<double>();
+            const double density = record["density"].get<double>();
+            const double seconds = record["median_ms"].get<double>() * 1e-3;
+            const double effective = record["effective_gbs"].get<double>();
+            if (generated) {
+                expectRelativelyNear(record["updates_per_s"].get<double>(), n * active / seconds,
+                                     1e-12, "updates_per_s");
+                const double band = std::ceil(density * n);
+                const double bytes =
+                    48.0 * n +
+                    active * band * storedDeltaBytes(record["delta_format"].get<std::string>());
+                expectRelativelyNear(effective, bytes / seconds / 1e9, 1e-12, "effective_gbs");
+            }
+            expectRelativelyNear(record["bandwidth_fraction"].get<double>(), effective / bandwidth,
+                                 1e-12, "bandwidth_fraction");
+            const Json* seed = nullptr;
+            for (const Json& other : root["results"]) {
+                if (other["path"] == "seed" && other["vertices"] == record["vertices"] &&
+                    other["targets"] == record["targets"] &&
+                    other["active_targets"] == record["active_targets"] &&
+                    other["density"] == record["density"]) {
+                    seed = &other;
+                }
+            }
+            if (seed == nullptr) {
+                EXPECT_TRUE(record["speedup_vs_seed"].is_null());
+            } else {
+                ASSERT_TRUE(record["speedup_vs_seed"].is_number());
+                expectRelativelyNear(
+                    record["speedup_vs_seed"].get<double>(),
+                    (*seed)["median_ms"].get<double>() / record["median_ms"].get<double>(), 1e-12,
+                    "speedup_vs_seed");
+            }
+        }
+    }
+
+    // The CSV read back: the header, then one row per JSON record in the same order, every
+    // field equal to the record's (numbers to the CSV's 9 significant digits; an empty
+    // speedup_vs_seed where JSON has null), device and driver on every row.
+    static void expectCsvMatchesJson(const std::string& csv, const Json& root) {
+        std::istringstream lines(csv);
+        std::string line;
+        ASSERT_TRUE(std::getline(lines, line));
+        std::vector<std::string> header = {"device", "driver"};
+        header.insert(header.end(), kRecordKeys.begin(), kRecordKeys.end());
+        EXPECT_EQ(csvFields(line), header);
+        size_t row = 0;
+        while (std::getline(lines, line)) {
+            ASSERT_LT(row, root["results"].size()) << "more rows than records: " << line;
+            const Json& record = root["results"][row++];
+            const std::vector<std::string> fields = csvFields(line);
+            ASSERT_EQ(fields.size(), header.size()) << line;
+            EXPECT_EQ(fields[0], root["device"].get<std::string>());
+            EXPECT_EQ(fields[1], root["driver"].get<std::string>());
+            for (size_t k = 0; k < kRecordKeys.size(); ++k) {
+                const Json& value = record[kRecordKeys[k]];
+                const std::string& field = fields[2 + k];
+                if (value.is_string()) {
+                    EXPECT_EQ(field, value.get<std::string>()) << kRecordKeys[k];
+                } else if (value.is_null()) {
+                    EXPECT_EQ(field, "") << kRecordKeys[k];
+                } else {
+                    ASSERT_FALSE(field.empty()) << kRecordKeys[k];
+                    expectRelativelyNear(std::stod(field), value.get<double>(), 1e-8,
+                                         kRecordKeys[k] + " in row " + std::to_string(row));
+                }
+            }
+        }
+        EXPECT_EQ(row, root["results"].size());
+    }
+
+    // The keys around the records, with the values this run asked for.
+    static void expectRunKeys(const Json& root, int repeat, bool file) {
+        std::vector<std::string> keys = {"device",    "driver",     "bandwidth_gbs",
+                                         "bandwidth", "timestamps", "size",
+                                         "repeat",    "warmup",     "definitions"};
+        if (file) {
+            keys.push_back("input");
+        }
+        keys.insert(keys.end(), {"results", "skipped", "quantization"});
+        EXPECT_EQ(keysOf(root), keys);
+        EXPECT_EQ(keysOf(root["bandwidth"]),
+                  (std::vector<std::string>{"method", "array_mib", "threads"}));
+        EXPECT_EQ(root["bandwidth"]["array_mib"], kTriadMib);
+        EXPECT_GE(root["bandwidth"]["threads"].get<int>(), 1);
+        EXPECT_TRUE(root["timestamps"].is_boolean());
+        EXPECT_EQ(root["size"], "64x64");
+        EXPECT_EQ(root["repeat"], repeat);
+        EXPECT_EQ(root["warmup"], 3);
+        EXPECT_EQ(
+            keysOf(root["definitions"]),
+            (std::vector<std::string>{"median_ms", "p95_ms", "wall_median_ms", "updates_per_s",
+                                      "effective_gbs", "bandwidth_fraction", "speedup_vs_seed"}));
+        for (const auto& item : root["definitions"].items()) {
+            EXPECT_GT(item.value().get<std::string>().size(), 20u) << item.key();
+        }
+        for (const Json& skipped : root["skipped"]) {
+            EXPECT_EQ(keysOf(skipped),
+                      (std::vector<std::string>{"path", "vertices", "targets", "density",
+                                                "delta_format", "reason"}));
+        }
+        for (const Json& note : root["quantization"]) {
+            EXPECT_EQ(keysOf(note),
+                      (std::vector<std::string>{"vertices", "targets", "density", "delta_format",
+                                                "max_position_error", "relative_to_diagonal"}));
+            EXPECT_NE(note["delta_format"], "f32");
         }
     }
 };
@@ -72,6 +238,8 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
     EXPECT_EQ(r.err, "");
     const Json root = readJson(json);
     expectWellFormedRecords(root);
+    expectFiguresFollowTheirFormulas(root, true);
+    expectRunKeys(root, 2, false);
     EXPECT_NE(r.out.find(root["device"].get<std::string>()), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("GB/s"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("max position error"), std::string::npos) << r.out;
@@ -104,14 +272,7 @@ TEST_F(CliBenchTest, smokeRunGivesOneWellFormedRecordPerConfiguration) {
     EXPECT_EQ(seen, expected);
     EXPECT_EQ(root["results"].size(), expected.size());
 
-    const std::string csvText = readFile(csv);
-    std::string header = "device,driver";
-    for (const std::string& key : kRecordKeys) {
-        header += "," + key;
-    }
-    EXPECT_EQ(csvText.substr(0, csvText.find('\n')), header);
-    EXPECT_EQ(static_cast<size_t>(std::count(csvText.begin(), csvText.end(), '\n')),
-              expected.size() + 1);
+    expectCsvMatchesJson(readFile(csv), root);
     const std::string png = readFile(plot);
     ASSERT_GE(png.size(), 8u);
     EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
@@ -125,6 +286,7 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const Json root = readJson(json);
     expectWellFormedRecords(root);
+    expectFiguresFollowTheirFormulas(root, true);
     std::set<std::pair<int, int>> seen;
     for (const Json& record : root["results"]) {
         EXPECT_TRUE(record["speedup_vs_seed"].is_null()) << record.dump();
@@ -132,6 +294,47 @@ TEST_F(CliBenchTest, activeAboveKIsSkippedAndSpeedupIsNullWithoutSeed) {
         seen.insert({record["targets"].get<int>(), record["active_targets"].get<int>()});
     }
     EXPECT_EQ(seen, (std::set<std::pair<int, int>>{{2, 1}, {4, 1}, {4, 3}}));
+}
+
+TEST_F(CliBenchTest, everyFigureFollowsItsFormulaWithFewerActiveTargetsOnSparseTargets) {
+    // K = 4 with 1 or 3 active, each target moving ceil(0.3333 N) = 334 of N = 1000 vertices (a
+    // grid with a partial last row), in f32 and f16: N K, N K_active and the byte counts of the
+    // two formats all differ, and seed ran, so every speed-up is a number.
+    const fs::path json = mDir / "bench.json";
+    const fs::path csv = mDir / "bench.csv";
+    const RunResult r =
+        bench({"--vertices", "1000", "--targets", "4", "--active", "1,3", "--density", "0.3333",
+               "--paths", "seed,cpu,vertex,compute,unmorphed", "--delta-format", "f32,f16",
+               "--repeat", "2", "--json", json.string(), "--csv", csv.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const Json root = readJson(json);
+    expectWellFormedRecords(root);
+    expectRunKeys(root, 2, false);
+    // seed, cpu and unmorphed in f32, vertex and compute in both formats, for each active count.
+    ASSERT_EQ(root["results"].size(), 14u);
+    for (const Json& record : root["results"]) {
+        EXPECT_EQ(record["vertices"], 1000);
+        EXPECT_EQ(record["targets"], 4);
+        EXPECT_NE(record["active_targets"], record["targets"]);
+        EXPECT_EQ(record["density"].get<double>(), 0.3333);
+        EXPECT_TRUE(record["speedup_vs_seed"].is_number()) << record.dump();
+    }
+    expectFiguresFollowTheirFormulas(root, true);
+    expectCsvMatchesJson(readFile(csv), root);
+    // The f16 copy's quantization note: one, for this mesh, within what rounding to f16 can do
+    // to the grid's deltas (half an ulp per component: 2^-15 on the lift, up to 0.1; 2^-18 on
+    // the sway, under 0.01), and relative to the grid's diagonal, which is over 2.
+    ASSERT_EQ(root["quantization"].size(), 1u);
+    const Json& note = root["quantization"][0];
+    EXPECT_EQ(note["vertices"], 1000);
+    EXPECT_EQ(note["targets"], 4);
+    EXPECT_EQ(note["density"].get<double>(), 0.3333);
+    EXPECT_EQ(note["delta_format"], "f16");
+    const double error = note["max_position_error"].get<double>();
+    EXPECT_GT(error, 0.0);
+    EXPECT_LE(error, std::hypot(std::ldexp(1.0, -15), std::ldexp(1.0, -18), std::ldexp(1.0, -18)));
+    EXPECT_LT(note["relative_to_diagonal"].get<double>(), error / 2.0);
+    EXPECT_TRUE(root["skipped"].empty()) << root["skipped"].dump();
 }
 
 TEST_F(CliBenchTest, configurationBeyondTheDeviceIsSkippedWithTheRenderersReason) {
@@ -162,6 +365,8 @@ TEST_F(CliBenchTest, benchFileMeasuresAnObjPoseSetAndAGltfAsset) {
     ASSERT_EQ(obj.exitCode, 0) << obj.err;
     const Json root = readJson(json);
     expectWellFormedRecords(root);
+    expectFiguresFollowTheirFormulas(root, false);
+    expectRunKeys(root, 2, true);
     // Five paths, vertex and compute twice.
     EXPECT_EQ(root["results"].size(), 7u);
     EXPECT_EQ(root["input"]["frames"].size(), 4u);
@@ -179,6 +384,7 @@ TEST_F(CliBenchTest, benchFileMeasuresAnObjPoseSetAndAGltfAsset) {
     ASSERT_EQ(gltf.exitCode, 0) << gltf.err;
     const Json gltfRoot = readJson(gltfJson);
     expectWellFormedRecords(gltfRoot);
+    expectFiguresFollowTheirFormulas(gltfRoot, false);
     EXPECT_EQ(gltfRoot["results"].size(), 2u);
     EXPECT_EQ(gltfRoot["input"]["frames"][0]["time"], 0.5);
 }
