@@ -21,6 +21,7 @@
 #include "gpu/golden_check.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/image_checks.h"
+#include "gpu/lit_reference.h"
 #include "io/gltf_loader.h"
 #include "io/image_io.h"
 #include "render/morph_renderer.h"
@@ -259,6 +260,106 @@ TEST_P(MaterialRenderTest, aMirroringInstanceIsNotCulled) {
         render({&sheet},
                {glm::rotate(glm::mat4(1.0f), glm::radians(180.0f), glm::vec3(0.0f, 1.0f, 0.0f))});
     EXPECT_EQ(pixel(turned, kMiddle, kMiddle).r, 0);
+}
+
+// A pixel's colour against the colour the formulas predict (lit_reference.h): within 3 of 255 per
+// channel, for shader arithmetic in float against the host's double.
+constexpr double kLitTolerance = 3.0;
+
+void expectColour(const Rgba& actual, const glm::dvec3& expected, const char* what) {
+    EXPECT_NEAR(actual.r, expected.r, kLitTolerance) << what;
+    EXPECT_NEAR(actual.g, expected.g, kLitTolerance) << what;
+    EXPECT_NEAR(actual.b, expected.b, kLitTolerance) << what;
+}
+
+// The displayed colour of an untextured `material` on a sheet facing +Z in the plane z = z0, at
+// pixel (x, y) of frontCamera's picture.
+glm::dvec3 litSheetAt(const Material& material, uint32_t x, uint32_t y, double z0 = 0.0) {
+    const Camera camera = frontCamera();
+    return litDisplayed(material, glm::dvec3(material.baseColorFactor), glm::dvec3(0.0, 0.0, 1.0),
+                        pixelOnPlaneZ(camera, x, y, kSize, kSize, z0), glm::dvec3(camera.eye));
+}
+
+// x -> -x: the instance's transform reverses the winding (glTF §3.7.4: its fronts are then
+// clockwise), so single-sided runs must be culled with the other winding, in every alpha mode.
+TEST_P(MaterialRenderTest, mirroredInstancesAreDrawnOpaqueMaskedAndBlendedInTheirColours) {
+    const glm::mat4 mirror = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
+    const Material red = flat({0.8f, 0.05f, 0.05f, 1.0f});
+    const Material green = flat({0.05f, 0.8f, 0.05f, 1.0f});
+    // Opaque: the left half's red lands on the right, the right half's green on the left.
+    const MorphMesh opaque = splitSheet(red, green);
+    const Image mirrored = render({&opaque}, {mirror});
+    ASSERT_FALSE(mirrored.empty());
+    expectColour(pixel(mirrored, kLeft, kMiddle), litSheetAt(green, kLeft, kMiddle), "opaque");
+    expectColour(pixel(mirrored, kRight, kMiddle), litSheetAt(red, kRight, kMiddle), "opaque");
+    // Mirrored and turned away (x -> -x, then half a turn about Y: z -> -z), it faces away.
+    const glm::mat4 away =
+        glm::rotate(glm::mat4(1.0f), glm::radians(180.0f), glm::vec3(0.0f, 1.0f, 0.0f)) * mirror;
+    const Rgba culled = pixel(render({&opaque}, {away}), kMiddle, kMiddle);
+    EXPECT_EQ(culled.r + culled.g + culled.b, 0) << "a mirrored sheet facing away is culled";
+
+    // Masked: the half under the cutoff (left, alpha 0.3) is cut out and, mirrored, the right
+    // half of the picture shows the background; the half above it is opaque and lit.
+    const Material cut = flat({0.8f, 0.8f, 0.8f, 0.3f}, AlphaMode::Mask);
+    const Material kept = flat({0.8f, 0.8f, 0.8f, 0.7f}, AlphaMode::Mask);
+    const MorphMesh masked = splitSheet(cut, kept);
+    const std::array<float, 4> slate = {0.1f, 0.2f, 0.3f, 1.0f};
+    const Image mask = render({&masked}, {mirror}, true, {0.0f}, slate);
+    const Rgba inside = pixel(mask, kLeft, kMiddle);
+    expectColour(inside, litSheetAt(kept, kLeft, kMiddle), "masked, kept");
+    EXPECT_EQ(inside.a, 255);
+    expectColour(pixel(mask, kRight, kMiddle), glm::dvec3(0.1, 0.2, 0.3) * 255.0, "masked, cut");
+
+    // Blended over an opaque wall: out = alpha S + (1 - alpha) D, in the target's encoded
+    // values, with S the glass's own lit colour at z = 0.5 and D the wall's at z = 0.
+    const Material wall = flat({0.05f, 0.6f, 0.05f, 1.0f});
+    const Material redGlass = flat({0.9f, 0.05f, 0.05f, 0.5f}, AlphaMode::Blend);
+    const Material blueGlass = flat({0.05f, 0.05f, 0.9f, 0.5f}, AlphaMode::Blend);
+    const MorphMesh glass = splitSheet(redGlass, blueGlass, 0.5f);
+    const MorphMesh back = splitSheet(wall, wall);
+    const Image blended = render({&glass, &back}, {mirror});
+    for (const auto& [x, material] : {std::pair{kLeft, &blueGlass}, std::pair{kRight, &redGlass}}) {
+        const glm::dvec3 over = litSheetAt(*material, x, kMiddle, 0.5);
+        const glm::dvec3 under = litSheetAt(wall, x, kMiddle);
+        const Rgba p = pixel(blended, x, kMiddle);
+        expectColour(p, 0.5 * over + 0.5 * under, "blended");
+        EXPECT_EQ(p.a, 255);
+    }
+}
+
+// Texels of middle values: decoded as sRGB (what a base-colour texture is, glTF §3.9.2) they
+// are far darker than read as UNORM (128 is 0.216 against 0.502), far beyond the tolerance.
+TEST_P(MaterialRenderTest, baseColourTexelsAreDecodedFromSrgb) {
+    auto texels = std::make_shared<Image>();
+    texels->width = 1;
+    texels->height = 1;
+    texels->rgba = {188, 128, 64, 255};
+    Material textured = flat(glm::vec4(1.0f));
+    textured.baseColorTexture =
+        Texture{texels, TextureWrap::ClampToEdge, TextureWrap::ClampToEdge, true, true};
+    MorphMesh mesh = splitSheet(textured, textured);
+    ExtraAttribute uv;
+    uv.semantic = "TEXCOORD_0";
+    uv.components = 2;
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+        uv.neutral.insert(uv.neutral.end(), {0.5f, 0.5f});
+    }
+    mesh.extras.push_back(std::move(uv));
+    const Camera camera = frontCamera();
+    const glm::dvec3 at = pixelOnPlaneZ(camera, kMiddle, kMiddle, kSize, kSize, 0.0);
+    const glm::dvec3 n(0.0, 0.0, 1.0);
+    glm::dvec3 srgb;
+    glm::dvec3 unorm;
+    for (int c = 0; c < 3; ++c) {
+        srgb[c] = srgbToLinear(texels->rgba[c] / 255.0);
+        unorm[c] = texels->rgba[c] / 255.0;
+    }
+    const glm::dvec3 expected = litDisplayed(textured, srgb, n, at, glm::dvec3(camera.eye));
+    const glm::dvec3 wrong = litDisplayed(textured, unorm, n, at, glm::dvec3(camera.eye));
+    for (int c = 0; c < 3; ++c) {
+        ASSERT_GT(std::fabs(expected[c] - wrong[c]), 10.0 * kLitTolerance) << "channel " << c;
+    }
+    expectColour(pixel(render({&mesh}), kMiddle, kMiddle), expected, "sRGB texel");
 }
 
 TEST_P(MaterialRenderTest, theTextureIsSampledAtTheMorphedTexcoord) {
