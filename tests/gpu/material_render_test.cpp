@@ -116,6 +116,8 @@ protected:
         options.multisample = false;
         options.materials = materials;
         options.background = background;
+        // The colours these tests predict (lit_reference.h) are the shaded values as they are,
+        // with no tone map: a renderer that tone-maps by default needs that turned off here.
         std::string error;
         auto renderer = render::MorphRenderer::create(*mContext, meshes, options, &error);
         EXPECT_TRUE(renderer) << error;
