@@ -134,12 +134,14 @@ mkdir -p "$scratch/tree"
 (cd "$root" && git ls-files -z | tar --null -T - -cf -) | tar -C "$scratch/tree" -xf -
 echo "vkmorph mutate: $(sync_src) files of $scratch/src differed from the snapshot (copied)"
 if [[ ! -f "$scratch/build/build.ninja" ]]; then
+    # Configured as the suite's build/ is (warnings are errors: a planted bug must build cleanly),
+    # with ccache where it is installed, so the unmutated objects can come from its cache.
     launcher=()
     if command -v ccache >/dev/null; then
         launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
     fi
     cmake -S "$scratch/src" -B "$scratch/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        "${launcher[@]}" >"$scratch/configure.log"
+        -DVKMORPH_WERROR=ON "${launcher[@]}" >"$scratch/configure.log"
 fi
 echo "vkmorph mutate: building the unmutated tree"
 cmake --build "$scratch/build" -j"$jobs" >"$scratch/build.log"
