@@ -20,12 +20,15 @@
 #
 # The scratch folder (build-mutate/, or VKMORPH_MUTATE_DIR) holds tree/, a snapshot of the tracked
 # files as they are in the working tree when the run starts, src/, the copy that is mutated, and
-# build/, one build of src/ rebuilt incrementally. src/ is made equal to tree/ by content, before
-# the first build and again after every mutation: a file whose bytes differ is copied with the
-# current time, so the build recompiles it, and an identical one keeps its time, so nothing else
-# is rebuilt. A bug left behind by an earlier run, an interrupted one or a reverse patch that did
-# not apply cannot stay compiled into the next build (copying with the files' old times did
-# that: the objects of the previous mutation looked newer than the restored sources).
+# src/build/, one build of the copy rebuilt incrementally. It lies inside the copy as build/ lies
+# inside the repository, so the compiler sees the same relative paths, and a ccache with a
+# base_dir serves the unmutated objects the developer's build already made. src/ is made equal
+# to tree/ by content, before the first build and again after every mutation: a file whose bytes
+# differ is copied with the current time, so the build recompiles it, and an identical one keeps
+# its time, so nothing else is rebuilt. A bug left behind by an earlier run, an interrupted one
+# or a reverse patch that did not apply cannot stay compiled into the next build (copying with
+# the files' old times did that: the objects of the previous mutation looked newer than the
+# restored sources).
 # The GPU tests run on lavapipe with VKMORPH_REQUIRE_GPU=1, so a missing device fails instead of
 # passing by a skip. Not part of the per-commit test command; docs/TESTING.md has its times.
 # Prints one line per mutation and a total; exits 1 if any mutation was missed or its patch
@@ -124,7 +127,7 @@ sync_src() {
             rm -f "$scratch/src/$file"
             changed=$((changed + 1))
         fi
-    done < <(cd "$scratch/src" && find . -type f -print0)
+    done < <(cd "$scratch/src" && find . -path ./build -prune -o -type f -print0)
     echo "$changed"
 }
 
@@ -133,18 +136,19 @@ rm -rf "$scratch/tree"
 mkdir -p "$scratch/tree"
 (cd "$root" && git ls-files -z | tar --null -T - -cf -) | tar -C "$scratch/tree" -xf -
 echo "vkmorph mutate: $(sync_src) files of $scratch/src differed from the snapshot (copied)"
-if [[ ! -f "$scratch/build/build.ninja" ]]; then
+build="$scratch/src/build"
+if [[ ! -f "$build/build.ninja" ]]; then
     # Configured as the suite's build/ is (warnings are errors: a planted bug must build cleanly),
     # with ccache where it is installed, so the unmutated objects can come from its cache.
     launcher=()
     if command -v ccache >/dev/null; then
         launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
     fi
-    cmake -S "$scratch/src" -B "$scratch/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    cmake -S "$scratch/src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DVKMORPH_WERROR=ON "${launcher[@]}" >"$scratch/configure.log"
 fi
 echo "vkmorph mutate: building the unmutated tree"
-cmake --build "$scratch/build" -j"$jobs" >"$scratch/build.log"
+cmake --build "$build" -j"$jobs" >"$scratch/build.log"
 
 rows=()
 caught=0
@@ -160,9 +164,9 @@ for patch in "${patches[@]}"; do
     result=""
     if ! apply "$scratch/src" "$patch" >"$log" 2>&1; then
         result="PATCH FAILED"
-    elif ! cmake --build "$scratch/build" -j"$jobs" >>"$log" 2>&1; then
+    elif ! cmake --build "$build" -j"$jobs" >>"$log" 2>&1; then
         result="BUILD FAILED"
-    elif ctest --test-dir "$scratch/build" -R "$tests" -j"$jobs" --timeout 300 >>"$log" 2>&1; then
+    elif ctest --test-dir "$build" -R "$tests" -j"$jobs" --timeout 300 >>"$log" 2>&1; then
         result="missed"
     else
         result="caught"
