@@ -54,6 +54,10 @@ function(vkmorph_test name)
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
     set(groups ${CMAKE_CURRENT_BINARY_DIR}/${name}_groups.cmake)
     string(REPLACE ";" "," labels "${T_LABELS}")
+    # Relinked (and so its groups rewritten) when the scripts that write them change too.
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS
+        ${CMAKE_SOURCE_DIR}/tests/cmake/list_gtest_groups.cmake
+        ${CMAKE_SOURCE_DIR}/tests/cmake/gtest_skip_pattern.cmake)
     add_custom_command(TARGET ${name} POST_BUILD
         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${groups}
             -DGROUP_SIZE=${T_GROUP_SIZE} -DLABELS=${labels} -DTIMEOUT=${T_TIMEOUT}
@@ -102,3 +106,9 @@ add_subdirectory(valgrind)
 add_test(NAME mutations.patchesApply
     COMMAND ${VKMORPH_BASH} ${CMAKE_SOURCE_DIR}/tools/mutate.sh --check ${CMAKE_BINARY_DIR})
 set_tests_properties(mutations.patchesApply PROPERTIES LABELS mutations TIMEOUT 60)
+
+# The pattern that turns a group whose every test was skipped into a CTest skip must not match a
+# group whose tests failed (a skip outranks the exit status).
+add_test(NAME groups.skipPatternMatchesOnlyAllSkipped
+    COMMAND ${CMAKE_COMMAND} -P ${CMAKE_SOURCE_DIR}/tests/cmake/check_gtest_skip_pattern.cmake)
+set_tests_properties(groups.skipPatternMatchesOnlyAllSkipped PROPERTIES LABELS core TIMEOUT 30)

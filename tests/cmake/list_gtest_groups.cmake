@@ -41,6 +41,7 @@ if(suite_count EQUAL 0)
 endif()
 
 string(REPLACE "," ";" LABELS "${LABELS}")
+include(${CMAKE_CURRENT_LIST_DIR}/gtest_skip_pattern.cmake)
 set(script "# Written by tests/cmake/list_gtest_groups.cmake from ${EXE} --gtest_list_tests\n")
 math(EXPR last_suite "${suite_count} - 1")
 foreach(index RANGE ${last_suite})
@@ -64,8 +65,7 @@ foreach(index RANGE ${last_suite})
             "add_test([==[${name}]==] [==[${EXE}]==] [==[--gtest_filter=${filter}]==])\n"
             "set_tests_properties([==[${name}]==] PROPERTIES WORKING_DIRECTORY [==[${WORKDIR}]==]"
             " TIMEOUT ${TIMEOUT} LABELS [==[${LABELS}]==]"
-            # Every test of the group skipped (no Vulkan device outside CI): report a skip.
-            " SKIP_REGULAR_EXPRESSION [==[\\[  PASSED  \\] 0 tests]==])\n")
+            " SKIP_REGULAR_EXPRESSION [==[${VKMORPH_GTEST_ALL_SKIPPED}]==])\n")
     endwhile()
 endforeach()
 file(WRITE "${OUT}" "${script}")

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
@@ -50,11 +51,11 @@ inline glm::dvec3 directLight(const glm::dvec3& n, const glm::dvec3& v, const gl
     const double vh = std::max(glm::dot(v, h), 0.0);
     const double a2 = a * a;
     const double denom = nh * nh * (a2 - 1.0) + 1.0;
-    const double d = a2 / (M_PI * denom * denom);
+    const double d = a2 / (std::numbers::pi * denom * denom);
     const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1.0 - a2) + a2) +
                               nv * std::sqrt(nl * nl * (1.0 - a2) + a2));
     const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - vh, 5.0);
-    return ((1.0 - f) * diffuse + M_PI * d * vis * f) * nl * intensity;
+    return ((1.0 - f) * diffuse + std::numbers::pi * d * vis * f) * nl * intensity;
 }
 
 // The linear shaded colour of base colour `base` (linear RGB) with the material's metallic and
