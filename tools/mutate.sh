@@ -26,9 +26,8 @@
 # to tree/ by content, before the first build and again after every mutation: a file whose bytes
 # differ is copied with the current time, so the build recompiles it, and an identical one keeps
 # its time, so nothing else is rebuilt. A bug left behind by an earlier run, an interrupted one
-# or a reverse patch that did not apply cannot stay compiled into the next build (copying with
-# the files' old times did that: the objects of the previous mutation looked newer than the
-# restored sources).
+# or a reverse patch that did not apply cannot stay compiled into the next build: a restored
+# file that kept its own, older time would look older than the objects built with the bug.
 # The GPU tests run on lavapipe with VKMORPH_REQUIRE_GPU=1, so a missing device fails instead of
 # passing by a skip. Not part of the per-commit test command; docs/TESTING.md has its times.
 # Prints one line per mutation and a total; exits 1 if any mutation was missed or its patch
