@@ -107,9 +107,12 @@ bool MorphRenderer::init(std::span<const MorphMesh* const> instances, std::strin
     for (const MeshGpu& mesh : mMeshes) {
         distinct.push_back(mesh.mesh);
     }
+    // A shading view replaces the colour, not the surface: it culls as the lit picture does.
+    const MaterialUse use = !mOptions.materials                ? MaterialUse::Off
+                            : mOptions.shading == Shading::Lit ? MaterialUse::Full
+                                                               : MaterialUse::SidesOnly;
     std::optional<MaterialResources> materials =
-        MaterialResources::create(mContext, mCommands, distinct,
-                                  mOptions.materials && mOptions.shading == Shading::Lit, error);
+        MaterialResources::create(mContext, mCommands, distinct, use, error);
     if (!materials) {
         return false;
     }

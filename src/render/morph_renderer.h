@@ -214,9 +214,10 @@ private:
     // The neutral vertex buffer's bindings and the pass state every graphics pipeline shares.
     vk::GraphicsPipelineDesc vertexInputDesc() const;
     // A shading view's pipeline (shading.frag): `vertexSpirv` is a *_shading vertex shader;
-    // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition).
+    // `neutralStream` adds the neutral vertices as binding 1 (mesh.vert's inNeutralPosition);
+    // `pipelineVariant` says which faces it culls (never blended).
     vk::Pipeline createShadingPipeline(size_t shape, std::span<const uint32_t> vertexSpirv,
-                                       bool neutralStream) const;
+                                       bool neutralStream, size_t pipelineVariant) const;
     vk::Pipeline createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
     void createShapePipelines(size_t shape, uint32_t needed);
