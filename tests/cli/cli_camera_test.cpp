@@ -25,7 +25,13 @@
 namespace morph::test {
 namespace {
 
-using CliCameraTest = CliGpuTest;
+class CliCameraTest : public CliGpuTest {
+protected:
+    void SetUp() override {
+        CliGpuTest::SetUp();
+        mExe = VKMORPH_PLAIN_EXE;  // cli_support.h: framing, whose arithmetic is tested sanitized
+    }
+};
 
 std::string bundledGltf(const char* name) {
     return (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / name).string();

@@ -462,6 +462,7 @@ TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
     if (mContext->gpu().name.find("llvmpipe") == std::string::npos) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
+    mExe = VKMORPH_PLAIN_EXE;  // cli_support.h: the renders of the sanitized golden tests
     struct Case {
         fs::path file;
         const char* time;

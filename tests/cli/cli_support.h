@@ -100,10 +100,12 @@ protected:
     }
 
     fs::path mDir;
-    // The binary run(): the build's own. In a sanitized build, the tests whose whole point is
-    // the command line in every combination (the option matrix, the README's examples) run the
-    // unsanitized build's (VKMORPH_PLAIN_EXE, tests/CMakeLists.txt) instead: they repeat, once
-    // per option and example, renders whose code the sanitized tests already run.
+    // The binary run(): the build's own. In a sanitized build, the tests that repeat renders
+    // whose code the sanitized GPU and unit tests already run (the option matrix and the README's
+    // examples, once per option and example; the glTF goldens; the framing of the camera tests,
+    // whose arithmetic core's tests check sanitized) run the unsanitized build's
+    // (VKMORPH_PLAIN_EXE, tests/CMakeLists.txt) instead. Loading, bad input, writers, faults,
+    // export and bench stay on the sanitized binary.
     std::string mExe = VKMORPH_EXE;
 };
 
