@@ -121,6 +121,8 @@ vkmorph_library(morph_core
     src/core/timing.cpp
     src/core/messages.cpp
     src/core/camera.cpp
+    src/core/convex_polygon.cpp
+    src/core/morph_framing.cpp
     src/core/image.cpp
     src/core/easing.cpp
     src/core/curve.cpp
@@ -274,6 +276,11 @@ target_compile_options(vkmorph_make_gltf_assets PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_gltf_assets PRIVATE morph_io nlohmann_json::nlohmann_json)
 # tools/gltf_writer.h, shared with the io tests.
 target_include_directories(vkmorph_make_gltf_assets PRIVATE ${CMAKE_SOURCE_DIR})
+# The generated timing file of docs/PERFORMANCE.md (tools/morph_sheet_gltf.h), not committed.
+add_executable(vkmorph_make_morph_sheet tools/make_morph_sheet.cpp)
+target_compile_options(vkmorph_make_morph_sheet PRIVATE ${VKMORPH_WARNINGS})
+target_link_libraries(vkmorph_make_morph_sheet PRIVATE morph_io)
+target_include_directories(vkmorph_make_morph_sheet PRIVATE ${CMAKE_SOURCE_DIR})
 # The bad-input corpus generator: its output is committed in tests/corpus/, and the ctest
 # corpus.generatorReproducesCommittedFiles checks that it still writes exactly those files.
 add_executable(vkmorph_make_corpus tools/make_corpus.cpp)

@@ -28,7 +28,7 @@ vkmorph_test(core_tests
     SOURCES core/morph_test.cpp core/cpu_morph_test.cpp core/mesh_test.cpp core/timing_test.cpp core/camera_test.cpp
         core/easing_test.cpp core/animation_test.cpp core/curve_test.cpp
         core/transform_track_test.cpp core/scene_test.cpp core/asset_test.cpp
-        core/bench_mesh_test.cpp core/delta_format_test.cpp core/messages_test.cpp
+        core/bench_mesh_test.cpp core/delta_format_test.cpp core/messages_test.cpp core/morph_framing_test.cpp
     LIBS morph_core LABELS core)
 
 vkmorph_test(io_tests

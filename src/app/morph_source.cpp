@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "core/cpu_morph.h"
 #include "core/morph.h"
+#include "core/morph_framing.h"
 #include "core/timing.h"
 
 namespace morph::app {
@@ -342,14 +343,13 @@ Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> tim
     const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
                                         : orbitBasis(view.yawDegrees, view.pitchDegrees);
     // Every vertex that is drawn, morphed at each frame's weights (bit-exact with the CPU
-    // reference) and carried by its instance's world matrix.
+    // reference) and carried by its instance's world matrix; those that cannot decide the fit
+    // are found once for the sequence and never morphed (core/morph_framing.h).
     FramingPoints points(basis);
-    forEachMorphedInstance(times,
-                           [&](size_t, const glm::mat4& model, std::span<const Vertex> morphed) {
-                               for (const Vertex& v : morphed) {
-                                   points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
-                               }
-                           });
+    addMorphedFramingPoints(points, mInstances, times.size(), [&](size_t frame) {
+        FrameInput input = frameAt(times[frame]);
+        return MorphFrame{std::move(input.weights), std::move(input.models)};
+    });
     if (view.lookAt) {
         return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
     }

@@ -1,6 +1,7 @@
 #include "core/camera.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -90,13 +91,15 @@ double cross2(const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
 
 // Marks the points whose (u, v) = (p[axis], p.z) is a vertex of the 2D convex hull (Andrew's
 // monotone chain; collinear points on an edge are not vertices and are left unmarked).
-void markHull(const std::vector<glm::dvec3>& points, int axis, std::vector<char>& keep) {
-    std::vector<size_t> order(points.size());
+// `order` and `hull` are scratch, kept by the caller so that repeated calls allocate nothing.
+void markHull(const std::vector<glm::dvec3>& points, int axis, std::vector<char>& keep,
+              std::vector<uint32_t>& order, std::vector<uint32_t>& hull) {
+    order.resize(points.size());
     for (size_t i = 0; i < order.size(); ++i) {
-        order[i] = i;
+        order[i] = static_cast<uint32_t>(i);
     }
     const auto uv = [&](size_t i) { return glm::dvec2(points[i][axis], points[i].z); };
-    std::sort(order.begin(), order.end(), [&](size_t l, size_t r) {
+    std::sort(order.begin(), order.end(), [&](uint32_t l, uint32_t r) {
         const glm::dvec2 a = uv(l);
         const glm::dvec2 b = uv(r);
         return a.x < b.x || (a.x == b.x && a.y < b.y);
@@ -107,7 +110,7 @@ void markHull(const std::vector<glm::dvec3>& points, int axis, std::vector<char>
         }
         return;
     }
-    std::vector<size_t> hull(2 * order.size());
+    hull.resize(2 * order.size());
     size_t k = 0;
     for (size_t i = 0; i < order.size(); ++i) {  // lower chain
         while (k >= 2 && cross2(uv(hull[k - 2]), uv(hull[k - 1]), uv(order[i])) <= 0.0) {
@@ -153,17 +156,18 @@ void markOutsideOctagon(const std::vector<glm::dvec3>& points, int axis,
             }
         }
     }
-    std::vector<glm::dvec2> polygon;
+    std::array<glm::dvec2, 8> polygon;
+    size_t corners = 0;
     for (int k = 0; k < 8; ++k) {
         const glm::dvec2 v = uv(extreme[k]);
-        if (polygon.empty() || v != polygon.back()) {
-            polygon.push_back(v);
+        if (corners == 0 || v != polygon[corners - 1]) {
+            polygon[corners++] = v;
         }
     }
-    while (polygon.size() > 1 && polygon.back() == polygon.front()) {
-        polygon.pop_back();
+    while (corners > 1 && polygon[corners - 1] == polygon[0]) {
+        --corners;
     }
-    if (polygon.size() < 3) {
+    if (corners < 3) {
         std::fill(outside.begin(), outside.end(), char{1});
         return;
     }
@@ -172,8 +176,8 @@ void markOutsideOctagon(const std::vector<glm::dvec3>& points, int axis,
             continue;
         }
         const glm::dvec2 q = uv(i);
-        for (size_t e = 0; e < polygon.size(); ++e) {
-            if (cross2(polygon[e], polygon[(e + 1) % polygon.size()], q) <= 0.0) {
+        for (size_t e = 0; e < corners; ++e) {
+            if (cross2(polygon[e], polygon[(e + 1) % corners], q) <= 0.0) {
                 outside[i] = 1;
                 break;
             }
@@ -289,7 +293,14 @@ double centredOffset(std::span<const glm::dvec3> points, int axis, double eyeDep
 
 }  // namespace
 
-FramingPoints::FramingPoints(const ViewBasis& basis) : mBasis(basis) {}
+FramingPoints::FramingPoints(const ViewBasis& basis) : mBasis(basis) {
+    // Room for the points between two reductions and for the reduction's scratch, so that adding
+    // allocates nothing (unless the hulls themselves keep more than kReduceAbove points).
+    mPoints.reserve(2 * kReduceAbove);
+    mFlags.reserve(2 * kReduceAbove);
+    mOrder.reserve(2 * kReduceAbove);
+    mHull.reserve(4 * kReduceAbove);
+}
 
 void FramingPoints::add(const glm::vec3& worldPoint) {
     mBounds.add(worldPoint);
@@ -305,7 +316,8 @@ void FramingPoints::reduce() {
     // A linear pass first (Akl and Toussaint's heuristic): per plane, the points extreme along
     // eight directions span a polygon inside the hull, and a point strictly inside it is no hull
     // vertex. It leaves few points of a dense mesh for the sort of the exact hulls.
-    std::vector<char> outside(mPoints.size(), 0);
+    std::vector<char>& outside = mFlags;
+    outside.assign(mPoints.size(), 0);
     markOutsideOctagon(mPoints, 0, outside);
     markOutsideOctagon(mPoints, 1, outside);
     size_t candidates = 0;
@@ -315,9 +327,10 @@ void FramingPoints::reduce() {
         }
     }
     mPoints.resize(candidates);
-    std::vector<char> keep(mPoints.size(), 0);
-    markHull(mPoints, 0, keep);
-    markHull(mPoints, 1, keep);
+    std::vector<char>& keep = mFlags;
+    keep.assign(mPoints.size(), 0);
+    markHull(mPoints, 0, keep, mOrder, mHull);
+    markHull(mPoints, 1, keep, mOrder, mHull);
     size_t kept = 0;
     for (size_t i = 0; i < mPoints.size(); ++i) {
         if (keep[i] != 0) {

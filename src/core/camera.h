@@ -3,6 +3,7 @@
 // default), the exact framing of what is drawn that `render` uses, and glTF's cameras.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -95,6 +96,10 @@ private:
     Bounds mBounds;
     std::vector<glm::dvec3> mPoints;
     size_t mReducedSize = 0;
+    // The reduction's scratch, kept so that repeated reductions allocate nothing.
+    std::vector<char> mFlags;
+    std::vector<uint32_t> mOrder;
+    std::vector<uint32_t> mHull;
 };
 
 // Frames the points exactly for a perspective camera of vertical field of view `fovDegrees` and

@@ -183,6 +183,37 @@ void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weigh
     }
 }
 
+void blendPositions(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                    std::span<const uint32_t> vertices, glm::vec3* out) {
+    assert(weightCount <= mesh.targets.size());
+    for (size_t j = 0; j < vertices.size(); ++j) {
+        out[j] = mesh.neutral[vertices[j]].position;
+    }
+    for (size_t k = 0; k < weightCount; ++k) {
+        const float w = weights[k];
+        if (w == 0.0f) {
+            continue;
+        }
+        const MorphTarget& target = mesh.targets[k];
+        if (!target.sparse) {
+            for (size_t j = 0; j < vertices.size(); ++j) {
+                out[j] += w * target.deltas[vertices[j]].position;
+            }
+            continue;
+        }
+        // As in blendMorphTargets: an unlisted vertex gets w * (+0.0), which can change a -0.0.
+        const glm::vec3 zero(0.0f);
+        const auto indicesBegin = target.sparseIndices.begin();
+        const auto indicesEnd = target.sparseIndices.end();
+        for (size_t j = 0; j < vertices.size(); ++j) {
+            const auto at = std::lower_bound(indicesBegin, indicesEnd, vertices[j]);
+            const bool listed = at != indicesEnd && *at == vertices[j];
+            out[j] += w * (listed ? target.deltas[static_cast<size_t>(at - indicesBegin)].position
+                                  : zero);
+        }
+    }
+}
+
 void blendSeed(const MorphMesh& mesh, const float* weights, size_t weightCount, Vertex* out) {
     assert(weightCount <= mesh.targets.size());
     const size_t vertexCount = mesh.neutral.size();

@@ -35,6 +35,13 @@ inline constexpr float kMinNormalLengthSquared = 1e-12f;
 void blendMorphTargets(const MorphMesh& mesh, const float* weights, size_t weightCount,
                        Vertex* out);
 
+// The morphed positions of the listed vertices only (in any order): out[j] is,
+// bit for bit, the position blendMorphTargets writes for vertex vertices[j] (the same additions in
+// the same order, a sparse target's unlisted vertices included). Normals are not computed. For
+// the framing of an animation (core/morph_framing.h), which needs only some vertices' positions.
+void blendPositions(const MorphMesh& mesh, const float* weights, size_t weightCount,
+                    std::span<const uint32_t> vertices, glm::vec3* out);
+
 // The lecture's textbook loop, kept as the baseline `vkmorph bench` measures the other paths
 // against: vertex-major and scalar, for each vertex, for each target p += w * d, zero weights
 // included (it does not know which targets are active). The additions per vertex happen in
