@@ -1,8 +1,8 @@
 // A counting global allocator for the tests that prove a loop allocates nothing: while
 // gAllocationCounting is on, every operator new on any thread (worker threads included) bumps
-// gAllocations. GoogleTest allocates freely, so tests turn counting on only around the calls they
-// measure. This header defines the replaceable global operators, so include it in exactly one
-// source file of a test executable.
+// gAllocations and adds its size to gAllocatedBytes. GoogleTest allocates freely, so tests turn
+// counting on only around the calls they measure. This header defines the replaceable global
+// operators, so include it in exactly one source file of a test executable.
 //
 // With gIgnoreVulkanCalls on, an allocation whose call stack passes through the Vulkan loader
 // or a layer (libvulkan*.so, libVkLayer*.so: the loader, a driver, a layer) is not counted: the
@@ -22,6 +22,7 @@
 
 inline std::atomic<bool> gAllocationCounting{false};
 inline std::atomic<uint64_t> gAllocations{0};
+inline std::atomic<uint64_t> gAllocatedBytes{0};  // the sizes of the counted allocations
 inline std::atomic<bool> gIgnoreVulkanCalls{false};
 
 namespace {
@@ -49,6 +50,7 @@ void* countedAllocate(size_t size, size_t alignment) {
     if (gAllocationCounting.load(std::memory_order_relaxed) &&
         !(gIgnoreVulkanCalls.load(std::memory_order_relaxed) && calledThroughVulkan())) {
         gAllocations.fetch_add(1, std::memory_order_relaxed);
+        gAllocatedBytes.fetch_add(size, std::memory_order_relaxed);
     }
     size = size == 0 ? 1 : size;
     void* memory =

@@ -151,8 +151,15 @@ bool AnimationOutputs::addFrame(uint32_t frame, double time, Image image, std::s
     if ((mGif && !mGif->addFrame(image, error)) || (mY4m && !mY4m->addFrame(image, error))) {
         return false;
     }
-    return !mCommand.writeFrames ||
-           mPngs.push(mDir / frameFileName(frame), std::move(image), error);
+    if (!mCommand.writeFrames) {
+        mReusable = std::move(image);
+        return true;
+    }
+    return mPngs.push(mDir / frameFileName(frame), std::move(image), error);
+}
+
+Image AnimationOutputs::reusableImage() {
+    return mCommand.writeFrames ? mPngs.takeWritten() : std::move(mReusable);
 }
 
 bool AnimationOutputs::finish(std::string* error) {

@@ -52,6 +52,9 @@ public:
     // Frame `frame` of the sequence at `time`: queued for encoding, sampled for the contact
     // sheet, appended to the animated outputs. False with *error on the first failure.
     bool addFrame(uint32_t frame, double time, Image image, std::string* error);
+    // An image whose storage a written frame no longer needs (empty before the first), to render
+    // the next frame into, so that the loop does not allocate every frame's pixels.
+    Image reusableImage();
     // Waits for the encoders, writes the contact sheet (a whole sequence only: a slice's sheet
     // would replace the sequence's) and closes the animated outputs.
     bool finish(std::string* error);
@@ -69,6 +72,7 @@ private:
     std::vector<Image> mThumbnails;
     std::vector<std::string> mLabels;
     io::PngWriteQueue mPngs;
+    Image mReusable;  // without frame PNGs: the last frame, once the outputs have taken it
     std::unique_ptr<io::GifWriter> mGif;
     std::unique_ptr<io::Y4mWriter> mY4m;
 };

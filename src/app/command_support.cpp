@@ -252,12 +252,15 @@ render::RendererOptions exportRendererOptions(render::MorphPath path) {
     return options;
 }
 
-Image renderInput(const Session& session, const FrameInput& input) {
-    std::vector<render::InstanceFrame> frames(input.models.size());
+// Renders `input` into `image` (its storage reused when it has the size); `frames` is the
+// caller's, reused from frame to frame.
+void renderInput(const Session& session, const FrameInput& input,
+                 std::vector<render::InstanceFrame>& frames, Image& image) {
+    frames.resize(input.models.size());
     for (size_t i = 0; i < frames.size(); ++i) {
         frames[i] = {input.weights[i], input.models[i]};
     }
-    return session.renderer->renderFrame(frames);
+    session.renderer->renderFrame(frames, image);
 }
 
 // Renders the frames of command.out's span (all frameCount without --frame-range): frames,
@@ -274,13 +277,15 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
     PushLog pushLog(command.pushLog);
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     ProgressLine progress("render", span.end - span.first, command.quiet);
+    std::vector<render::InstanceFrame> frames;
     for (uint32_t frame = span.first; frame < span.end; ++frame) {
         const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
         // An animated --gltf-camera node moves the camera with the frame.
         if (const std::optional<Camera> camera = source.frameCamera(input, aspect)) {
             session.renderer->setCamera(*camera);
         }
-        Image image = renderInput(session, input);
+        Image image = outputs.reusableImage();
+        renderInput(session, input, frames, image);
         pushLog.add(frame, input.time, session.renderer->lastPushConstants());
         if (!outputs.addFrame(frame, input.time, std::move(image), &error)) {
             printError(error);
@@ -306,7 +311,9 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
 
 int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input) {
     std::string error;
-    const Image image = renderInput(session, input);
+    std::vector<render::InstanceFrame> frames;
+    Image image;
+    renderInput(session, input, frames, image);
     PushLog pushLog(command.pushLog);
     pushLog.add(0, input.time, session.renderer->lastPushConstants());
     if (!io::writePng(command.out, image, &error, command.pngCompression) ||

@@ -7,7 +7,9 @@
 namespace morph::io {
 
 PngWriteQueue::PngWriteQueue(uint32_t workers, uint32_t capacity, int compressionLevel)
-    : mCompressionLevel(compressionLevel), mCapacity(std::max(capacity, 1u)) {
+    : mCompressionLevel(compressionLevel),
+      mCapacity(std::max(capacity, 1u)),
+      mWrittenKept(mCapacity + workers) {
     for (uint32_t i = 0; i < workers; ++i) {
         mWorkers.emplace_back([this] { work(); });
     }
@@ -31,6 +33,9 @@ bool PngWriteQueue::push(std::filesystem::path path, Image image, std::string* e
         if (!writePng(path, image, &mError, mCompressionLevel)) {
             *error = mError;
             return false;
+        }
+        if (mWritten.size() < mWrittenKept) {
+            mWritten.push_back(std::move(image));
         }
         return true;
     }
@@ -60,15 +65,27 @@ void PngWriteQueue::work() {
         }
         std::string problem;
         const bool ok = writePng(job.path, job.image, &problem, mCompressionLevel);
+        std::lock_guard<std::mutex> lock(mMutex);
         if (!ok) {
-            std::lock_guard<std::mutex> lock(mMutex);
             if (mError.empty()) {
                 mError = problem;
             }
             mJobs.clear();  // nothing more is written after a failure
             mChanged.notify_all();
+        } else if (mWritten.size() < mWrittenKept) {
+            mWritten.push_back(std::move(job.image));
         }
     }
+}
+
+Image PngWriteQueue::takeWritten() {
+    std::lock_guard<std::mutex> lock(mMutex);
+    if (mWritten.empty()) {
+        return {};
+    }
+    Image image = std::move(mWritten.back());
+    mWritten.pop_back();
+    return image;
 }
 
 bool PngWriteQueue::finish(std::string* error) {

@@ -32,6 +32,11 @@ public:
     // Waits for every pushed image, stops the workers; false with the first failure.
     bool finish(std::string* error);
 
+    // An image already written, with its storage, for the caller to render the next frame into
+    // (at most capacity + workers are kept); an empty one when none has been written yet. A
+    // sequence of same-sized frames then allocates no pixels after the first few.
+    Image takeWritten();
+
     // One worker per hardware thread: the rendering thread mostly waits on the device (or on
     // lavapipe's own threads), so encoding may take every core meanwhile.
     static uint32_t defaultWorkers();
@@ -45,9 +50,11 @@ private:
 
     int mCompressionLevel;
     uint32_t mCapacity;
+    size_t mWrittenKept;  // the most written images kept for takeWritten
     std::mutex mMutex;
     std::condition_variable mChanged;
     std::deque<Job> mJobs;
+    std::vector<Image> mWritten;
     bool mStopping = false;
     std::string mError;  // the first failure
     std::vector<std::thread> mWorkers;

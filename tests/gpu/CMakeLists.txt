@@ -31,4 +31,6 @@ endforeach()
 # Its own executable: it replaces the global operator new to count allocations.
 vkmorph_test(gpu_allocation_tests
     SOURCES frame_allocation_test.cpp
-    LIBS morph_render LABELS gpu)
+    LIBS morph_app LABELS gpu)
+# tools/morph_sheet_gltf.h: the glTF files the render command is run on.
+target_include_directories(gpu_allocation_tests PRIVATE ${CMAKE_SOURCE_DIR})
