@@ -217,7 +217,7 @@ void expectGolden(const fs::path& actualPath, const std::string& name) {
 // A copy of the blob with its up axis on +Z, -Z or -Y, rendered with that --up, is the upright
 // blob: the same picture as the original, which is the --up z golden.
 TEST_F(CliCameraTest, upAxisTurnsAModelOfThatConventionUpright) {
-    if (mContext->gpu().name.find("llvmpipe") == std::string::npos) {
+    if (!goldensApplyTo(mContext->gpu().name)) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     const auto render = [&](const std::string& neutral, const std::string& target,
@@ -265,7 +265,7 @@ TEST_F(CliCameraTest, upAxisTurnsAModelOfThatConventionUpright) {
 }
 
 TEST_F(CliCameraTest, cameraOrbitsMatchGoldens) {
-    if (mContext->gpu().name.find("llvmpipe") == std::string::npos) {
+    if (!goldensApplyTo(mContext->gpu().name)) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     // Fitted from yaw 120, pitch 35; and from below at a distance of 6.

@@ -457,7 +457,7 @@ TEST_F(CliGltfTest, infoSaysTheDeltasAreKeptQuantized) {
 }
 
 TEST_F(CliGltfTest, renderedSamplesMatchGoldens) {
-    if (mContext->gpu().name.find("llvmpipe") == std::string::npos) {
+    if (!goldensApplyTo(mContext->gpu().name)) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     struct Case {

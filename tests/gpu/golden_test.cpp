@@ -50,7 +50,7 @@ const GoldenCase kCases[] = {
 class GoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {};
 
 TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
-    if (!isLavapipe()) {
+    if (!goldensApply()) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     const MorphPath path = GetParam();
@@ -96,7 +96,7 @@ void addSphericalTexcoord(MorphMesh& mesh) {
 }
 
 TEST_P(GoldenShadingTest, defaultMorphSetViewMatchesGolden) {
-    if (!isLavapipe()) {
+    if (!goldensApply()) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     const auto [path, shading] = GetParam();

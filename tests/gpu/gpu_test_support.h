@@ -26,6 +26,16 @@ inline std::unique_ptr<vk::Context> createValidatedContext(std::string* reason) 
     return vk::Context::createHeadless(options, reason);
 }
 
+// Whether the golden images apply on the device named `gpuName`. They are lavapipe renders, so
+// other drivers (their rasterization and float rounding) draw slightly different pictures: the
+// golden tests skip there, unless VKMORPH_GOLDEN_ANY_DEVICE=1 asks them to compare anyway and
+// report the differences (tools/gpu_check.sh, which expects them and does not fail on them).
+inline bool goldensApplyTo(const std::string& gpuName) {
+    const char* anyDevice = std::getenv("VKMORPH_GOLDEN_ANY_DEVICE");
+    return gpuName.find("llvmpipe") != std::string::npos ||
+           (anyDevice != nullptr && std::string(anyDevice) == "1");
+}
+
 // For a fixture's SetUp: the validated context in *context, or, without a device, the test
 // skipped with the reason (failed under VKMORPH_REQUIRE_GPU=1) and *context left empty.
 inline void openContextOrSkip(std::unique_ptr<vk::Context>* context) {
@@ -62,6 +72,7 @@ protected:
             << "validation messages were reported (printed above)";
     }
     bool isLavapipe() const { return mContext->gpu().name.find("llvmpipe") != std::string::npos; }
+    bool goldensApply() const { return goldensApplyTo(mContext->gpu().name); }
 
     std::unique_ptr<vk::Context> mContext;
 };

@@ -344,7 +344,7 @@ protected:
 };
 
 TEST_P(MaterialGoldenTest, animatedMorphCubeInItsGreyMaterial) {
-    if (!isLavapipe()) {
+    if (!goldensApply()) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     std::string error;
@@ -367,7 +367,7 @@ TEST_P(MaterialGoldenTest, animatedMorphCubeInItsGreyMaterial) {
 }
 
 TEST_P(MaterialGoldenTest, singleSidedFoldWithItsBackFacesCulled) {
-    if (!isLavapipe()) {
+    if (!goldensApply()) {
         GTEST_SKIP() << "the goldens are lavapipe renders; this device is " << mContext->gpu().name;
     }
     MorphMesh mesh = foldedSheet(false);
