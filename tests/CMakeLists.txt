@@ -15,11 +15,18 @@ endif()
 # -O0: test code is mostly assertions, and compiling it unoptimized halves the sanitized build's
 # test compile time while the libraries under test stay at the build's -O1.
 set(VKMORPH_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for test sources")
-# Where an unsanitized vkmorph is, in a sanitized build: the valgrind test runs it under memcheck
-# (ASan and memcheck cannot share a process), and the host-memory test measures its peak, the
-# memory a user sees, not ASan's shadow and quarantine. tools/sanitized_build.sh points it at
-# build/vkmorph. Empty: the build's own vkmorph (and, in a sanitized build, no valgrind test).
-set(VKMORPH_PLAIN_VKMORPH "" CACHE FILEPATH "An unsanitized vkmorph for a sanitized build's tests")
+# An unsanitized build beside a sanitized one (tools/sanitized_build.sh names build/), for the
+# three tests that cannot run sanitized: valgrind's memcheck runs its vkmorph (memcheck and ASan
+# cannot share a process), the host-memory test measures its vkmorph's peak (the memory a user
+# sees, not ASan's shadow and quarantine), and the frame-allocation test runs its
+# gpu_allocation_tests (its counting operator new cannot replace ASan's). tools/test.sh builds
+# both targets there. Empty: the build's own.
+set(VKMORPH_PLAIN_BUILD "" CACHE PATH "An unsanitized build tree for a sanitized build's tests")
+if(VKMORPH_PLAIN_BUILD)
+    set(VKMORPH_PLAIN_VKMORPH ${VKMORPH_PLAIN_BUILD}/vkmorph)
+else()
+    set(VKMORPH_PLAIN_VKMORPH "")
+endif()
 
 # The headers nearly every test includes, parsed once per test executable instead of once per
 # source file: in clang builds, where the suite's tests are built (build-san/). GCC 12 at -O2
@@ -54,6 +61,10 @@ function(vkmorph_test name)
     target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
     set(groups ${CMAKE_CURRENT_BINARY_DIR}/${name}_groups.cmake)
     string(REPLACE ";" "," labels "${T_LABELS}")
+    # Relinked (and so its groups rewritten) when the scripts that write them change too.
+    set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS
+        ${CMAKE_SOURCE_DIR}/tests/cmake/list_gtest_groups.cmake
+        ${CMAKE_SOURCE_DIR}/tests/cmake/gtest_skip_pattern.cmake)
     add_custom_command(TARGET ${name} POST_BUILD
         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${name}> -DOUT=${groups}
             -DGROUP_SIZE=${T_GROUP_SIZE} -DLABELS=${labels} -DTIMEOUT=${T_TIMEOUT}
@@ -86,12 +97,31 @@ vkmorph_test(io_tests
         io/gltf_meshes_test.cpp io/gltf_nodes_test.cpp io/gltf_animation_test.cpp
         io/gltf_materials_test.cpp io/texture_image_test.cpp io/obj_materials_test.cpp
         io/gltf_samples_test.cpp io/gltf_assets_weights_test.cpp io/gltf_assets_geometry_test.cpp io/gltf_validation_test.cpp io/plot_test.cpp
-        io/gltf_quantized_test.cpp
-    LIBS morph_io GIF::GIF LABELS io)
+        io/gltf_quantized_test.cpp io/writer_decode_test.cpp
+    LIBS morph_io GIF::GIF ZLIB::ZLIB LABELS io)
 # tools/gltf_writer.h: the glTF writer io/gltf_builder.h shares with the asset generator.
 target_include_directories(io_tests PRIVATE ${CMAKE_SOURCE_DIR})
+
+# The source tree's own rules (tools/check_layout.sh): CLI11 only under src/cli, no src file over
+# 700 lines, no option name in a message below the app. Reads the tree, runs anywhere.
+add_test(NAME layout.sourceRules
+    COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check_layout.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(layout.sourceRules PROPERTIES LABELS core TIMEOUT 30)
 
 add_subdirectory(gpu)
 add_subdirectory(cli)
 add_subdirectory(corpus)
 add_subdirectory(valgrind)
+
+# Every tests/mutations/*.patch has its header, changes the files it names, applies to the tree
+# exactly as tools/mutate.sh applies it (no fuzz), and names tests that exist in this build: a
+# patch whose code moved fails here, in the suite, rather than in the next mutation run.
+add_test(NAME mutations.patchesApply
+    COMMAND ${VKMORPH_BASH} ${CMAKE_SOURCE_DIR}/tools/mutate.sh --check ${CMAKE_BINARY_DIR})
+set_tests_properties(mutations.patchesApply PROPERTIES LABELS mutations TIMEOUT 60)
+
+# The pattern that turns a group whose every test was skipped into a CTest skip must not match a
+# group whose tests failed (a skip outranks the exit status).
+add_test(NAME groups.skipPatternMatchesOnlyAllSkipped
+    COMMAND ${CMAKE_COMMAND} -P ${CMAKE_SOURCE_DIR}/tests/cmake/check_gtest_skip_pattern.cmake)
+set_tests_properties(groups.skipPatternMatchesOnlyAllSkipped PROPERTIES LABELS core TIMEOUT 30)

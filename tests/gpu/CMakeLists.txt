@@ -2,6 +2,7 @@ vkmorph_test(gpu_tests
     SOURCES morph_paths_test.cpp golden_test.cpp gltf_gpu_test.cpp soak_test.cpp
         determinism_test.cpp validation_teardown_test.cpp planted_bug_test.cpp
         delta_storage_test.cpp extra_attributes_test.cpp shading_test.cpp material_render_test.cpp
+        store_limits_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 # tools/gltf_writer.h, through io/gltf_builder.h: the quantized glTF files of delta_storage_test.
 target_include_directories(gpu_tests PRIVATE ${CMAKE_SOURCE_DIR})
@@ -28,9 +29,19 @@ foreach(spv ${VKMORPH_SHADER_SPVS})
     set_tests_properties(spirv_val.${name} PROPERTIES LABELS shaders)
 endforeach()
 
-# Its own executable: it replaces the global operator new to count allocations.
-vkmorph_test(gpu_allocation_tests
-    SOURCES frame_allocation_test.cpp
-    LIBS morph_app LABELS gpu)
-# tools/morph_sheet_gltf.h: the glTF files the render command is run on.
-target_include_directories(gpu_allocation_tests PRIVATE ${CMAKE_SOURCE_DIR})
+# Its own executable: it replaces the global operator new to count allocations, which cannot be
+# done beside ASan's. An ASan build runs the unsanitized build's executable instead
+# (VKMORPH_PLAIN_BUILD, tests/CMakeLists.txt), as one test.
+if(VKMORPH_ADDRESS_SANITIZED AND VKMORPH_PLAIN_BUILD)
+    include(${CMAKE_SOURCE_DIR}/tests/cmake/gtest_skip_pattern.cmake)
+    set(plain_allocation_tests ${VKMORPH_PLAIN_BUILD}/tests/gpu/gpu_allocation_tests)
+    add_test(NAME FrameAllocationTest.unsanitized COMMAND ${plain_allocation_tests})
+    set_tests_properties(FrameAllocationTest.unsanitized PROPERTIES LABELS gpu TIMEOUT 600
+        SKIP_REGULAR_EXPRESSION "${VKMORPH_GTEST_ALL_SKIPPED}")
+else()
+    vkmorph_test(gpu_allocation_tests
+        SOURCES frame_allocation_test.cpp
+        LIBS morph_app LABELS gpu)
+    # tools/morph_sheet_gltf.h: the glTF files the render command is run on.
+    target_include_directories(gpu_allocation_tests PRIVATE ${CMAKE_SOURCE_DIR})
+endif()

@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "app/command_support.h"
-#include "app/commands.h"
+#include "app/render_command.h"
 #include "counting_allocator.h"
 #include "gpu/gpu_test_support.h"
 #include "gpu/random_mesh.h"
@@ -142,8 +142,8 @@ struct RenderAllocations {
 RenderAllocations renderAllocations(const std::filesystem::path& file, uint32_t frames,
                                     const std::filesystem::path& out) {
     app::RenderCommand command;
-    command.source.args.path = file.string();
-    command.source.args.frameCount = frames;
+    command.source.path = file.string();
+    command.source.frameCount = frames;
     command.width = 32;
     command.height = 32;
     command.multisample = false;
@@ -153,7 +153,7 @@ RenderAllocations renderAllocations(const std::filesystem::path& file, uint32_t 
     app::DeviceOptions device;
     device.validation = true;
     RenderAllocations result;
-    const std::unique_ptr<app::MorphSource> source = app::openSource(command.source.args);
+    const std::unique_ptr<app::MorphSource> source = app::openSource(command.source);
     EXPECT_TRUE(source && app::prepareOutput(command.out, true)) << file;
     if (!source) {
         return result;
