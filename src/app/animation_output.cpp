@@ -161,8 +161,15 @@ bool AnimationOutputs::addFrame(uint32_t frame, double time, Image image, std::s
         (mY4m && !y4mResult(*mY4m, mY4m->addFrame(image, error), error))) {
         return false;
     }
-    return !mCommand.writeFrames ||
-           mPngs.push(mDir / frameFileName(frame), std::move(image), error);
+    if (!mCommand.writeFrames) {
+        mReusable = std::move(image);
+        return true;
+    }
+    return mPngs.push(mDir / frameFileName(frame), std::move(image), error);
+}
+
+Image AnimationOutputs::reusableImage() {
+    return mCommand.writeFrames ? mPngs.takeWritten() : std::move(mReusable);
 }
 
 bool AnimationOutputs::finish(std::string* error) {

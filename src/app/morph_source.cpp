@@ -14,6 +14,7 @@
 #include "core/cpu_morph.h"
 #include "core/messages.h"
 #include "core/morph.h"
+#include "core/morph_framing.h"
 #include "core/skin.h"
 #include "core/timing.h"
 
@@ -309,7 +310,8 @@ std::optional<Camera> MorphSource::frameCamera(const FrameInput& input, float as
 }
 
 void MorphSource::forEachMorphedInstance(std::span<const double> times,
-                                         const MorphedInstanceVisitor& visit) const {
+                                         const MorphedInstanceVisitor& visit,
+                                         bool skinnedOnly) const {
     // A mesh of more than one tile gets a CpuMorph (tiled, on every core, bit-exact with
     // blendMorphTargets): its layout costs about one reference blend and each frame after that
     // a fraction of one, so framing an animation of a big mesh no longer blends it serially per
@@ -323,6 +325,9 @@ void MorphSource::forEachMorphedInstance(std::span<const double> times,
     for (double t : times) {
         const FrameInput input = frameAt(t);
         for (size_t i = 0; i < input.models.size() && i < mInstances.size(); ++i) {
+            if (skinnedOnly && !isSkinnedInstance(i)) {
+                continue;
+            }
             const MorphMesh& mesh = *mInstances[i];
             morphed.resize(mesh.vertexCount());
             const std::vector<float>& weights = input.weights[i];
@@ -375,15 +380,42 @@ Camera MorphSource::viewCamera(const ViewArgs& view, std::span<const double> tim
     }
     const ViewBasis basis = view.lookAt ? lookAtBasis(view.lookAt->first, view.lookAt->second)
                                         : orbitBasis(view.yawDegrees, view.pitchDegrees);
-    // Every vertex that is drawn, morphed at each frame's weights and skinned (bit-exact with
-    // the CPU reference) and carried by its instance's world matrix.
+    // Every vertex that is drawn, morphed at each frame's weights (bit-exact with the CPU
+    // reference), skinned where a skin moves it and carried by its instance's world matrix. The
+    // unskinned instances' points that cannot decide the fit are found once for the sequence
+    // and never morphed (core/morph_framing.h, whose bounds follow the morph alone); a skinned
+    // instance's vertices are all morphed and skinned, every frame.
     FramingPoints points(basis);
-    forEachMorphedInstance(times, [&](size_t, const glm::mat4& model,
-                                      std::span<const Vertex> morphed, std::span<const glm::mat4>) {
-        for (const Vertex& v : morphed) {
-            points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+    std::vector<size_t> unskinned;
+    std::vector<const MorphMesh*> unskinnedMeshes;
+    for (size_t i = 0; i < mInstances.size(); ++i) {
+        if (!isSkinnedInstance(i)) {
+            unskinned.push_back(i);
+            unskinnedMeshes.push_back(mInstances[i]);
         }
-    });
+    }
+    if (!unskinned.empty()) {
+        addMorphedFramingPoints(points, unskinnedMeshes, times.size(), [&](size_t frame) {
+            FrameInput input = frameAt(times[frame]);
+            MorphFrame subset;
+            for (size_t i : unskinned) {
+                subset.weights.push_back(std::move(input.weights[i]));
+                subset.models.push_back(input.models[i]);
+            }
+            return subset;
+        });
+    }
+    if (unskinned.size() < mInstances.size()) {
+        forEachMorphedInstance(
+            times,
+            [&](size_t, const glm::mat4& model, std::span<const Vertex> morphed,
+                std::span<const glm::mat4>) {
+                for (const Vertex& v : morphed) {
+                    points.add(glm::vec3(model * glm::vec4(v.position, 1.0f)));
+                }
+            },
+            /*skinnedOnly=*/true);
+    }
     if (view.lookAt) {
         return lookAtCamera(view.lookAt->first, points, view.fovDegrees, aspectRatio);
     }

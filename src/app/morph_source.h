@@ -212,11 +212,16 @@ protected:
 
 private:
     // visit(instance, model, morphed and skinned vertices, its joint matrices) for every instance
-    // at each of `times`, in order.
+    // (only the skinned ones with `skinnedOnly`) at each of `times`, in order.
     using MorphedInstanceVisitor = std::function<void(
         size_t, const glm::mat4&, std::span<const Vertex>, std::span<const glm::mat4>)>;
-    void forEachMorphedInstance(std::span<const double> times,
-                                const MorphedInstanceVisitor& visit) const;
+    void forEachMorphedInstance(std::span<const double> times, const MorphedInstanceVisitor& visit,
+                                bool skinnedOnly = false) const;
+    // Whether a skin moves instance i after its morph: its node has a skin and its mesh JOINTS_0.
+    bool isSkinnedInstance(size_t i) const {
+        return i < mInstanceJointCounts.size() && mInstanceJointCounts[i] > 0 &&
+               !mInstances[i]->skin.empty();
+    }
 
     InputKind mKind;
     std::string mPath;

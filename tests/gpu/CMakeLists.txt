@@ -34,12 +34,15 @@ endforeach()
 # done beside ASan's. An ASan build runs the unsanitized build's executable instead
 # (VKMORPH_PLAIN_BUILD, tests/CMakeLists.txt), as one test.
 if(VKMORPH_ADDRESS_SANITIZED AND VKMORPH_PLAIN_BUILD)
+    include(${CMAKE_SOURCE_DIR}/tests/cmake/gtest_skip_pattern.cmake)
     set(plain_allocation_tests ${VKMORPH_PLAIN_BUILD}/tests/gpu/gpu_allocation_tests)
     add_test(NAME FrameAllocationTest.unsanitized COMMAND ${plain_allocation_tests})
     set_tests_properties(FrameAllocationTest.unsanitized PROPERTIES LABELS gpu TIMEOUT 600
-        SKIP_REGULAR_EXPRESSION "\\[  PASSED  \\] 0 tests")
+        SKIP_REGULAR_EXPRESSION "${VKMORPH_GTEST_ALL_SKIPPED}")
 else()
     vkmorph_test(gpu_allocation_tests
         SOURCES frame_allocation_test.cpp
-        LIBS morph_render LABELS gpu)
+        LIBS morph_app LABELS gpu)
+    # tools/morph_sheet_gltf.h: the glTF files the render command is run on.
+    target_include_directories(gpu_allocation_tests PRIVATE ${CMAKE_SOURCE_DIR})
 endif()
