@@ -308,11 +308,6 @@ target_link_libraries(vkmorph_make_morph_sheet PRIVATE morph_io)
 target_include_directories(vkmorph_make_morph_sheet PRIVATE ${CMAKE_SOURCE_DIR})
 # The bad-input corpus generator: its output is committed in tests/corpus/, and the ctest
 # corpus.generatorReproducesCommittedFiles checks that it still writes exactly those files.
-# The 10^6-vertex glTF of docs/PERFORMANCE.md's bench FILE runs (tools/make_bench_gltf.cpp).
-add_executable(vkmorph_make_bench_gltf tools/make_bench_gltf.cpp)
-target_compile_options(vkmorph_make_bench_gltf PRIVATE ${VKMORPH_WARNINGS})
-target_link_libraries(vkmorph_make_bench_gltf PRIVATE morph_io nlohmann_json::nlohmann_json)
-target_include_directories(vkmorph_make_bench_gltf PRIVATE ${CMAKE_SOURCE_DIR})
 add_executable(vkmorph_make_corpus tools/make_corpus.cpp)
 target_compile_options(vkmorph_make_corpus PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph_make_corpus PRIVATE morph_io nlohmann_json::nlohmann_json)
