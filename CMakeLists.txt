@@ -127,7 +127,8 @@ vkmorph_library(morph_core
     src/core/animation.cpp
     src/core/transform_track.cpp
     src/core/scene.cpp
-    src/core/asset.cpp)
+    src/core/asset.cpp
+    src/core/tone_map.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(morph_core PUBLIC glm::glm PRIVATE Threads::Threads)
 # CpuMorph must equal the reference bit for bit, so both must round every w * d before adding it:
@@ -211,6 +212,8 @@ vkmorph_library(morph_app
     src/app/command_support.cpp
     src/app/animation_output.cpp
     src/app/progress.cpp
+    src/app/interrupt.cpp
+    src/app/empty_frame.cpp
     src/app/render_command.cpp
     src/app/export_command.cpp
     src/app/plan_command.cpp
@@ -263,6 +266,39 @@ target_link_libraries(morph_app PUBLIC morph_view)
 add_executable(vkmorph src/app/main.cpp)
 target_compile_options(vkmorph PRIVATE ${VKMORPH_WARNINGS})
 target_link_libraries(vkmorph PRIVATE morph_app)
+
+# ---------------------------------------------------------------------------------------------
+# Installing: `cmake --install build --prefix DIR` puts vkmorph in DIR/bin and its man page in
+# DIR/share/man/man1. The program needs nothing from the source tree at run time (its shaders
+# are embedded), so the installed copy runs from any folder. `cpack -G DEB` (in build/) packs
+# the same files into a Debian package whose dependencies dpkg-shlibdeps reads off the binary.
+include(GNUInstallDirs)
+set(VKMORPH_MAN_PAGE ${CMAKE_BINARY_DIR}/vkmorph.1)
+add_custom_command(OUTPUT ${VKMORPH_MAN_PAGE}
+    COMMAND ${CMAKE_COMMAND} -DVKMORPH=$<TARGET_FILE:vkmorph> -DOUTPUT=${VKMORPH_MAN_PAGE}
+        -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/make_man_page.cmake
+    DEPENDS vkmorph ${CMAKE_SOURCE_DIR}/cmake/make_man_page.cmake
+    COMMENT "Writing the vkmorph(1) man page from the help texts")
+add_custom_target(vkmorph_man_page ALL DEPENDS ${VKMORPH_MAN_PAGE})
+# Installing copies what is built; it never builds (so a test may install the tree it runs in).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+install(TARGETS vkmorph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${VKMORPH_MAN_PAGE} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES README.md docs/USAGE.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+set(CPACK_PACKAGE_NAME vkmorph)
+set(CPACK_PACKAGE_VENDOR "vkmorph")
+set(CPACK_PACKAGE_CONTACT "vkmorph maintainers <vkmorph@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Blend-shape morphing renderer on Vulkan: renders, exports and benchmarks morph targets")
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# A Vulkan driver: lavapipe (in mesa-vulkan-drivers) runs it on any machine; a GPU's own driver
+# does as well, so it is recommended, not required.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "mesa-vulkan-drivers")
+set(CPACK_STRIP_FILES ON)
+set(CPACK_GENERATOR DEB)
+include(CPack)
 
 # The asset generators: their committed output lives in assets/ (see tools/make_assets.cpp and
 # tools/make_gltf_assets.cpp).

@@ -4,6 +4,7 @@
 // mesh without materials, in the classic single colour. Either way a change of shape shows as a
 // change of shading.
 #include "morph_common.glsl"
+#include "tone_map.glsl"
 
 layout(location = 0) in vec3 inWorldPosition;
 layout(location = 1) in vec3 inWorldNormal;
@@ -131,6 +132,7 @@ void main() {
             shaded.a = 1.0;
         }
     }
-    // The target is UNORM, so apply the display gamma here.
-    outColor = vec4(pow(clamp(shaded.rgb, 0.0, 1.0), vec3(1.0 / 2.2)), clamp(shaded.a, 0.0, 1.0));
+    // Exposure and tone map (--tone-map, --exposure), then the display gamma, since the target
+    // is UNORM: glTF-Sample-Viewer's order.
+    outColor = vec4(pow(toneMap(shaded.rgb), vec3(1.0 / 2.2)), clamp(shaded.a, 0.0, 1.0));
 }

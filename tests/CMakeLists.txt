@@ -29,6 +29,7 @@ vkmorph_test(core_tests
         core/easing_test.cpp core/animation_test.cpp core/curve_test.cpp
         core/transform_track_test.cpp core/scene_test.cpp core/asset_test.cpp
         core/bench_mesh_test.cpp core/delta_format_test.cpp core/messages_test.cpp
+        core/tone_map_test.cpp
     LIBS morph_core LABELS core)
 
 vkmorph_test(io_tests

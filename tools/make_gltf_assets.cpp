@@ -1,7 +1,7 @@
 // vkmorph_make_gltf_assets OUTPUT_DIR: writes the small glTF 2.0 test assets committed in
 // assets/gltf/, each aimed at one part of the loader and of evaluateAsset: sparse targets,
 // weight animations, node weights and transforms, many targets, KHR_mesh_quantization, strips,
-// fans and points with an external buffer, and a GLB hierarchy.
+// fans and points with an external buffer, a GLB hierarchy, and a white morphing sphere.
 //
 // The output must be byte-identical on every run, so that regenerating never produces a spurious
 // diff: no randomness, geometry built in double from exact operations and converted to float
@@ -774,6 +774,92 @@ OutputFile makeHierarchy() {
     return {"hierarchy.glb", morph::gltf_writer::glb(root.dump(2), bin)};
 }
 
+// h. A white sphere that morphs: a UV sphere of radius 1 (kSphereRings x kSphereSegments quads,
+// the poles' quads one triangle each, counter-clockwise seen from outside) with normals equal to
+// its positions, one target "stretch" that scales y by 1.5 (POSITION (0, 0.5 y, 0), NORMAL the
+// ellipsoid's normal (x, y / 2.25, z) normalized, less the sphere's), and an animation
+// "stretch" (LINEAR, weights 0, 1, 0 at 0, 1, 2 s). Its one material is white, dielectric and
+// half rough, the case that a plain clamp to [0, 1] blows out under the key light: the README's
+// tone-map picture and the tone-map tests draw it.
+constexpr int kSphereRings = 16;
+constexpr int kSphereSegments = 32;
+
+OutputFile makeWhiteSphere() {
+    Builder builder;
+    Json root = makeRoot();
+    constexpr double kPi = 3.14159265358979323846;
+    std::vector<double> positions;
+    std::vector<double> normals;
+    std::vector<double> positionDeltas;
+    std::vector<double> normalDeltas;
+    for (int j = 0; j <= kSphereRings; ++j) {
+        const double theta = kPi * j / kSphereRings;  // from +Y down to -Y
+        for (int i = 0; i <= kSphereSegments; ++i) {
+            const double phi = 2.0 * kPi * i / kSphereSegments;
+            const double x = std::sin(theta) * std::cos(phi);
+            const double y = std::cos(theta);
+            const double z = -std::sin(theta) * std::sin(phi);
+            positions.insert(positions.end(), {x, y, z});
+            normals.insert(normals.end(), {x, y, z});
+            positionDeltas.insert(positionDeltas.end(), {0.0, 0.5 * y, 0.0});
+            const double ny = y / 2.25;
+            const double length = std::sqrt(x * x + ny * ny + z * z);
+            normalDeltas.insert(normalDeltas.end(),
+                                {x / length - x, ny / length - y, z / length - z});
+        }
+    }
+    // Vertex (j, i) is j * (segments + 1) + i; with phi growing towards -Z, (a, c, b) and
+    // (b, c, d) wind counter-clockwise seen from outside.
+    std::vector<double> indices;
+    const int row = kSphereSegments + 1;
+    for (int j = 0; j < kSphereRings; ++j) {
+        for (int i = 0; i < kSphereSegments; ++i) {
+            const int a = j * row + i;
+            const int b = a + 1;
+            const int c = a + row;
+            const int d = c + 1;
+            if (j != 0) {
+                indices.insert(indices.end(), {double(a), double(c), double(b)});
+            }
+            if (j + 1 != kSphereRings) {
+                indices.insert(indices.end(), {double(b), double(c), double(d)});
+            }
+        }
+    }
+    Json primitive;
+    primitive["attributes"]["POSITION"] =
+        builder.addDense(positions, kFloat, "VEC3", kArrayBuffer, false, true);
+    primitive["attributes"]["NORMAL"] = builder.addDense(normals, kFloat, "VEC3", kArrayBuffer);
+    primitive["indices"] = builder.addDense(indices, kUnsignedShort, "SCALAR", kElementArrayBuffer);
+    primitive["material"] = 0;
+    primitive["targets"] = Json::array(
+        {{{"POSITION", builder.addDense(positionDeltas, kFloat, "VEC3", kArrayBuffer, false, true)},
+          {"NORMAL", builder.addDense(normalDeltas, kFloat, "VEC3", kArrayBuffer)}}});
+
+    const int input = builder.addDense({0.0, 1.0, 2.0}, kFloat, "SCALAR", kNoTarget, false, true);
+    const int output = builder.addDense({0.0, 1.0, 0.0}, kFloat, "SCALAR", kNoTarget);
+    Json animation;
+    animation["name"] = "stretch";
+    animation["channels"] = Json::array({weightsChannel(0, 0)});
+    animation["samplers"] = Json::array({sampler(input, "LINEAR", output)});
+
+    Json mesh;
+    mesh["name"] = "white_sphere";
+    mesh["primitives"] = Json::array({std::move(primitive)});
+    mesh["extras"]["targetNames"] = {"stretch"};
+    root["materials"] = Json::array({{{"name", "white"},
+                                      {"pbrMetallicRoughness",
+                                       {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}},
+                                        {"metallicFactor", 0.0},
+                                        {"roughnessFactor", 0.5}}}}});
+    root["scene"] = 0;
+    root["scenes"] = oneScene({0});
+    root["nodes"] = Json::array({{{"name", "white_sphere"}, {"mesh", 0}}});
+    root["meshes"] = Json::array({std::move(mesh)});
+    root["animations"] = Json::array({std::move(animation)});
+    return {"white_sphere.gltf", builder.finishEmbedded(root)};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -782,7 +868,7 @@ int main(int argc, char** argv) {
                      "usage: vkmorph_make_gltf_assets OUTPUT_DIR\n"
                      "writes the glTF test assets (sparse_targets.gltf, weights_animation.gltf,\n"
                      "node_weights.gltf, targets_1024.gltf, quantized.gltf, strips_fans.gltf\n"
-                     "with strips_fans.bin, hierarchy.glb)\n");
+                     "with strips_fans.bin, hierarchy.glb, white_sphere.gltf)\n");
         return 2;
     }
     const std::filesystem::path outputDir = argv[1];
@@ -804,6 +890,7 @@ int main(int argc, char** argv) {
         files.push_back(std::move(file));
     }
     files.push_back(makeHierarchy());
+    files.push_back(makeWhiteSphere());
 
     for (const OutputFile& file : files) {
         const std::filesystem::path path = outputDir / file.name;

@@ -25,9 +25,10 @@
 
 // Descriptor set 1: the material of the range being drawn (mesh.frag), one set per material.
 #define MORPH_SET_MATERIAL 1
-#define MORPH_MATERIAL_BINDING_FACTORS 0     // uniform: MaterialBlock (render::MaterialUniforms)
-#define MORPH_MATERIAL_BINDING_BASE_COLOR 1  // combined image sampler: the base-colour texture
-                                             // (sRGB), a 1x1 white one where there is none
+#define MORPH_MATERIAL_BINDING_FACTORS 0  // uniform: MaterialBlock (render::MaterialUniforms)
+#define MORPH_MATERIAL_BINDING_BASE_COLOR \
+    1  // combined image sampler: the base-colour texture
+       // (sRGB), a 1x1 white one where there is none
 
 // MaterialBlock.modes.x: how mesh.frag shades and what it does with alpha. CLASSIC is the look
 // of a mesh without materials (and of --no-materials): one fixed colour, both sides lit.
@@ -100,6 +101,13 @@
 // weights view's top of scale.
 #define MORPH_SPEC_SHADING 1
 #define MORPH_SPEC_DISPLACEMENT_SCALE 2
+// mesh.frag's tone map (shared/tone_map.glsl; morph::ToneMap's order) and the exposure's linear
+// scale 2^EV.
+#define MORPH_SPEC_TONE_MAP 3
+#define MORPH_SPEC_EXPOSURE 4
+#define MORPH_TONE_MAP_NEUTRAL 0u
+#define MORPH_TONE_MAP_ACES 1u
+#define MORPH_TONE_MAP_NONE 2u
 #define MORPH_SHADING_NORMALS 1u
 #define MORPH_SHADING_WIREFRAME 2u
 #define MORPH_SHADING_UV 3u

@@ -167,6 +167,43 @@ bool AnimationOutputs::finish(std::string* error) {
     return (!mGif || mGif->finish(error)) && (!mY4m || mY4m->finish(error));
 }
 
+bool AnimationOutputs::finishFrames(std::string* error) {
+    return mPngs.finish(error);
+}
+
+std::string AnimationOutputs::keptSummary(uint32_t end) const {
+    std::string text = "no frame was written";
+    if (!mCommand.writeFrames) {
+        text = "no frame files (--no-frames)";
+    } else if (end > mSpan.first) {
+        text = "kept frames " + std::to_string(mSpan.first) + ".." + std::to_string(end - 1) +
+               " (" + std::to_string(end - mSpan.first) + " of " +
+               std::to_string(mSpan.end - mSpan.first) + ") in " + mDir.string() +
+               " (--frame-range " + std::to_string(end) + ":" + std::to_string(mSpan.end) +
+               " renders the rest)";
+    }
+    if (mY4m && mY4m->toStandardOutput()) {
+        text += "; the y4m stream ends after its last whole frame";
+    }
+    std::vector<std::string> dropped;
+    if (mGif) {
+        dropped.push_back(mCommand.gifPath);
+    }
+    if (mY4m && !mY4m->toStandardOutput()) {
+        dropped.push_back(mCommand.y4mPath);
+    }
+    if (mSpan.whole()) {
+        dropped.push_back("the contact sheet");
+    }
+    if (!mCommand.pushLog.empty()) {
+        dropped.push_back(mCommand.pushLog);
+    }
+    for (size_t i = 0; i < dropped.size(); ++i) {
+        text += (i == 0 ? "; not written: " : ", ") + dropped[i];
+    }
+    return text;
+}
+
 std::string AnimationOutputs::summary() const {
     std::vector<std::string> parts;
     if (mCommand.writeFrames) {

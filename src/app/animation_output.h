@@ -59,6 +59,13 @@ public:
     // What was written, for the summary line: "240 frames and out/contact_sheet.png", ...
     std::string summary() const;
 
+    // After an interrupt: waits for the frames already handed to the encoders (each file is
+    // whole, io/png_write_queue.h) and writes nothing else. False with *error on a failed write.
+    bool finishFrames(std::string* error);
+    // The interrupt's line when frames first..end-1 were drawn: "kept frames 0..41 (42 of 3000)
+    // in out/; not written: a.gif, the contact sheet".
+    std::string keptSummary(uint32_t end) const;
+
 private:
     const RenderCommand& mCommand;
     FrameSpan mSpan;

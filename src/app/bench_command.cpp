@@ -36,6 +36,7 @@
 
 #include "app/command_support.h"
 #include "app/commands.h"
+#include "app/interrupt.h"
 #include "app/progress.h"
 #include "app/stream_bandwidth.h"
 #include "core/bench_mesh.h"
@@ -305,7 +306,8 @@ Timings measure(render::MorphRenderer& renderer, MorphPath path,
     std::vector<double> wall;
     morph.reserve(repeat);
     wall.reserve(repeat);
-    for (uint32_t i = 0; i < kWarmupFrames + repeat; ++i) {
+    // An interrupt ends the measurement at the next frame; runBench then writes nothing.
+    for (uint32_t i = 0; i < kWarmupFrames + repeat && !interrupted(); ++i) {
         const auto start = std::chrono::steady_clock::now();
         renderer.renderFrame(frames[i % frames.size()], image);
         const double wallMs =
@@ -315,6 +317,9 @@ Timings measure(render::MorphRenderer& renderer, MorphPath path,
             wall.push_back(wallMs);
             morph.push_back(morphMs(path, renderer.lastFrameTimings(), wallMs));
         }
+    }
+    if (wall.empty()) {
+        return {};  // interrupted before a measured frame
     }
     return {median(morph), percentile(morph, 0.95), median(wall)};
 }
@@ -1104,6 +1109,10 @@ int runBench(const DeviceOptions& device, const BenchCommand& command) {
         runGenerated(run);
     } else {
         exitCode = runFile(run);
+    }
+    if (interrupted()) {
+        return closeSession(session, reportInterrupt("no results written (a partial sweep is no "
+                                                     "measurement)"));
     }
     if (exitCode == kExitOk) {
         fillSpeedups(run.records);

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
+#include "app/interrupt.h"
 #include "core/messages.h"
 #include "vk/check.h"
 
@@ -270,14 +271,22 @@ int runCommandLine(int argc, char** argv) {
 }  // namespace
 
 int runCli(int argc, char** argv) {
+    installInterruptHandlers();
+    int exitCode = kExitFailure;
     try {
-        return runCommandLine(argc, argv);
+        exitCode = runCommandLine(argc, argv);
     } catch (const vk::FatalError& e) {
         // By now the unwinding has destroyed every Vulkan object (see vk/check.h).
         std::fflush(stdout);
         printError(e.what());
-        return kExitFailure;
     }
+    if (interrupted() && !interruptReported()) {
+        // A command that does not stop part way (export, info, plan, diff) ran to its end.
+        return reportInterrupt(exitCode == kExitOk
+                                   ? "the command had finished; what it wrote is complete"
+                                   : "the command had stopped");
+    }
+    return exitCode;
 }
 
 }  // namespace morph::app

@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 
 #include "app/animation_output.h"
+#include "app/empty_frame.h"
+#include "app/interrupt.h"
 #include "app/progress.h"
 #include "core/morph.h"
 #include "io/atomic_file.h"
@@ -260,10 +262,72 @@ Image renderInput(const Session& session, const FrameInput& input) {
     return session.renderer->renderFrame(frames);
 }
 
+namespace {
+
+// Frames that drew no pixel of the model, reported once (app/empty_frame.h).
+class EmptyFrames {
+public:
+    EmptyFrames(const RenderCommand& command, const MorphSource& source)
+        : mCommand(command), mSource(source) {}
+
+    // False (the error printed) when --strict makes an empty frame an error.
+    bool check(const Image& image, uint32_t frame, const FrameInput& input, const Camera& camera) {
+        if (!drawsNothing(image, mCommand.view.background)) {
+            return true;
+        }
+        if (mCount++ == 0) {
+            mFirst = frame;
+            mFirstTime = input.time;
+            mCause = emptyFrameCause(mSource, input, camera, mCommand.materials);
+        }
+        mLast = frame;
+        if (mCommand.source.args.limits.gltf.strict) {
+            printError(mSource.path() + ": " + what(1) + " (--strict)");
+            return false;
+        }
+        return true;
+    }
+
+    // The one warning, when some frame drew nothing.
+    void warn(uint32_t drawn) const {
+        if (mCount > 0) {
+            std::fprintf(stderr, "vkmorph: warning: %s: %s\n", mSource.path().c_str(),
+                         what(drawn).c_str());
+        }
+    }
+
+private:
+    std::string what(uint32_t drawn) const {
+        char time[48];
+        std::snprintf(time, sizeof(time), "t = %.6g s", mFirstTime);
+        std::string frames;
+        if (!mCommand.source.args.frameCount) {
+            frames = "the still (" + std::string(time) + ")";
+        } else if (mCount == 1) {
+            frames = "frame " + std::to_string(mFirst) + " (" + time + ")";
+        } else {
+            frames = std::to_string(mCount) + " of " + std::to_string(drawn) + " frames (" +
+                     std::to_string(mFirst) + ".." + std::to_string(mLast) + ", the first at " +
+                     time + ")";
+        }
+        return frames + " drew no pixel of the model: " + mCause;
+    }
+
+    const RenderCommand& mCommand;
+    const MorphSource& mSource;
+    uint32_t mCount = 0;
+    uint32_t mFirst = 0;
+    uint32_t mLast = 0;
+    double mFirstTime = 0.0;
+    std::string mCause;
+};
+
+}  // namespace
+
 // Renders the frames of command.out's span (all frameCount without --frame-range): frames,
 // contact sheet, animated outputs, push log.
 int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
-                    uint32_t frameCount) {
+                    uint32_t frameCount, const Camera& framedCamera) {
     std::string error;
     const FrameSpan span = frameSpan(command, frameCount);
     AnimationOutputs outputs(command, span, playbackRate(command, source, frameCount));
@@ -274,13 +338,21 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
     PushLog pushLog(command.pushLog);
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     ProgressLine progress("render", span.end - span.first, command.quiet);
-    for (uint32_t frame = span.first; frame < span.end; ++frame) {
+    EmptyFrames empty(command, source);
+    Camera camera = framedCamera;
+    uint32_t frame = span.first;
+    for (; frame < span.end && !interrupted(); ++frame) {
         const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
         // An animated --gltf-camera node moves the camera with the frame.
-        if (const std::optional<Camera> camera = source.frameCamera(input, aspect)) {
-            session.renderer->setCamera(*camera);
+        if (const std::optional<Camera> nodeCamera = source.frameCamera(input, aspect)) {
+            camera = *nodeCamera;
+            session.renderer->setCamera(camera);
         }
         Image image = renderInput(session, input);
+        if (!empty.check(image, frame, input, camera)) {
+            progress.finish();
+            return kExitUsage;
+        }
         pushLog.add(frame, input.time, session.renderer->lastPushConstants());
         if (!outputs.addFrame(frame, input.time, std::move(image), &error)) {
             printError(error);
@@ -289,10 +361,20 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
         progress.advance(1);
     }
     progress.finish();
+    if (frame < span.end) {
+        // Interrupted: the frames handed to the encoders are written in full; the GIF and y4m
+        // files, incomplete, are removed with their temporary names when `outputs` goes.
+        if (!outputs.finishFrames(&error)) {
+            printError(error);
+            return kExitFailure;
+        }
+        return reportInterrupt(outputs.keptSummary(frame));
+    }
     if (!outputs.finish(&error) || !pushLog.finish(&error)) {
         printError(error);
         return kExitFailure;
     }
+    empty.warn(span.end - span.first);
     if (!command.quiet) {
         // With the video on standard output, the summary goes beside the progress line.
         std::fprintf(command.y4mPath == "-" ? stderr : stdout,
@@ -304,9 +386,18 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
     return kExitOk;
 }
 
-int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input) {
+int renderStill(const Session& session, const RenderCommand& command, const MorphSource& source,
+                const FrameInput& input, const Camera& camera) {
     std::string error;
     const Image image = renderInput(session, input);
+    if (interrupted()) {
+        return reportInterrupt("the still was dropped; " + command.out + " not written");
+    }
+    EmptyFrames empty(command, source);
+    if (!empty.check(image, 0, input, camera)) {
+        return kExitUsage;
+    }
+    empty.warn(1);
     PushLog pushLog(command.pushLog);
     pushLog.add(0, input.time, session.renderer->lastPushConstants());
     if (!io::writePng(command.out, image, &error, command.pngCompression) ||

@@ -72,12 +72,16 @@ void prepareShading(const MorphSource& source, std::span<const double> times,
 // For `export`, which draws nothing a person sees: the smallest target keeps the set-up cheap.
 render::RendererOptions exportRendererOptions(render::MorphPath path);
 
-// Renders frameCount frames of the source into command.out (frames, contact sheet, push log).
-// Both return the exit status before the verdict of closeSession.
+// Renders frameCount frames of the source into command.out (frames, contact sheet, push log),
+// through `camera` (or the source's frameCamera where it has one). Frames that draw no pixel
+// of the model get one warning naming the likely cause (app/empty_frame.h); with --strict the
+// first is an error. Both return the exit status before the verdict of closeSession.
 int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
-                    uint32_t frameCount);
+                    uint32_t frameCount, const Camera& camera);
 
-// Renders one still into command.out (a .png file), plus the push log.
-int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input);
+// Renders one still into command.out (a .png file), plus the push log; an empty still is
+// reported as renderAnimation reports an empty frame.
+int renderStill(const Session& session, const RenderCommand& command, const MorphSource& source,
+                const FrameInput& input, const Camera& camera);
 
 }  // namespace morph::app

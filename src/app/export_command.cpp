@@ -92,11 +92,8 @@ bool ExportCommand::finish(std::string* error) {
 
 int runExport(const DeviceOptions& device, const ExportCommand& command) {
     const SourceArgs& args = command.source.args;
-    if (!args.time && !args.weights) {
-        printError("export " + args.path + " needs --time T or --weights w1,.. (the pose)");
-        return kExitUsage;
-    }
     const std::unique_ptr<MorphSource> source = openSource(args);
+    // Without --time: the pose at the start of the input's time range, as `render` draws it.
     const double time = source ? args.time.value_or(source->startTime()) : 0.0;
     if (!source || !requireDrawable(*source) || !source->framesStayFinite({&time, 1})) {
         return kExitUsage;

@@ -15,7 +15,19 @@ namespace morph::app {
 
 namespace {
 
-// Resolves --animation N|NAME; empty picks the first animation (what viewers play), or none.
+// "'walk', 'run', animation 2": the names --animation takes, as info lists them.
+std::string animationList(const Asset& asset) {
+    std::string list;
+    for (size_t a = 0; a < asset.animations.size(); ++a) {
+        const std::string& name = asset.animations[a].name;
+        list += (a == 0 ? "" : ", ") +
+                (name.empty() ? "animation " + std::to_string(a) : "'" + name + "'");
+    }
+    return list;
+}
+
+// Resolves --animation N|NAME|all; empty picks the first animation (what viewers play), or none.
+// A file's own animation named "all" is chosen by that name, as before the keyword existed.
 bool resolveAnimation(const Asset& asset, const std::string& path, const std::string& spec,
                       int* index) {
     if (spec.empty()) {
@@ -39,7 +51,22 @@ bool resolveAnimation(const Asset& asset, const std::string& path, const std::st
             return true;
         }
     }
-    printError(path + ": no animation named '" + spec + "'");
+    if (spec == kAllAnimationsName) {
+        if (asset.animations.empty()) {
+            printError(path + ": --animation all: the glTF asset has no animations");
+            return false;
+        }
+        *index = kAllAnimations;
+        return true;
+    }
+    if (asset.animations.empty()) {
+        printError(path + ": no animation named '" + spec + "': the glTF asset has no animations");
+        return false;
+    }
+    printError(path + ": no animation named '" + spec + "'; the asset has " +
+               std::to_string(asset.animations.size()) + ": " + animationList(asset) +
+               " (give a name, an index 0.." + std::to_string(asset.animations.size() - 1) +
+               ", or all)");
     return false;
 }
 
@@ -122,10 +149,10 @@ public:
             mAnimationNames.push_back(name.empty() ? "animation " + std::to_string(a) : name);
         }
         mAnimationIndex = mPose.animation;
-        if (mPose.animation >= 0) {
-            const AssetAnimation& animation = mAsset.animations[mPose.animation];
-            mStartTime = animation.startTime();
-            mDuration = animation.endTime() - animation.startTime();
+        if (mPose.animation != -1) {
+            const AnimationRange range = animationRange(mAsset, mPose.animation);
+            mStartTime = range.start;
+            mDuration = range.end - range.start;
         }
         mLoop = mPose.loop;
         finishInstances();
@@ -244,7 +271,9 @@ std::vector<std::string> GltfSource::describeLines() const {
                                   animation.endTime(),
                                   animation.endTime() - animation.startTime()) +
                         std::to_string(animation.channels.size()) + " channel(s)" +
-                        (static_cast<int>(a) == mPose.animation ? " (selected)" : ""));
+                        (static_cast<int>(a) == mPose.animation || mPose.animation == kAllAnimations
+                             ? " (selected)"
+                             : ""));
         for (const AnimationChannel& channel : animation.channels) {
             const AnimationSampler& sampler = animation.samplers[channel.sampler];
             lines.push_back("  node " + std::to_string(channel.node) + " " +
@@ -299,9 +328,7 @@ std::unique_ptr<MorphSource> openGltf(const SourceArgs& args, bool withAnimation
     if (withAnimation && !resolveAnimation(*asset, args.path, args.animation, &pose.animation)) {
         return nullptr;
     }
-    if (pose.animation >= 0) {
-        pose.time = asset->animations[pose.animation].startTime();
-    }
+    pose.time = animationRange(*asset, pose.animation).start;
     std::vector<CameraItem> cameras;
     std::optional<std::vector<DrawItem>> items = evaluateAsset(*asset, pose, &error, &cameras);
     if (!items) {

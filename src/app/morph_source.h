@@ -29,6 +29,9 @@ using io::InputLimits;
 
 enum class InputKind { Obj, Scene, Gltf };
 
+// --animation all: every animation of a glTF asset at once (core/asset.h, kAllAnimations).
+inline constexpr const char* kAllAnimationsName = "all";
+
 // "OBJ pose set", "scene file", "glTF asset": how messages name a kind.
 const char* describe(InputKind kind);
 
@@ -109,8 +112,8 @@ public:
     // Names of the targets where the input has them (OBJ file names, glTF targetNames).
     const std::vector<std::string>& targetNames() const { return mTargetNames; }
     // The animations the input offers to choose from (glTF: each by name, or "animation N"
-    // where it has none), and the index of the one that plays (-1: none); empty for the kinds
-    // that have one timeline.
+    // where it has none), and the index of the one that plays (-1: none; kAllAnimations: every
+    // one, --animation all); empty for the kinds that have one timeline.
     const std::vector<std::string>& animationNames() const { return mAnimationNames; }
     int animationIndex() const { return mAnimationIndex; }
 

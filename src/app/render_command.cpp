@@ -188,15 +188,12 @@ bool RenderCommand::finish(std::string* error) {
 int runRender(const DeviceOptions& device, const RenderCommand& command) {
     const SourceArgs& args = command.source.args;
     const bool animation = args.frameCount.has_value();
-    if (!animation && !args.time && !args.weights) {
-        printError("render " + args.path +
-                   " needs --time T or --weights w1,.. (a still), or --frames N (an animation)");
-        return kExitUsage;
-    }
     const std::unique_ptr<MorphSource> source = openSource(args);
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
+    // A still without --time is the pose at the start of the input's time range: the file's own
+    // weights for a glTF without animation, the neutral for an OBJ without targets.
     const double stillTime = args.time.value_or(source->startTime());
     const std::vector<double> times =
         animation ? source->frameTimes(*args.frameCount) : std::vector<double>{stillTime};
@@ -214,9 +211,11 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     }
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     // Framed once on every frame that is drawn.
-    session->renderer->setCamera(source->viewCamera(command.view.view, times, aspect));
-    const int exitCode = animation ? renderAnimation(*session, command, *source, *args.frameCount)
-                                   : renderStill(*session, command, source->frameAt(stillTime));
+    const Camera camera = source->viewCamera(command.view.view, times, aspect);
+    session->renderer->setCamera(camera);
+    const int exitCode =
+        animation ? renderAnimation(*session, command, *source, *args.frameCount, camera)
+                  : renderStill(*session, command, *source, source->frameAt(stillTime), camera);
     return closeSession(session, exitCode);
 }
 

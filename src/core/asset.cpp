@@ -101,18 +101,10 @@ std::string meshLabel(const AssetMesh& mesh, int index) {
     return mesh.name.empty() ? std::to_string(index) : "'" + mesh.name + "'";
 }
 
-void applyAnimation(const Asset& asset, int animationIndex, const AssetPose& pose,
+// Every channel of one animation at time t (already wrapped for a loop).
+void applyAnimation(const Asset& asset, int animationIndex, double t,
                     std::vector<NodePose>& nodes) {
     const AssetAnimation& animation = asset.animations[static_cast<size_t>(animationIndex)];
-    double t = pose.time;
-    const double start = animation.startTime();
-    const double end = animation.endTime();
-    const double duration = end - start;
-    if (pose.loop && duration > 0.0) {
-        // t and t + duration are the same instant, so the last key's value and the first key's
-        // meet without a jump when the file repeats them (core/timing.h).
-        t = wrapLoopTime(t, start, duration);
-    }
     std::vector<float> values;
     for (size_t c = 0; c < animation.channels.size(); ++c) {
         const AnimationChannel& channel = animation.channels[c];
@@ -224,6 +216,23 @@ double AssetAnimation::endTime() const {
     return end;
 }
 
+AnimationRange animationRange(const Asset& asset, int animation) {
+    if (animation >= 0) {
+        const AssetAnimation& one = asset.animations[static_cast<size_t>(animation)];
+        return {one.startTime(), one.endTime()};
+    }
+    AnimationRange range;
+    if (animation == kAllAnimations) {
+        for (size_t a = 0; a < asset.animations.size(); ++a) {
+            const double start = asset.animations[a].startTime();
+            const double end = asset.animations[a].endTime();
+            range.start = a == 0 ? start : std::min(range.start, start);
+            range.end = a == 0 ? end : std::max(range.end, end);
+        }
+    }
+    return range;
+}
+
 void sampleAnimation(const AnimationSampler& sampler, double t, bool rotation, float* out) {
     const uint32_t c = sampler.components;
     rotation = rotation && c == 4;
@@ -320,7 +329,7 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
         fail(error, outOfRange("scene", sceneIndex, asset.scenes.size()));
         return std::nullopt;
     }
-    if (pose.animation != -1 &&
+    if (pose.animation != -1 && pose.animation != kAllAnimations &&
         (pose.animation < 0 || static_cast<size_t>(pose.animation) >= asset.animations.size())) {
         fail(error, outOfRange("animation", pose.animation, asset.animations.size()));
         return std::nullopt;
@@ -335,7 +344,21 @@ std::optional<std::vector<DrawItem>> evaluateAsset(const Asset& asset, const Ass
         nodes[i].scale = node.scale;
     }
     if (pose.animation != -1) {
-        applyAnimation(asset, pose.animation, pose, nodes);
+        double t = pose.time;
+        const AnimationRange range = animationRange(asset, pose.animation);
+        const double duration = range.end - range.start;
+        if (pose.loop && duration > 0.0) {
+            // t and t + duration are the same instant, so the last key's value and the first
+            // key's meet without a jump when the file repeats them (core/timing.h).
+            t = wrapLoopTime(t, range.start, duration);
+        }
+        if (pose.animation == kAllAnimations) {
+            for (size_t a = 0; a < asset.animations.size(); ++a) {
+                applyAnimation(asset, static_cast<int>(a), t, nodes);
+            }
+        } else {
+            applyAnimation(asset, pose.animation, t, nodes);
+        }
     }
 
     // Depth-first pre-order with an explicit stack, so a deep (or hostile) hierarchy cannot

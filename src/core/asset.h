@@ -125,15 +125,29 @@ struct CameraItem {
     glm::dmat4 world{1.0};
 };
 
+// AssetPose::animation for every animation of the asset at once, each on its own channels'
+// nodes, on one clock: the range from the earliest key of any of them to the latest (so the
+// longest sets the duration), which --loop wraps. Where two animate the same property of one
+// node, the later in the file wins.
+inline constexpr int kAllAnimations = -2;
+
+// The time range [start, end] of `animation` (an index, or kAllAnimations); [0, 0] for -1, none.
+struct AnimationRange {
+    double start = 0.0;
+    double end = 0.0;
+};
+AnimationRange animationRange(const Asset& asset, int animation);
+
 struct AssetPose {
     int scene = -1;      // -1: the asset's default scene
-    int animation = -1;  // -1: none
+    int animation = -1;  // -1: none; an index; or kAllAnimations
     double time = 0.0;   // seconds
     bool loop = false;   // wrap time by the animation's duration instead of clamping
     std::optional<std::vector<float>> weightsOverride;  // --weights: every morphed node
 };
 
-// Applies the animation at pose.time to the node TRS / weights, then walks the scene.
+// Applies the animation (or all of them) at pose.time to the node TRS / weights, then walks the
+// scene.
 // Weight precedence: override > animation > node.weights > mesh.weights > 0.
 // Fails (nullopt + *error) for what the command line chooses: an out-of-range scene or
 // animation, or an override whose length differs from a mesh's target count. The asset must be

@@ -88,7 +88,16 @@ std::optional<Shading> parseShading(std::string_view name) {
 }
 
 MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& options)
-    : mContext(context), mOptions(options), mCommands(context) {}
+    : mContext(context), mOptions(options), mCommands(context) {
+    static_assert(static_cast<uint32_t>(ToneMap::Neutral) == MORPH_TONE_MAP_NEUTRAL &&
+                  static_cast<uint32_t>(ToneMap::Aces) == MORPH_TONE_MAP_ACES &&
+                  static_cast<uint32_t>(ToneMap::None) == MORPH_TONE_MAP_NONE);
+    mLitConstants = {static_cast<uint32_t>(options.toneMap), exposureScale(options.exposureEv)};
+    mLitEntries = {{{MORPH_SPEC_TONE_MAP, offsetof(LitConstants, toneMap), sizeof(uint32_t)},
+                    {MORPH_SPEC_EXPOSURE, offsetof(LitConstants, exposureScale), sizeof(float)}}};
+    mLitSpecialization = {static_cast<uint32_t>(mLitEntries.size()), mLitEntries.data(),
+                          sizeof(LitConstants), &mLitConstants};
+}
 
 MorphRenderer::~MorphRenderer() {
     // Nothing to report from a destructor; a failed wait (lost device) still lets the members
@@ -434,7 +443,7 @@ void MorphRenderer::createPipelines() {
             if ((needed >> p) & 1u) {
                 vk::GraphicsPipelineDesc desc = vertexInputDesc();
                 desc.vertexShader = vertex.get();
-                desc.fragmentShader = fragment.get();
+                setLitFragment(fragment.get(), desc);
                 applyPipelineVariant(p, desc);
                 mMeshPipelines[p] = vk::createGraphicsPipeline(device, desc);
             }
@@ -444,6 +453,11 @@ void MorphRenderer::createPipelines() {
         vk::ShaderModule compute = vk::createShaderModule(device, vk::spirvOf(morph_comp_spv));
         mComputePipeline = vk::createComputePipeline(device, mPipelineLayout.get(), compute.get());
     }
+}
+
+void MorphRenderer::setLitFragment(VkShaderModule fragment, vk::GraphicsPipelineDesc& desc) const {
+    desc.fragmentShader = fragment;
+    desc.fragmentSpecialization = &mLitSpecialization;
 }
 
 vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool capture,
@@ -463,7 +477,7 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
 
     vk::GraphicsPipelineDesc desc = vertexInputDesc();
     desc.vertexShader = vertex.get();
-    desc.fragmentShader = fragment.get();
+    setLitFragment(fragment.get(), desc);
     for (uint32_t j = 0; j < streams; ++j) {
         desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
         desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
@@ -475,6 +489,7 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t streamVariant, bool captu
     if (capture) {
         desc.vertexSpecialization = &specialization;
         desc.fragmentShader = VK_NULL_HANDLE;
+        desc.fragmentSpecialization = nullptr;
         desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
         desc.rasterizerDiscard = true;
     }

@@ -23,6 +23,7 @@
 #include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "core/tone_map.h"
 #include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
 #include "render/offscreen_target.h"
@@ -84,6 +85,11 @@ struct RendererOptions {
     // Draw what the meshes' materials say (render/material_resources.h); false draws every mesh
     // in the classic single colour with both sides lit, as a mesh without materials is drawn.
     bool materials = true;
+    // Shading::Lit only: the exposure (the linear colour times 2^exposureEv) and the operator
+    // that maps it into [0, 1] (core/tone_map.h). ToneMap::None with 0 EV draws the clamped
+    // colour. The shading views show data and are never tone mapped.
+    ToneMap toneMap = ToneMap::Neutral;
+    float exposureEv = 0.0f;
 };
 
 // Largest --size side accepted; every Vulkan device supports 4096 (maxImageDimension2D).
@@ -215,6 +221,9 @@ private:
                                        bool neutralStream) const;
     vk::Pipeline createMorphPipeline(size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
+    // mesh.frag's and its tone map constants (MORPH_SPEC_TONE_MAP, MORPH_SPEC_EXPOSURE) on a desc;
+    // the desc points into mLitConstants.
+    void setLitFragment(VkShaderModule fragment, vk::GraphicsPipelineDesc& desc) const;
     // Sets the culling and blending state of `variant` on a desc.
     static void applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc);
     // Which variants the meshes' runs use, as a bit mask.
@@ -249,6 +258,13 @@ private:
 
     const vk::Context& mContext;
     RendererOptions mOptions;
+    // mesh.frag's specialization data, from mOptions' tone map and exposure.
+    struct LitConstants {
+        uint32_t toneMap = 0;
+        float exposureScale = 1.0f;
+    } mLitConstants;
+    std::array<VkSpecializationMapEntry, 2> mLitEntries{};
+    VkSpecializationInfo mLitSpecialization{};
     std::vector<MorphPushConstants> mLastPush;
     FrameTimings mLastTimings;
 

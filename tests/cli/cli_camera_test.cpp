@@ -472,5 +472,61 @@ TEST_F(CliCameraTest, aSingleObjIsAMeshWithoutTargets) {
     }
 }
 
+// A picture with no pixel of the model says so once, with the likely cause, and --strict makes
+// it an error that writes nothing. hierarchy.glb's quads face +Z and are single sided: from yaw
+// 200 the camera sees their backs, which are culled; looking away from the model, nothing is in
+// view. From yaw 20 below (the documented example) the model shows, and nothing is said.
+TEST_F(CliCameraTest, emptyPictureWarnsWithItsCause) {
+    const std::string file =
+        (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "hierarchy.glb").string();
+    const auto render = [&](std::vector<std::string> view, const std::string& name) {
+        std::vector<std::string> args = {"--validation", "render", file,
+                                         "--time",       "0",      "--size",
+                                         "64x48",        "--out",  (mDir / name).string()};
+        args.insert(args.end(), view.begin(), view.end());
+        return run(args);
+    };
+    const RunResult shown = render({"--camera", "20,-30,16", "--fov", "35"}, "below.png");
+    EXPECT_EQ(shown.exitCode, 0) << shown.err;
+    EXPECT_EQ(shown.err, "");
+
+    const RunResult behind = render({"--camera", "200,-30,12", "--fov", "30"}, "behind.png");
+    EXPECT_EQ(behind.exitCode, 0) << behind.err;
+    EXPECT_EQ(behind.err, "vkmorph: warning: " + file +
+                              ": the still (t = 0 s) drew no pixel of the model: the camera sees "
+                              "only the back of single-sided faces, which are culled (their "
+                              "material says doubleSided false): move the camera to their front, "
+                              "or give --no-materials to draw both sides\n");
+    EXPECT_TRUE(fs::exists(mDir / "behind.png"));
+    // --no-materials draws both sides: no warning.
+    const RunResult bothSides =
+        render({"--camera", "200,-30,12", "--fov", "30", "--no-materials"}, "both.png");
+    EXPECT_EQ(bothSides.exitCode, 0) << bothSides.err;
+    EXPECT_EQ(bothSides.err, "");
+
+    const RunResult away = render({"--look-at", "0,0,30:0,0,60"}, "away.png");
+    EXPECT_EQ(away.exitCode, 0) << away.err;
+    EXPECT_NE(away.err.find("drew no pixel of the model: the model is outside the view"),
+              std::string::npos)
+        << away.err;
+
+    // --strict: the same picture is an input error, and no file.
+    const RunResult strict =
+        render({"--camera", "200,-30,12", "--fov", "30", "--strict"}, "strict.png");
+    expectOneErrorLine(strict, "drew no pixel of the model: the camera sees only the back");
+    EXPECT_FALSE(fs::exists(mDir / "strict.png"));
+    // An animation warns once for all its empty frames.
+    const std::string grid =
+        (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "weights_animation.gltf").string();
+    const RunResult frames =
+        run({"--validation", "render", grid, "--frames", "3", "--camera", "200,-30", "--size",
+             "32x32", "--out", (mDir / "frames").string()});
+    EXPECT_EQ(frames.exitCode, 0) << frames.err;
+    EXPECT_EQ(std::count(frames.err.begin(), frames.err.end(), '\n'), 1) << frames.err;
+    EXPECT_NE(frames.err.find("3 of 3 frames (0..2, the first at t = 0 s) drew no pixel"),
+              std::string::npos)
+        << frames.err;
+}
+
 }  // namespace
 }  // namespace morph::test

@@ -75,11 +75,6 @@ TEST_F(CliTest, aKindFoundByContentIsNamedInTheMessage) {
 TEST_F(CliTest, listedMessagesSayWhatIsWrong) {
     const std::string n = asset("blob_neutral.obj");
     const std::string t = asset("blob_cube.obj");
-    const std::string scene = asset("default.json");
-    // export of a scene without a pose asks for the pose, not for --target.
-    const RunResult exportScene = run({"export", scene, "--out", (mDir / "x.obj").string()});
-    expectOneErrorLine(exportScene, "needs --time T or --weights");
-    EXPECT_EQ(exportScene.err.find("--target"), std::string::npos) << exportScene.err;
     // --out is checked against what the command writes.
     const fs::path png = mDir / "x.png";
     expectOneErrorLine(run({"export", n, "--target", t, "--weights", "1", "--out", png.string()}),
@@ -89,10 +84,6 @@ TEST_F(CliTest, listedMessagesSayWhatIsWrong) {
     expectOneErrorLine(run({"render", n, "--target", t, "--weights", "1", "--out", obj.string()}),
                        "a still image needs a FILE.png");
     EXPECT_FALSE(fs::exists(obj));
-    // An OBJ render with neither a pose nor frames says what to give, not "not both".
-    const RunResult neither = run({"render", n, "--target", t, "--out", png.string()});
-    expectOneErrorLine(neither, "needs --time T or --weights w1,.. (a still), or --frames N");
-    EXPECT_EQ(neither.err.find("not both"), std::string::npos) << neither.err;
     // Both: then it is the one to drop.
     expectOneErrorLine(run({"render", n, "--target", t, "--weights", "1", "--frames", "2", "--out",
                             (mDir / "frames").string()}),
@@ -268,6 +259,45 @@ TEST_F(CliTest, planCarriesEveryTargetsWeightAfterF) {
     EXPECT_LT(f, w0);
     EXPECT_LT(w2, speed);
     EXPECT_EQ(json.out.find("\"w3\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace morph::test
+
+namespace morph::test {
+namespace {
+
+// --animation all plays every animation on one clock (core/asset.h, kAllAnimations); a name the
+// file does not have lists the ones it has. weights_animation.gltf's "cubic" and "step" both
+// drive node 0's weights over [0, 2]: the later in the file, "step", wins where both animate.
+TEST_F(CliTest, animationAllPlaysEveryAnimationAndUnknownNamesListThem) {
+    const std::string file =
+        (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "weights_animation.gltf").string();
+    const RunResult all = run({"info", file, "--animation", "all", "--time", "1.5"});
+    ASSERT_EQ(all.exitCode, 0) << all.err;
+    EXPECT_NE(all.out.find("animation 0 'cubic': 0 s to 2 s (2 s), 1 channel(s) (selected)"),
+              std::string::npos)
+        << all.out;
+    EXPECT_NE(all.out.find("animation 1 'step': 0 s to 2 s (2 s), 1 channel(s) (selected)"),
+              std::string::npos)
+        << all.out;
+    EXPECT_NE(all.out.find("time range: 0 s to 2 s"), std::string::npos) << all.out;
+    const RunResult step = run({"info", file, "--animation", "step", "--time", "1.5"});
+    const std::string weights = "weights [0,1,0]";
+    EXPECT_NE(step.out.find(weights), std::string::npos) << step.out;
+    EXPECT_NE(all.out.find(weights), std::string::npos) << all.out;
+    const RunResult cubic = run({"info", file, "--animation", "cubic", "--time", "1.5"});
+    EXPECT_EQ(cubic.out.find(weights), std::string::npos) << cubic.out;
+
+    expectOneErrorLine(run({"info", file, "--animation", "walk"}),
+                       file +
+                           ": no animation named 'walk'; the asset has 2: 'cubic', 'step' "
+                           "(give a name, an index 0..1, or all)");
+    expectOneErrorLine(
+        run({"info",
+             (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "sparse_targets.gltf").string(),
+             "--animation", "all"}),
+        "--animation all: the glTF asset has no animations");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // --script of timed events.
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -298,6 +299,57 @@ TEST_F(CliViewTest, panelIsDrawnOverTheFrame) {
     ASSERT_TRUE(comparison);
     // The panel covers a good part of a small window.
     EXPECT_GT(comparison->differingFraction, 0.05);
+}
+
+// With the panel shown the model is framed in the columns beside it, at the 640x480 as
+// at any size: no model pixel touches the panel's side, and the model's horizontal centre is
+// the free part's. The panel shows the time of the frame it is drawn over (the summary line
+// prints both).
+TEST_F(CliViewTest, modelIsFramedBesideThePanelWhichShowsItsFrame) {
+    const fs::path shot = mDir / "panel.png";
+    std::vector<std::string> args = inputArgs(kViewInputs[2]);
+    args.insert(args.end(), {"--time", "0.5", "--frames", "3", "--size", "640x480", "--screenshot",
+                             shot.string()});
+    const RunResult r = view(args);
+    expectCleanRun(r);
+    std::smatch match;
+    ASSERT_TRUE(
+        std::regex_search(r.out, match,
+                          std::regex("last frame: t=([0-9.]+) s,.*panel shown \\(t=([0-9.]+) "
+                                     "s\\), model framed in columns ([0-9]+)\\.\\.([0-9]+)")))
+        << r.out;
+    EXPECT_EQ(match[1].str(), match[2].str()) << r.out;
+    const int left = std::stoi(match[3]);
+    const int right = std::stoi(match[4]);
+    EXPECT_GT(left, 300);  // the panel's width and its margins
+    EXPECT_EQ(right, 640);
+
+    const Image image = readImage(shot);
+    ASSERT_EQ(image.width, 640u);
+    const auto at = [&](uint32_t x, uint32_t y, int c) {
+        return int{image.rgba[(size_t{y} * image.width + x) * 4 + static_cast<size_t>(c)]};
+    };
+    // The bottom right corner is background (the framing leaves 5 % of each side free).
+    double sumX = 0.0;
+    size_t count = 0;
+    uint32_t minX = image.width;
+    for (uint32_t y = 0; y < image.height; ++y) {
+        for (uint32_t x = static_cast<uint32_t>(left); x < image.width; ++x) {
+            bool model = false;
+            for (int c = 0; c < 3; ++c) {
+                model =
+                    model || std::abs(at(x, y, c) - at(image.width - 1, image.height - 1, c)) > 2;
+            }
+            if (model) {
+                sumX += x;
+                ++count;
+                minX = std::min(minX, x);
+            }
+        }
+    }
+    ASSERT_GT(count, 1000u);
+    EXPECT_GT(minX, static_cast<uint32_t>(left) + 4) << "the model runs under the panel";
+    EXPECT_NEAR(sumX / static_cast<double>(count), 0.5 * (left + right), 0.1 * (right - left));
 }
 
 TEST_F(CliViewTest, badScriptLineIsOneUsageError) {

@@ -537,6 +537,63 @@ TEST(AssetEvaluate, loopUsesTheWholeAnimationsRange) {
     EXPECT_NEAR(animatedX(asset, 4.5, true), 2.0, 1e-6);  // inside, past sampler 0's end
 }
 
+// Two animations on one clock: "move" translates node 0 over [1, 3] (x = t - 1), "weigh"
+// drives node 1's weights over [0, 4] (w0 = t / 4), and "late" also moves node 0, over [2, 2.5],
+// to x = 10: the later animation of the file wins on the property both animate.
+Asset makeTwoAnimationAsset() {
+    Asset asset = makeMovingAsset();
+    asset.meshes.push_back(makeMesh("face", 1, 2));
+    asset.nodes.resize(2);
+    asset.nodes[1].mesh = 1;
+    asset.scenes[0] = {0, 1};
+    asset.animations[0].name = "move";
+    AssetAnimation weigh;
+    weigh.name = "weigh";
+    weigh.samplers.push_back(
+        makeSampler(Interpolation::Linear, {0.0f, 4.0f}, {0.0f, 0.5f, 1.0f, 0.5f}, 2));
+    weigh.channels.push_back({0, 1, AnimationPath::Weights});
+    asset.animations.push_back(weigh);
+    return asset;
+}
+
+TEST(AssetEvaluate, allAnimationsPlayTogetherOnTheLongestClock) {
+    Asset asset = makeTwoAnimationAsset();
+    const AnimationRange range = animationRange(asset, kAllAnimations);
+    EXPECT_EQ(range.start, 0.0);
+    EXPECT_EQ(range.end, 4.0);
+    EXPECT_EQ(animationRange(asset, 0).start, 1.0);
+    EXPECT_EQ(animationRange(asset, -1).end, 0.0);
+    AssetPose pose;
+    pose.animation = kAllAnimations;
+    pose.time = 2.0;
+    std::vector<DrawItem> items = evaluate(asset, pose);
+    ASSERT_EQ(items.size(), 2u);
+    EXPECT_NEAR(items[0].world[3][0], 1.0, 1e-6);  // "move" at 2
+    expectValues(items[1].weights, {0.5f, 0.5f});  // "weigh" at 2
+    // One clock: past "move"'s end it holds its last key while "weigh" goes on; with --loop the
+    // period is the whole range [0, 4), so 5 wraps to 1 for both.
+    pose.time = 3.5;
+    items = evaluate(asset, pose);
+    EXPECT_NEAR(items[0].world[3][0], 2.0, 1e-6);
+    expectValues(items[1].weights, {0.875f, 0.5f});
+    pose.time = 5.0;
+    pose.loop = true;
+    items = evaluate(asset, pose);
+    EXPECT_NEAR(items[0].world[3][0], 0.0, 1e-6);
+    expectValues(items[1].weights, {0.25f, 0.5f});
+    // A later animation of the same property wins.
+    AssetAnimation late;
+    late.samplers.push_back(
+        makeSampler(Interpolation::Step, {2.0f, 2.5f}, {10, 0, 0, 10, 0, 0}, 3));
+    late.channels.push_back({0, 0, AnimationPath::Translation});
+    asset.animations.push_back(late);
+    pose.time = 2.0;
+    pose.loop = false;
+    items = evaluate(asset, pose);
+    EXPECT_NEAR(items[0].world[3][0], 10.0, 1e-6);
+    expectValues(items[1].weights, {0.5f, 0.5f});
+}
+
 TEST(AssetEvaluate, zeroDurationLoopClamps) {
     Asset asset = makeMovingAsset();
     asset.animations[0].samplers[0] = makeSampler(Interpolation::Step, {1.0f}, {4, 0, 0}, 3);

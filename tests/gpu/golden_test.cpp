@@ -3,8 +3,10 @@
 // tolerance, a cap on the share of pixels beyond it, no localized cluster). On a mismatch the
 // actual image and a diff land in build/test-output/.
 //
-// The goldens are lavapipe renders (assets/golden/default/). To regenerate after an intended
-// change of the picture:  VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='Golden*'
+// The goldens are lavapipe renders (assets/golden/default/), drawn without tone mapping
+// (--tone-map none: the pictures vkmorph drew before it tone mapped). To regenerate after an
+// intended change of the picture:
+//     VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='Golden*'
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +63,9 @@ TEST_P(GoldenTest, defaultMorphSetMatchesGolden) {
     options.width = kSize;
     options.height = kSize;
     options.path = path;
+    // These goldens are the pictures from before tone mapping, unchanged: ToneMap::None draws
+    // them still (the other lit goldens are drawn with the default, Khronos PBR Neutral).
+    options.toneMap = ToneMap::None;
     auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
     ASSERT_TRUE(renderer) << error;
 

@@ -324,8 +324,9 @@ INSTANTIATE_TEST_SUITE_P(AllPaths, MaterialRenderTest,
                              return std::string(render::toString(param.param));
                          });
 
-// Golden images with materials on (assets/golden/materials/), lavapipe renders written by the
-// CPU path and compared on every path with the golden verdict (tests/gpu/image_checks.h). To
+// Golden images with materials on (assets/golden/materials/), lavapipe renders with the default
+// tone map (Khronos PBR Neutral) written by the CPU path and compared on every path with the
+// golden verdict (tests/gpu/image_checks.h). To
 // regenerate: VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='MaterialGolden*'
 class MaterialGoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {
 protected:

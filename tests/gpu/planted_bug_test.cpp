@@ -40,6 +40,7 @@ protected:
         options.width = kSize;
         options.height = kSize;
         options.path = path;
+        options.toneMap = ToneMap::None;  // as the default/ goldens are drawn
         auto renderer = render::MorphRenderer::create(*mContext, *mesh, options, &error);
         EXPECT_TRUE(renderer) << error;
         render::setUnmorphedVerticesForTests(0);

@@ -46,6 +46,11 @@ void OrbitCamera::zoom(float steps) {
     mZoom = std::clamp(mZoom * std::pow(0.9f, steps), 0.02f, 50.0f);
 }
 
+void OrbitCamera::setScreenColumns(float left, float right) {
+    mLeft = left;
+    mRight = right;
+}
+
 Camera OrbitCamera::camera() const {
     // The pivot in world space: on the framing view's axis, mDistance ahead of the eye.
     const glm::mat4 inverseView = glm::inverse(mFraming.view);
@@ -69,6 +74,12 @@ Camera OrbitCamera::camera() const {
     Camera camera = mFraming;
     camera.view = viewSpace * mFraming.view * world;
     camera.eye = glm::vec3(glm::inverse(camera.view) * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    if (mLeft != 0.0f || mRight != 1.0f) {
+        glm::mat4 columns(1.0f);
+        columns[0][0] = mRight - mLeft;
+        columns[3][0] = mLeft + mRight - 1.0f;
+        camera.projection = columns * camera.projection;
+    }
     if (!mFinitePerspective) {
         return camera;
     }

@@ -34,6 +34,13 @@ public:
     void setUpAxis(UpAxis up) { mUp = up; }
     UpAxis upAxis() const { return mUp; }
 
+    // The columns the picture is framed in, as fractions [left, right] of the window's width
+    // (default the whole window): the view frames the model beside its panel. camera()'s
+    // projection then maps the framing camera's x range onto those columns,
+    //     x_clip' = (right - left) x_clip + (left + right - 1) w_clip,
+    // which leaves y and depth alone; the framing itself is made for that part's aspect ratio.
+    void setScreenColumns(float left, float right);
+
     Camera camera() const;
 
 private:
@@ -48,6 +55,8 @@ private:
     float mPanY = 0.0f;
     float mZoom = 1.0f;  // distance factor
     UpAxis mUp = UpAxis::Y;
+    float mLeft = 0.0f;
+    float mRight = 1.0f;
 };
 
 }  // namespace morph::app::view

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -16,6 +17,7 @@
 
 #include "app/command_support.h"
 #include "app/commands.h"
+#include "app/interrupt.h"
 #include "app/view/orbit_camera.h"
 #include "app/view/presenter.h"
 #include "app/view/view_script.h"
@@ -40,6 +42,13 @@ constexpr Ease kEases[] = {Ease::Linear, Ease::In,         Ease::Out,
 constexpr double kAutomationStepSeconds = 1.0 / 60.0;
 constexpr size_t kGraphSamples = 120;
 constexpr char kEscape = 27;
+// The panel starts at the top left, this wide (in window units); the model is framed in the
+// columns right of it (Viewer::freeColumns), so the panel covers none of it.
+constexpr float kPanelMargin = 8.0f;
+constexpr float kPanelWidth = 330.0f;
+// Below this share of the window's width beside the panel, the model is framed in the whole
+// window instead (a window too narrow for both).
+constexpr float kMinFreeShare = 0.3f;
 
 size_t pathIndex(render::MorphPath path) {
     return static_cast<size_t>(std::find(std::begin(kPaths), std::end(kPaths), path) -
@@ -85,6 +94,9 @@ private:
     void buildPanel();
     void advanceClock(double seconds);
     double posedTime() const;
+    // The columns beside the panel, as fractions of the width: [0, 1] without a panel.
+    std::pair<float, float> freeColumns() const;
+    // Frames the model in freeColumns() (a new size, panel, animation or shading view).
     void reframe();
     // The shading view's scale (and uv's warning) over the frames the view frames on.
     void prepareViewShading();
@@ -115,6 +127,13 @@ private:
     render::RendererOptions mShadingOptions;  // shading and displacementScale
     OrbitCamera mCamera;
     bool mShowPanel;
+    // Where the panel was last drawn, in framebuffer pixels (right edge 0: nowhere), and the
+    // columns the camera is framed in.
+    float mPanelLeft = 0.0f;
+    float mPanelRight = 0.0f;
+    float mPanelScale = 1.0f;  // framebuffer pixels per window unit (HiDPI screens)
+    std::pair<float, float> mFramedColumns{0.0f, 1.0f};
+    double mPanelTime = 0.0;  // the time the panel showed on the last frame
     double mTime = 0.0;
     bool mPlaying = true;
     bool mLoop = true;
@@ -204,19 +223,44 @@ bool Viewer::open(int* exitCode) {
         printError(error);
         return false;
     }
+    // Where the panel's first frame will be (buildPanel measures it from then on), so the first
+    // frame is already framed beside it; framebuffer pixels per window unit on a HiDPI screen.
+    mPanelScale = static_cast<float>(size.width) / static_cast<float>(mCommand.width);
+    mPanelLeft = kPanelMargin * mPanelScale;
+    mPanelRight = (kPanelMargin + kPanelWidth) * mPanelScale;
     reframe();
     // The first renderer now, so a mesh the device cannot hold fails before the window loop.
     renderer();
     return true;
 }
 
+std::pair<float, float> Viewer::freeColumns() const {
+    const float width = static_cast<float>(mPresenter->extent().width);
+    if (!mShowPanel || mPanelRight <= 0.0f || width <= 0.0f) {
+        return {0.0f, 1.0f};
+    }
+    // The side of the window the panel leaves the wider part of.
+    const float margin = kPanelMargin * mPanelScale;
+    const float left = std::min(width, mPanelRight + margin) / width;
+    const float right = std::max(0.0f, mPanelLeft - margin) / width;
+    if (std::max(1.0f - left, right) < kMinFreeShare) {
+        return {0.0f, 1.0f};
+    }
+    return 1.0f - left >= right ? std::pair{left, 1.0f} : std::pair{0.0f, right};
+}
+
 void Viewer::reframe() {
     const VkExtent2D extent = mPresenter->extent();
-    const float aspect = static_cast<float>(extent.width) / static_cast<float>(extent.height);
-    // The camera `render --frames kViewFramingFrames` uses: framed once on the union of those
-    // frames, so the whole animation stays in view while it plays or is scrubbed.
+    mFramedColumns = freeColumns();
+    const float share = mFramedColumns.second - mFramedColumns.first;
+    const float aspect =
+        share * static_cast<float>(extent.width) / static_cast<float>(extent.height);
+    // The camera `render --frames kViewFramingFrames` uses (for the free part's aspect ratio):
+    // framed once on the union of those frames, so the whole animation stays in view while it
+    // plays or is scrubbed.
     const std::vector<double> times = mSource->frameTimes(kViewFramingFrames);
     mCamera.setFraming(mSource->viewCamera(mCommand.view.view, times, aspect));
+    mCamera.setScreenColumns(mFramedColumns.first, mFramedColumns.second);
 }
 
 void Viewer::prepareViewShading() {
@@ -248,7 +292,7 @@ render::MorphRenderer& Viewer::renderer() {
 
 bool Viewer::reopenSource(int animation) {
     SourceArgs args = mArgs;
-    args.animation = std::to_string(animation);
+    args.animation = animation == kAllAnimations ? kAllAnimationsName : std::to_string(animation);
     std::unique_ptr<MorphSource> source = openSource(args);
     if (!source) {
         return false;
@@ -374,9 +418,16 @@ void Viewer::handleMouse() {
 }
 
 void Viewer::buildPanel() {
-    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(400, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(kPanelMargin, kPanelMargin), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(kPanelWidth, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("vkmorph");
+    // Where the panel is now (the user may move, resize or collapse it), in framebuffer pixels;
+    // a collapsed panel is a title bar and covers nothing worth framing around.
+    mPanelScale = ImGui::GetIO().DisplayFramebufferScale.x;
+    mPanelLeft = ImGui::GetWindowPos().x * mPanelScale;
+    mPanelRight =
+        ImGui::IsWindowCollapsed() ? 0.0f : mPanelLeft + ImGui::GetWindowSize().x * mPanelScale;
+    mPanelTime = mTime;
     ImGui::Text("%s", mContext->gpu().name.c_str());
     uint64_t vertices = 0;
     uint32_t targets = 0;
@@ -426,12 +477,18 @@ void Viewer::buildPanel() {
     const std::vector<std::string>& animations = mSource->animationNames();
     if (!animations.empty()) {
         int chosen = mSource->animationIndex();
-        const std::string preview = chosen >= 0 ? animations[chosen] : "none";
+        const std::string preview = chosen >= 0                ? animations[chosen]
+                                    : chosen == kAllAnimations ? kAllAnimationsName
+                                                               : "none";
         if (ImGui::BeginCombo("animation", preview.c_str())) {
             for (size_t a = 0; a < animations.size(); ++a) {
                 if (ImGui::Selectable(animations[a].c_str(), static_cast<int>(a) == chosen)) {
                     chosen = static_cast<int>(a);
                 }
+            }
+            if (animations.size() > 1 &&
+                ImGui::Selectable(kAllAnimationsName, chosen == kAllAnimations)) {
+                chosen = kAllAnimations;
             }
             ImGui::EndCombo();
         }
@@ -517,7 +574,8 @@ int Viewer::loop() {
     for (uint32_t frame = 0; !frameCount || frame < *frameCount; ++frame) {
         glfwPollEvents();
         applyScript(frame);
-        if (mWindow->closeRequested()) {
+        // Ctrl-C in the terminal closes the window as Esc does (app/interrupt.h).
+        if (mWindow->closeRequested() || interrupted()) {
             mQuit = true;
         }
         const auto now = std::chrono::steady_clock::now();
@@ -548,6 +606,9 @@ int Viewer::loop() {
             reframe();
         }
 
+        // The clock first, so the panel shows the time of the frame it is drawn over (and a
+        // time set on its slider is the one drawn).
+        advanceClock(frameCount ? kAutomationStepSeconds : std::min(wallSeconds, 0.1));
         ImGui_ImplVulkan_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -556,16 +617,21 @@ int Viewer::loop() {
             buildPanel();
         }
         ImGui::Render();
-        advanceClock(frameCount ? kAutomationStepSeconds : std::min(wallSeconds, 0.1));
+        // A panel moved, resized, collapsed or hidden: frame the model beside it again, once
+        // the mouse lets go (not on every frame of a drag).
+        if (freeColumns() != mFramedColumns && !ImGui::GetIO().MouseDown[0]) {
+            reframe();
+        }
 
         render::MorphRenderer& active = renderer();
         mLastPosedTime = posedTime();
         FrameInput input = mSource->frameAt(mLastPosedTime);
         // --gltf-camera: the file's camera as its node is placed now (it may be animated), with
         // the user's orbit, pan and zoom on top.
-        if (const std::optional<Camera> fileCamera =
-                mSource->frameCamera(input, static_cast<float>(mPresenter->extent().width) /
-                                                static_cast<float>(mPresenter->extent().height))) {
+        const float freeShare = mFramedColumns.second - mFramedColumns.first;
+        if (const std::optional<Camera> fileCamera = mSource->frameCamera(
+                input, freeShare * static_cast<float>(mPresenter->extent().width) /
+                           static_cast<float>(mPresenter->extent().height))) {
             mCamera.setFraming(*fileCamera);
         }
         active.setCamera(mCamera.camera());
@@ -629,7 +695,7 @@ int Viewer::loop() {
         return kExitFailure;
     }
     printSummary();
-    return kExitOk;
+    return interrupted() ? reportInterrupt("the window was closed") : kExitOk;
 }
 
 // What the run did, on one line: for scripts and tests, which read the state the window ended
@@ -646,13 +712,21 @@ void Viewer::printSummary() const {
     if (mSource->animated()) {
         std::snprintf(time, sizeof(time), "t=%.6g s", mLastPosedTime);
     }
+    // The panel's own line: the time it showed, and the columns the model was framed in.
+    char panel[96] = "hidden";
+    if (mShowPanel) {
+        std::snprintf(
+            panel, sizeof(panel), "shown (t=%.6g s), model framed in columns %d..%d", mPanelTime,
+            static_cast<int>(std::lround(mFramedColumns.first * static_cast<float>(extent.width))),
+            static_cast<int>(
+                std::lround(mFramedColumns.second * static_cast<float>(extent.width))));
+    }
     std::printf(
         "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
         "last frame: %s, %s path, %ux%u, %s, materials %s, %s, panel %s, weights [%s]\n",
         mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
         mCommand.multisample ? "msaa" : "no msaa", mCommand.materials ? "on" : "off",
-        presentModeName(mPresenter->presentMode()), mShowPanel ? "shown" : "hidden",
-        weights.c_str());
+        presentModeName(mPresenter->presentMode()), panel, weights.c_str());
 }
 
 int Viewer::run() {
