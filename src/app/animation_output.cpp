@@ -75,7 +75,7 @@ double playbackRate(const RenderCommand& command, const MorphSource& source, uin
     return kFallbackPlaybackRate;
 }
 
-bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
+int clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
     std::vector<fs::path> stale;
     std::error_code ec;
     for (fs::directory_iterator it(command.out, ec), end; !ec && it != end; it.increment(ec)) {
@@ -91,10 +91,10 @@ bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
     }
     if (ec) {
         printError("--out " + command.out + ": cannot list the folder: " + ec.message());
-        return false;
+        return kExitFailure;
     }
     if (stale.empty()) {
-        return true;
+        return kExitOk;
     }
     std::sort(stale.begin(), stale.end());
     if (!command.overwrite) {
@@ -103,15 +103,15 @@ bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
                    stale.front().filename().string() +
                    (stale.size() > 1 ? " .. " + stale.back().filename().string() : "") +
                    "); give --overwrite to remove them first");
-        return false;
+        return kExitUsage;
     }
     for (const fs::path& path : stale) {
         if (!fs::remove(path, ec) && ec) {
             printError(path.string() + ": cannot remove: " + ec.message());
-            return false;
+            return kExitFailure;
         }
     }
-    return true;
+    return kExitOk;
 }
 
 AnimationOutputs::AnimationOutputs(const RenderCommand& command, const FrameSpan& span,

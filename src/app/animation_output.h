@@ -40,8 +40,9 @@ double playbackRate(const RenderCommand& command, const MorphSource& source, uin
 // Frame files in --out that this render does not write as part of the same sequence are from
 // another render: without --frame-range every frame_*.png there; with it, its own frames and any
 // numbered outside the sequence (the other slices' frames stay). Without --overwrite they are a
-// usage error (printed; false); with it they are removed first.
-bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span);
+// usage error (printed; kExitUsage); with it they are removed first (a folder that cannot be
+// listed or a file that cannot be removed: kExitFailure).
+int clearStaleFrames(const RenderCommand& command, const FrameSpan& span);
 
 class AnimationOutputs {
 public:

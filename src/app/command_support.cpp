@@ -209,17 +209,16 @@ bool isPngPath(const std::string& path) {
     return ext == ".png" || ext == ".PNG";
 }
 
-// Prepares --out: a directory for animations (created), a .png file for stills.
-bool prepareOutput(const std::string& out, bool animation) {
+int prepareOutput(const std::string& out, bool animation) {
     const bool singleFile = isPngPath(out);
     if (animation && singleFile) {
         printError("--out " + out +
                    ": --frames writes one PNG per frame, so --out must be a directory");
-        return false;
+        return kExitUsage;
     }
     if (!animation && !singleFile) {
         printError("--out " + out + ": a still image needs a FILE.png");
-        return false;
+        return kExitUsage;
     }
     if (animation) {
         std::error_code ec;
@@ -227,10 +226,23 @@ bool prepareOutput(const std::string& out, bool animation) {
         if (ec || !fs::is_directory(out)) {
             printError("--out " + out + ": cannot create directory" +
                        (ec ? ": " + ec.message() : std::string()));
-            return false;
+            return kExitFailure;
         }
+        return kExitOk;
     }
-    return true;
+    return checkOutputFolder(out);
+}
+
+int checkOutputFolder(const std::string& path) {
+    std::error_code ec;
+    const fs::path folder = fs::path(path).parent_path();
+    if (!folder.empty() && !fs::is_directory(folder, ec)) {
+        printError(path + ": cannot write: " +
+                   (fs::exists(folder, ec) ? folder.string() + " is not a directory"
+                                           : "the folder " + folder.string() + " does not exist"));
+        return kExitFailure;
+    }
+    return kExitOk;
 }
 
 render::RendererOptions rendererOptions(const RenderCommand& command) {

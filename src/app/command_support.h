@@ -53,9 +53,15 @@ bool isPngPath(const std::string& path);
 bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
                std::string* error);
 
-// Prepares --out: a directory for animations (created), a .png file for stills. Prints the
-// error and returns false when --out does not fit.
-bool prepareOutput(const std::string& out, bool animation);
+// Prepares --out: a directory for animations (created), a .png file for stills (whose folder
+// must exist). Prints the error and returns the exit status: kExitUsage when --out does not fit
+// (a .png for --frames, a directory for a still), kExitFailure when it cannot be written (the
+// folder cannot be created, or does not exist), as for any output that cannot be written.
+int prepareOutput(const std::string& out, bool animation);
+
+// An output file's folder must exist (checked before the work that fills the file): else one
+// error line, "PATH: cannot write: ...", and kExitFailure, as when the write itself fails.
+int checkOutputFolder(const std::string& path);
 
 // `render` and `export` draw something: an input with no triangle mesh is a usage error.
 bool requireDrawable(const MorphSource& source);

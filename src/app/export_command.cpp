@@ -98,6 +98,9 @@ int runExport(const DeviceOptions& device, const ExportCommand& command) {
     if (!source || !requireDrawable(*source) || !source->framesStayFinite({&time, 1})) {
         return kExitUsage;
     }
+    if (const int status = checkOutputFolder(command.out); status != kExitOk) {
+        return status;
+    }
     int exitCode = kExitOk;
     std::optional<Session> session =
         openSession(device, source->instances(), exportRendererOptions(command.path), &exitCode);

@@ -197,9 +197,17 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     const double stillTime = args.time.value_or(source->startTime());
     const std::vector<double> times =
         animation ? source->frameTimes(*args.frameCount) : std::vector<double>{stillTime};
-    if (!source->framesStayFinite(times) || !prepareOutput(command.out, animation) ||
-        (animation && !clearStaleFrames(command, frameSpan(command, *args.frameCount)))) {
+    if (!source->framesStayFinite(times)) {
         return kExitUsage;
+    }
+    if (const int status = prepareOutput(command.out, animation); status != kExitOk) {
+        return status;
+    }
+    if (animation) {
+        if (const int status = clearStaleFrames(command, frameSpan(command, *args.frameCount));
+            status != kExitOk) {
+            return status;
+        }
     }
     render::RendererOptions options = rendererOptions(command);
     prepareShading(*source, times, options);

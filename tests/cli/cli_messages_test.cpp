@@ -4,6 +4,7 @@
 // bounds and the weights at --time; `plan` reports the analytic speed and every weight.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -298,6 +299,34 @@ TEST_F(CliTest, animationAllPlaysEveryAnimationAndUnknownNamesListThem) {
              (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "sparse_targets.gltf").string(),
              "--animation", "all"}),
         "--animation all: the glTF asset has no animations");
+}
+
+}  // namespace
+}  // namespace morph::test
+
+namespace morph::test {
+namespace {
+
+// An output that cannot be written is a runtime failure, exit 1, whatever it is: a still, a
+// frames folder, an exported mesh. Each is checked before the device is opened (so this needs
+// none), under a path whose folder is a plain file (which even root cannot write into).
+TEST_F(CliTest, unwritableOutputIsExitOneForStillsFoldersAndMeshes) {
+    const fs::path blocker = mDir / "blocker";
+    std::ofstream(blocker) << "a file, not a folder\n";
+    const std::string n = asset("blob_neutral.obj");
+    const auto expectFailure = [](const RunResult& r, const std::string& needle) {
+        EXPECT_EQ(r.exitCode, 1) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    };
+    expectFailure(run({"render", n, "--out", (blocker / "still.png").string()}),
+                  "still.png: cannot write: " + blocker.string() + " is not a directory");
+    expectFailure(run({"render", n, "--target", asset("blob_cube.obj"), "--frames", "2", "--out",
+                       (blocker / "frames").string()}),
+                  "frames: cannot create directory");
+    expectFailure(
+        run({"export", n, "--out", (mDir / "missing" / "x.obj").string()}),
+        "x.obj: cannot write: the folder " + (mDir / "missing").string() + " does not exist");
 }
 
 }  // namespace
