@@ -45,7 +45,7 @@ constexpr char kEscape = 27;
 // The panel starts at the top left, this wide (in window units); the model is framed in the
 // columns right of it (Viewer::freeColumns), so the panel covers none of it.
 constexpr float kPanelMargin = 8.0f;
-constexpr float kPanelWidth = 330.0f;
+constexpr float kPanelWidth = 350.0f;
 // Below this share of the window's width beside the panel, the model is framed in the whole
 // window instead (a window too narrow for both).
 constexpr float kMinFreeShare = 0.3f;
@@ -535,7 +535,7 @@ void Viewer::buildPanel() {
             mLastTimings.gpuDrawMs.value_or(0.0) + mLastTimings.gpuMorphMs.value_or(0.0);
         ImGui::Text("frame %.2f ms, cpu morph %.3f ms", mLastFrameMs, mLastTimings.hostMorphMs);
         if (mLastTimings.gpuDrawMs) {
-            ImGui::Text("gpu %.3f ms (timestamps: morph %.3f, draw %.3f)", gpu,
+            ImGui::Text("gpu %.3f ms (morph %.3f + draw %.3f)", gpu,
                         mLastTimings.gpuMorphMs.value_or(0.0), *mLastTimings.gpuDrawMs);
         } else {
             ImGui::TextDisabled("gpu: the queue has no timestamps");
