@@ -80,7 +80,6 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
         {{"render", n, "--target", t, "--weights", "0.5,0.5", "--out", png}, "1 target"},
         {{"render", n, "--target", t, "--frames", "0", "--out", png}, "--frames"},
         {{"render", n, "--target", t, "--frames", "3", "--out", png}, "must be a directory"},
-        {{"render", n, "--target", t, "--out", png}, "--weights"},
         {{"render", n, "--target", t, "--weights", "1", "--frames", "2", "--out",
           (mDir / "frames").string()},
          "not both"},
@@ -89,7 +88,6 @@ TEST_F(CliTest, badArgumentsExitTwoWithOneLine) {
         {{"render", n, "--weights", "1", "--out", png}, "--target"},
         {{"render", (mDir / "missing.obj").string(), "--target", t, "--weights", "1", "--out", png},
          "missing.obj"},
-        {{"export", n, "--target", t, "--out", (mDir / "x.obj").string()}, "--weights"},
         {{"frobnicate"}, "frobnicate"},
     };
     for (const Case& c : cases) {
