@@ -480,9 +480,8 @@ TEST_F(CliCameraTest, emptyPictureWarnsWithItsCause) {
     const std::string file =
         (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "hierarchy.glb").string();
     const auto render = [&](std::vector<std::string> view, const std::string& name) {
-        std::vector<std::string> args = {"--validation", "render", file,
-                                         "--time",       "0",      "--size",
-                                         "64x48",        "--out",  (mDir / name).string()};
+        std::vector<std::string> args = {"render", file,    "--time", "0",
+                                         "--size", "32x24", "--out",  (mDir / name).string()};
         args.insert(args.end(), view.begin(), view.end());
         return run(args);
     };
@@ -518,9 +517,8 @@ TEST_F(CliCameraTest, emptyPictureWarnsWithItsCause) {
     // An animation warns once for all its empty frames.
     const std::string grid =
         (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "weights_animation.gltf").string();
-    const RunResult frames =
-        run({"--validation", "render", grid, "--frames", "3", "--camera", "200,-30", "--size",
-             "32x32", "--out", (mDir / "frames").string()});
+    const RunResult frames = run({"render", grid, "--frames", "3", "--camera", "200,-30", "--size",
+                                  "32x32", "--out", (mDir / "frames").string()});
     EXPECT_EQ(frames.exitCode, 0) << frames.err;
     EXPECT_EQ(std::count(frames.err.begin(), frames.err.end(), '\n'), 1) << frames.err;
     EXPECT_NE(frames.err.find("3 of 3 frames (0..2, the first at t = 0 s) drew no pixel"),

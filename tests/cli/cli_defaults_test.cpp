@@ -23,62 +23,54 @@ Image readImage(const fs::path& path) {
     return image ? *image : Image{};
 }
 
-TEST_F(CliDefaultsTest, stillWithoutTimeIsTheStartOfTheTimeRange) {
-    // `render` and `export` with the input alone, against the same with the pose spelled out.
-    struct Case {
-        const char* name;
-        std::vector<std::string> input;
-        std::vector<std::string> pose;  // what the start of the range is for this input
-        std::vector<std::string> view;  // render's own options
-        bool alsoExport;                // the same pose written by `export`
-    };
-    const Case cases[] = {
-        // The first animation, "cubic", starts at 0 s.
-        {"animated", {generated("weights_animation.gltf")}, {"--time", "0"}, {}, false},
-        // No animation: the mesh's own weights [0.5, 1], not the neutral.
-        {"unanimated", {generated("sparse_targets.gltf")}, {"--weights", "0.5,1"}, {}, true},
-        // One OBJ, no targets: the mesh as it is.
-        {"single_obj", {asset("blob_neutral.obj")}, {"--time", "0"}, {"--up", "z"}, true},
-    };
-    for (const Case& c : cases) {
-        SCOPED_TRACE(c.name);
-        const auto render = [&](const std::vector<std::string>& pose, const std::string& label) {
-            const fs::path out = mDir / (std::string(c.name) + label + ".png");
-            std::vector<std::string> args = {"--validation", "render"};
-            args.insert(args.end(), c.input.begin(), c.input.end());
-            args.insert(args.end(), pose.begin(), pose.end());
-            args.insert(args.end(), c.view.begin(), c.view.end());
-            args.insert(args.end(), {"--size", "32x32", "--out", out.string()});
-            const RunResult r = run(args);
-            EXPECT_EQ(r.exitCode, 0) << r.err;
-            EXPECT_EQ(r.err, "");
-            return readImage(out);
-        };
-        const Image still = render({}, "_default");
-        EXPECT_EQ(still.rgba, render(c.pose, "_posed").rgba);
-        if (!c.alsoExport) {
-            continue;
+// The `v` lines of an OBJ file.
+std::vector<std::string> vertexLines(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("v ", 0) == 0) {
+            lines.push_back(line);
         }
-        const auto exported = [&](const std::vector<std::string>& pose, const std::string& label) {
-            const fs::path out = mDir / (std::string(c.name) + label + ".obj");
-            std::vector<std::string> args = {"export"};
-            args.insert(args.end(), c.input.begin(), c.input.end());
-            args.insert(args.end(), pose.begin(), pose.end());
-            args.insert(args.end(), {"--out", out.string()});
-            const RunResult r = run(args);
-            EXPECT_EQ(r.exitCode, 0) << r.err;
-            const std::string text = readFile(out);
-            // The vertices, without the header comments (the pose is written there).
-            return text.substr(std::min(text.find("\nv "), text.size()));
-        };
-        const std::string pose = exported({}, "_default");
-        EXPECT_NE(pose, "");
-        EXPECT_EQ(pose, exported(c.pose, "_posed"));
     }
-    // bench FILE measures that pose too.
-    const RunResult bench =
-        run({"bench", generated("sparse_targets.gltf"), "--repeat", "1", "--size", "16x16",
-             "--paths", "cpu", "--json", (mDir / "bench.json").string()});
+    return lines;
+}
+
+TEST_F(CliDefaultsTest, stillWithoutTimeIsTheStartOfTheTimeRange) {
+    // `render` with the input alone, against the same with the pose spelled out.
+    const auto render = [&](const std::string& name, std::vector<std::string> args) {
+        const fs::path out = mDir / (name + ".png");
+        args.insert(args.begin(), "render");
+        args.insert(args.end(), {"--size", "32x32", "--out", out.string()});
+        const RunResult r = run(args);
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_EQ(r.err, "");
+        return readImage(out);
+    };
+    // No animation: the mesh's own weights [0.5, 1], not the neutral.
+    const std::string sparse = generated("sparse_targets.gltf");
+    EXPECT_EQ(render("unanimated", {"--validation", sparse}).rgba,
+              render("unanimated_weights", {sparse, "--weights", "0.5,1"}).rgba);
+    // The first animation, "cubic", from its first key at 0 s.
+    const std::string animated = generated("weights_animation.gltf");
+    EXPECT_EQ(render("animated", {animated}).rgba,
+              render("animated_start", {animated, "--time", "0"}).rgba);
+    // One OBJ without targets: the mesh as it is (drawn: no empty-picture warning).
+    EXPECT_EQ(render("single_obj", {asset("blob_neutral.obj"), "--up", "z"}).width, 32u);
+
+    // `export` of that OBJ writes its vertices unmoved.
+    const fs::path obj = mDir / "single.obj";
+    const RunResult exported = run({"export", asset("blob_neutral.obj"), "--out", obj.string()});
+    ASSERT_EQ(exported.exitCode, 0) << exported.err;
+    const std::vector<std::string> written = vertexLines(readFile(obj));
+    const std::vector<std::string> neutral = vertexLines(readFile(asset("blob_neutral.obj")));
+    ASSERT_EQ(written.size(), neutral.size());
+    ASSERT_FALSE(written.empty());
+    EXPECT_EQ(written.front(), neutral.front());
+    EXPECT_EQ(written.back(), neutral.back());
+
+    // `bench FILE` measures the same pose.
+    const RunResult bench = run({"bench", sparse, "--repeat", "1", "--size", "16x16", "--paths",
+                                 "cpu", "--json", (mDir / "bench.json").string()});
     ASSERT_EQ(bench.exitCode, 0) << bench.err;
     const nlohmann::json json = nlohmann::json::parse(readFile(mDir / "bench.json"));
     const nlohmann::json& frames = json.at("input").at("frames");

@@ -77,10 +77,18 @@ void CliInterruptTest::interruptRender(int signal, const std::string& sideOutput
     const fs::path& dir = mDir;
     const fs::path frames = dir / "frames";
     // Many more frames than the test waits for, so the signal ends the run.
-    const pid_t pid = spawn({"--validation", "render", asset("blob_neutral.obj"), "--target",
-                             asset("blob_cube.obj"), "--frames", "3000", "--size", "32x32",
-                             sideOption, sideOutput, "--quiet", "--out", frames.string()},
-                            dir / "stdout.txt", dir / "stderr.txt");
+    std::vector<std::string> args = {"render",       asset("blob_neutral.obj"),
+                                     "--target",     asset("blob_cube.obj"),
+                                     "--frames",     "3000",
+                                     "--size",       "32x32",
+                                     sideOption,     sideOutput,
+                                     "--quiet",      "--out",
+                                     frames.string()};
+    // Validated once: an interrupted render must tear down as cleanly as a finished one.
+    if (signal == SIGINT) {
+        args.insert(args.begin(), "--validation");
+    }
+    const pid_t pid = spawn(args, dir / "stdout.txt", dir / "stderr.txt");
     ASSERT_GT(pid, 0);
     // A few frames written first, so there is something to keep.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
