@@ -52,4 +52,74 @@ std::string closestMatch(std::string_view word, std::span<const std::string> can
     return best;
 }
 
+namespace {
+
+// Where `line`'s continuation lines start: after its first run of two or more spaces past the
+// leading ones (the description column), or at its leading spaces. A column past half the
+// width would leave too little room; the leading spaces are used then.
+size_t hangingIndent(std::string_view line, size_t width) {
+    const size_t leading = std::min(line.find_first_not_of(' '), line.size());
+    const size_t gap = line.find("  ", leading);
+    if (gap != std::string_view::npos) {
+        const size_t column = line.find_first_not_of(' ', gap);
+        if (column != std::string_view::npos && column <= width / 2) {
+            return column;
+        }
+    }
+    return leading;
+}
+
+void wrapLine(std::string_view line, size_t width, std::string& out) {
+    if (line.size() <= width) {
+        out.append(line);
+        return;
+    }
+    const size_t indent = hangingIndent(line, width);
+    // The part before the indent (the option's name column) stays on the first line.
+    std::string current(line.substr(0, indent));
+    bool empty = true;  // no word on `current` yet
+    size_t at = indent;
+    while (at < line.size()) {
+        const size_t start = line.find_first_not_of(' ', at);
+        if (start == std::string_view::npos) {
+            break;
+        }
+        const size_t end = std::min(line.find(' ', start), line.size());
+        const std::string_view word = line.substr(start, end - start);
+        if (!empty && current.size() + 1 + word.size() > width) {
+            out += current;
+            out += '\n';
+            current.assign(indent, ' ');
+            empty = true;
+        }
+        if (!empty) {
+            current += ' ';
+        } else if (current.size() < indent) {
+            current.resize(indent, ' ');
+        }
+        current += word;
+        empty = false;
+        at = end;
+    }
+    out += current;
+}
+
+}  // namespace
+
+std::string wrapColumns(std::string_view text, size_t width) {
+    std::string out;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t newline = text.find('\n', start);
+        const size_t end = newline == std::string_view::npos ? text.size() : newline;
+        wrapLine(text.substr(start, end - start), width, out);
+        if (newline == std::string_view::npos) {
+            break;
+        }
+        out += '\n';
+        start = newline + 1;
+    }
+    return out;
+}
+
 }  // namespace morph

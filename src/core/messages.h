@@ -45,4 +45,11 @@ size_t editDistance(std::string_view a, std::string_view b);
 // qualifies.
 std::string closestMatch(std::string_view word, std::span<const std::string> candidates);
 
+// Help text wrapped to `width` columns, at spaces. A line longer than that keeps its own hanging
+// indent on the lines it continues on: where its text resumes after its first run of two or
+// more spaces (the description column of "  --out FILE    Output ..." or "  render    Render
+// ..."), else its leading spaces. A word longer than a line stands alone on its line. Short lines
+// are kept as they are.
+std::string wrapColumns(std::string_view text, size_t width);
+
 }  // namespace morph

@@ -37,3 +37,33 @@ TEST(ClosestMatch, suggestsOnlyLikelyTypos) {
 
 }  // namespace
 }  // namespace morph
+
+namespace morph {
+namespace {
+
+TEST(WrapColumns, wrapsLongLinesUnderTheirDescriptionColumn) {
+    // Short lines stay; an option line continues under its description; a plain paragraph
+    // continues at its own indent; a word longer than the width stands alone.
+    const std::string text =
+        "Usage: vkmorph render\n"
+        "  --out FILE      Write the picture to FILE, a PNG, or the frames to a folder\n"
+        "Render a still or an animation of any input\n"
+        "    a/very/long/path/that/does/not/fit/anywhere/at/all and more";
+    EXPECT_EQ(wrapColumns(text, 40),
+              "Usage: vkmorph render\n"
+              "  --out FILE      Write the picture to\n"
+              "                  FILE, a PNG, or the\n"
+              "                  frames to a folder\n"
+              "Render a still or an animation of any\n"
+              "input\n"
+              "    a/very/long/path/that/does/not/fit/anywhere/at/all\n"
+              "    and more");
+    // Nothing longer than the width is left, except the unbreakable word.
+    EXPECT_EQ(wrapColumns(text, 200), text);
+    // A description column past half the width would leave no room: the leading spaces hang.
+    EXPECT_EQ(wrapColumns("  --a-very-long-option-name   some words here", 30),
+              "  --a-very-long-option-name\n  some words here");
+}
+
+}  // namespace
+}  // namespace morph
