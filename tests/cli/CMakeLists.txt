@@ -12,7 +12,8 @@ target_include_directories(cli_view_tests PRIVATE ${CMAKE_SOURCE_DIR})
 add_dependencies(cli_gpu_tests vkmorph_man_page)
 target_compile_definitions(cli_gpu_tests PRIVATE VKMORPH_CMAKE="${CMAKE_COMMAND}"
     VKMORPH_CPACK="${CMAKE_CPACK_COMMAND}")
-# VKMORPH_PLAIN_EXE: the binary whose memory a test measures (tests/CMakeLists.txt).
+# VKMORPH_PLAIN_EXE: the unsanitized binary (tests/CMakeLists.txt), for the host-memory peak and
+# the tests that repeat the command line in every combination (cli_support.h, mExe).
 if(VKMORPH_PLAIN_VKMORPH)
     set(vkmorph_plain_exe ${VKMORPH_PLAIN_VKMORPH})
 else()

@@ -15,14 +15,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
-#include "app/command_support.h"
-#include "app/commands.h"
 #include "app/interrupt.h"
-#include "app/view/orbit_camera.h"
-#include "app/view/presenter.h"
-#include "app/view/view_script.h"
-#include "app/view/window.h"
-#include "core/easing.h"
+#include "app/view/viewer.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "vk/check.h"
@@ -31,143 +25,17 @@ namespace morph::app {
 
 namespace view {
 
-namespace {
-
-constexpr render::MorphPath kPaths[] = {render::MorphPath::Vertex, render::MorphPath::Compute,
-                                        render::MorphPath::Cpu};
-constexpr Ease kEases[] = {Ease::Linear, Ease::In,         Ease::Out,
-                           Ease::InOut,  Ease::Smoothstep, Ease::Cubic};
-// With --frames the clock advances by a fixed 1/60 s per frame, so a scripted run shows the same
-// times on any machine; interactively it follows the wall clock.
-constexpr double kAutomationStepSeconds = 1.0 / 60.0;
-constexpr size_t kGraphSamples = 120;
-constexpr char kEscape = 27;
-// The panel starts at the top left, this wide (in window units); the model is framed in the
-// columns right of it (Viewer::freeColumns), so the panel covers none of it.
-constexpr float kPanelMargin = 8.0f;
-constexpr float kPanelWidth = 350.0f;
-// Below this share of the window's width beside the panel, the model is framed in the whole
-// window instead (a window too narrow for both).
-constexpr float kMinFreeShare = 0.3f;
-
-size_t pathIndex(render::MorphPath path) {
-    return static_cast<size_t>(std::find(std::begin(kPaths), std::end(kPaths), path) -
-                               std::begin(kPaths));
+ImguiSession::ImguiSession(GLFWwindow* window) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForVulkan(window, true);
 }
 
-// Dear ImGui's context and its GLFW backend, ended in reverse order of their start.
-struct ImguiSession {
-    explicit ImguiSession(GLFWwindow* window) {
-        IMGUI_CHECKVERSION();
-        ImGui::CreateContext();
-        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
-        ImGui::StyleColorsDark();
-        ImGui_ImplGlfw_InitForVulkan(window, true);
-    }
-    ~ImguiSession() {
-        ImGui_ImplGlfw_Shutdown();
-        ImGui::DestroyContext();
-    }
-    ImguiSession(const ImguiSession&) = delete;
-    ImguiSession& operator=(const ImguiSession&) = delete;
-};
-
-class Viewer {
-public:
-    Viewer(const DeviceOptions& device, const ViewCommand& command)
-        : mDevice(device),
-          mCommand(command),
-          mArgs(command.source.args),
-          mPath(command.path),
-          mShowPanel(command.showPanel) {
-        mShadingOptions.shading = command.view.shading;
-    }
-
-    int run();
-
-private:
-    bool open(int* exitCode);
-    int loop();
-    void applyScript(uint32_t frame);
-    void onKey(char key);
-    void handleMouse();
-    void buildPanel();
-    void advanceClock(double seconds);
-    double posedTime() const;
-    // The columns beside the panel, as fractions of the width: [0, 1] without a panel.
-    std::pair<float, float> freeColumns() const;
-    // Frames the model in freeColumns() (a new size, panel, animation or shading view).
-    void reframe();
-    // The shading view's scale (and uv's warning) over the frames the view frames on.
-    void prepareViewShading();
-    render::MorphRenderer& renderer();
-    bool reopenSource(int animation);
-    bool writeScreenshot(const Image& image, const std::string& path);
-    void printSummary() const;
-
-    const DeviceOptions& mDevice;
-    const ViewCommand& mCommand;
-    SourceArgs mArgs;
-    std::unique_ptr<MorphSource> mSource;
-    std::vector<ScriptEvent> mScript;
-    size_t mNextEvent = 0;
-
-    // Declaration order is destruction order, reversed: the presenter (and ImGui's Vulkan side)
-    // before the renderers, those before the device, the device (and its surface) before ImGui's
-    // GLFW side and the window.
-    std::unique_ptr<Window> mWindow;
-    std::unique_ptr<ImguiSession> mImgui;
-    std::unique_ptr<vk::Context> mContext;
-    // One renderer per path, made on first use at the window's size: switching paths keeps the
-    // loaded model and every renderer already made.
-    std::array<std::unique_ptr<render::MorphRenderer>, std::size(kPaths)> mRenderers;
-    std::unique_ptr<Presenter> mPresenter;
-
-    render::MorphPath mPath;
-    render::RendererOptions mShadingOptions;  // shading and displacementScale
-    OrbitCamera mCamera;
-    bool mShowPanel;
-    // Where the panel was last drawn, in framebuffer pixels (right edge 0: nowhere), and the
-    // columns the camera is framed in.
-    float mPanelLeft = 0.0f;
-    float mPanelRight = 0.0f;
-    float mPanelScale = 1.0f;  // framebuffer pixels per window unit (HiDPI screens)
-    std::pair<float, float> mFramedColumns{0.0f, 1.0f};
-    double mPanelTime = 0.0;  // the time the panel showed on the last frame
-    double mTime = 0.0;
-    bool mPlaying = true;
-    bool mLoop = true;
-    float mSpeed = 1.0f;
-    Ease mEase = Ease::Linear;
-    bool mManualWeights = false;
-    std::vector<float> mWeights;  // the sliders
-    bool mQuit = false;
-    bool mScreenshotKey = false;
-    uint32_t mScreenshotCount = 0;
-    std::array<float, kGraphSamples> mFrameMs{};
-    std::array<float, kGraphSamples> mGpuMs{};
-    size_t mGraphNext = 0;
-    render::FrameTimings mLastTimings;
-    double mLastFrameMs = 0.0;
-    // For the summary line at exit.
-    uint32_t mDrawn = 0;
-    uint32_t mSkipped = 0;  // while minimized
-    uint32_t mRebuilt = 0;  // swapchain recreations
-    std::vector<float> mLastWeights;
-    double mLastPosedTime = 0.0;
-};
-
-const char* presentModeName(VkPresentModeKHR mode) {
-    switch (mode) {
-        case VK_PRESENT_MODE_IMMEDIATE_KHR:
-            return "immediate";
-        case VK_PRESENT_MODE_MAILBOX_KHR:
-            return "mailbox";
-        case VK_PRESENT_MODE_FIFO_KHR:
-            return "fifo (vsync)";
-        default:
-            return "other";
-    }
+ImguiSession::~ImguiSession() {
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
 }
 
 bool Viewer::open(int* exitCode) {
@@ -201,17 +69,13 @@ bool Viewer::open(int* exitCode) {
     }
     mImgui = std::make_unique<ImguiSession>(mWindow->handle());
     vk::ContextOptions options;
-    options.validation = mDevice.validation;
-    options.gpuIndex = mDevice.gpuIndex;
     options.instanceExtensions = mWindow->requiredInstanceExtensions();
     const Window* window = mWindow.get();
     options.createSurface = [window](VkInstance instance, VkSurfaceKHR* surface) {
         return window->createSurface(instance, surface);
     };
-    mContext = vk::Context::createPresenting(options, &error);
+    mContext = openContext(mDevice, options, exitCode);
     if (!mContext) {
-        printError(error);
-        *exitCode = error.rfind("--gpu", 0) == 0 ? kExitUsage : kExitFailure;
         return false;
     }
     VkExtent2D size = mWindow->framebufferSize();
@@ -417,141 +281,6 @@ void Viewer::handleMouse() {
     }
 }
 
-void Viewer::buildPanel() {
-    ImGui::SetNextWindowPos(ImVec2(kPanelMargin, kPanelMargin), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(kPanelWidth, 0), ImGuiCond_FirstUseEver);
-    ImGui::Begin("vkmorph");
-    // Where the panel is now (the user may move, resize or collapse it), in framebuffer pixels;
-    // a collapsed panel is a title bar and covers nothing worth framing around.
-    mPanelScale = ImGui::GetIO().DisplayFramebufferScale.x;
-    mPanelLeft = ImGui::GetWindowPos().x * mPanelScale;
-    mPanelRight =
-        ImGui::IsWindowCollapsed() ? 0.0f : mPanelLeft + ImGui::GetWindowSize().x * mPanelScale;
-    mPanelTime = mTime;
-    ImGui::Text("%s", mContext->gpu().name.c_str());
-    uint64_t vertices = 0;
-    uint32_t targets = 0;
-    for (const MorphMesh* mesh : mSource->instances()) {
-        vertices += mesh->vertexCount();
-        targets = std::max(targets, mesh->targetCount());
-    }
-    ImGui::Text("%zu instance(s), %llu vertices, %u target(s)", mSource->instances().size(),
-                static_cast<unsigned long long>(vertices), targets);
-
-    int path = static_cast<int>(pathIndex(mPath));
-    const char* pathNames[] = {render::toString(kPaths[0]), render::toString(kPaths[1]),
-                               render::toString(kPaths[2])};
-    if (ImGui::Combo("path (P)", &path, pathNames, static_cast<int>(std::size(pathNames)))) {
-        mPath = kPaths[path];
-    }
-    int shading = static_cast<int>(mShadingOptions.shading);
-    const char* shadingNames[std::size(render::kShadings)];
-    for (size_t i = 0; i < std::size(render::kShadings); ++i) {
-        shadingNames[i] = render::toString(render::kShadings[i]);
-    }
-    if (ImGui::Combo("shading", &shading, shadingNames,
-                     static_cast<int>(std::size(shadingNames)))) {
-        // The view is a pipeline of each renderer: they are rebuilt on their next use.
-        MORPH_VK_CHECK(vkDeviceWaitIdle(mContext->device()));
-        for (auto& r : mRenderers) {
-            r.reset();
-        }
-        mShadingOptions.shading = render::kShadings[shading];
-        prepareViewShading();
-    }
-
-    if (mSource->animated()) {
-        ImGui::Checkbox("play (space)", &mPlaying);
-        ImGui::SameLine();
-        ImGui::Checkbox("loop", &mLoop);
-        ImGui::SliderFloat("speed", &mSpeed, 0.0f, 4.0f, "%.2fx");
-        float time = static_cast<float>(mTime);
-        const float start = static_cast<float>(mSource->startTime());
-        if (ImGui::SliderFloat("time", &time, start,
-                               start + static_cast<float>(mSource->duration()), "%.3f s")) {
-            mTime = time;
-        }
-    } else {
-        ImGui::TextDisabled("no animation: a still");
-    }
-    const std::vector<std::string>& animations = mSource->animationNames();
-    if (!animations.empty()) {
-        int chosen = mSource->animationIndex();
-        const std::string preview = chosen >= 0                ? animations[chosen]
-                                    : chosen == kAllAnimations ? kAllAnimationsName
-                                                               : "none";
-        if (ImGui::BeginCombo("animation", preview.c_str())) {
-            for (size_t a = 0; a < animations.size(); ++a) {
-                if (ImGui::Selectable(animations[a].c_str(), static_cast<int>(a) == chosen)) {
-                    chosen = static_cast<int>(a);
-                }
-            }
-            if (animations.size() > 1 &&
-                ImGui::Selectable(kAllAnimationsName, chosen == kAllAnimations)) {
-                chosen = kAllAnimations;
-            }
-            ImGui::EndCombo();
-        }
-        if (chosen != mSource->animationIndex()) {
-            reopenSource(chosen);
-        }
-    }
-    if (mSource->kind() == InputKind::Obj && targets > 0) {
-        int ease = static_cast<int>(mEase);
-        const char* easeNames[std::size(kEases)];
-        for (size_t e = 0; e < std::size(kEases); ++e) {
-            easeNames[e] = toString(kEases[e]);
-        }
-        if (ImGui::Combo("easing", &ease, easeNames, static_cast<int>(std::size(easeNames)))) {
-            mEase = kEases[ease];
-        }
-    }
-
-    if (targets > 0 && ImGui::CollapsingHeader("weights", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::Checkbox("set by hand (every instance)", &mManualWeights);
-        const FrameInput animated = mSource->frameAt(posedTime());
-        mWeights.resize(targets, 0.0f);
-        const std::vector<std::string>& names = mSource->targetNames();
-        for (uint32_t k = 0; k < targets; ++k) {
-            if (!mManualWeights) {
-                // The sliders follow the first instance's animated weights until one is moved.
-                const std::vector<float>& w = animated.weights.front();
-                mWeights[k] = k < w.size() ? w[k] : 0.0f;
-            }
-            // OBJ targets are named by their paths; the file name says it in a narrow panel.
-            const std::string label = k < names.size() && !names[k].empty()
-                                          ? std::filesystem::path(names[k]).filename().string()
-                                          : "target " + std::to_string(k);
-            ImGui::PushID(static_cast<int>(k));
-            if (ImGui::SliderFloat(label.c_str(), &mWeights[k], 0.0f, 1.0f, "%.3f")) {
-                mManualWeights = true;
-            }
-            ImGui::PopID();
-        }
-    }
-
-    if (ImGui::CollapsingHeader("frame time", ImGuiTreeNodeFlags_DefaultOpen)) {
-        const double gpu =
-            mLastTimings.gpuDrawMs.value_or(0.0) + mLastTimings.gpuMorphMs.value_or(0.0);
-        ImGui::Text("frame %.2f ms, cpu morph %.3f ms", mLastFrameMs, mLastTimings.hostMorphMs);
-        if (mLastTimings.gpuDrawMs) {
-            ImGui::Text("gpu %.3f ms (morph %.3f + draw %.3f)", gpu,
-                        mLastTimings.gpuMorphMs.value_or(0.0), *mLastTimings.gpuDrawMs);
-        } else {
-            ImGui::TextDisabled("gpu: the queue has no timestamps");
-        }
-        const int offset = static_cast<int>(mGraphNext % kGraphSamples);
-        ImGui::PlotLines("frame ms", mFrameMs.data(), static_cast<int>(kGraphSamples), offset,
-                         nullptr, 0.0f, FLT_MAX, ImVec2(0, 50));
-        ImGui::PlotLines("gpu ms", mGpuMs.data(), static_cast<int>(kGraphSamples), offset, nullptr,
-                         0.0f, FLT_MAX, ImVec2(0, 50));
-    }
-    ImGui::TextDisabled("drag: orbit, right drag: pan, wheel: zoom");
-    ImGui::TextDisabled("R reset, Y up axis (%s), S screenshot, Esc quit",
-                        mCamera.upAxis() == UpAxis::Y ? "Y" : "Z");
-    ImGui::End();
-}
-
 bool Viewer::writeScreenshot(const Image& image, const std::string& path) {
     std::string error;
     if (!io::writePng(path, image, &error)) {
@@ -698,37 +427,6 @@ int Viewer::loop() {
     return interrupted() ? reportInterrupt("the window was closed") : kExitOk;
 }
 
-// What the run did, on one line: for scripts and tests, which read the state the window ended
-// in without parsing pixels.
-void Viewer::printSummary() const {
-    std::string weights;
-    for (float w : mLastWeights) {
-        char text[32];
-        std::snprintf(text, sizeof(text), "%s%.6g", weights.empty() ? "" : ",", w);
-        weights += text;
-    }
-    const VkExtent2D extent = mPresenter->extent();
-    char time[48] = "a still";
-    if (mSource->animated()) {
-        std::snprintf(time, sizeof(time), "t=%.6g s", mLastPosedTime);
-    }
-    // The panel's own line: the time it showed, and the columns the model was framed in.
-    char panel[96] = "hidden";
-    if (mShowPanel) {
-        std::snprintf(
-            panel, sizeof(panel), "shown (t=%.6g s), model framed in columns %d..%d", mPanelTime,
-            static_cast<int>(std::lround(mFramedColumns.first * static_cast<float>(extent.width))),
-            static_cast<int>(
-                std::lround(mFramedColumns.second * static_cast<float>(extent.width))));
-    }
-    std::printf(
-        "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
-        "last frame: %s, %s path, %ux%u, %s, materials %s, %s, panel %s, weights [%s]\n",
-        mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
-        mCommand.multisample ? "msaa" : "no msaa", mCommand.materials ? "on" : "off",
-        presentModeName(mPresenter->presentMode()), panel, weights.c_str());
-}
-
 int Viewer::run() {
     int exitCode = kExitOk;
     if (open(&exitCode)) {
@@ -745,8 +443,6 @@ int Viewer::run() {
     mWindow.reset();
     return log ? validationVerdict(*log, exitCode) : exitCode;
 }
-
-}  // namespace
 
 }  // namespace view
 
