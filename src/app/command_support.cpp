@@ -276,6 +276,8 @@ render::RendererOptions rendererOptions(const RenderCommand& command) {
     options.materials = command.materials;
     options.background = command.view.background;
     options.shading = command.view.shading;
+    options.toneMap = command.view.toneMap;
+    options.exposureEv = command.view.exposureEv;
     return options;
 }
 

@@ -130,7 +130,7 @@ void BenchOptions::add(CLI::App* cli) {
                     "path), vertex, compute, unmorphed (the draw without a morph: the floor)")
         ->type_name("P,..")
         ->capture_default_str();
-    cli->add_flag("--quiet", command.quiet, "No progress line on the terminal");
+    cli->add_flag("-q,--quiet", command.quiet, "No progress line on the terminal");
     cli->add_option("--repeat", command.repeat,
                     "Measured frames per configuration, after " +
                         std::to_string(bench::kWarmupFrames) + " warm-up frames")

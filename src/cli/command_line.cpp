@@ -7,8 +7,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -100,6 +105,57 @@ std::string unknownWordMessage(CLI::App& app, int argc, char** argv) {
     }
     return {};
 }
+
+// The command named on the command line, for "see vkmorph COMMAND --help": the first word that
+// is a command, passing over the program's options and their values; empty when there is none.
+std::string commandWord(const CLI::App& app, int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word == "--") {
+            break;
+        }
+        if (word.size() > 1 && word[0] == '-') {
+            const CLI::Option* option = app.get_option_no_throw(word);
+            if (option != nullptr && option->get_items_expected_min() > 0) {
+                ++i;  // its value
+            }
+            continue;
+        }
+        const std::vector<const CLI::App*> commands = app.get_subcommands({});
+        const bool known = std::any_of(commands.begin(), commands.end(),
+                                       [&](const CLI::App* c) { return c->get_name() == word; });
+        return known ? word : std::string();
+    }
+    return {};
+}
+
+// The end of every usage error: where the options it is about are explained.
+std::string seeHelp(const std::string& command) {
+    return " (see vkmorph " + (command.empty() ? std::string() : command + " ") + "--help)";
+}
+
+// --help's width: the terminal's, or 80 columns when standard output is not a terminal (a
+// pipe, a file, the man page's generator).
+size_t helpWidth() {
+    winsize size{};
+    if (isatty(STDOUT_FILENO) && ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) {
+        return size.ws_col;
+    }
+    return 80;
+}
+
+// CLI11's help, each line wrapped to the width under its description column (wrapColumns).
+class WrappingFormatter : public CLI::Formatter {
+public:
+    explicit WrappingFormatter(size_t width) : mWidth(width) {}
+    std::string make_help(const CLI::App* app, std::string name,
+                          CLI::AppFormatMode mode) const override {
+        return wrapColumns(CLI::Formatter::make_help(app, std::move(name), mode), mWidth);
+    }
+
+private:
+    size_t mWidth;
+};
 
 // The program's own options, which come before the command: the device, and the input limits.
 struct ProgramOptions {
@@ -265,6 +321,8 @@ std::vector<Command> addCommands(CLI::App& app, Commands& c) {
 // The whole command line; runCli adds the one catch for fatal Vulkan errors.
 int runCommandLine(int argc, char** argv) {
     CLI::App app{"vkmorph: blend-shape morphing on the GPU with Vulkan (headless)", "vkmorph"};
+    // Set before the commands are added, which take their parent's formatter.
+    app.formatter(std::make_shared<WrappingFormatter>(helpWidth()));
     app.set_version_flag("--version", "vkmorph 0.1.0");
     app.require_subcommand(0, 1);
     app.fallthrough();
@@ -284,7 +342,7 @@ int runCommandLine(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         const std::string unknown = unknownWordMessage(app, argc, argv);
         app::printError((unknown.empty() ? std::string(e.what()) : unknown) +
-                        " (see vkmorph --help)");
+                        seeHelp(commandWord(app, argc, argv)));
         return kExitUsage;
     }
 
@@ -304,7 +362,7 @@ int runCommandLine(int argc, char** argv) {
         if (command.subcommand->parsed()) {
             std::string error;
             if (!command.finish(&error)) {
-                app::printError(error);
+                app::printError(error + seeHelp(command.subcommand->get_name()));
                 return kExitUsage;
             }
             return command.run(program.device);

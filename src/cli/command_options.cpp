@@ -54,7 +54,7 @@ void RenderOptions::add(CLI::App* cli) {
     cli->add_option("--size", mSizeText, "Image size")->type_name("WxH")->capture_default_str();
     cli->add_flag("--no-msaa", mNoMsaa, "One sample per pixel instead of 4x MSAA");
     addNoMaterialsOption(cli, mNoMaterials);
-    cli->add_option("--out", command.out, "FILE.png for a still, a directory for --frames")
+    cli->add_option("-o,--out", command.out, "FILE.png for a still, a directory for --frames")
         ->required()
         ->type_name("FILE.png|DIR");
     cli->add_option("--png-compression", command.pngCompression,
@@ -67,7 +67,7 @@ void RenderOptions::add(CLI::App* cli) {
     cli->add_option("--y4m", command.y4mPath,
                     "--frames: also write raw YUV4MPEG2 video (4:2:0), '-' for standard output")
         ->type_name("FILE.y4m|-");
-    mFpsOption = cli->add_option("--fps", mFps,
+    mFpsOption = addNumberOption(cli, "--fps", mFps,
                                  "Playback rate of --gif and --y4m (default: the scene's "
                                  "frame_rate, else real time)")
                      ->check(CLI::Range(kMinFps, kMaxFps))
@@ -80,7 +80,7 @@ void RenderOptions::add(CLI::App* cli) {
         ->type_name("A:B");
     cli->add_flag("--overwrite", command.overwrite,
                   "--frames: remove frame_*.png files of another render from --out first");
-    cli->add_flag("--quiet", command.quiet, "No progress line and no summary");
+    cli->add_flag("-q,--quiet", command.quiet, "No progress line and no summary");
 }
 
 bool RenderOptions::finish(std::string* error) {
@@ -138,7 +138,7 @@ bool RenderOptions::finish(std::string* error) {
 void ExportOptions::add(CLI::App* cli) {
     mSource.add(cli, &command.source, SourceOptions::Timing::TimeOnly);
     addPathOption(cli, mPathText, "Which morph path computes the result");
-    cli->add_option("--out", command.out, "Output mesh")->required()->type_name("MESH.obj");
+    cli->add_option("-o,--out", command.out, "Output mesh")->required()->type_name("MESH.obj");
 }
 
 bool ExportOptions::finish(std::string* error) {
@@ -197,12 +197,12 @@ void DiffOptions::add(CLI::App* cli) {
         ->check(CLI::Range(0u, 255u))
         ->type_name("N")
         ->capture_default_str();
-    cli->add_option("--max-fraction", command.maxFraction,
+    addNumberOption(cli, "--max-fraction", command.maxFraction,
                     "Pass while at most this fraction of the pixels differ (0.005 = 0.5 %)")
         ->check(CLI::Range(0.0, 1.0))
         ->type_name("F")
         ->capture_default_str();
-    cli->add_option("--out", command.out,
+    cli->add_option("-o,--out", command.out,
                     "Write a heat map of the differences: grey within tolerance, red to "
                     "yellow to white beyond it")
         ->type_name("DIFF.png");

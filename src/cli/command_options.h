@@ -59,9 +59,10 @@ private:
 };
 
 // How `render` and `view` see their input (core/camera.h does the math): --up, --camera,
-// --look-at, --fov, --background, --gltf-camera, and --shading (render::Shading). Every number is
-// checked: finite, yaw any angle, pitch in [-90, 90], distance > 0, fov in (0, 180), colour
-// components in [0, 1], EYE != TARGET.
+// --look-at, --fov, --background, --gltf-camera, --shading (render::Shading), and the lit
+// picture's --tone-map and --exposure (core/tone_map.h). Every number is checked: finite, yaw any
+// angle, pitch in [-90, 90], distance > 0, fov in (0, 180), colour components in [0, 1],
+// EYE != TARGET, |EV| <= 16.
 class ViewOptions : Pinned {
 public:
     void add(CLI::App* command);
@@ -74,7 +75,9 @@ private:
     std::string mLookAtText;
     std::string mBackgroundText;
     std::string mShadingText = "lit";
+    std::string mToneMapText = "neutral";
     float mFovDegrees = kDefaultFovDegrees;
+    float mExposureEv = 0.0f;
     int mGltfCamera = -1;
     CLI::Option* mCamera = nullptr;
     CLI::Option* mLookAt = nullptr;

@@ -10,6 +10,7 @@
 
 #include "cli/command_options.h"
 #include "cli/number_list.h"
+#include "core/tone_map.h"
 #include "io/input_limits.h"
 
 namespace morph::cli {
@@ -92,8 +93,9 @@ void SourceOptions::add(CLI::App* command, app::SourceArgs* args, Timing timing,
         ->type_name("N");
     command
         ->add_option("--animation", args->animation,
-                     "glTF input: the animation by index or name (default: the first)")
-        ->type_name("N|NAME");
+                     "glTF input: the animation by index or name (default: the first), or all: "
+                     "every animation at once, on one clock")
+        ->type_name("N|NAME|all");
     command->add_flag("--loop", args->loop,
                       "glTF input: wrap time by the animation's duration instead of clamping");
     mWeights = command
@@ -103,13 +105,12 @@ void SourceOptions::add(CLI::App* command, app::SourceArgs* args, Timing timing,
                    ->type_name("w1,w2,..");
     command->add_flag("--ping-pong", args->pingPong,
                       "OBJ input: animate 0 -> 1 -> 0 instead of 0 -> 1 (a seamless loop)");
-    mPeriod = command
-                  ->add_option("--period", mPeriodSeconds,
-                               "OBJ input: the period of the pose sequence in seconds (default 2)")
+    mPeriod = addNumberOption(command, "--period", mPeriodSeconds,
+                              "OBJ input: the period of the pose sequence in seconds (default 2)")
                   ->check(CLI::Range(1e-3, 1e6))
                   ->type_name("SECONDS");
     if (timing != Timing::FramesOnly) {
-        mTimeOption = command->add_option("--time", mTime, "The pose at time T seconds")
+        mTimeOption = addNumberOption(command, "--time", mTime, "The pose at time T seconds")
                           ->check(CLI::Range(-1e9, 1e9))
                           ->type_name("T");
     }
@@ -167,10 +168,10 @@ void ViewOptions::add(CLI::App* command) {
                                "(turned) world, e.g. 0,1,5:0,0,0")
                   ->type_name("EYE:TARGET");
     mLookAt->excludes(mCamera);
-    CLI::Option* fov =
-        command->add_option("--fov", mFovDegrees, "Vertical field of view in degrees, in (0, 180)")
-            ->type_name("DEGREES")
-            ->capture_default_str();
+    CLI::Option* fov = addNumberOption(command, "--fov", mFovDegrees,
+                                       "Vertical field of view in degrees, in (0, 180)")
+                           ->type_name("DEGREES")
+                           ->capture_default_str();
     mBackground =
         command
             ->add_option("--background", mBackgroundText,
@@ -196,6 +197,24 @@ void ViewOptions::add(CLI::App* command) {
                      "vertex's displacement |sum w_k d_k|, black where no target moves to pale "
                      "yellow at the largest over the frames drawn)")
         ->check(CLI::IsMember(shadings))
+        ->capture_default_str();
+    std::vector<std::string> toneMaps;
+    for (ToneMap each : kToneMaps) {
+        toneMaps.emplace_back(toString(each));
+    }
+    command
+        ->add_option("--tone-map", mToneMapText,
+                     "How the lit picture's light becomes a display value, after --exposure: "
+                     "neutral (Khronos PBR Neutral: base colours kept, highlights rolled off), "
+                     "aces (Hill's ACES fit), none (clamped at 1, the picture before tone "
+                     "mapping); the shading views are never tone mapped")
+        ->check(CLI::IsMember(toneMaps))
+        ->capture_default_str();
+    addNumberOption(command, "--exposure", mExposureEv,
+                    "Lit picture: multiply the light by 2^EV before the tone map, EV in " +
+                        std::string("[-") + formatted(kMaxAbsExposureEv) + ", " +
+                        formatted(kMaxAbsExposureEv) + "]")
+        ->type_name("EV")
         ->capture_default_str();
 }
 
@@ -290,6 +309,14 @@ bool ViewOptions::finish(app::SourceArgs& source, app::ViewSettings* settings, s
         background[3] = values->size() == 4 ? static_cast<float>((*values)[3]) : 1.0f;
     }
     settings->shading = *render::parseShading(mShadingText);
+    settings->toneMap = *parseToneMap(mToneMapText);
+    if (std::abs(mExposureEv) > kMaxAbsExposureEv) {
+        *error = "--exposure " + formatted(static_cast<double>(mExposureEv)) +
+                 ": EV must be in [-" + formatted(kMaxAbsExposureEv) + ", " +
+                 formatted(kMaxAbsExposureEv) + "]";
+        return false;
+    }
+    settings->exposureEv = mExposureEv;
     if (mGltfCameraOption->count() > 0) {
         if (mGltfCamera < 0) {
             *error =

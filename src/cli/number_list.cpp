@@ -1,5 +1,9 @@
 #include "cli/number_list.h"
 
+#include <cmath>
+
+#include <CLI/CLI.hpp>
+
 namespace morph::cli {
 
 std::vector<std::string_view> splitList(std::string_view text) {
@@ -35,6 +39,42 @@ bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_
     *width = *w;
     *height = *h;
     return true;
+}
+
+namespace {
+
+// The value as CLI11 converts it (the same reader, so what is checked is what is stored): an
+// empty message when it is finite, or when it is no number at all (CLI11's conversion then says
+// so itself).
+template <typename T>
+CLI::Validator finiteNumber() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            T value{};
+            if (!CLI::detail::lexical_cast(text, value) || std::isfinite(value)) {
+                return {};
+            }
+            return "'" + text + "' is not a finite number";
+        },
+        "");
+}
+
+template <typename T>
+CLI::Option* addFinite(CLI::App* command, const std::string& name, T& value,
+                       const std::string& help) {
+    return command->add_option(name, value, help)->check(finiteNumber<T>());
+}
+
+}  // namespace
+
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, double& value,
+                             const std::string& help) {
+    return addFinite(command, name, value, help);
+}
+
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, float& value,
+                             const std::string& help) {
+    return addFinite(command, name, value, help);
 }
 
 }  // namespace morph::cli

@@ -1,6 +1,7 @@
 // The one reader of the command line's number lists and sizes: comma-separated items ("0.5,1",
 // "1e4,1e5"), each read whole by std::from_chars (no spaces, no '+'), and WIDTHxHEIGHT. What a
-// value means, and the message that says it is wrong, is the caller's.
+// value means, and the message that says it is wrong, is the caller's. Also the one declaration
+// of a floating-point option, which owns the check that its value is finite.
 #pragma once
 
 #include <charconv>
@@ -9,6 +10,11 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace morph::cli {
 
@@ -32,5 +38,14 @@ std::optional<T> parseNumber(std::string_view item) {
 // --size "WxH" (or "WXH") with both sides in 1..maxSide; false with *error naming the option.
 bool parseSize(std::string_view text, uint32_t maxSide, uint32_t* width, uint32_t* height,
                std::string* error);
+
+// Declares a floating-point option on `command` (every double or float option is declared so)
+// with the check every such value gets before the option's own range: what CLI11 reads must be
+// a finite number of the option's type. "nan", "inf" and "1e39" for a float are a usage error,
+// "--time: 'nan' is not a finite number", exit 2. The caller chains its range check after it.
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, double& value,
+                             const std::string& help);
+CLI::Option* addNumberOption(CLI::App* command, const std::string& name, float& value,
+                             const std::string& help);
 
 }  // namespace morph::cli

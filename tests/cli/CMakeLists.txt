@@ -1,5 +1,5 @@
 # The real binary: usage errors need no device; the rest run on one (and carry the gpu label).
-vkmorph_test(cli_tests SOURCES cli_usage_test.cpp cli_diff_test.cpp cli_messages_test.cpp LIBS morph_io LABELS cli)
+vkmorph_test(cli_tests SOURCES cli_usage_test.cpp cli_diff_test.cpp cli_messages_test.cpp cli_help_test.cpp LIBS morph_io LABELS cli)
 vkmorph_test(cli_gpu_tests SOURCES cli_gpu_test.cpp cli_gltf_test.cpp cli_fault_test.cpp cli_matrix_test.cpp cli_readme_test.cpp cli_camera_test.cpp cli_bench_test.cpp cli_output_test.cpp cli_export_attributes_test.cpp cli_install_test.cpp cli_defaults_test.cpp cli_interrupt_test.cpp LIBS morph_vk morph_io GIF::GIF nlohmann_json::nlohmann_json LABELS gpu GROUP_SIZE 1)
 # tools/gltf_writer.h: big glTF files written by the tests.
 target_include_directories(cli_gpu_tests PRIVATE ${CMAKE_SOURCE_DIR})

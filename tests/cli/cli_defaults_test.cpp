@@ -1,6 +1,7 @@
 // What a command does with the least the user gives: a still without --time is the pose at the
 // start of the input's time range (the first key of an animation, the file's own weights for a
-// glTF without animation, the neutral for OBJ poses), for render, export and bench FILE alike.
+// glTF without animation, the neutral for OBJ poses), for render, export and bench FILE alike;
+// the lit picture is tone mapped unless --tone-map none; -o is --out and -q is --quiet.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -77,6 +78,66 @@ TEST_F(CliDefaultsTest, stillWithoutTimeIsTheStartOfTheTimeRange) {
     ASSERT_EQ(frames.size(), 1u);
     EXPECT_EQ(frames[0].at("time"), 0.0);
     EXPECT_EQ(frames[0].at("weights"), nlohmann::json::parse("[[0.5, 1.0]]"));
+}
+
+// --tone-map and --exposure reach the picture: white_sphere.gltf (base colour 1) blows out when
+// clamped, keeps its shading under the default (Khronos PBR Neutral), and darkens by the
+// exposure. Also the short options: -o writes the file, -q silences the summary.
+TEST_F(CliDefaultsTest, litPictureIsToneMappedByDefaultAndTheOptionsChooseHow) {
+    const std::string sphere = generated("white_sphere.gltf");
+    const auto render = [&](const std::string& name, std::vector<std::string> args) {
+        const fs::path out = mDir / (name + ".png");
+        args.insert(args.begin(), {"render", sphere});
+        args.insert(args.end(), {"--size", "32x32", "-q", "-o", out.string()});
+        const RunResult r = run(args);
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_EQ(r.out, "");  // -q
+        return readImage(out);
+    };
+    const Image neutral = render("default", {});
+    const Image none = render("none", {"--tone-map", "none"});
+    const Image aces = render("aces", {"--tone-map", "aces"});
+    const Image darker = render("darker", {"--exposure", "-1"});
+    ASSERT_EQ(neutral.rgba.size(), 32u * 32u * 4u);
+    EXPECT_EQ(render("neutral", {"--tone-map", "neutral"}).rgba, neutral.rgba);
+    EXPECT_NE(aces.rgba, neutral.rgba);
+    // The sphere's pixels: those that are not the background's colour (28, 31, 38).
+    std::vector<size_t> pixels;
+    for (size_t p = 0; p < 32u * 32u; ++p) {
+        if (neutral.rgba[p * 4] != 28 || neutral.rgba[p * 4 + 1] != 31) {
+            pixels.push_back(p);
+        }
+    }
+    ASSERT_GT(pixels.size(), 32u * 32u / 6u);
+    const auto blownShare = [&](const Image& image) {
+        size_t blown = 0;
+        for (size_t p : pixels) {
+            blown += image.rgba[p * 4] >= 250 && image.rgba[p * 4 + 1] >= 250 &&
+                     image.rgba[p * 4 + 2] >= 250;
+        }
+        return static_cast<double>(blown) / static_cast<double>(pixels.size());
+    };
+    EXPECT_GT(blownShare(none), 0.4);
+    EXPECT_LT(blownShare(neutral), 0.05);
+    EXPECT_LT(blownShare(aces), 0.05);
+    // One stop down: no pixel brighter, the sphere's mean green at least 15 levels lower.
+    double sumNeutral = 0.0;
+    double sumDarker = 0.0;
+    for (size_t p : pixels) {
+        EXPECT_LE(darker.rgba[p * 4 + 1], neutral.rgba[p * 4 + 1]) << p;
+        sumNeutral += neutral.rgba[p * 4 + 1];
+        sumDarker += darker.rgba[p * 4 + 1];
+    }
+    EXPECT_GT((sumNeutral - sumDarker) / static_cast<double>(pixels.size()), 15.0);
+
+    // Without -q the summary names the file; export takes -o too.
+    const fs::path loud = mDir / "loud.png";
+    const RunResult said = run({"render", sphere, "--size", "16x16", "-o", loud.string()});
+    EXPECT_EQ(said.exitCode, 0) << said.err;
+    EXPECT_NE(said.out.find("loud.png"), std::string::npos) << said.out;
+    const fs::path obj = mDir / "sphere.obj";
+    EXPECT_EQ(run({"export", sphere, "-o", obj.string()}).exitCode, 0);
+    EXPECT_TRUE(fs::exists(obj));
 }
 
 }  // namespace

@@ -273,7 +273,6 @@ TEST_F(CliTest, sceneCommandErrorsExitTwoWithOneLine) {
         {{"render", scene, "--target", asset("blob_cube.obj"), "--frames", "2", "--out",
           (mDir / "d").string()},
          "--target"},
-        {{"render", scene, "--out", png}, "--time T"},
         {{"render", scene, "--time", "0.5", "--frames", "2", "--out", png}, "--frames"},
         {{"render", scene, "--ping-pong", "--frames", "2", "--out", (mDir / "d").string()},
          "--ping-pong"},

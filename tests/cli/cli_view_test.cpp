@@ -165,15 +165,18 @@ INSTANTIATE_TEST_SUITE_P(EveryPathEveryKind, CliViewPathTest,
                          pathCaseName);
 
 // render's view options mean the same in view: --camera and --fov place the initial orbit
-// camera, --background is the clear colour, --shading picks the view; the window's frame
+// camera, --background is the clear colour, --shading picks the view, --tone-map and
+// --exposure map the lit picture's light; the window's frame
 // matches render's with the same options, and differs from render's without them.
 class CliViewShadingTest : public CliViewTest, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(CliViewShadingTest, viewOptionsMatchRenderWithTheSameOptions) {
     const std::vector<std::string> input = inputArgs(kViewInputs[2]);
-    const std::vector<std::string> options = {"--camera",  "120,35",       "--fov",
-                                              "60",        "--background", "0.9,0.8,0.1",
-                                              "--shading", GetParam()};
+    // The tone map and exposure change the lit picture only; the other views show data. The
+    // camera sees the front of the file's single-sided sheet (from 120,35 every view culls it).
+    const std::vector<std::string> options = {
+        "--camera",  "30,35",    "--fov",      "60",   "--background", "0.9,0.8,0.1",
+        "--shading", GetParam(), "--tone-map", "aces", "--exposure",   "0.5"};
     const std::string time = frameTime(input, kComparedFrame);
     const fs::path script = writeScript("pause.txt", "0 key space\n");
     const fs::path shot = mDir / "shot.png";

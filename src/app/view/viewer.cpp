@@ -143,6 +143,8 @@ render::MorphRenderer& Viewer::renderer() {
         options.shading = mShadingOptions.shading;
         options.displacementScale = mShadingOptions.displacementScale;
         options.materials = mCommand.materials;
+        options.toneMap = mCommand.view.toneMap;
+        options.exposureEv = mCommand.view.exposureEv;
         std::string error;
         slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error);
         if (!slot) {
