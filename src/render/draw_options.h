@@ -21,7 +21,9 @@ inline constexpr MorphPath kMorphPaths[] = {MorphPath::Vertex, MorphPath::Comput
 // (shading.frag): the world-space normal as 0.5 + 0.5 n; the triangle edges; TEXCOORD_0 as
 // fract(uv) in R, G with a checker in B (flat grey without one); the displacement
 // |p_morphed - p_neutral| through a black-to-yellow colour map, 0 at black and
-// RendererOptions::displacementScale at the top. The same on every path.
+// RendererOptions::displacementScale at the top. The same on every path. Every view culls as
+// the lit picture does: a single-sided material's back faces are not drawn (with materials off,
+// both sides are).
 enum class Shading { Lit, Normals, Wireframe, Uv, Weights };
 
 const char* toString(Shading shading);

@@ -94,11 +94,19 @@ void MorphRenderer::createShapePipelines(size_t shapeIndex, uint32_t needed) {
     const bool shadingView = mOptions.shading != Shading::Lit;
     vk::SpecializationConstants constants;
     shape.shape.specialize(constants);
-    if (morphsInVertexShader() && shadingView) {
-        // A view, not a measurement: no delta streams, so one binary serves every mesh. A
-        // view ignores materials (MaterialResources drew them classic): both sides, no blend.
-        shape.morph[0][kBothSides] =
-            createShadingPipeline(shapeIndex, vk::spirvOf(morph_vert_shading_spv), false);
+    if (shadingView) {
+        // A view, not a measurement: on the vertex path no delta streams, so one binary per
+        // shape serves its meshes. A view takes only the materials' culling
+        // (MaterialUse::SidesOnly), never their blending.
+        const bool vertexPath = morphsInVertexShader();
+        const std::span<const uint32_t> spirv =
+            vertexPath ? vk::spirvOf(morph_vert_shading_spv) : vk::spirvOf(mesh_vert_shading_spv);
+        for (size_t p = 0; p < kPipelineVariantCount; ++p) {
+            if ((needed >> p) & 1u) {
+                (vertexPath ? shape.morph[0][p] : shape.mesh[p]) =
+                    createShadingPipeline(shapeIndex, spirv, !vertexPath, p);
+            }
+        }
     } else if (morphsInVertexShader()) {
         for (size_t variant = 0; variant <= mMaxStreamVariant; ++variant) {
             for (size_t p = 0; p < kPipelineVariantCount; ++p) {
@@ -107,9 +115,6 @@ void MorphRenderer::createShapePipelines(size_t shapeIndex, uint32_t needed) {
                 }
             }
         }
-    } else if (shadingView) {
-        shape.mesh[kBothSides] =
-            createShadingPipeline(shapeIndex, vk::spirvOf(mesh_vert_shading_spv), true);
     } else {
         vk::ShaderModule vertex = vk::createShaderModule(device, vk::spirvOf(mesh_vert_spv));
         vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(mesh_frag_spv));
@@ -184,7 +189,8 @@ void MorphRenderer::setLitFragment(VkShaderModule fragment, vk::GraphicsPipeline
 
 vk::Pipeline MorphRenderer::createShadingPipeline(size_t shape,
                                                   std::span<const uint32_t> vertexSpirv,
-                                                  bool neutralStream) const {
+                                                  bool neutralStream,
+                                                  size_t pipelineVariant) const {
     const VkDevice device = mContext.device();
     vk::ShaderModule vertex = vk::createShaderModule(device, vertexSpirv);
     vk::ShaderModule fragment = vk::createShaderModule(device, vk::spirvOf(shading_frag_spv));
@@ -205,6 +211,7 @@ vk::Pipeline MorphRenderer::createShadingPipeline(size_t shape,
     if (mOptions.shading == Shading::Wireframe) {
         desc.polygonMode = VK_POLYGON_MODE_LINE;
     }
+    applyPipelineVariant(pipelineVariant, desc);
     struct {
         uint32_t shading;
         float displacementScale;
