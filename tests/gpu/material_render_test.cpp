@@ -117,7 +117,8 @@ protected:
         options.materials = materials;
         options.background = background;
         // The colours these tests predict (lit_reference.h) are the shaded values as they are,
-        // with no tone map: a renderer that tone-maps by default needs that turned off here.
+        // with no tone map, which the renderer applies by default.
+        options.toneMap = ToneMap::None;
         std::string error;
         auto renderer = render::MorphRenderer::create(*mContext, meshes, options, &error);
         EXPECT_TRUE(renderer) << error;

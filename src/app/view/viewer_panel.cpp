@@ -177,11 +177,16 @@ void Viewer::printSummary() const {
     if (mSource->animated()) {
         std::snprintf(time, sizeof(time), "t=%.6g s", mLastPosedTime);
     }
-    // The panel's own line: the time it showed, and the columns the model was framed in.
-    char panel[96] = "hidden";
+    // The panel's own line: the time it showed (an animation's; a still has none), and the
+    // columns the model was framed in.
+    char panel[112] = "hidden";
     if (mShowPanel) {
+        char shown[48] = "shown";
+        if (mSource->animated()) {
+            std::snprintf(shown, sizeof(shown), "shown (t=%.6g s)", mPanelTime);
+        }
         std::snprintf(
-            panel, sizeof(panel), "shown (t=%.6g s), model framed in columns %d..%d", mPanelTime,
+            panel, sizeof(panel), "%s, model framed in columns %d..%d", shown,
             static_cast<int>(std::lround(mFramedColumns.first * static_cast<float>(extent.width))),
             static_cast<int>(
                 std::lround(mFramedColumns.second * static_cast<float>(extent.width))));
