@@ -290,12 +290,15 @@ render::RendererOptions exportRendererOptions(render::MorphPath path) {
     return options;
 }
 
-Image renderInput(const Session& session, const FrameInput& input) {
-    std::vector<render::InstanceFrame> frames(input.models.size());
+// Renders `input` into `image` (its storage reused when it has the size); `frames` is the
+// caller's, reused from frame to frame.
+void renderInput(const Session& session, const FrameInput& input,
+                 std::vector<render::InstanceFrame>& frames, Image& image) {
+    frames.resize(input.models.size());
     for (size_t i = 0; i < frames.size(); ++i) {
         frames[i] = {input.weights[i], input.models[i]};
     }
-    return session.renderer->renderFrame(frames);
+    session.renderer->renderFrame(frames, image);
 }
 
 namespace {
@@ -376,6 +379,7 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
     ProgressLine progress("render", span.end - span.first, command.quiet);
     EmptyFrames empty(command, source);
     Camera camera = framedCamera;
+    std::vector<render::InstanceFrame> frames;
     uint32_t frame = span.first;
     for (; frame < span.end && !interrupted(); ++frame) {
         const FrameInput input = source.frameAt(source.frameTime(frame, frameCount));
@@ -384,7 +388,8 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
             camera = *nodeCamera;
             session.renderer->setCamera(camera);
         }
-        Image image = renderInput(session, input);
+        Image image = outputs.reusableImage();
+        renderInput(session, input, frames, image);
         if (!empty.check(image, frame, input, camera)) {
             progress.finish();
             return kExitUsage;
@@ -425,7 +430,9 @@ int renderAnimation(const Session& session, const RenderCommand& command, const 
 int renderStill(const Session& session, const RenderCommand& command, const MorphSource& source,
                 const FrameInput& input, const Camera& camera) {
     std::string error;
-    const Image image = renderInput(session, input);
+    std::vector<render::InstanceFrame> frames;
+    Image image;
+    renderInput(session, input, frames, image);
     if (interrupted()) {
         return reportInterrupt("the still was dropped; " + command.out + " not written");
     }
