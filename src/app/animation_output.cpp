@@ -84,7 +84,7 @@ double playbackRate(const RenderCommand& command, const MorphSource& source, uin
     return kFallbackPlaybackRate;
 }
 
-bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
+int clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
     std::vector<fs::path> stale;
     std::error_code ec;
     for (fs::directory_iterator it(command.out, ec), end; !ec && it != end; it.increment(ec)) {
@@ -100,10 +100,10 @@ bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
     }
     if (ec) {
         printError("--out " + command.out + ": cannot list the folder: " + ec.message());
-        return false;
+        return kExitFailure;
     }
     if (stale.empty()) {
-        return true;
+        return kExitOk;
     }
     std::sort(stale.begin(), stale.end());
     if (!command.overwrite) {
@@ -112,15 +112,15 @@ bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span) {
                    stale.front().filename().string() +
                    (stale.size() > 1 ? " .. " + stale.back().filename().string() : "") +
                    "); give --overwrite to remove them first");
-        return false;
+        return kExitUsage;
     }
     for (const fs::path& path : stale) {
         if (!fs::remove(path, ec) && ec) {
             printError(path.string() + ": cannot remove: " + ec.message());
-            return false;
+            return kExitFailure;
         }
     }
-    return true;
+    return kExitOk;
 }
 
 AnimationOutputs::AnimationOutputs(const RenderCommand& command, const FrameSpan& span,
@@ -183,6 +183,43 @@ bool AnimationOutputs::finish(std::string* error) {
     }
     return (!mGif || mGif->finish(error)) &&
            (!mY4m || y4mResult(*mY4m, mY4m->finish(error), error));
+}
+
+bool AnimationOutputs::finishFrames(std::string* error) {
+    return mPngs.finish(error);
+}
+
+std::string AnimationOutputs::keptSummary(uint32_t end) const {
+    std::string text = "no frame was written";
+    if (!mCommand.writeFrames) {
+        text = "no frame files (--no-frames)";
+    } else if (end > mSpan.first) {
+        text = "kept frames " + std::to_string(mSpan.first) + ".." + std::to_string(end - 1) +
+               " (" + std::to_string(end - mSpan.first) + " of " +
+               std::to_string(mSpan.end - mSpan.first) + ") in " + mDir.string() +
+               " (--frame-range " + std::to_string(end) + ":" + std::to_string(mSpan.end) +
+               " renders the rest)";
+    }
+    if (mY4m && mY4m->toStandardOutput()) {
+        text += "; the y4m stream ends after its last whole frame";
+    }
+    std::vector<std::string> dropped;
+    if (mGif) {
+        dropped.push_back(mCommand.gifPath);
+    }
+    if (mY4m && !mY4m->toStandardOutput()) {
+        dropped.push_back(mCommand.y4mPath);
+    }
+    if (mSpan.whole()) {
+        dropped.push_back("the contact sheet");
+    }
+    if (!mCommand.pushLog.empty()) {
+        dropped.push_back(mCommand.pushLog);
+    }
+    for (size_t i = 0; i < dropped.size(); ++i) {
+        text += (i == 0 ? "; not written: " : ", ") + dropped[i];
+    }
+    return text;
 }
 
 std::string AnimationOutputs::summary() const {

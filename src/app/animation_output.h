@@ -40,8 +40,9 @@ double playbackRate(const RenderCommand& command, const MorphSource& source, uin
 // Frame files in --out that this render does not write as part of the same sequence are from
 // another render: without --frame-range every frame_*.png there; with it, its own frames and any
 // numbered outside the sequence (the other slices' frames stay). Without --overwrite they are a
-// usage error (printed; false); with it they are removed first.
-bool clearStaleFrames(const RenderCommand& command, const FrameSpan& span);
+// usage error (printed; kExitUsage); with it they are removed first (a folder that cannot be
+// listed or a file that cannot be removed: kExitFailure).
+int clearStaleFrames(const RenderCommand& command, const FrameSpan& span);
 
 class AnimationOutputs {
 public:
@@ -61,6 +62,13 @@ public:
 
     // What was written, for the summary line: "240 frames and out/contact_sheet.png", ...
     std::string summary() const;
+
+    // After an interrupt: waits for the frames already handed to the encoders (each file is
+    // whole, io/png_write_queue.h) and writes nothing else. False with *error on a failed write.
+    bool finishFrames(std::string* error);
+    // The interrupt's line when frames first..end-1 were drawn: "kept frames 0..41 (42 of 3000)
+    // in out/; not written: a.gif, the contact sheet".
+    std::string keptSummary(uint32_t end) const;
 
 private:
     const RenderCommand& mCommand;

@@ -57,9 +57,15 @@ int closeSession(std::optional<Session>& session, int exitCode);
 // once the Context is destroyed.
 int validationVerdict(const vk::Context::DebugState& log, int exitCode);
 
-// Prepares --out: a directory for animations (created), a .png file for stills. Prints the
-// error and returns false when --out does not fit.
-bool prepareOutput(const std::string& out, bool animation);
+// Prepares --out: a directory for animations (created), a .png file for stills (whose folder
+// must exist). Prints the error and returns the exit status: kExitUsage when --out does not fit
+// (a .png for --frames, a directory for a still), kExitFailure when it cannot be written (the
+// folder cannot be created, or does not exist), as for any output that cannot be written.
+int prepareOutput(const std::string& out, bool animation);
+
+// An output file's folder must exist (checked before the work that fills the file): else one
+// error line, "PATH: cannot write: ...", and kExitFailure, as when the write itself fails.
+int checkOutputFolder(const std::string& path);
 
 // `render` and `export` draw something: an input with no triangle mesh is a usage error.
 bool requireDrawable(const MorphSource& source);
@@ -76,12 +82,16 @@ void prepareShading(const MorphSource& source, std::span<const double> times,
 // For `export`, which draws nothing a person sees: the smallest target keeps the set-up cheap.
 render::RendererOptions exportRendererOptions(render::MorphPath path);
 
-// Renders frameCount frames of the source into command.out (frames, contact sheet, push log).
-// Both return the exit status before the verdict of closeSession.
+// Renders frameCount frames of the source into command.out (frames, contact sheet, push log),
+// through `camera` (or the source's frameCamera where it has one). Frames that draw no pixel
+// of the model get one warning naming the likely cause (app/empty_frame.h); with --strict the
+// first is an error. Both return the exit status before the verdict of closeSession.
 int renderAnimation(const Session& session, const RenderCommand& command, const MorphSource& source,
-                    uint32_t frameCount);
+                    uint32_t frameCount, const Camera& camera);
 
-// Renders one still into command.out (a .png file), plus the push log.
-int renderStill(const Session& session, const RenderCommand& command, const FrameInput& input);
+// Renders one still into command.out (a .png file), plus the push log; an empty still is
+// reported as renderAnimation reports an empty frame.
+int renderStill(const Session& session, const RenderCommand& command, const MorphSource& source,
+                const FrameInput& input, const Camera& camera);
 
 }  // namespace morph::app

@@ -12,21 +12,26 @@ namespace morph::app {
 int runRender(const DeviceOptions& device, const RenderCommand& command) {
     const SourceArgs& args = command.source;
     const bool animation = args.frameCount.has_value();
-    if (!animation && !args.time && !args.weights) {
-        printError("render " + args.path +
-                   " needs --time T or --weights w1,.. (a still), or --frames N (an animation)");
-        return kExitUsage;
-    }
     const std::unique_ptr<MorphSource> source = openSource(args);
     if (!source || !requireDrawable(*source)) {
         return kExitUsage;
     }
+    // A still without --time is the pose at the start of the input's time range: the file's own
+    // weights for a glTF without animation, the neutral for an OBJ without targets.
     const double stillTime = args.time.value_or(source->startTime());
     const std::vector<double> times =
         animation ? source->frameTimes(*args.frameCount) : std::vector<double>{stillTime};
-    if (!source->framesStayFinite(times) || !prepareOutput(command.out, animation) ||
-        (animation && !clearStaleFrames(command, frameSpan(command, *args.frameCount)))) {
+    if (!source->framesStayFinite(times)) {
         return kExitUsage;
+    }
+    if (const int status = prepareOutput(command.out, animation); status != kExitOk) {
+        return status;
+    }
+    if (animation) {
+        if (const int status = clearStaleFrames(command, frameSpan(command, *args.frameCount));
+            status != kExitOk) {
+            return status;
+        }
     }
     render::RendererOptions options = rendererOptions(command);
     prepareShading(*source, times, options);
@@ -38,9 +43,11 @@ int runRender(const DeviceOptions& device, const RenderCommand& command) {
     }
     const float aspect = static_cast<float>(command.width) / static_cast<float>(command.height);
     // Framed once on every frame that is drawn.
-    session->renderer->setCamera(source->viewCamera(command.view.view, times, aspect));
-    const int exitCode = animation ? renderAnimation(*session, command, *source, *args.frameCount)
-                                   : renderStill(*session, command, source->frameAt(stillTime));
+    const Camera camera = source->viewCamera(command.view.view, times, aspect);
+    session->renderer->setCamera(camera);
+    const int exitCode =
+        animation ? renderAnimation(*session, command, *source, *args.frameCount, camera)
+                  : renderStill(*session, command, *source, source->frameAt(stillTime), camera);
     return closeSession(session, exitCode);
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/command_support.h"
+#include "app/interrupt.h"
 #include "bench/bench_reports.h"
 #include "bench/measure.h"
 #include "io/atomic_file.h"
@@ -93,6 +94,11 @@ int runBench(const app::DeviceOptions& device, const BenchCommand& command) {
         runGenerated(run);
     } else {
         exitCode = runFile(run);
+    }
+    if (app::interrupted()) {
+        return app::closeSession(
+            session,
+            app::reportInterrupt("no results written (a partial sweep is no measurement)"));
     }
     if (exitCode == app::kExitOk) {
         fillSpeedups(run.results.records);

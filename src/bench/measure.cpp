@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/interrupt.h"
 #include "core/morph.h"
 
 namespace morph::bench {
@@ -172,7 +173,8 @@ Timings measure(render::MorphRenderer& renderer, BenchPath path,
     std::vector<double> wall;
     morph.reserve(repeat);
     wall.reserve(repeat);
-    for (uint32_t i = 0; i < kWarmupFrames + repeat; ++i) {
+    // An interrupt ends the measurement at the next frame; runBench then writes nothing.
+    for (uint32_t i = 0; i < kWarmupFrames + repeat && !app::interrupted(); ++i) {
         const auto start = std::chrono::steady_clock::now();
         renderer.renderFrame(frames[i % frames.size()], image);
         const double wallMs =
@@ -182,6 +184,9 @@ Timings measure(render::MorphRenderer& renderer, BenchPath path,
             wall.push_back(wallMs);
             morph.push_back(morphMs(path, renderer.lastFrameTimings(), wallMs));
         }
+    }
+    if (wall.empty()) {
+        return {};  // interrupted before a measured frame
     }
     return {median(morph), percentile(morph, 0.95), median(wall)};
 }

@@ -139,9 +139,22 @@ struct CameraItem {
     glm::dmat4 world{1.0};
 };
 
+// AssetPose::animation for every animation of the asset at once, each on its own channels'
+// nodes, on one clock: the range from the earliest key of any of them to the latest (so the
+// longest sets the duration), which --loop wraps. Where two animate the same property of one
+// node, the later in the file wins.
+inline constexpr int kAllAnimations = -2;
+
+// The time range [start, end] of `animation` (an index, or kAllAnimations); [0, 0] for -1, none.
+struct AnimationRange {
+    double start = 0.0;
+    double end = 0.0;
+};
+AnimationRange animationRange(const Asset& asset, int animation);
+
 struct AssetPose {
     int scene = -1;      // -1: the asset's default scene
-    int animation = -1;  // -1: none
+    int animation = -1;  // -1: none; an index; or kAllAnimations
     double time = 0.0;   // seconds
     bool loop = false;   // wrap time by the animation's duration instead of clamping
 };
@@ -149,7 +162,8 @@ struct AssetPose {
 // How messages name a mesh: its name in quotes ('face'), or its index where it has none.
 std::string meshLabel(const AssetMesh& mesh, int index);
 
-// Applies the animation at pose.time to the node TRS / weights, then walks the scene.
+// Applies the animation (or all of them, kAllAnimations) at pose.time to the node TRS /
+// weights, then walks the scene.
 // Weight precedence: animation > node.weights > mesh.weights > 0 (a caller's override of every
 // weight applies to the items it gets back).
 // Fails (nullopt + *error) for what the caller chooses: an out-of-range scene or animation. The

@@ -27,7 +27,16 @@ enum FrameTimestamp : uint32_t { kFrameStart, kMorphDone, kDrawDone, kFrameTimes
 }  // namespace
 
 MorphRenderer::MorphRenderer(const vk::Context& context, const RendererOptions& options)
-    : mContext(context), mOptions(options), mCommands(context) {}
+    : mContext(context), mOptions(options), mCommands(context) {
+    static_assert(static_cast<uint32_t>(ToneMap::Neutral) == MORPH_TONE_MAP_NEUTRAL &&
+                  static_cast<uint32_t>(ToneMap::Aces) == MORPH_TONE_MAP_ACES &&
+                  static_cast<uint32_t>(ToneMap::None) == MORPH_TONE_MAP_NONE);
+    mLitConstants = {static_cast<uint32_t>(options.toneMap), exposureScale(options.exposureEv)};
+    mLitEntries = {{{MORPH_SPEC_TONE_MAP, offsetof(LitConstants, toneMap), sizeof(uint32_t)},
+                    {MORPH_SPEC_EXPOSURE, offsetof(LitConstants, exposureScale), sizeof(float)}}};
+    mLitSpecialization = {static_cast<uint32_t>(mLitEntries.size()), mLitEntries.data(),
+                          sizeof(LitConstants), &mLitConstants};
+}
 
 MorphRenderer::~MorphRenderer() {
     // Nothing to report from a destructor; a failed wait (lost device) still lets the members

@@ -23,6 +23,7 @@
 #include "core/cpu_morph.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "core/tone_map.h"
 #include "render/draw_options.h"
 #include "render/material_resources.h"
 #include "render/morph_target_buffers.h"
@@ -70,6 +71,11 @@ struct RendererOptions {
     // Draw what the meshes' materials say (render/material_resources.h); false draws every mesh
     // in the classic single colour with both sides lit, as a mesh without materials is drawn.
     bool materials = true;
+    // Shading::Lit only: the exposure (the linear colour times 2^exposureEv) and the operator
+    // that maps it into [0, 1] (core/tone_map.h). ToneMap::None with 0 EV draws the clamped
+    // colour. The shading views show data and are never tone mapped.
+    ToneMap toneMap = ToneMap::Neutral;
+    float exposureEv = 0.0f;
     // The Cpu path's per-frame blend: nullptr is CpuMorph (bit-exact with blendMorphTargets). A
     // caller that measures another host blend passes it here (bench's seed: morph::blendSeed),
     // and its vertices are uploaded and drawn as CpuMorph's are.
@@ -239,6 +245,9 @@ private:
                                        bool neutralStream, size_t pipelineVariant) const;
     vk::Pipeline createMorphPipeline(size_t shape, size_t streamVariant, bool capture,
                                      size_t pipelineVariant = kBothSides) const;
+    // mesh.frag's and its tone map constants (MORPH_SPEC_TONE_MAP, MORPH_SPEC_EXPOSURE) on a desc;
+    // the desc points into mLitConstants.
+    void setLitFragment(VkShaderModule fragment, vk::GraphicsPipelineDesc& desc) const;
     void createShapePipelines(size_t shape, uint32_t needed);
     // Sets the culling and blending state of `variant` on a desc.
     static void applyPipelineVariant(size_t variant, vk::GraphicsPipelineDesc& desc);
@@ -285,6 +294,13 @@ private:
 
     const vk::Context& mContext;
     RendererOptions mOptions;
+    // mesh.frag's specialization data, from mOptions' tone map and exposure.
+    struct LitConstants {
+        uint32_t toneMap = 0;
+        float exposureScale = 1.0f;
+    } mLitConstants;
+    std::array<VkSpecializationMapEntry, 2> mLitEntries{};
+    VkSpecializationInfo mLitSpecialization{};
     std::vector<MorphPushConstants> mLastPush;
     FrameTimings mLastTimings;
 

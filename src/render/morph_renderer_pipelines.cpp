@@ -128,7 +128,7 @@ void MorphRenderer::createShapePipelines(size_t shapeIndex, uint32_t needed) {
                 vk::GraphicsPipelineDesc desc = vertexInputDesc();
                 desc.vertexShader = vertex.get();
                 desc.vertexSpecialization = constants.info();
-                desc.fragmentShader = fragment.get();
+                setLitFragment(fragment.get(), desc);
                 applyPipelineVariant(p, desc);
                 shape.mesh[p] = vk::createGraphicsPipeline(device, desc);
             }
@@ -168,7 +168,7 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t shape, size_t streamVaria
 
     vk::GraphicsPipelineDesc desc = vertexInputDesc();
     desc.vertexShader = vertex.get();
-    desc.fragmentShader = fragment.get();
+    setLitFragment(fragment.get(), desc);
     for (uint32_t j = 0; j < streams; ++j) {
         desc.bindings.push_back({1 + j, mStreamStride, VK_VERTEX_INPUT_RATE_VERTEX});
         desc.attributes.push_back({2 + j, 1 + j, mStreamFormat, 0});
@@ -180,10 +180,16 @@ vk::Pipeline MorphRenderer::createMorphPipeline(size_t shape, size_t streamVaria
     desc.vertexSpecialization = constants.info();
     if (capture) {
         desc.fragmentShader = VK_NULL_HANDLE;
+        desc.fragmentSpecialization = nullptr;
         desc.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
         desc.rasterizerDiscard = true;
     }
     return vk::createGraphicsPipeline(device, desc);
+}
+
+void MorphRenderer::setLitFragment(VkShaderModule fragment, vk::GraphicsPipelineDesc& desc) const {
+    desc.fragmentShader = fragment;
+    desc.fragmentSpecialization = &mLitSpecialization;
 }
 
 vk::Pipeline MorphRenderer::createShadingPipeline(size_t shape,

@@ -4,6 +4,7 @@
 // bounds and the weights at --time; `plan` reports the analytic speed and every weight.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <sstream>
 
@@ -75,11 +76,6 @@ TEST_F(CliTest, aKindFoundByContentIsNamedInTheMessage) {
 TEST_F(CliTest, listedMessagesSayWhatIsWrong) {
     const std::string n = asset("blob_neutral.obj");
     const std::string t = asset("blob_cube.obj");
-    const std::string scene = asset("default.json");
-    // export of a scene without a pose asks for the pose, not for --target.
-    const RunResult exportScene = run({"export", scene, "--out", (mDir / "x.obj").string()});
-    expectOneErrorLine(exportScene, "needs --time T or --weights");
-    EXPECT_EQ(exportScene.err.find("--target"), std::string::npos) << exportScene.err;
     // --out is checked against what the command writes.
     const fs::path png = mDir / "x.png";
     expectOneErrorLine(run({"export", n, "--target", t, "--weights", "1", "--out", png.string()}),
@@ -89,10 +85,6 @@ TEST_F(CliTest, listedMessagesSayWhatIsWrong) {
     expectOneErrorLine(run({"render", n, "--target", t, "--weights", "1", "--out", obj.string()}),
                        "a still image needs a FILE.png");
     EXPECT_FALSE(fs::exists(obj));
-    // An OBJ render with neither a pose nor frames says what to give, not "not both".
-    const RunResult neither = run({"render", n, "--target", t, "--out", png.string()});
-    expectOneErrorLine(neither, "needs --time T or --weights w1,.. (a still), or --frames N");
-    EXPECT_EQ(neither.err.find("not both"), std::string::npos) << neither.err;
     // Both: then it is the one to drop.
     expectOneErrorLine(run({"render", n, "--target", t, "--weights", "1", "--frames", "2", "--out",
                             (mDir / "frames").string()}),
@@ -295,6 +287,73 @@ TEST_F(CliTest, weightsOverrideIsCheckedAndAppliedAlikeForEveryKind) {
         ASSERT_EQ(r.exitCode, 0) << r.err;
         EXPECT_NE(r.out.find(": weights " + weights + ", origin"), std::string::npos) << r.out;
     }
+}
+
+}  // namespace
+}  // namespace morph::test
+
+namespace morph::test {
+namespace {
+
+// --animation all plays every animation on one clock (core/asset.h, kAllAnimations); a name the
+// file does not have lists the ones it has. weights_animation.gltf's "cubic" and "step" both
+// drive node 0's weights over [0, 2]: the later in the file, "step", wins where both animate.
+TEST_F(CliTest, animationAllPlaysEveryAnimationAndUnknownNamesListThem) {
+    const std::string file =
+        (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "weights_animation.gltf").string();
+    const RunResult all = run({"info", file, "--animation", "all", "--time", "1.5"});
+    ASSERT_EQ(all.exitCode, 0) << all.err;
+    EXPECT_NE(all.out.find("animation 0 'cubic': 0 s to 2 s (2 s), 1 channel(s) (selected)"),
+              std::string::npos)
+        << all.out;
+    EXPECT_NE(all.out.find("animation 1 'step': 0 s to 2 s (2 s), 1 channel(s) (selected)"),
+              std::string::npos)
+        << all.out;
+    EXPECT_NE(all.out.find("time range: 0 s to 2 s"), std::string::npos) << all.out;
+    const RunResult step = run({"info", file, "--animation", "step", "--time", "1.5"});
+    const std::string weights = "weights [0,1,0]";
+    EXPECT_NE(step.out.find(weights), std::string::npos) << step.out;
+    EXPECT_NE(all.out.find(weights), std::string::npos) << all.out;
+    const RunResult cubic = run({"info", file, "--animation", "cubic", "--time", "1.5"});
+    EXPECT_EQ(cubic.out.find(weights), std::string::npos) << cubic.out;
+
+    expectOneErrorLine(run({"info", file, "--animation", "walk"}),
+                       file +
+                           ": no animation named 'walk'; the asset has 2: 'cubic', 'step' "
+                           "(give a name, an index 0..1, or all)");
+    expectOneErrorLine(
+        run({"info",
+             (fs::path(VKMORPH_SOURCE_DIR) / "assets" / "gltf" / "sparse_targets.gltf").string(),
+             "--animation", "all"}),
+        "--animation all: the glTF asset has no animations");
+}
+
+}  // namespace
+}  // namespace morph::test
+
+namespace morph::test {
+namespace {
+
+// An output that cannot be written is a runtime failure, exit 1, whatever it is: a still, a
+// frames folder, an exported mesh. Each is checked before the device is opened (so this needs
+// none), under a path whose folder is a plain file (which even root cannot write into).
+TEST_F(CliTest, unwritableOutputIsExitOneForStillsFoldersAndMeshes) {
+    const fs::path blocker = mDir / "blocker";
+    std::ofstream(blocker) << "a file, not a folder\n";
+    const std::string n = asset("blob_neutral.obj");
+    const auto expectFailure = [](const RunResult& r, const std::string& needle) {
+        EXPECT_EQ(r.exitCode, 1) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+    };
+    expectFailure(run({"render", n, "--out", (blocker / "still.png").string()}),
+                  "still.png: cannot write: " + blocker.string() + " is not a directory");
+    expectFailure(run({"render", n, "--target", asset("blob_cube.obj"), "--frames", "2", "--out",
+                       (blocker / "frames").string()}),
+                  "frames: cannot create directory");
+    expectFailure(
+        run({"export", n, "--out", (mDir / "missing" / "x.obj").string()}),
+        "x.obj: cannot write: the folder " + (mDir / "missing").string() + " does not exist");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ vkmorph_test(gpu_tests
         delta_storage_test.cpp extra_attributes_test.cpp shading_test.cpp material_render_test.cpp
         store_limits_test.cpp
         skin_paths_test.cpp
+        tone_map_render_test.cpp
     LIBS morph_render morph_io LABELS gpu)
 # tools/gltf_writer.h, through io/gltf_builder.h: the quantized glTF files of delta_storage_test.
 target_include_directories(gpu_tests PRIVATE ${CMAKE_SOURCE_DIR})

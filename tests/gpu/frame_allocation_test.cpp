@@ -154,7 +154,7 @@ RenderAllocations renderAllocations(const std::filesystem::path& file, uint32_t 
     device.validation = true;
     RenderAllocations result;
     const std::unique_ptr<app::MorphSource> source = app::openSource(command.source);
-    EXPECT_TRUE(source && app::prepareOutput(command.out, true)) << file;
+    EXPECT_TRUE(source && app::prepareOutput(command.out, true) == app::kExitOk) << file;
     if (!source) {
         return result;
     }
@@ -169,8 +169,8 @@ RenderAllocations renderAllocations(const std::filesystem::path& file, uint32_t 
     Camera camera;
     result.framing = counted([&] { camera = source->viewCamera(command.view.view, times, 1.0f); });
     session->renderer->setCamera(camera);
-    result.loop =
-        counted([&] { exitCode = app::renderAnimation(*session, command, *source, frames); });
+    result.loop = counted(
+        [&] { exitCode = app::renderAnimation(*session, command, *source, frames, camera); });
     EXPECT_EQ(app::closeSession(session, exitCode), 0);
     return result;
 }

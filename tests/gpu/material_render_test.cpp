@@ -117,7 +117,8 @@ protected:
         options.materials = materials;
         options.background = background;
         // The colours these tests predict (lit_reference.h) are the shaded values as they are,
-        // with no tone map: a renderer that tone-maps by default needs that turned off here.
+        // with no tone map, which the renderer applies by default.
+        options.toneMap = ToneMap::None;
         std::string error;
         auto renderer = render::MorphRenderer::create(*mContext, meshes, options, &error);
         EXPECT_TRUE(renderer) << error;
@@ -427,8 +428,9 @@ INSTANTIATE_TEST_SUITE_P(AllPaths, MaterialRenderTest,
                              return std::string(render::toString(param.param));
                          });
 
-// Golden images with materials on (assets/golden/materials/), lavapipe renders written by the
-// CPU path and compared on every path with the golden verdict (tests/gpu/image_checks.h). To
+// Golden images with materials on (assets/golden/materials/), lavapipe renders with the default
+// tone map (Khronos PBR Neutral) written by the CPU path and compared on every path with the
+// golden verdict (tests/gpu/image_checks.h). To
 // regenerate: VKMORPH_UPDATE_GOLDEN=1 build/tests/gpu_tests --gtest_filter='MaterialGolden*'
 class MaterialGoldenTest : public GpuTest, public ::testing::WithParamInterface<MorphPath> {
 protected:

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,13 +15,8 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
-#include "app/command_support.h"
-#include "app/view/orbit_camera.h"
-#include "app/view/presenter.h"
-#include "app/view/view_command.h"
-#include "app/view/view_script.h"
-#include "app/view/window.h"
-#include "core/easing.h"
+#include "app/interrupt.h"
+#include "app/view/viewer.h"
 #include "core/timing.h"
 #include "io/image_io.h"
 #include "vk/check.h"
@@ -29,126 +25,17 @@ namespace morph::app {
 
 namespace view {
 
-namespace {
-
-constexpr render::MorphPath kPaths[] = {render::MorphPath::Vertex, render::MorphPath::Compute,
-                                        render::MorphPath::Cpu};
-constexpr Ease kEases[] = {Ease::Linear, Ease::In,         Ease::Out,
-                           Ease::InOut,  Ease::Smoothstep, Ease::Cubic};
-// With --frames the clock advances by a fixed 1/60 s per frame, so a scripted run shows the same
-// times on any machine; interactively it follows the wall clock.
-constexpr double kAutomationStepSeconds = 1.0 / 60.0;
-constexpr size_t kGraphSamples = 120;
-constexpr char kEscape = 27;
-
-size_t pathIndex(render::MorphPath path) {
-    return static_cast<size_t>(std::find(std::begin(kPaths), std::end(kPaths), path) -
-                               std::begin(kPaths));
+ImguiSession::ImguiSession(GLFWwindow* window) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForVulkan(window, true);
 }
 
-// Dear ImGui's context and its GLFW backend, ended in reverse order of their start.
-struct ImguiSession {
-    explicit ImguiSession(GLFWwindow* window) {
-        IMGUI_CHECKVERSION();
-        ImGui::CreateContext();
-        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
-        ImGui::StyleColorsDark();
-        ImGui_ImplGlfw_InitForVulkan(window, true);
-    }
-    ~ImguiSession() {
-        ImGui_ImplGlfw_Shutdown();
-        ImGui::DestroyContext();
-    }
-    ImguiSession(const ImguiSession&) = delete;
-    ImguiSession& operator=(const ImguiSession&) = delete;
-};
-
-class Viewer {
-public:
-    Viewer(const DeviceOptions& device, const ViewCommand& command)
-        : mDevice(device),
-          mCommand(command),
-          mArgs(command.source),
-          mPath(command.path),
-          mShowPanel(command.showPanel) {
-        mShadingOptions.shading = command.view.shading;
-    }
-
-    int run();
-
-private:
-    bool open(int* exitCode);
-    int loop();
-    void applyScript(uint32_t frame);
-    void onKey(char key);
-    void handleMouse();
-    void buildPanel();
-    void advanceClock(double seconds);
-    double posedTime() const;
-    void reframe();
-    // The shading view's scale (and uv's warning) over the frames the view frames on.
-    void prepareViewShading();
-    render::MorphRenderer& renderer();
-    bool reopenSource(int animation);
-    bool writeScreenshot(const Image& image, const std::string& path);
-    void printSummary() const;
-
-    const DeviceOptions& mDevice;
-    const ViewCommand& mCommand;
-    SourceArgs mArgs;
-    std::unique_ptr<MorphSource> mSource;
-    std::vector<ScriptEvent> mScript;
-    size_t mNextEvent = 0;
-
-    // Declaration order is destruction order, reversed: the presenter (and ImGui's Vulkan side)
-    // before the renderers, those before the device, the device (and its surface) before ImGui's
-    // GLFW side and the window.
-    std::unique_ptr<Window> mWindow;
-    std::unique_ptr<ImguiSession> mImgui;
-    std::unique_ptr<vk::Context> mContext;
-    // One renderer per path, made on first use at the window's size: switching paths keeps the
-    // loaded model and every renderer already made.
-    std::array<std::unique_ptr<render::MorphRenderer>, std::size(kPaths)> mRenderers;
-    std::unique_ptr<Presenter> mPresenter;
-
-    render::MorphPath mPath;
-    render::RendererOptions mShadingOptions;  // shading and displacementScale
-    OrbitCamera mCamera;
-    bool mShowPanel;
-    double mTime = 0.0;
-    bool mPlaying = true;
-    bool mLoop = true;
-    float mSpeed = 1.0f;
-    Ease mEase = Ease::Linear;
-    bool mManualWeights = false;
-    std::vector<float> mWeights;  // the sliders
-    bool mQuit = false;
-    bool mScreenshotKey = false;
-    uint32_t mScreenshotCount = 0;
-    std::array<float, kGraphSamples> mFrameMs{};
-    std::array<float, kGraphSamples> mGpuMs{};
-    size_t mGraphNext = 0;
-    render::FrameTimings mLastTimings;
-    double mLastFrameMs = 0.0;
-    // For the summary line at exit.
-    uint32_t mDrawn = 0;
-    uint32_t mSkipped = 0;  // while minimized
-    uint32_t mRebuilt = 0;  // swapchain recreations
-    std::vector<float> mLastWeights;
-    double mLastPosedTime = 0.0;
-};
-
-const char* presentModeName(VkPresentModeKHR mode) {
-    switch (mode) {
-        case VK_PRESENT_MODE_IMMEDIATE_KHR:
-            return "immediate";
-        case VK_PRESENT_MODE_MAILBOX_KHR:
-            return "mailbox";
-        case VK_PRESENT_MODE_FIFO_KHR:
-            return "fifo (vsync)";
-        default:
-            return "other";
-    }
+ImguiSession::~ImguiSession() {
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
 }
 
 bool Viewer::open(int* exitCode) {
@@ -200,19 +87,44 @@ bool Viewer::open(int* exitCode) {
         printError(error);
         return false;
     }
+    // Where the panel's first frame will be (buildPanel measures it from then on), so the first
+    // frame is already framed beside it; framebuffer pixels per window unit on a HiDPI screen.
+    mPanelScale = static_cast<float>(size.width) / static_cast<float>(mCommand.width);
+    mPanelLeft = kPanelMargin * mPanelScale;
+    mPanelRight = (kPanelMargin + kPanelWidth) * mPanelScale;
     reframe();
     // The first renderer now, so a mesh the device cannot hold fails before the window loop.
     renderer();
     return true;
 }
 
+std::pair<float, float> Viewer::freeColumns() const {
+    const float width = static_cast<float>(mPresenter->extent().width);
+    if (!mShowPanel || mPanelRight <= 0.0f || width <= 0.0f) {
+        return {0.0f, 1.0f};
+    }
+    // The side of the window the panel leaves the wider part of.
+    const float margin = kPanelMargin * mPanelScale;
+    const float left = std::min(width, mPanelRight + margin) / width;
+    const float right = std::max(0.0f, mPanelLeft - margin) / width;
+    if (std::max(1.0f - left, right) < kMinFreeShare) {
+        return {0.0f, 1.0f};
+    }
+    return 1.0f - left >= right ? std::pair{left, 1.0f} : std::pair{0.0f, right};
+}
+
 void Viewer::reframe() {
     const VkExtent2D extent = mPresenter->extent();
-    const float aspect = static_cast<float>(extent.width) / static_cast<float>(extent.height);
-    // The camera `render --frames kViewFramingFrames` uses: framed once on the union of those
-    // frames, so the whole animation stays in view while it plays or is scrubbed.
+    mFramedColumns = freeColumns();
+    const float share = mFramedColumns.second - mFramedColumns.first;
+    const float aspect =
+        share * static_cast<float>(extent.width) / static_cast<float>(extent.height);
+    // The camera `render --frames kViewFramingFrames` uses (for the free part's aspect ratio):
+    // framed once on the union of those frames, so the whole animation stays in view while it
+    // plays or is scrubbed.
     const std::vector<double> times = mSource->frameTimes(kViewFramingFrames);
     mCamera.setFraming(mSource->viewCamera(mCommand.view.view, times, aspect));
+    mCamera.setScreenColumns(mFramedColumns.first, mFramedColumns.second);
 }
 
 void Viewer::prepareViewShading() {
@@ -231,6 +143,8 @@ render::MorphRenderer& Viewer::renderer() {
         options.shading = mShadingOptions.shading;
         options.displacementScale = mShadingOptions.displacementScale;
         options.materials = mCommand.materials;
+        options.toneMap = mCommand.view.toneMap;
+        options.exposureEv = mCommand.view.exposureEv;
         std::string error;
         slot = render::MorphRenderer::create(*mContext, mSource->instances(), options, &error,
                                              mSource->instanceJointCounts());
@@ -245,7 +159,7 @@ render::MorphRenderer& Viewer::renderer() {
 
 bool Viewer::reopenSource(int animation) {
     SourceArgs args = mArgs;
-    args.animation = std::to_string(animation);
+    args.animation = animation == kAllAnimations ? kAllAnimationsName : std::to_string(animation);
     std::unique_ptr<MorphSource> source = openSource(args);
     if (!source) {
         return false;
@@ -370,128 +284,6 @@ void Viewer::handleMouse() {
     }
 }
 
-void Viewer::buildPanel() {
-    ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(400, 0), ImGuiCond_FirstUseEver);
-    ImGui::Begin("vkmorph");
-    ImGui::Text("%s", mContext->gpu().name.c_str());
-    uint64_t vertices = 0;
-    uint32_t targets = 0;
-    for (const MorphMesh* mesh : mSource->instances()) {
-        vertices += mesh->vertexCount();
-        targets = std::max(targets, mesh->targetCount());
-    }
-    ImGui::Text("%zu instance(s), %llu vertices, %u target(s)", mSource->instances().size(),
-                static_cast<unsigned long long>(vertices), targets);
-
-    int path = static_cast<int>(pathIndex(mPath));
-    const char* pathNames[] = {render::toString(kPaths[0]), render::toString(kPaths[1]),
-                               render::toString(kPaths[2])};
-    if (ImGui::Combo("path (P)", &path, pathNames, static_cast<int>(std::size(pathNames)))) {
-        mPath = kPaths[path];
-    }
-    int shading = static_cast<int>(mShadingOptions.shading);
-    const char* shadingNames[std::size(render::kShadings)];
-    for (size_t i = 0; i < std::size(render::kShadings); ++i) {
-        shadingNames[i] = render::toString(render::kShadings[i]);
-    }
-    if (ImGui::Combo("shading", &shading, shadingNames,
-                     static_cast<int>(std::size(shadingNames)))) {
-        // The view is a pipeline of each renderer: they are rebuilt on their next use.
-        MORPH_VK_CHECK(vkDeviceWaitIdle(mContext->device()));
-        for (auto& r : mRenderers) {
-            r.reset();
-        }
-        mShadingOptions.shading = render::kShadings[shading];
-        prepareViewShading();
-    }
-
-    if (mSource->animated()) {
-        ImGui::Checkbox("play (space)", &mPlaying);
-        ImGui::SameLine();
-        ImGui::Checkbox("loop", &mLoop);
-        ImGui::SliderFloat("speed", &mSpeed, 0.0f, 4.0f, "%.2fx");
-        float time = static_cast<float>(mTime);
-        const float start = static_cast<float>(mSource->startTime());
-        if (ImGui::SliderFloat("time", &time, start,
-                               start + static_cast<float>(mSource->duration()), "%.3f s")) {
-            mTime = time;
-        }
-    } else {
-        ImGui::TextDisabled("no animation: a still");
-    }
-    const std::vector<std::string>& animations = mSource->animationNames();
-    if (!animations.empty()) {
-        int chosen = mSource->animationIndex();
-        const std::string preview = chosen >= 0 ? animations[chosen] : "none";
-        if (ImGui::BeginCombo("animation", preview.c_str())) {
-            for (size_t a = 0; a < animations.size(); ++a) {
-                if (ImGui::Selectable(animations[a].c_str(), static_cast<int>(a) == chosen)) {
-                    chosen = static_cast<int>(a);
-                }
-            }
-            ImGui::EndCombo();
-        }
-        if (chosen != mSource->animationIndex()) {
-            reopenSource(chosen);
-        }
-    }
-    if (mSource->kind() == InputKind::Obj && targets > 0) {
-        int ease = static_cast<int>(mEase);
-        const char* easeNames[std::size(kEases)];
-        for (size_t e = 0; e < std::size(kEases); ++e) {
-            easeNames[e] = toString(kEases[e]);
-        }
-        if (ImGui::Combo("easing", &ease, easeNames, static_cast<int>(std::size(easeNames)))) {
-            mEase = kEases[ease];
-        }
-    }
-
-    if (targets > 0 && ImGui::CollapsingHeader("weights", ImGuiTreeNodeFlags_DefaultOpen)) {
-        ImGui::Checkbox("set by hand (every instance)", &mManualWeights);
-        const FrameInput animated = mSource->frameAt(posedTime());
-        mWeights.resize(targets, 0.0f);
-        const std::vector<std::string>& names = mSource->targetNames();
-        for (uint32_t k = 0; k < targets; ++k) {
-            if (!mManualWeights) {
-                // The sliders follow the first instance's animated weights until one is moved.
-                const std::vector<float>& w = animated.weights.front();
-                mWeights[k] = k < w.size() ? w[k] : 0.0f;
-            }
-            // OBJ targets are named by their paths; the file name says it in a narrow panel.
-            const std::string label = k < names.size() && !names[k].empty()
-                                          ? std::filesystem::path(names[k]).filename().string()
-                                          : "target " + std::to_string(k);
-            ImGui::PushID(static_cast<int>(k));
-            if (ImGui::SliderFloat(label.c_str(), &mWeights[k], 0.0f, 1.0f, "%.3f")) {
-                mManualWeights = true;
-            }
-            ImGui::PopID();
-        }
-    }
-
-    if (ImGui::CollapsingHeader("frame time", ImGuiTreeNodeFlags_DefaultOpen)) {
-        const double gpu =
-            mLastTimings.gpuDrawMs.value_or(0.0) + mLastTimings.gpuMorphMs.value_or(0.0);
-        ImGui::Text("frame %.2f ms, cpu morph %.3f ms", mLastFrameMs, mLastTimings.hostMorphMs);
-        if (mLastTimings.gpuDrawMs) {
-            ImGui::Text("gpu %.3f ms (timestamps: morph %.3f, draw %.3f)", gpu,
-                        mLastTimings.gpuMorphMs.value_or(0.0), *mLastTimings.gpuDrawMs);
-        } else {
-            ImGui::TextDisabled("gpu: the queue has no timestamps");
-        }
-        const int offset = static_cast<int>(mGraphNext % kGraphSamples);
-        ImGui::PlotLines("frame ms", mFrameMs.data(), static_cast<int>(kGraphSamples), offset,
-                         nullptr, 0.0f, FLT_MAX, ImVec2(0, 50));
-        ImGui::PlotLines("gpu ms", mGpuMs.data(), static_cast<int>(kGraphSamples), offset, nullptr,
-                         0.0f, FLT_MAX, ImVec2(0, 50));
-    }
-    ImGui::TextDisabled("drag: orbit, right drag: pan, wheel: zoom");
-    ImGui::TextDisabled("R reset, Y up axis (%s), S screenshot, Esc quit",
-                        mCamera.upAxis() == UpAxis::Y ? "Y" : "Z");
-    ImGui::End();
-}
-
 bool Viewer::writeScreenshot(const Image& image, const std::string& path) {
     std::string error;
     if (!io::writePng(path, image, &error)) {
@@ -514,7 +306,8 @@ int Viewer::loop() {
     for (uint32_t frame = 0; !frameCount || frame < *frameCount; ++frame) {
         glfwPollEvents();
         applyScript(frame);
-        if (mWindow->closeRequested()) {
+        // Ctrl-C in the terminal closes the window as Esc does (app/interrupt.h).
+        if (mWindow->closeRequested() || interrupted()) {
             mQuit = true;
         }
         const auto now = std::chrono::steady_clock::now();
@@ -545,6 +338,9 @@ int Viewer::loop() {
             reframe();
         }
 
+        // The clock first, so the panel shows the time of the frame it is drawn over (and a
+        // time set on its slider is the one drawn).
+        advanceClock(frameCount ? kAutomationStepSeconds : std::min(wallSeconds, 0.1));
         ImGui_ImplVulkan_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
@@ -553,16 +349,21 @@ int Viewer::loop() {
             buildPanel();
         }
         ImGui::Render();
-        advanceClock(frameCount ? kAutomationStepSeconds : std::min(wallSeconds, 0.1));
+        // A panel moved, resized, collapsed or hidden: frame the model beside it again, once
+        // the mouse lets go (not on every frame of a drag).
+        if (freeColumns() != mFramedColumns && !ImGui::GetIO().MouseDown[0]) {
+            reframe();
+        }
 
         render::MorphRenderer& active = renderer();
         mLastPosedTime = posedTime();
         FrameInput input = mSource->frameAt(mLastPosedTime);
         // --gltf-camera: the file's camera as its node is placed now (it may be animated), with
         // the user's orbit, pan and zoom on top.
-        if (const std::optional<Camera> fileCamera =
-                mSource->frameCamera(input, static_cast<float>(mPresenter->extent().width) /
-                                                static_cast<float>(mPresenter->extent().height))) {
+        const float freeShare = mFramedColumns.second - mFramedColumns.first;
+        if (const std::optional<Camera> fileCamera = mSource->frameCamera(
+                input, freeShare * static_cast<float>(mPresenter->extent().width) /
+                           static_cast<float>(mPresenter->extent().height))) {
             mCamera.setFraming(*fileCamera);
         }
         active.setCamera(mCamera.camera());
@@ -626,30 +427,7 @@ int Viewer::loop() {
         return kExitFailure;
     }
     printSummary();
-    return kExitOk;
-}
-
-// What the run did, on one line: for scripts and tests, which read the state the window ended
-// in without parsing pixels.
-void Viewer::printSummary() const {
-    std::string weights;
-    for (float w : mLastWeights) {
-        char text[32];
-        std::snprintf(text, sizeof(text), "%s%.6g", weights.empty() ? "" : ",", w);
-        weights += text;
-    }
-    const VkExtent2D extent = mPresenter->extent();
-    char time[48] = "a still";
-    if (mSource->animated()) {
-        std::snprintf(time, sizeof(time), "t=%.6g s", mLastPosedTime);
-    }
-    std::printf(
-        "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
-        "last frame: %s, %s path, %ux%u, %s, materials %s, %s, panel %s, weights [%s]\n",
-        mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
-        mCommand.multisample ? "msaa" : "no msaa", mCommand.materials ? "on" : "off",
-        presentModeName(mPresenter->presentMode()), mShowPanel ? "shown" : "hidden",
-        weights.c_str());
+    return interrupted() ? reportInterrupt("the window was closed") : kExitOk;
 }
 
 int Viewer::run() {
@@ -668,8 +446,6 @@ int Viewer::run() {
     mWindow.reset();
     return log ? validationVerdict(*log, exitCode) : exitCode;
 }
-
-}  // namespace
 
 }  // namespace view
 
