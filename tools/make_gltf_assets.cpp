@@ -1045,6 +1045,10 @@ OutputFile makeSkinnedShared() {
     root["skins"] = std::move(skins);
     root["animations"] = Json::array({std::move(animation)});
     return {"skinned_shared.gltf", builder.finishEmbedded(root)};
+}
+
+// ---------------------------------------------------------------------------- white sphere
+
 // h. A white sphere that morphs: a UV sphere of radius 1 (kSphereRings x kSphereSegments quads,
 // the poles' quads one triangle each, counter-clockwise seen from outside) with normals equal to
 // its positions, one target "stretch" that scales y by 1.5 (POSITION (0, 0.5 y, 0), NORMAL the
