@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -91,6 +93,18 @@ uint64_t defaultTriadArrayBytes() {
 }
 
 uint64_t availableHostMemoryBytes() {
+    // MemAvailable counts the page cache the kernel would give back (a file just read or
+    // written, a build's objects), which the free pages of sysconf leave out: on a machine that
+    // has read a few GB of files they can differ by half the memory.
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    uint64_t kib = 0;
+    std::string unit;
+    while (meminfo >> key >> kib >> unit) {
+        if (key == "MemAvailable:") {
+            return kib * 1024;
+        }
+    }
     const long pages = sysconf(_SC_AVPHYS_PAGES);
     const long pageSize = sysconf(_SC_PAGESIZE);
     if (pages <= 0 || pageSize <= 0) {

@@ -23,7 +23,8 @@ TriadResult measureTriadBandwidth(uint64_t arrayBytes, uint32_t passes);
 // compare no speeds.
 uint64_t defaultTriadArrayBytes();
 
-// The host memory available now (sysconf's available pages), or 0 where it cannot be told.
+// The host memory available now (/proc/meminfo's MemAvailable, else sysconf's free pages), or 0
+// where it cannot be told.
 uint64_t availableHostMemoryBytes();
 
 }  // namespace morph::bench
