@@ -109,6 +109,9 @@ std::vector<Option> options(const Input& input) {
         {"--background", {"--background", "1,1,1,0"}, kAllKinds, {"render", "view"}},
         {"--gltf-camera", {"--gltf-camera", "0"}, kGltfKinds, {"render", "view"}},
         {"--shading", {"--shading", "normals"}, kAllKinds, {"render", "view"}},
+        // The lit picture's tone map and exposure (the default is Khronos PBR Neutral at 0 EV).
+        {"--tone-map", {"--tone-map", "aces"}, kAllKinds, {"render", "view"}},
+        {"--exposure", {"--exposure", "-1"}, kAllKinds, {"render", "view"}},
         {"--png-compression", {"--png-compression", "0"}, kAllKinds, {"render"}},
         // render's --quiet drops the summary line; bench's only the progress line, which a test
         // never sees (it is drawn on terminals: CliOutputTest checks it on a pseudo-terminal).

@@ -193,9 +193,11 @@ void Viewer::printSummary() const {
     }
     std::printf(
         "view: drew %u frame(s), skipped %u while minimized, rebuilt the swapchain %u time(s); "
-        "last frame: %s, %s path, %ux%u, %s, materials %s, %s, panel %s, weights [%s]\n",
+        "last frame: %s, %s path, %ux%u, %s, materials %s, tone map %s at %+g EV, %s, panel %s, "
+        "weights [%s]\n",
         mDrawn, mSkipped, mRebuilt, time, render::toString(mPath), extent.width, extent.height,
         mCommand.multisample ? "msaa" : "no msaa", mCommand.materials ? "on" : "off",
+        toString(mCommand.view.toneMap), static_cast<double>(mCommand.view.exposureEv),
         presentModeName(mPresenter->presentMode()), panel, weights.c_str());
 }
 
